@@ -1,0 +1,15 @@
+# cli/: commands and study parsing. Depends on optim/ and model/.
+add_library(dribble_cli_lib
+  json_reader.cpp
+  study.cpp
+  trajectory_csv.cpp
+  output_writers.cpp
+  simulate_command.cpp
+  validate_command.cpp
+)
+target_link_libraries(dribble_cli_lib PUBLIC dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
+dribble_warnings(dribble_cli_lib)
+
+add_executable(dribble main.cpp)
+target_link_libraries(dribble PRIVATE dribble_cli_lib)
+dribble_warnings(dribble)

@@ -1,0 +1,46 @@
+/// dribble: design the elastic finger of a blind ball-dribbling robot.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/simulate_command.h"
+#include "cli/validate_command.h"
+#include "model/validation.h"
+
+int main(int argc, char** argv) {
+  using namespace dribble;
+  CLI::App app{"dribble: design the elastic finger of a robot that dribbles a basketball blind"};
+  app.require_subcommand(1);
+
+  SimulateOptions simulate;
+  CLI::App* sim = app.add_subcommand("simulate", "simulate a study open loop; per-cycle metrics");
+  sim->add_option("study", simulate.study_path, "study JSON file")->required();
+  sim->add_option("--cycles", simulate.cycles, "number of hand periods (default: the study's)");
+  sim->add_option("--out", simulate.out_dir, "write trajectory.csv, events.csv, summary.json here");
+  sim->add_flag("--json", simulate.json, "print the summary as JSON on stdout");
+
+  std::string validate_path;
+  bool validate_json = false;
+  CLI::App* val = app.add_subcommand("validate", "check a study and print every problem");
+  val->add_option("study", validate_path, "study JSON file")->required();
+  val->add_flag("--json", validate_json, "print the problems as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitSuccess : kExitBadInput;
+  }
+  try {
+    if (*sim) return RunSimulate(simulate, std::cout, std::cerr);
+    if (*val) return RunValidate(validate_path, validate_json, std::cout, std::cerr);
+  } catch (const InvalidParameters& e) {
+    std::cerr << e.what();
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "dribble: " << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  return kExitBadInput;
+}

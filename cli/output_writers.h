@@ -1,0 +1,33 @@
+#pragma once
+/// Writing simulation results: trajectory and event CSV files, the per-cycle
+/// summary as a table and as JSON.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "model/period_metrics.h"
+#include "model/simulator.h"
+#include "model/trajectory_recorder.h"
+
+namespace dribble {
+
+/// trajectory.csv: time, mode, ball state (world), hand pose, contact forces,
+/// power, deflection, stress. One row per sample; header names carry units.
+void WriteTrajectoryCsv(const std::vector<TrajectorySample>& samples, std::ostream& out);
+
+/// events.csv: time, guard, direction, action, contact, mode before/after, state.
+void WriteEventsCsv(const DribbleModel& model, const std::vector<EventRecord>& events,
+                    std::ostream& out);
+
+/// Metrics of one period as JSON, with the DESIGN.md metric names.
+nlohmann::json PeriodMetricsToJson(const PeriodMetrics& m, const StateLayout& layout);
+
+/// Human-readable per-cycle table.
+void PrintPeriodTable(const std::vector<PeriodMetrics>& periods, std::ostream& out);
+
+/// Writes `text` to `path`, creating parent folders; throws std::runtime_error.
+void WriteTextFile(const std::string& path, const std::string& text);
+
+}  // namespace dribble

@@ -1,0 +1,111 @@
+#include "cli/simulate_command.h"
+
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/output_writers.h"
+#include "cli/study.h"
+#include "model/dribble_model.h"
+#include "model/period_metrics.h"
+#include "model/simulator.h"
+#include "model/trajectory_recorder.h"
+
+namespace dribble {
+
+namespace {
+
+// Forwards every callback to several observers.
+class ObserverFan : public SimulationObserver {
+ public:
+  explicit ObserverFan(std::vector<SimulationObserver*> observers) : observers_(observers) {}
+  void OnStep(double t0, double t1, const ContactMode& mode, const CvodesIntegrator& integrator,
+              const double* energy) override {
+    for (auto* o : observers_) o->OnStep(t0, t1, mode, integrator, energy);
+  }
+  void OnEvent(const EventRecord& e) override {
+    for (auto* o : observers_) o->OnEvent(e);
+  }
+  void OnPeriodStart(int index, const HybridState& s, const double* energy) override {
+    for (auto* o : observers_) o->OnPeriodStart(index, s, energy);
+  }
+  void OnFinish(const HybridState& s, const SimulationStatus& status,
+                const double* energy) override {
+    for (auto* o : observers_) o->OnFinish(s, status, energy);
+  }
+
+ private:
+  std::vector<SimulationObserver*> observers_;
+};
+
+}  // namespace
+
+int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
+  const StudyParseResult parsed = LoadStudy(options.study_path);
+  if (!parsed.ok()) {
+    err << options.study_path << ": " << parsed.report.problems().size() << " problem(s)\n"
+        << parsed.report.ToString();
+    return kExitBadInput;
+  }
+  if (options.cycles < 0) {
+    err << "--cycles: must be >= 1, got " << options.cycles << "\n";
+    return kExitBadInput;
+  }
+  const Study& study = parsed.study;
+  const DribbleModel model(study.model, study.initial_state.position);
+  HybridSimulator simulator(model, study.solver);
+  SimulationOptions sim_options = study.simulate;
+  if (options.cycles > 0) sim_options.periods = options.cycles;
+  const double interval = study.simulate_output_interval > 0.0 ? study.simulate_output_interval
+                                                               : model.period() / 200.0;
+  PeriodMetricsRecorder metrics(model);
+  TrajectoryRecorder trajectory(model, interval);
+  ObserverFan fan({&metrics, &trajectory});
+  const SimulationResult result =
+      simulator.Run(MakeHybridState(model, study.initial_state), sim_options, &fan);
+
+  nlohmann::json cycles = nlohmann::json::array();
+  for (const PeriodMetrics& m : metrics.periods()) {
+    cycles.push_back(PeriodMetricsToJson(m, model.layout()));
+  }
+  const auto& st = result.stats;
+  nlohmann::json summary = {
+      {"study", study.name},
+      {"study_hash", study.content_hash},
+      {"outcome", ToString(result.status.outcome)},
+      {"message", result.status.message},
+      {"t_end", result.status.t},
+      {"periods_completed", result.periods_completed},
+      {"period", model.period()},
+      {"cycles", cycles},
+      {"solver_stats",
+       {{"steps", st.steps}, {"rhs_evals", st.rhs_evals}, {"jacobian_evals", st.jac_evals},
+        {"error_test_fails", st.error_test_fails}, {"root_evals", st.root_evals},
+        {"reinits", st.reinits}}},
+  };
+  if (!options.out_dir.empty()) {
+    std::ostringstream csv, events;
+    WriteTrajectoryCsv(trajectory.samples(), csv);
+    WriteEventsCsv(model, trajectory.events(), events);
+    WriteTextFile(options.out_dir + "/trajectory.csv", csv.str());
+    WriteTextFile(options.out_dir + "/events.csv", events.str());
+    WriteTextFile(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+    summary["files"] = {options.out_dir + "/trajectory.csv", options.out_dir + "/events.csv",
+                        options.out_dir + "/summary.json"};
+  }
+  if (options.json) {
+    out << summary.dump(2) << "\n";
+  } else {
+    out << "study '" << study.name << "', dof " << study.model.dof << ", period "
+        << model.period() << " s\n";
+    PrintPeriodTable(metrics.periods(), out);
+    out << "outcome: " << ToString(result.status.outcome);
+    if (!result.status.message.empty()) out << " (" << result.status.message << ")";
+    out << ", " << result.periods_completed << " period(s), " << st.steps << " steps\n";
+    if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/{trajectory,events}.csv, summary.json\n";
+  }
+  return result.status.ok() ? kExitSuccess : kExitComputationFailed;
+}
+
+}  // namespace dribble

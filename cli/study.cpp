@@ -1,0 +1,356 @@
+#include "cli/study.h"
+
+#include <cerrno>
+#include <cinttypes>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli/json_reader.h"
+#include "cli/trajectory_csv.h"
+#include "model/material.h"
+#include "model/normal_contact.h"
+
+namespace dribble {
+
+namespace {
+
+using nlohmann::json;
+
+void ReadLuGre(JsonObjectReader r, LuGreParams* f) {
+  r.Read("enabled", &f->enabled);
+  r.Read("sigma0", &f->sigma0);
+  r.Read("sigma1", &f->sigma1);
+  r.Read("sigma2", &f->sigma2);
+  r.Read("mu_c", &f->mu_c);
+  r.Read("mu_s", &f->mu_s);
+  r.Read("v_s", &f->v_s);
+  r.Read("alpha", &f->alpha);
+  r.ReportUnknownKeys();
+}
+
+// "restitution": { "coefficient", "impact_speed" } instead of "damping"
+// (Hunt-Crossley only): D = chi(e) K / v_in, physics.md §2.
+void ReadRestitution(JsonObjectReader& floor, NormalContactParams* contact) {
+  const bool has_damping = floor.Has("damping");
+  JsonObjectReader r = floor.Object("restitution");
+  if (!r.present()) return;
+  double e = 0.0, impact_speed = kDefaultRestitutionImpactSpeed;
+  bool ok = r.ReadRequired("coefficient", &e);
+  if (ok && !(e > 0.0 && e <= 1.0)) {
+    r.Problem("coefficient", "must be in (0, 1], got " + FormatNumber(e));
+    ok = false;
+  }
+  if (r.Read("impact_speed", &impact_speed) && !(impact_speed > 0.0)) {
+    r.Problem("impact_speed", "must be > 0, got " + FormatNumber(impact_speed));
+    ok = false;
+  }
+  r.ReportUnknownKeys();
+  if (has_damping) {
+    floor.Problem("restitution", "cannot be given together with damping (give one of them)");
+  } else if (contact->law != NormalContactLaw::kHuntCrossley) {
+    floor.Problem("restitution", "is only for law hunt_crossley, got " + ToString(contact->law));
+  } else if (ok && contact->stiffness > 0.0) {
+    contact->damping = HuntCrossleyDampingForRestitution(contact->stiffness, e, impact_speed);
+  }
+}
+
+void ReadFloor(JsonObjectReader r, FloorParams* floor) {
+  NormalContactParams& c = floor->contact;
+  r.ReadEnum<NormalContactLaw>("law",
+                               {{"hunt_crossley", NormalContactLaw::kHuntCrossley},
+                                {"kelvin_voigt", NormalContactLaw::kKelvinVoigt}},
+                               &c.law);
+  r.Read("stiffness", &c.stiffness);
+  r.Read("damping", &c.damping);
+  ReadRestitution(r, &c);
+  r.Read("exponent", &c.exponent);
+  ReadLuGre(r.Object("friction"), &floor->friction);
+  r.ReportUnknownKeys();
+}
+
+// A catalogue name, or an object whose "name" may pick a catalogue entry to
+// start from; any other name needs E, density and yield strength.
+void ReadMaterial(JsonObjectReader& finger, Material* material) {
+  const json* value = finger.Get("material");
+  if (value == nullptr) return;
+  const std::string path = finger.PathOf("material");
+  if (value->is_string()) {
+    const Material* entry = FindMaterial(value->get<std::string>());
+    if (entry == nullptr) {
+      finger.Problem("material", "must be a catalogue material (" + MaterialNames() +
+                                     ") or an object, got " + DescribeJson(*value));
+    } else {
+      *material = *entry;
+    }
+    return;
+  }
+  if (!value->is_object()) {
+    finger.Problem("material", "must be a catalogue name or an object, got " +
+                                   DescribeJson(*value));
+    return;
+  }
+  JsonObjectReader r(value, path, finger.report());
+  Material m{"custom", 0.0, 0.0, 0.0, 0.0, "study file"};
+  r.Read("name", &m.name);
+  const Material* base = FindMaterial(m.name);
+  bool complete = true;
+  if (base != nullptr) {
+    m = *base;
+    m.source += "; values given in the study override it";
+    r.Read("youngs_modulus", &m.youngs_modulus);
+    r.Read("density", &m.density);
+    r.Read("yield_strength", &m.yield_strength);
+  } else {
+    complete = r.ReadRequired("youngs_modulus", &m.youngs_modulus) && complete;
+    complete = r.ReadRequired("density", &m.density) && complete;
+    complete = r.ReadRequired("yield_strength", &m.yield_strength) && complete;
+  }
+  r.Read("fatigue_strength", &m.fatigue_strength);
+  r.ReportUnknownKeys();
+  // An incomplete material keeps the default, so the model's "> 0" rules do
+  // not repeat the "required" problems.
+  if (complete) *material = m;
+}
+
+void ReadFinger(JsonObjectReader r, FingerParams* f) {
+  ReadMaterial(r, &f->material);
+  r.Read("width", &f->width);
+  r.Read("thickness", &f->thickness);
+  r.Read("length", &f->length);
+  r.Read("contact_position", &f->contact_position);
+  double mount[2];
+  if (r.ReadNumbers("mount", 2, mount)) {
+    f->mount_dx = mount[0];
+    f->mount_dz = mount[1];
+  }
+  r.Read("damping", &f->damping);
+  r.Read("clamp_margin", &f->clamp_margin);
+  r.Read("slope_force", &f->slope_force);
+  r.Read("deflection_ratio_limit", &f->deflection_ratio_limit);
+  ReadLuGre(r.Object("friction"), &f->friction);
+  r.ReportUnknownKeys();
+}
+
+std::string ResolvePath(const std::string& base_dir, const std::string& file) {
+  const std::filesystem::path path(file);
+  if (path.is_absolute() || base_dir.empty()) return path.lexically_normal().string();
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+// Returns false when the CSV could not be used (its problems are reported);
+// the model's checks of the samples then have nothing to add.
+bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, TrajectoryParams* t) {
+  const bool has_type = r.Has("type");
+  if (!r.ReadEnum<TrajectoryType>("type",
+                                  {{"sine", TrajectoryType::kSine}, {"csv", TrajectoryType::kCsv}},
+                                  &t->type) &&
+      has_type) {
+    return true;  // without a valid type, no key can be called unknown
+  }
+  bool csv_usable = true;
+  if (t->type == TrajectoryType::kSine) {
+    r.Read("center", &t->sine.center);
+    r.Read("amplitude", &t->sine.amplitude);
+    r.Read("period", &t->sine.period);
+    r.Read("phase", &t->sine.phase);
+  } else {
+    std::string file;
+    csv_usable = r.ReadRequired("file", &file);
+    if (csv_usable) {
+      TrajectoryCsvResult csv = ReadTrajectoryCsv(ResolvePath(base_dir, file));
+      for (const auto& error : csv.errors) r.Problem("file", error);
+      csv_usable = csv.ok();
+      t->csv = std::move(csv.trajectory);
+    }
+  }
+  r.ReportUnknownKeys();
+  return csv_usable;
+}
+
+bool ReadHand(JsonObjectReader r, const std::string& base_dir, HandParams* hand) {
+  r.ReadEnum<HandModelType>(
+      "model", {{"ideal", HandModelType::kIdeal}, {"impedance", HandModelType::kImpedance}},
+      &hand->model);
+  const bool csv_usable = ReadTrajectory(r.Object("trajectory"), base_dir, &hand->trajectory);
+  JsonObjectReader impedance = r.Object("impedance");
+  impedance.Read("mass", &hand->impedance.mass);
+  impedance.Read("stiffness", &hand->impedance.stiffness);
+  impedance.Read("damping", &hand->impedance.damping);
+  impedance.Read("acceleration_feedforward", &hand->impedance.acceleration_feedforward);
+  impedance.ReportUnknownKeys();
+  r.ReportUnknownKeys();
+  return csv_usable;
+}
+
+void ReadModel(JsonObjectReader r, const std::string& base_dir, Study* study) {
+  ModelParams& m = study->model;
+  r.ReadRequired("dof", &m.dof);
+  r.Read("gravity", &m.gravity);
+  r.Read("lost_radius", &m.lost_radius);
+  JsonObjectReader ball = r.Object("ball");
+  ball.Read("mass", &m.ball.mass);
+  ball.Read("radius", &m.ball.radius);
+  ball.Read("inertia", &m.ball.inertia);
+  ball.ReportUnknownKeys();
+  ReadFloor(r.Object("floor"), &m.floor);
+  ReadFinger(r.Object("finger"), &m.finger);
+  const bool csv_usable = ReadHand(r.Object("hand"), base_dir, &m.hand);
+  study->controller = r.RawObject("controller");
+  r.ReportUnknownKeys();
+
+  // The physical rules live in model/. Problems of the trajectory samples get
+  // the CSV's name; after a CSV error they would only repeat it.
+  const std::string kCsvField = "hand.trajectory.file";
+  const ValidationReport model_report = Validate(m);
+  for (const auto& problem : model_report.problems()) {
+    if (problem.path != kCsvField) {
+      r.Problem(problem.path, problem.message);
+    } else if (csv_usable) {
+      r.Problem(problem.path, m.hand.trajectory.csv.path + ": " + problem.message);
+    }
+  }
+}
+
+void ReadInitialState(JsonObjectReader r, InitialState* s) {
+  r.ReadNumbers("position", 3, s->position.data());
+  r.ReadNumbers("velocity", 3, s->velocity.data());
+  r.ReadNumbers("angular_velocity", 3, s->angular_velocity.data());
+  r.Read("time", &s->time);
+  r.ReportUnknownKeys();
+}
+
+void ReadSolver(JsonObjectReader r, SolverParams* s) {
+  r.ReadEnum<IntegrationMethod>(
+      "method", {{"bdf", IntegrationMethod::kBdf}, {"adams", IntegrationMethod::kAdams}},
+      &s->method);
+  r.Read("rtol", &s->rtol);
+  r.Read("atol", &s->atol);
+  r.Read("atol_bristle", &s->atol_bristle);
+  r.Read("max_step", &s->max_step);
+  r.Read("max_steps_per_period", &s->max_steps_per_period);
+  r.Read("max_events_per_period", &s->max_events_per_period);
+  r.ReportUnknownKeys();
+  r.report()->Merge(Validate(*s), r.path());
+}
+
+void RequireAtLeastOne(JsonObjectReader& r, const std::string& key, int value) {
+  if (value < 1) r.Problem(key, "must be >= 1, got " + std::to_string(value));
+}
+
+// The rules of SimulationOptions (model/simulator.h documents them but has
+// no Validate() yet), with the study's key names.
+void ReadSimulate(JsonObjectReader r, Study* study) {
+  SimulationOptions& o = study->simulate;
+  if (r.Read("cycles", &o.periods)) RequireAtLeastOne(r, "cycles", o.periods);
+  if (r.Read("max_wall_time_s", &o.max_wall_time_s)) {
+    r.report()->RequirePositive(r.PathOf("max_wall_time_s"), o.max_wall_time_s);
+  }
+  if (r.Read("max_periods_without_hand_contact", &o.max_periods_without_hand_contact)) {
+    RequireAtLeastOne(r, "max_periods_without_hand_contact", o.max_periods_without_hand_contact);
+  }
+  r.Read("energy_quadratures", &o.energy_quadratures);
+  if (r.Read("output_interval", &study->simulate_output_interval)) {
+    r.report()->RequireNonNegative(r.PathOf("output_interval"), study->simulate_output_interval);
+  }
+  r.ReportUnknownKeys();
+}
+
+// "notes": a string, or an array of strings (lines) for long traces.
+void ReadNotes(JsonObjectReader& r, std::string* notes) {
+  const json* value = r.Get("notes");
+  if (value == nullptr) return;
+  if (value->is_string()) {
+    *notes = value->get<std::string>();
+    return;
+  }
+  if (!value->is_array()) {
+    r.Problem("notes", "must be a string or an array of strings, got " + DescribeJson(*value));
+    return;
+  }
+  std::string text;
+  for (std::size_t i = 0; i < value->size(); ++i) {
+    const json& line = (*value)[i];
+    if (!line.is_string()) {
+      r.Problem("notes[" + std::to_string(i) + "]", "must be a string, got " + DescribeJson(line));
+      continue;
+    }
+    text += (i == 0 ? "" : "\n") + line.get<std::string>();
+  }
+  *notes = text;
+}
+
+}  // namespace
+
+std::string Fnv1aHex(const std::string& text) {
+  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 offset basis
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ULL;  // FNV-1a 64 prime
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, hash);
+  return hex;
+}
+
+StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
+  StudyParseResult result;
+  Study& study = result.study;
+  ValidationReport& report = result.report;
+  // nlohmann::json keeps object keys sorted, so dump() is canonical: the same
+  // content gives the same hash whatever the key order and layout.
+  study.content_hash = Fnv1aHex(root.dump());
+
+  JsonObjectReader r(&root, "", &report);
+  r.Ignore("$schema");  // for editors only
+  if (r.ReadRequired("schema_version", &study.schema_version) &&
+      study.schema_version != kStudySchemaVersion) {
+    r.Problem("schema_version", "must be " + std::to_string(kStudySchemaVersion) +
+                                    " (the version this build reads), got " +
+                                    std::to_string(study.schema_version));
+  }
+  if (r.ReadRequired("name", &study.name) && study.name.empty()) {
+    r.Problem("name", "must not be empty, got \"\"");
+  }
+  ReadNotes(r, &study.notes);
+  ReadModel(r.RequiredObject("model"), base_dir, &study);
+  ReadInitialState(r.Object("initial_state"), &study.initial_state);
+  ReadSolver(r.Object("solver"), &study.solver);
+  ReadSimulate(r.Object("simulate"), &study);
+  study.poincare = r.RawObject("poincare");
+  study.sweep = r.RawObject("sweep");
+  study.optimize = r.RawObject("optimize");
+  study.export_section = r.RawObject("export");
+  r.ReportUnknownKeys();
+  return result;
+}
+
+StudyParseResult ParseStudyText(const std::string& text, const std::string& base_dir,
+                                const std::string& source) {
+  ValidationReport syntax;
+  json root;
+  StudyParseResult result;
+  if (ParseJsonText(text, source, &root, &syntax)) result = ParseStudy(root, base_dir);
+  result.report.Merge(syntax);
+  result.study.source_path = source;
+  return result;
+}
+
+StudyParseResult LoadStudy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    StudyParseResult result;
+    result.report.Add(path, std::string("cannot open the study file (") + std::strerror(errno) +
+                                ")");
+    result.study.source_path = path;
+    return result;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseStudyText(text.str(), std::filesystem::path(path).parent_path().string(), path);
+}
+
+}  // namespace dribble

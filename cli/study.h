@@ -1,0 +1,73 @@
+#pragma once
+/// Study files: the JSON document that defines one run or campaign of
+/// `dribble` (docs/study_format.md, studies/study.schema.json).
+///
+/// The JSON layer checks types, required values, unknown keys and the rules
+/// about the file itself (schema version, name, damping XOR restitution, the
+/// trajectory CSV); the physical rules live in model/ (the Validate()
+/// functions), whose reports are merged under the JSON prefix of each struct
+/// ("model", "solver", ...). Every problem of a study is reported at once.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "model/model_params.h"
+#include "model/simulator.h"
+#include "model/validation.h"
+
+namespace dribble {
+
+/// The study format version this build reads ("schema_version").
+inline constexpr int kStudySchemaVersion = 1;
+
+/// Impact speed [m/s] at which floor.restitution.coefficient holds when
+/// "impact_speed" is not given: a drop from 1.80 m, the FIBA test
+/// (physics.md §1), sqrt(2 * 9.81 * 1.8).
+inline constexpr double kDefaultRestitutionImpactSpeed = 5.94;
+
+/// A parsed, validated study. The raw sections are the JSON objects as
+/// written ({} when absent), for the subcommands that read them.
+struct Study {
+  int schema_version = kStudySchemaVersion;
+  std::string name;
+  std::string notes;
+  std::string source_path;   ///< file it was read from, "" for text
+  std::string content_hash;  ///< FNV-1a 64 of the canonical JSON, 16 hex digits
+  ModelParams model;
+  InitialState initial_state;
+  SolverParams solver;
+  SimulationOptions simulate;
+  /// simulate.output_interval [s]: spacing of recorded samples; 0 = one
+  /// sample per period / 200.
+  double simulate_output_interval = 0.0;
+  nlohmann::json poincare = nlohmann::json::object();
+  nlohmann::json sweep = nlohmann::json::object();
+  nlohmann::json optimize = nlohmann::json::object();
+  nlohmann::json export_section = nlohmann::json::object();  ///< the "export" key
+  nlohmann::json controller = nlohmann::json::object();      ///< the "model.controller" key
+};
+
+struct StudyParseResult {
+  Study study;  ///< meaningful only when ok()
+  ValidationReport report;
+  bool ok() const { return report.ok(); }
+};
+
+/// Parses a study document. Relative paths in it (hand trajectory CSV) are
+/// resolved against `base_dir` ("" = the working directory).
+StudyParseResult ParseStudy(const nlohmann::json& root, const std::string& base_dir);
+
+/// Parses study text; JSON syntax errors and duplicate keys are problems,
+/// syntax errors under the path `source` ("" for text).
+StudyParseResult ParseStudyText(const std::string& text, const std::string& base_dir,
+                                const std::string& source = "");
+
+/// Reads and parses the study file at `path`; relative paths in it are
+/// resolved against the file's folder. A file that cannot be read or is not
+/// JSON is a problem under the path `path`.
+StudyParseResult LoadStudy(const std::string& path);
+
+/// FNV-1a 64-bit hash of `text`, as 16 lower-case hex digits.
+std::string Fnv1aHex(const std::string& text);
+
+}  // namespace dribble

@@ -1,0 +1,15 @@
+# Warnings are errors on the project's own targets only (dependencies are
+# consumed as SYSTEM includes through their imported targets).
+function(dribble_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wshadow -Wnon-virtual-dtor)
+endfunction()
+
+# One test executable per unit, registered with CTest through gtest_discover_tests.
+function(dribble_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  dribble_warnings(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "DRIBBLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()

@@ -1,0 +1,29 @@
+# model/: physics, hybrid simulator, return map, control. Knows nothing of
+# optim/, the CLI or JSON.
+add_library(dribble_model
+  validation.cpp
+  ball.cpp
+  normal_contact.cpp
+  lugre.cpp
+  material.cpp
+  finger.cpp
+  periodic_spline.cpp
+  hand.cpp
+  model_params.cpp
+  state_layout.cpp
+  dribble_model.cpp
+  dynamics.cpp
+  guards.cpp
+  cvodes_integrator.cpp
+  hybrid_ode.cpp
+  simulator.cpp
+  period_metrics.cpp
+  trajectory_recorder.cpp
+)
+target_include_directories(dribble_model PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/dribble>)
+target_link_libraries(dribble_model
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+dribble_warnings(dribble_model)

@@ -1,0 +1,215 @@
+#include "model/cvodes_integrator.h"
+
+#include <cvodes/cvodes.h>
+#include <cvodes/cvodes_proj.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstring>
+
+namespace dribble {
+
+struct CvodesIntegrator::Impl {
+  OdeSystem* system = nullptr;
+  SUNContext context = nullptr;
+  N_Vector y = nullptr, atol = nullptr, q = nullptr, scratch = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver solver = nullptr;
+  void* memory = nullptr;
+  std::string last_error;
+  IntegratorStats before_reinit;  // CVodeReInit zeroes the counters; keep the totals
+
+  IntegratorStats Current() const {
+    IntegratorStats s;
+    CVodeGetNumSteps(memory, &s.steps);
+    CVodeGetNumRhsEvals(memory, &s.rhs_evals);
+    CVodeGetNumJacEvals(memory, &s.jac_evals);
+    CVodeGetNumLinSolvSetups(memory, &s.lin_setups);
+    CVodeGetNumErrTestFails(memory, &s.error_test_fails);
+    CVodeGetNumNonlinSolvConvFails(memory, &s.nonlin_conv_fails);
+    CVodeGetNumGEvals(memory, &s.root_evals);
+    return s;
+  }
+
+  ~Impl() {
+    if (memory) CVodeFree(&memory);
+    if (solver) SUNLinSolFree(solver);
+    if (matrix) SUNMatDestroy(matrix);
+    for (N_Vector v : {y, atol, q, scratch}) {
+      if (v) N_VDestroy(v);
+    }
+    if (context) SUNContext_Free(&context);
+  }
+
+  void Check(int flag, const char* call) const {
+    if (flag >= 0) return;
+    std::string message = std::string(call) + " failed: " + CVodeGetReturnFlagName(flag);
+    if (!last_error.empty()) message += " (" + last_error + ")";
+    throw IntegratorError(message);
+  }
+
+  static int RhsCallback(realtype t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    return self->system->Rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  }
+  static int JacobianCallback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* data,
+                              N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(data);
+    // The dense matrix is column-major with leading dimension n.
+    return self->system->Jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac));
+  }
+  static int RootCallback(realtype t, N_Vector y, realtype* g, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    return self->system->Roots(t, N_VGetArrayPointer(y), g);
+  }
+  static int QuadratureCallback(realtype t, N_Vector y, N_Vector qdot, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    return self->system->Quadratures(t, N_VGetArrayPointer(y), N_VGetArrayPointer(qdot));
+  }
+  static int ProjectionCallback(realtype t, N_Vector y, N_Vector corr, realtype /*eps*/,
+                                N_Vector /*err*/, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    self->system->Project(t, N_VGetArrayPointer(y), N_VGetArrayPointer(corr));
+    return 0;
+  }
+  static void ErrorHandler(int /*code*/, const char* module, const char* function, char* msg,
+                           void* data) {
+    auto* self = static_cast<Impl*>(data);
+    self->last_error = std::string(module) + "::" + function + ": " + msg;
+  }
+};
+
+CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& options,
+                                   double t0, const double* x0)
+    : impl_(std::make_unique<Impl>()), t_(t0) {
+  Impl& m = *impl_;
+  m.system = &system;
+  const sunindextype n = system.StateSize();
+  if (static_cast<sunindextype>(options.atol.size()) != n) {
+    throw std::invalid_argument("atol needs one entry per state");
+  }
+  if (SUNContext_Create(nullptr, &m.context) != 0) throw IntegratorError("SUNContext_Create failed");
+  m.y = N_VNew_Serial(n, m.context);
+  m.atol = N_VNew_Serial(n, m.context);
+  std::memcpy(N_VGetArrayPointer(m.y), x0, sizeof(double) * n);
+  std::memcpy(N_VGetArrayPointer(m.atol), options.atol.data(), sizeof(double) * n);
+  m.memory = CVodeCreate(options.bdf ? CV_BDF : CV_ADAMS, m.context);
+  if (!m.memory) throw IntegratorError("CVodeCreate failed");
+  m.Check(CVodeSetErrHandlerFn(m.memory, &Impl::ErrorHandler, &m), "CVodeSetErrHandlerFn");
+  m.Check(CVodeInit(m.memory, &Impl::RhsCallback, t0, m.y), "CVodeInit");
+  m.Check(CVodeSetUserData(m.memory, &m), "CVodeSetUserData");
+  m.Check(CVodeSVtolerances(m.memory, options.rtol, m.atol), "CVodeSVtolerances");
+  m.matrix = SUNDenseMatrix(n, n, m.context);
+  m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  m.Check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
+  m.Check(CVodeSetJacFn(m.memory, &Impl::JacobianCallback), "CVodeSetJacFn");
+  m.Check(CVodeSetMaxNumSteps(m.memory, options.max_num_steps), "CVodeSetMaxNumSteps");
+  if (options.max_step > 0.0) m.Check(CVodeSetMaxStep(m.memory, options.max_step), "CVodeSetMaxStep");
+  if (system.NumRoots() > 0) {
+    m.Check(CVodeRootInit(m.memory, system.NumRoots(), &Impl::RootCallback), "CVodeRootInit");
+    // A guard that is exactly zero at a restart is not an event.
+    m.Check(CVodeSetNoInactiveRootWarn(m.memory), "CVodeSetNoInactiveRootWarn");
+  }
+  if (system.NumQuadratures() > 0) {
+    m.q = N_VNew_Serial(system.NumQuadratures(), m.context);
+    N_VConst(0.0, m.q);
+    m.Check(CVodeQuadInit(m.memory, &Impl::QuadratureCallback, m.q), "CVodeQuadInit");
+    m.Check(CVodeQuadSStolerances(m.memory, options.quadrature_rtol, options.quadrature_atol),
+            "CVodeQuadSStolerances");
+    m.Check(CVodeSetQuadErrCon(m.memory, SUNTRUE), "CVodeSetQuadErrCon");
+  }
+  if (system.HasProjection()) {
+    m.Check(CVodeSetProjFn(m.memory, &Impl::ProjectionCallback), "CVodeSetProjFn");
+    m.Check(CVodeSetProjErrEst(m.memory, SUNFALSE), "CVodeSetProjErrEst");
+  }
+  m.scratch = N_VNew_Serial(n, m.context);
+}
+
+CvodesIntegrator::~CvodesIntegrator() = default;
+
+void CvodesIntegrator::Reinit(double t, const double* x) {
+  Impl& m = *impl_;
+  const IntegratorStats current = m.Current();
+  m.before_reinit.steps += current.steps;
+  m.before_reinit.rhs_evals += current.rhs_evals;
+  m.before_reinit.jac_evals += current.jac_evals;
+  m.before_reinit.lin_setups += current.lin_setups;
+  m.before_reinit.error_test_fails += current.error_test_fails;
+  m.before_reinit.nonlin_conv_fails += current.nonlin_conv_fails;
+  m.before_reinit.root_evals += current.root_evals;
+  ++m.before_reinit.reinits;
+  std::memcpy(N_VGetArrayPointer(m.y), x, sizeof(double) * m.system->StateSize());
+  m.Check(CVodeReInit(m.memory, t, m.y), "CVodeReInit");
+  if (m.q) {
+    N_VConst(0.0, m.q);
+    m.Check(CVodeQuadReInit(m.memory, m.q), "CVodeQuadReInit");
+  }
+  t_ = t;
+}
+
+void CvodesIntegrator::SetRootDirections(const int* directions) {
+  // CVODES takes a non-const pointer but copies the values.
+  std::vector<int> copy(directions, directions + impl_->system->NumRoots());
+  impl_->Check(CVodeSetRootDirection(impl_->memory, copy.data()), "CVodeSetRootDirection");
+}
+
+void CvodesIntegrator::SetStopTime(double t_stop) {
+  impl_->Check(CVodeSetStopTime(impl_->memory, t_stop), "CVodeSetStopTime");
+}
+
+CvodesIntegrator::StepResult CvodesIntegrator::Step(double t_out) {
+  Impl& m = *impl_;
+  m.last_error.clear();
+  realtype t_reached = t_;
+  const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_ONE_STEP);
+  m.Check(flag, "CVode");
+  t_ = t_reached;
+  if (flag == CV_ROOT_RETURN) return StepResult::kRoot;
+  if (flag == CV_TSTOP_RETURN) return StepResult::kStopTime;
+  return StepResult::kStep;
+}
+
+const double* CvodesIntegrator::state() const { return N_VGetArrayPointer(impl_->y); }
+
+void CvodesIntegrator::StateAt(double t, double* x) const {
+  Impl& m = *impl_;
+  m.Check(CVodeGetDky(m.memory, t, 0, m.scratch), "CVodeGetDky");
+  std::memcpy(x, N_VGetArrayPointer(m.scratch), sizeof(double) * m.system->StateSize());
+}
+
+void CvodesIntegrator::Quadratures(double* q) const {
+  Impl& m = *impl_;
+  if (!m.q) return;
+  realtype t_reached = 0.0;
+  m.Check(CVodeGetQuad(m.memory, &t_reached, m.q), "CVodeGetQuad");
+  std::memcpy(q, N_VGetArrayPointer(m.q), sizeof(double) * m.system->NumQuadratures());
+}
+
+std::vector<int> CvodesIntegrator::RootsFound() const {
+  std::vector<int> found(impl_->system->NumRoots(), 0);
+  impl_->Check(CVodeGetRootInfo(impl_->memory, found.data()), "CVodeGetRootInfo");
+  return found;
+}
+
+double CvodesIntegrator::last_step_size() const {
+  realtype h = 0.0;
+  CVodeGetLastStep(impl_->memory, &h);
+  return h;
+}
+
+IntegratorStats CvodesIntegrator::stats() const {
+  const Impl& m = *impl_;
+  IntegratorStats s = m.Current();
+  s.steps += m.before_reinit.steps;
+  s.rhs_evals += m.before_reinit.rhs_evals;
+  s.jac_evals += m.before_reinit.jac_evals;
+  s.lin_setups += m.before_reinit.lin_setups;
+  s.error_test_fails += m.before_reinit.error_test_fails;
+  s.nonlin_conv_fails += m.before_reinit.nonlin_conv_fails;
+  s.root_evals += m.before_reinit.root_evals;
+  s.reinits = m.before_reinit.reinits;
+  return s;
+}
+
+}  // namespace dribble

@@ -1,0 +1,88 @@
+#pragma once
+/// RAII wrapper over one CVODES instance (SUNContext, N_Vectors, dense matrix
+/// and linear solver, solver memory), with one throwing check for return
+/// codes. Knows nothing about the model: it integrates an OdeSystem.
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dribble {
+
+/// The problem an integrator solves: dx/dt = f(t, x), its Jacobian, root
+/// functions and quadratures. Called from CVODES; must not throw.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int StateSize() const = 0;
+  virtual int NumRoots() const = 0;
+  virtual int NumQuadratures() const = 0;
+  /// Return 0 on success, > 0 for a recoverable failure (CVODES cuts the step).
+  virtual int Rhs(double t, const double* x, double* xdot) = 0;
+  /// Dense Jacobian, column-major n x n.
+  virtual int Jacobian(double t, const double* x, double* jacobian) = 0;
+  virtual int Roots(double t, const double* x, double* g) = 0;
+  virtual int Quadratures(double t, const double* x, double* qdot) = 0;
+  /// Projects x onto the invariant manifold in place (x + corr); false if none.
+  virtual bool HasProjection() const { return false; }
+  virtual void Project(double /*t*/, const double* /*x*/, double* /*corr*/) {}
+};
+
+/// A CVODES call failed; the message is the one CVODES reported.
+class IntegratorError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct IntegratorOptions {
+  bool bdf = true;                 ///< BDF (stiff) or Adams-Moulton, both with Newton + dense LU
+  double rtol = 1e-8;
+  std::vector<double> atol;        ///< one per state entry
+  double quadrature_rtol = 1e-8;
+  double quadrature_atol = 1e-10;
+  double max_step = 0.0;           ///< 0: unlimited
+  long max_num_steps = 100000;     ///< per call to Step
+};
+
+struct IntegratorStats {
+  long steps = 0, rhs_evals = 0, jac_evals = 0, lin_setups = 0, error_test_fails = 0,
+       nonlin_conv_fails = 0, root_evals = 0, reinits = 0;
+};
+
+class CvodesIntegrator {
+ public:
+  enum class StepResult { kStep, kRoot, kStopTime };
+
+  /// Creates the solver for `system`, which must outlive the integrator.
+  CvodesIntegrator(OdeSystem& system, const IntegratorOptions& options, double t0,
+                   const double* x0);
+  ~CvodesIntegrator();
+  CvodesIntegrator(const CvodesIntegrator&) = delete;
+  CvodesIntegrator& operator=(const CvodesIntegrator&) = delete;
+
+  /// Restarts from (t, x) with quadratures reset to zero (after an event).
+  void Reinit(double t, const double* x);
+  void SetRootDirections(const int* directions);
+  void SetStopTime(double t_stop);
+
+  /// One internal step toward t_stop (CV_ONE_STEP); throws IntegratorError.
+  StepResult Step(double t_out);
+
+  double time() const { return t_; }
+  const double* state() const;
+  /// Interpolated state at t within the last step (CVodeGetDky, k = 0).
+  void StateAt(double t, double* x) const;
+  /// Quadratures integrated since the last Reinit.
+  void Quadratures(double* q) const;
+  /// Which roots were found at the last kRoot: +1 rising, -1 falling, 0 none.
+  std::vector<int> RootsFound() const;
+  double last_step_size() const;
+  IntegratorStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double t_ = 0.0;
+};
+
+}  // namespace dribble

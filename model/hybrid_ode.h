@@ -1,0 +1,37 @@
+#pragma once
+/// The model in one contact mode as an OdeSystem for CVODES: right-hand side,
+/// exact Jacobian by forward AutoDiff, the guard table, the energy
+/// quadratures and the quaternion projection.
+#include "model/contact_mode.h"
+#include "model/cvodes_integrator.h"
+#include "model/dribble_model.h"
+
+namespace dribble {
+
+class HybridOde final : public OdeSystem {
+ public:
+  HybridOde(const DribbleModel& model, bool energy_quadratures);
+
+  void set_mode(const ContactMode& mode) { mode_ = mode; }
+  const ContactMode& mode() const { return mode_; }
+
+  int StateSize() const override;
+  int NumRoots() const override;
+  int NumQuadratures() const override;
+  int Rhs(double t, const double* x, double* xdot) override;
+  int Jacobian(double t, const double* x, double* jacobian) override;
+  int Roots(double t, const double* x, double* g) override;
+  int Quadratures(double t, const double* x, double* qdot) override;
+  bool HasProjection() const override;
+  void Project(double t, const double* x, double* corr) override;
+
+ private:
+  const DribbleModel& model_;
+  ContactMode mode_;
+  bool energy_quadratures_;
+};
+
+/// Normalises the 6-DoF quaternion of x in place (no-op in reduced models).
+void NormaliseQuaternion(const DribbleModel& model, double* x);
+
+}  // namespace dribble

@@ -1,0 +1,42 @@
+#include "model/model_params.h"
+
+namespace dribble {
+
+std::string ToString(IntegrationMethod method) {
+  return method == IntegrationMethod::kAdams ? "adams" : "bdf";
+}
+
+ValidationReport Validate(const ModelParams& m) {
+  ValidationReport report;
+  if (m.dof != 1 && m.dof != 3 && m.dof != 6) {
+    report.Add("dof", "must be 1, 3 or 6, got " + std::to_string(m.dof));
+  }
+  report.RequireNonNegative("gravity", m.gravity);
+  report.RequirePositive("lost_radius", m.lost_radius);
+  report.Merge(Validate(m.ball), "ball");
+  report.Merge(Validate(m.floor), "floor");
+  report.Merge(Validate(m.finger), "finger");
+  report.Merge(Validate(m.hand), "hand");
+  return report;
+}
+
+ValidationReport Validate(const SolverParams& s) {
+  ValidationReport report;
+  if (!(s.rtol > 0.0 && s.rtol < 1e-2)) {
+    report.Add("rtol", "must be > 0 and < 0.01, got " + FormatNumber(s.rtol));
+  }
+  report.RequirePositive("atol", s.atol);
+  report.RequirePositive("atol_bristle", s.atol_bristle);
+  report.RequireNonNegative("max_step", s.max_step);
+  if (s.max_steps_per_period < 100) {
+    report.Add("max_steps_per_period", "must be >= 100, got " +
+                                           std::to_string(s.max_steps_per_period));
+  }
+  if (s.max_events_per_period < 4) {
+    report.Add("max_events_per_period", "must be >= 4, got " +
+                                            std::to_string(s.max_events_per_period));
+  }
+  return report;
+}
+
+}  // namespace dribble

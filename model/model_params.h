@@ -1,0 +1,53 @@
+#pragma once
+/// Everything that defines the physical system, constant once validated.
+#include <Eigen/Core>
+
+#include "model/ball.h"
+#include "model/finger.h"
+#include "model/floor.h"
+#include "model/hand.h"
+#include "model/validation.h"
+
+namespace dribble {
+
+struct ModelParams {
+  int dof = 1;            ///< 1 (vertical), 3 (y, z, rotation about x) or 6
+  double gravity = 9.81;  ///< g [m/s^2], >= 0, along -z
+  BallParams ball;
+  FloorParams floor;
+  FingerParams finger;
+  HandParams hand;
+  /// Lateral distance [m] from the start beyond which the ball counts as lost
+  /// (3- and 6-DoF).
+  double lost_radius = 1.0;
+};
+
+/// Field names as in the study's "model" object.
+ValidationReport Validate(const ModelParams& model);
+
+/// Initial ball state in the world frame. The locked coordinates of reduced
+/// models take their values from here (position) or are zero (velocities).
+struct InitialState {
+  Eigen::Vector3d position{0.0, 0.0, 0.5};         ///< ball centre [m]
+  Eigen::Vector3d velocity{0.0, 0.0, 0.0};         ///< [m/s]
+  Eigen::Vector3d angular_velocity{0.0, 0.0, 0.0};  ///< [rad/s], world axes
+  double time = 0.0;                               ///< [s]
+};
+
+enum class IntegrationMethod { kBdf, kAdams };
+std::string ToString(IntegrationMethod method);
+
+/// Integrator settings (CVODES).
+struct SolverParams {
+  IntegrationMethod method = IntegrationMethod::kBdf;
+  double rtol = 1e-8;              ///< relative tolerance, > 0
+  double atol = 1e-10;             ///< absolute tolerance of positions [m] and velocities, > 0
+  double atol_bristle = 1e-11;     ///< absolute tolerance of LuGre bristle states [m], > 0
+  double max_step = 0.0;           ///< [s], 0 = no limit
+  long max_steps_per_period = 200000;
+  int max_events_per_period = 200;  ///< more than this is reported as event chatter (Zeno)
+};
+
+ValidationReport Validate(const SolverParams& solver);
+
+}  // namespace dribble

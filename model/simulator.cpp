@@ -1,0 +1,330 @@
+#include "model/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "model/dynamics.h"
+#include "model/hybrid_ode.h"
+
+namespace dribble {
+
+std::string ToString(SimulationOutcome outcome) {
+  switch (outcome) {
+    case SimulationOutcome::kCompleted: return "completed";
+    case SimulationOutcome::kBallLost: return "ball_lost";
+    case SimulationOutcome::kIntegratorFailure: return "integrator_failure";
+    case SimulationOutcome::kEventChatter: return "event_chatter";
+    case SimulationOutcome::kTimeLimit: return "time_limit";
+  }
+  return "unknown";
+}
+
+std::string ToString(EventAction action) {
+  switch (action) {
+    case EventAction::kTouchdown: return "touchdown";
+    case EventAction::kLiftoff: return "liftoff";
+    case EventAction::kLiftoffByForce: return "liftoff_by_force";
+    case EventAction::kTipExit: return "tip_exit";
+    case EventAction::kTipEntry: return "tip_entry";
+    case EventAction::kMiss: return "miss";
+    case EventAction::kApex: return "apex";
+    case EventAction::kClampReached: return "clamp_reached";
+    case EventAction::kEscape: return "escape";
+  }
+  return "unknown";
+}
+
+HybridState MakeHybridState(const DribbleModel& model, const InitialState& initial) {
+  HybridState s;
+  s.t = initial.time;
+  s.x = model.MakeState(initial);
+  s.mode = model.ModeAt(s.t, s.x);
+  return s;
+}
+
+namespace {
+
+IntegratorOptions MakeIntegratorOptions(const DribbleModel& model, const SolverParams& solver) {
+  const StateLayout& L = model.layout();
+  IntegratorOptions o;
+  o.bdf = solver.method == IntegrationMethod::kBdf;
+  o.rtol = solver.rtol;
+  o.atol.assign(L.size, solver.atol);
+  for (int i : {L.floor_bristle[0], L.floor_bristle[1], L.finger_bristle[0], L.finger_bristle[1]}) {
+    if (i >= 0) o.atol[i] = solver.atol_bristle;
+  }
+  // Quaternion entries are O(1) and dimensionless; rtol-like absolute accuracy.
+  for (int i : L.quaternion) {
+    if (i >= 0) o.atol[i] = solver.rtol * 1e-2;
+  }
+  o.quadrature_rtol = solver.rtol;
+  o.quadrature_atol = solver.atol;
+  o.max_step = solver.max_step;
+  o.max_num_steps = solver.max_steps_per_period;
+  return o;
+}
+
+void ZeroEntries(const std::array<int, 2>& indices, std::vector<double>* x) {
+  for (int i : indices) {
+    if (i >= 0) (*x)[i] = 0.0;
+  }
+}
+
+// The outcome of one guard crossing: the new mode (with its resets applied to
+// x) or the end of the simulation.
+struct EventOutcome {
+  bool applies = false;  // the crossing matters in the current mode
+  EventAction action = EventAction::kApex;
+  bool at_finger = false;
+  bool terminate = false;
+  std::string message;
+};
+
+// Applies a guard crossing to (mode, x). Resets: the bristle state of a
+// contact is zeroed when it opens and when it closes (frozen in flight).
+EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, double t,
+                        ContactMode* mode, std::vector<double>* x) {
+  const StateLayout& L = model.layout();
+  const FingerParams& f = model.params().finger;
+  EventOutcome out;
+  auto finger_geometry = [&]() {
+    return EvaluateContacts(model, ContactMode{}, Unpack(model, t, x->data()));
+  };
+  switch (guard) {
+    case Guard::kFloorPenetration:
+      if (!mode->floor && direction > 0) {
+        out = {true, EventAction::kTouchdown, false, false, ""};
+        mode->floor = true;
+        ZeroEntries(L.floor_bristle, x);
+      } else if (mode->floor && direction < 0) {
+        out = {true, EventAction::kLiftoff, false, false, ""};
+        mode->floor = false;
+        ZeroEntries(L.floor_bristle, x);
+      }
+      break;
+    case Guard::kFloorForce:
+      if (mode->floor && direction < 0) {
+        out = {true, EventAction::kLiftoffByForce, false, false, ""};
+        mode->floor = false;
+        ZeroEntries(L.floor_bristle, x);
+      }
+      break;
+    case Guard::kFingerDeflection:
+      if (!mode->finger && direction > 0) {
+        const double a = finger_geometry().arc_length;
+        if (a > f.length) {
+          out = {true, EventAction::kMiss, true, false, ""};  // passes beside the tip
+        } else if (a <= f.clamp_margin) {
+          out = {true, EventAction::kClampReached, true, true,
+                 "ball struck the hand at the finger clamp (a = " + FormatNumber(a) + " m)"};
+        } else {
+          out = {true, EventAction::kTouchdown, true, false, ""};
+          mode->finger = true;
+          ZeroEntries(L.finger_bristle, x);
+        }
+      } else if (mode->finger && direction < 0) {
+        out = {true, EventAction::kLiftoff, true, false, ""};
+        mode->finger = false;
+        ZeroEntries(L.finger_bristle, x);
+      }
+      break;
+    case Guard::kFingerForce:
+      if (mode->finger && direction < 0) {
+        out = {true, EventAction::kLiftoffByForce, true, false, ""};
+        mode->finger = false;
+        ZeroEntries(L.finger_bristle, x);
+      }
+      break;
+    case Guard::kFingerTip:
+      if (mode->finger && direction < 0) {
+        out = {true, EventAction::kTipExit, true, false, ""};
+        mode->finger = false;
+        ZeroEntries(L.finger_bristle, x);
+      } else if (!mode->finger && direction > 0 && finger_geometry().deflection > 0.0) {
+        // The tip comes down onto a ball beside it: contact starts with a
+        // finite deflection (a force jump, like a Kelvin-Voigt touch-down).
+        out = {true, EventAction::kTipEntry, true, false, ""};
+        mode->finger = true;
+        ZeroEntries(L.finger_bristle, x);
+      }
+      break;
+    case Guard::kFingerClamp:
+      if (mode->finger && direction < 0) {
+        out = {true, EventAction::kClampReached, true, true,
+               "ball slid to the finger clamp (a = " + FormatNumber(f.clamp_margin) +
+                   " m), where the beam model ends"};
+      }
+      break;
+    case Guard::kApex:
+      if (direction < 0) out = {true, EventAction::kApex, false, false, ""};
+      break;
+    case Guard::kBallEscape:
+      if (direction < 0) {
+        out = {true, EventAction::kEscape, false, true,
+               "ball rolled more than lost_radius = " +
+                   FormatNumber(model.params().lost_radius) + " m away laterally"};
+      }
+      break;
+    case Guard::kCount:
+      break;
+  }
+  return out;
+}
+
+class WallClock {
+ public:
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+HybridSimulator::HybridSimulator(const DribbleModel& model, const SolverParams& solver)
+    : model_(model), solver_(solver) {
+  ValidationReport report = Validate(solver);
+  if (!report.ok()) throw InvalidParameters(report);
+}
+
+HybridSimulator::~HybridSimulator() = default;
+
+SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions& options,
+                                      SimulationObserver* observer, bool recompute_mode) {
+  const WallClock clock;
+  const double period = model_.period();
+  SimulationResult result;
+  HybridState& s = result.final_state;
+  s = std::move(start);
+  NormaliseQuaternion(model_, s.x.data());
+  if (recompute_mode) s.mode = model_.ModeAt(s.t, s.x);
+
+  HybridOde ode(model_, options.energy_quadratures);
+  ode.set_mode(s.mode);
+  CvodesIntegrator integrator(ode, MakeIntegratorOptions(model_, solver_), s.t, s.x.data());
+  const int nq = ode.NumQuadratures();
+  std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
+  bool stepped_since_reinit = false;  // CVodeGetQuad needs a step after (re)init
+  auto cumulative_energy = [&]() -> const double* {
+    if (nq == 0) return nullptr;
+    if (stepped_since_reinit) {
+      integrator.Quadratures(quad.data());
+    } else {
+      std::fill(quad.begin(), quad.end(), 0.0);
+    }
+    for (int i = 0; i < nq; ++i) energy[i] = energy_before_reinit[i] + quad[i];
+    return energy.data();
+  };
+  auto restart = [&]() {
+    cumulative_energy();
+    energy_before_reinit = energy;
+    NormaliseQuaternion(model_, s.x.data());
+    ode.set_mode(s.mode);
+    integrator.Reinit(s.t, s.x.data());
+    stepped_since_reinit = false;
+    const auto directions = GuardDirections(model_, s.mode);
+    integrator.SetRootDirections(directions.data());
+  };
+  const auto directions = GuardDirections(model_, s.mode);
+  integrator.SetRootDirections(directions.data());
+
+  const double t0 = s.t;
+  int period_index = 0;
+  double period_end = t0 + period;
+  integrator.SetStopTime(period_end);
+  int events_this_period = 0;
+  int periods_without_hand_contact = 0;
+  bool hand_contact_this_period = s.mode.finger;
+  auto finish = [&](SimulationOutcome outcome, const std::string& message) {
+    result.status = {outcome, s.t, message};
+  };
+  if (observer) observer->OnPeriodStart(0, s, cumulative_energy());
+
+  try {
+    while (true) {
+      if (clock.Seconds() > options.max_wall_time_s) {
+        finish(SimulationOutcome::kTimeLimit,
+               "wall-clock limit of " + FormatNumber(options.max_wall_time_s) + " s reached");
+        break;
+      }
+      const double t_begin = integrator.time();
+      const auto step = integrator.Step(period_end);
+      stepped_since_reinit = true;
+      s.t = integrator.time();
+      s.x.assign(integrator.state(), integrator.state() + s.x.size());
+      if (observer) observer->OnStep(t_begin, s.t, s.mode, integrator, cumulative_energy());
+
+      bool terminated = false;
+      if (step == CvodesIntegrator::StepResult::kRoot) {
+        const std::vector<int> found = integrator.RootsFound();
+        bool changed = false;
+        for (int g = 0; g < kNumGuards && !terminated; ++g) {
+          if (found[g] == 0) continue;
+          const ContactMode before = s.mode;
+          const EventOutcome out =
+              ApplyGuard(model_, static_cast<Guard>(g), found[g], s.t, &s.mode, &s.x);
+          if (!out.applies) continue;
+          const bool mode_changed = s.mode != before;
+          changed = changed || mode_changed;
+          if (mode_changed) {
+            ++events_this_period;
+            if (s.mode.finger) hand_contact_this_period = true;
+          }
+          if (observer) {
+            EventRecord e{s.t, static_cast<Guard>(g), found[g], out.action, out.at_finger,
+                          before, s.mode, s.x};
+            observer->OnEvent(e);
+          }
+          if (out.terminate) {
+            finish(SimulationOutcome::kBallLost, out.message);
+            terminated = true;
+          }
+        }
+        if (terminated) break;
+        if (events_this_period > solver_.max_events_per_period) {
+          finish(SimulationOutcome::kEventChatter,
+                 "more than " + std::to_string(solver_.max_events_per_period) +
+                     " contact events in one period (Zeno-like chatter) near t = " +
+                     FormatNumber(s.t) + " s");
+          break;
+        }
+        if (changed) {
+          restart();
+          integrator.SetStopTime(period_end);
+        }
+      }
+      if (step == CvodesIntegrator::StepResult::kStopTime || s.t >= period_end) {
+        ++period_index;
+        result.periods_completed = period_index;
+        periods_without_hand_contact = hand_contact_this_period ? 0 : periods_without_hand_contact + 1;
+        if (period_index >= options.periods) {
+          finish(SimulationOutcome::kCompleted, "");
+          break;
+        }
+        if (periods_without_hand_contact >= options.max_periods_without_hand_contact) {
+          finish(SimulationOutcome::kBallLost,
+                 "no finger contact for " + std::to_string(periods_without_hand_contact) +
+                     " periods: the ball no longer reaches the hand");
+          break;
+        }
+        if (observer) observer->OnPeriodStart(period_index, s, cumulative_energy());
+        events_this_period = 0;
+        hand_contact_this_period = s.mode.finger;
+        period_end = t0 + (period_index + 1) * period;
+        integrator.SetStopTime(period_end);
+      }
+    }
+  } catch (const IntegratorError& e) {
+    finish(SimulationOutcome::kIntegratorFailure, e.what());
+  }
+  cumulative_energy();
+  result.energy = energy;
+  result.stats = integrator.stats();
+  if (observer) observer->OnFinish(s, result.status, nq ? energy.data() : nullptr);
+  return result;
+}
+
+}  // namespace dribble

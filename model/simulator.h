@@ -1,0 +1,111 @@
+#pragma once
+/// Hybrid simulation: CVODES between events, root finding for the guards,
+/// mode switches and resets at events, per-period bookkeeping, typed outcome.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/contact_mode.h"
+#include "model/cvodes_integrator.h"
+#include "model/dribble_model.h"
+#include "model/guards.h"
+#include "model/model_params.h"
+
+namespace dribble {
+
+/// State of the hybrid system: time, continuous state, discrete mode.
+struct HybridState {
+  double t = 0.0;
+  std::vector<double> x;
+  ContactMode mode;
+};
+
+enum class SimulationOutcome {
+  kCompleted,          ///< all requested periods simulated
+  kBallLost,           ///< ball left the hand's reach (see message)
+  kIntegratorFailure,  ///< CVODES failed; message holds its report
+  kEventChatter,       ///< too many events in one period (Zeno-like contact)
+  kTimeLimit,          ///< wall-clock limit reached
+};
+std::string ToString(SimulationOutcome outcome);
+
+struct SimulationStatus {
+  SimulationOutcome outcome = SimulationOutcome::kCompleted;
+  double t = 0.0;       ///< simulated time when the run ended [s]
+  std::string message;  ///< human-readable reason
+  bool ok() const { return outcome == SimulationOutcome::kCompleted; }
+};
+
+/// What happened at an event.
+enum class EventAction {
+  kTouchdown, kLiftoff, kLiftoffByForce, kTipExit, kTipEntry, kMiss, kApex, kClampReached,
+  kEscape
+};
+std::string ToString(EventAction action);
+
+struct EventRecord {
+  double t = 0.0;
+  Guard guard = Guard::kApex;
+  int direction = 0;  ///< +1 rising, -1 falling
+  EventAction action = EventAction::kApex;
+  bool at_finger = false;  ///< the contact concerned is the finger (else the floor)
+  ContactMode mode_before, mode_after;
+  std::vector<double> state;  ///< continuous state after the reset
+};
+
+/// Options of one simulation run (the study's "simulate" section).
+struct SimulationOptions {
+  int periods = 20;                    ///< hand periods to simulate, >= 1
+  double max_wall_time_s = 600.0;      ///< wall-clock limit [s], > 0
+  /// No finger contact for this many whole periods means the ball is lost
+  /// (it rests on the floor or bounces below the hand). >= 1
+  int max_periods_without_hand_contact = 3;
+  bool energy_quadratures = true;      ///< integrate the energy balance terms
+};
+
+/// Receives the simulation as it runs (trajectory recording, metrics).
+class SimulationObserver {
+ public:
+  virtual ~SimulationObserver() = default;
+  /// After each accepted internal step (t_begin, t_end] in `mode`. The
+  /// integrator can interpolate the state anywhere in that interval.
+  /// `energy` holds the cumulative energy quadratures at t_end (or nullptr).
+  virtual void OnStep(double /*t_begin*/, double /*t_end*/, const ContactMode& /*mode*/,
+                      const CvodesIntegrator& /*integrator*/, const double* /*energy*/) {}
+  virtual void OnEvent(const EventRecord& /*event*/) {}
+  /// At the start of period `index` (0 = start of the run) with the state there.
+  virtual void OnPeriodStart(int /*index*/, const HybridState& /*state*/,
+                             const double* /*energy*/) {}
+  virtual void OnFinish(const HybridState& /*state*/, const SimulationStatus& /*status*/,
+                        const double* /*energy*/) {}
+};
+
+struct SimulationResult {
+  SimulationStatus status;
+  HybridState final_state;
+  int periods_completed = 0;
+  IntegratorStats stats;
+  std::vector<double> energy;  ///< cumulative energy quadratures (kNumEnergyQuadratures)
+};
+
+/// Owns one CVODES instance (its workspace); not shareable between threads.
+class HybridSimulator {
+ public:
+  HybridSimulator(const DribbleModel& model, const SolverParams& solver);
+  ~HybridSimulator();
+
+  /// Simulates from `start` (its mode is recomputed when `recompute_mode`).
+  SimulationResult Run(HybridState start, const SimulationOptions& options,
+                       SimulationObserver* observer = nullptr, bool recompute_mode = true);
+
+  const DribbleModel& model() const { return model_; }
+
+ private:
+  const DribbleModel& model_;
+  SolverParams solver_;
+};
+
+/// Starting hybrid state for an initial condition.
+HybridState MakeHybridState(const DribbleModel& model, const InitialState& initial);
+
+}  // namespace dribble

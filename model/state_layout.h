@@ -1,0 +1,37 @@
+#pragma once
+/// Where each physical coordinate sits in the integrator's state vector for a
+/// given reduced model. Locked coordinates have index -1.
+///   dof 1: z, vz                       (no rotation, no friction: no slip)
+///   dof 3: y, z, theta_x, vy, vz, wx  (+ floor bristle y, finger bristle z_H)
+///   dof 6: p(3), v(3), q(4, w first), w(3) (+ floor bristle xy, finger bristle y_H z_H)
+/// plus, for the impedance hand, the hand position and velocity components
+/// that are free in the same model.
+#include <array>
+#include <string>
+#include <vector>
+
+namespace dribble {
+
+struct StateLayout {
+  int dof = 1;
+  int size = 0;
+  std::array<int, 3> position{-1, -1, -1};
+  std::array<int, 3> velocity{-1, -1, -1};
+  std::array<int, 4> quaternion{-1, -1, -1, -1};  ///< dof 6 only
+  int angle_x = -1;                               ///< dof 3 only: rotation about x [rad]
+  std::array<int, 3> angular_velocity{-1, -1, -1};
+  std::array<int, 2> floor_bristle{-1, -1};   ///< world x, y
+  std::array<int, 2> finger_bristle{-1, -1};  ///< hand y_H, z_H
+  std::array<int, 3> hand_position{-1, -1, -1};
+  std::array<int, 3> hand_velocity{-1, -1, -1};
+  std::vector<std::string> names;  ///< one per state entry, for CSV headers and reports
+
+  bool HasFloorBristle() const { return floor_bristle[0] >= 0 || floor_bristle[1] >= 0; }
+  bool HasFingerBristle() const { return finger_bristle[0] >= 0 || finger_bristle[1] >= 0; }
+  bool HasImpedanceHand() const { return hand_position[2] >= 0; }
+};
+
+StateLayout MakeStateLayout(int dof, bool impedance_hand, bool floor_friction,
+                            bool finger_friction);
+
+}  // namespace dribble

@@ -1,0 +1,64 @@
+// The Euler-Bernoulli finger against hand calculations (physics.md §4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/dynamics.h"
+#include "model/finger.h"
+#include "test_support.h"
+
+namespace dribble {
+namespace {
+
+TEST(Cantilever, StiffnessIsThreeEIOverACubed) {
+  // 40 x 2.34 mm steel strip, a = 0.15 m: I = 4.2713e-11 m^4, K = 7.97 kN/m.
+  FingerParams f;
+  const double I = StripAreaMoment(0.040, 2.34e-3);
+  EXPECT_NEAR(I, 0.040 * std::pow(2.34e-3, 3) / 12.0, 1e-24);
+  EXPECT_NEAR(I, 4.2713e-11, 1e-15);
+  const double K = CantileverStiffness(210e9 * I, 0.15);
+  EXPECT_NEAR(K, 3 * 210e9 * I / std::pow(0.15, 3), 1e-9);
+  EXPECT_NEAR(K, 7974.4, 0.5);
+  // The seed's E I / (3 a^3) is 9x smaller.
+  EXPECT_NEAR(K / (210e9 * I / (3 * std::pow(0.15, 3))), 9.0, 1e-12);
+}
+
+TEST(Cantilever, ClampStressIsForceTimesArmTimesHalfThicknessOverI) {
+  const double I = StripAreaMoment(0.040, 2.34e-3);
+  // 200 N at 0.15 m: M = 30 N m, sigma = 6 M / (b h^2) = 821.8 MPa.
+  const double sigma = ClampStress(200.0, 0.15, 2.34e-3, I);
+  EXPECT_NEAR(sigma, 200.0 * 0.15 * 1.17e-3 / I, 1e-3);
+  EXPECT_NEAR(sigma, 6 * 30.0 / (0.040 * 2.34e-3 * 2.34e-3), 1e-3);
+}
+
+TEST(Cantilever, FingerForceOnTheBallIsStiffnessTimesDeflection) {
+  // A ball pressed into the finger of the 1-DoF model: F = K(a) d_H exactly,
+  // and the deflection at the contact point is F / K.
+  ModelParams p = testing::PaperModel(1);
+  const DribbleModel model(p);
+  const HandPose<double> hand = model.trajectory().Evaluate(0.0);
+  const double deflection = 0.012;
+  const double surface = hand.position.z() - p.finger.mount_dx;
+  InitialState init;
+  init.position = {0, 0, surface - p.ball.radius + deflection};
+  const std::vector<double> x = model.MakeState(init);
+  const ContactMode mode{false, true};
+  const ContactState<double> c = EvaluateContacts(model, mode, Unpack(model, 0.0, x.data()));
+  const double K = 3 * FlexuralRigidity(p.finger) / std::pow(p.finger.contact_position, 3);
+  EXPECT_NEAR(c.arc_length, p.finger.contact_position, 1e-12);
+  EXPECT_NEAR(c.deflection, deflection, 1e-12);
+  EXPECT_NEAR(c.finger_normal_force, K * deflection, 1e-9 * K * deflection);
+  EXPECT_NEAR(c.finger_normal_force / c.finger_stiffness, deflection, 1e-14);
+  // The force pushes the ball down, along x_H.
+  EXPECT_NEAR(c.finger_force.z(), -K * deflection, 1e-9 * K * deflection);
+}
+
+TEST(Cantilever, FirstNaturalFrequencyMatchesTheReferenceSizing) {
+  // physics.md §8: the 40 x 2.34 mm strip of L = 0.17 m has f1 = 68 Hz.
+  FingerParams f;
+  EXPECT_NEAR(FirstNaturalFrequency(f), 68.0, 1.0);
+  EXPECT_NEAR(FingerMass(f), 7850 * 0.040 * 2.34e-3 * 0.17, 1e-12);
+}
+
+}  // namespace
+}  // namespace dribble

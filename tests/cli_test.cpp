@@ -1,0 +1,98 @@
+// The command layer: exit codes and the files `dribble simulate` writes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/simulate_command.h"
+#include "cli/validate_command.h"
+#include "test_support.h"
+
+namespace dribble {
+namespace {
+
+std::string Study(const std::string& name) { return testing::SourceDir() + "/studies/" + name; }
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("dribble_cli_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+TEST(Cli, ValidateAcceptsEveryShippedStudy) {
+  for (const char* name : {"default.json", "paper_1dof.json", "paper_3dof.json",
+                           "paper_6dof.json", "csv_trajectory_1dof.json"}) {
+    std::ostringstream out, err;
+    EXPECT_EQ(RunValidate(Study(name), false, out, err), kExitSuccess) << name << err.str();
+  }
+}
+
+TEST(Cli, ValidateRejectsABadStudyWithExitCodeTwoNamingThePath) {
+  const std::string dir = TempDir("bad");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["model"]["finger"]["thickness"] = -0.001;
+  std::ofstream(dir + "/bad.json") << study.dump();
+  std::ostringstream out, err;
+  EXPECT_EQ(RunValidate(dir + "/bad.json", false, out, err), kExitBadInput);
+  EXPECT_NE(err.str().find("model.finger.thickness: must be > 0, got -0.001"), std::string::npos)
+      << err.str();
+  SimulateOptions sim;
+  sim.study_path = dir + "/bad.json";
+  EXPECT_EQ(RunSimulate(sim, out, err), kExitBadInput);
+}
+
+TEST(Cli, SimulateWritesTrajectoryEventsAndAPerCycleSummary) {
+  SimulateOptions sim;
+  sim.study_path = Study("default.json");
+  sim.cycles = 3;
+  sim.out_dir = TempDir("simulate");
+  sim.json = true;
+  std::ostringstream out, err;
+  ASSERT_EQ(RunSimulate(sim, out, err), kExitSuccess) << err.str();
+  const nlohmann::json summary = nlohmann::json::parse(out.str());
+  EXPECT_EQ(summary["outcome"], "completed");
+  ASSERT_EQ(summary["cycles"].size(), 3u);
+  for (const auto& cycle : summary["cycles"]) {
+    // One hand contact of roughly 28 ms (pi sqrt(m / K_eff)) and one floor
+    // contact of ~12 ms per period on the default orbit.
+    EXPECT_EQ(cycle["hand_contacts"], 1);
+    EXPECT_EQ(cycle["floor_contacts"], 1);
+    EXPECT_NEAR(cycle["contact_time_hand"].get<double>(), 0.028, 0.005);
+    EXPECT_NEAR(cycle["contact_time_floor"].get<double>(), 0.012, 0.002);
+  }
+  std::ifstream csv(sim.out_dir + "/trajectory.csv");
+  std::string header, row;
+  ASSERT_TRUE(std::getline(csv, header));
+  EXPECT_EQ(header.rfind("time_s,mode,", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, row)) ++rows;
+  EXPECT_GE(rows, 3 * 200);  // 200 samples a period, plus the events
+  std::ifstream events(sim.out_dir + "/events.csv");
+  int event_rows = -1;
+  while (std::getline(events, row)) ++event_rows;
+  EXPECT_GE(event_rows, 3 * 4);  // touch-down and lift-off at floor and finger
+}
+
+TEST(Cli, SimulateReportsAComputationFailureWithExitCodeOne) {
+  const std::string dir = TempDir("lost");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["model"]["hand"]["trajectory"]["center"] = 3.0;  // out of reach
+  std::ofstream(dir + "/lost.json") << study.dump();
+  SimulateOptions sim;
+  sim.study_path = dir + "/lost.json";
+  sim.json = true;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunSimulate(sim, out, err), kExitComputationFailed);
+  EXPECT_EQ(nlohmann::json::parse(out.str())["outcome"], "ball_lost");
+}
+
+}  // namespace
+}  // namespace dribble
