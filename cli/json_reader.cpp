@@ -20,9 +20,8 @@ constexpr double kMaxExactInteger = 9007199254740992.0;
 // Strips nlohmann's "[json.exception.parse_error.101] " prefix.
 std::string WithoutExceptionId(const std::string& what) {
   const std::size_t end = what.find("] ");
-  return (what.rfind("[json.exception.", 0) == 0 && end != std::string::npos)
-             ? what.substr(end + 2)
-             : what;
+  return (what.rfind("[json.exception.", 0) == 0 && end != std::string::npos) ? what.substr(end + 2)
+                                                                              : what;
 }
 
 // One open object or array while parsing, to give duplicate keys a path.
@@ -52,37 +51,36 @@ std::string DescribeJson(const json& value) {
 bool ParseJsonText(const std::string& text, const std::string& source, json* out,
                    ValidationReport* report) {
   std::vector<ParseFrame> frames;
-  const json::parser_callback_t track_keys = [&frames, report](int /*depth*/,
-                                                               json::parse_event_t event,
-                                                               json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start: {
-        ParseFrame frame;
-        frame.is_object = event == json::parse_event_t::object_start;
-        frame.path = frames.empty() ? "" : ChildPath(frames.back());
-        frames.push_back(std::move(frame));
-        break;
-      }
-      case json::parse_event_t::key: {
-        ParseFrame& frame = frames.back();
-        frame.current_key = parsed.get<std::string>();
-        if (!frame.keys.insert(frame.current_key).second) {
-          report->Add(ChildPath(frame), "duplicate key (each key may appear once per object)");
+  const json::parser_callback_t track_keys =
+      [&frames, report](int /*depth*/, json::parse_event_t event, json& parsed) {
+        switch (event) {
+          case json::parse_event_t::object_start:
+          case json::parse_event_t::array_start: {
+            ParseFrame frame;
+            frame.is_object = event == json::parse_event_t::object_start;
+            frame.path = frames.empty() ? "" : ChildPath(frames.back());
+            frames.push_back(std::move(frame));
+            break;
+          }
+          case json::parse_event_t::key: {
+            ParseFrame& frame = frames.back();
+            frame.current_key = parsed.get<std::string>();
+            if (!frame.keys.insert(frame.current_key).second) {
+              report->Add(ChildPath(frame), "duplicate key (each key may appear once per object)");
+            }
+            break;
+          }
+          case json::parse_event_t::object_end:
+          case json::parse_event_t::array_end:
+            frames.pop_back();
+            if (!frames.empty() && !frames.back().is_object) ++frames.back().next_index;
+            break;
+          case json::parse_event_t::value:
+            if (!frames.empty() && !frames.back().is_object) ++frames.back().next_index;
+            break;
         }
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames.pop_back();
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().next_index;
-        break;
-      case json::parse_event_t::value:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().next_index;
-        break;
-    }
-    return true;
-  };
+        return true;
+      };
   try {
     *out = json::parse(text, track_keys);
     return true;

@@ -20,9 +20,9 @@ namespace {
 class ObserverFan : public SimulationObserver {
  public:
   explicit ObserverFan(std::vector<SimulationObserver*> observers) : observers_(observers) {}
-  void OnStep(double t0, double t1, const ContactMode& mode, const CvodesIntegrator& integrator,
-              const double* energy) override {
-    for (auto* o : observers_) o->OnStep(t0, t1, mode, integrator, energy);
+  void OnStep(double t0, double t1, const ContactMode& mode, const double* x_end,
+              const CvodesIntegrator& integrator, const double* energy) override {
+    for (auto* o : observers_) o->OnStep(t0, t1, mode, x_end, integrator, energy);
   }
   void OnEvent(const EventRecord& e) override {
     for (auto* o : observers_) o->OnEvent(e);

@@ -89,8 +89,8 @@ void ReadMaterial(JsonObjectReader& finger, Material* material) {
     return;
   }
   if (!value->is_object()) {
-    finger.Problem("material", "must be a catalogue name or an object, got " +
-                                   DescribeJson(*value));
+    finger.Problem("material",
+                   "must be a catalogue name or an object, got " + DescribeJson(*value));
     return;
   }
   JsonObjectReader r(value, path, finger.report());
@@ -145,9 +145,8 @@ std::string ResolvePath(const std::string& base_dir, const std::string& file) {
 // the model's checks of the samples then have nothing to add.
 bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, TrajectoryParams* t) {
   const bool has_type = r.Has("type");
-  if (!r.ReadEnum<TrajectoryType>("type",
-                                  {{"sine", TrajectoryType::kSine}, {"csv", TrajectoryType::kCsv}},
-                                  &t->type) &&
+  if (!r.ReadEnum<TrajectoryType>(
+          "type", {{"sine", TrajectoryType::kSine}, {"csv", TrajectoryType::kCsv}}, &t->type) &&
       has_type) {
     return true;  // without a valid type, no key can be called unknown
   }
@@ -343,8 +342,8 @@ StudyParseResult LoadStudy(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     StudyParseResult result;
-    result.report.Add(path, std::string("cannot open the study file (") + std::strerror(errno) +
-                                ")");
+    result.report.Add(path,
+                      std::string("cannot open the study file (") + std::strerror(errno) + ")");
     result.study.source_path = path;
     return result;
   }

@@ -163,8 +163,8 @@ TrajectoryCsvResult ReadTrajectoryCsv(const std::string& path) {
   if (!in) {
     TrajectoryCsvResult result;
     result.trajectory.path = path;
-    result.errors.push_back(path + ": cannot open the trajectory file (" +
-                            std::strerror(errno) + ")");
+    result.errors.push_back(path + ": cannot open the trajectory file (" + std::strerror(errno) +
+                            ")");
     return result;
   }
   return ParseTrajectoryCsv(in, path);

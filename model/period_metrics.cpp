@@ -69,7 +69,8 @@ void PeriodMetricsRecorder::OnPeriodStart(int index, const HybridState& state,
 }
 
 void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMode& mode,
-                                   const CvodesIntegrator& integrator, const double* /*energy*/) {
+                                   const double* x_end, const CvodesIntegrator& integrator,
+                                   const double* /*energy*/) {
   if (!open_ || t_end <= t_begin) return;
   const double dt = t_end - t_begin;
   if (mode.finger) current_.contact_time_hand += dt;
@@ -82,7 +83,7 @@ void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMo
   const double t_mid = 0.5 * (t_begin + t_end);
   integrator.StateAt(t_begin, x0);
   integrator.StateAt(t_mid, x1);
-  std::copy(integrator.state(), integrator.state() + n, x2);
+  std::copy(x_end, x_end + n, x2);
   const ContactSample a = Sample(model_, mode, t_begin, x0);
   const ContactSample b = Sample(model_, mode, t_mid, x1);
   const ContactSample c = Sample(model_, mode, t_end, x2);

@@ -42,7 +42,7 @@ class PeriodMetricsRecorder : public SimulationObserver {
  public:
   explicit PeriodMetricsRecorder(const DribbleModel& model);
 
-  void OnStep(double t_begin, double t_end, const ContactMode& mode,
+  void OnStep(double t_begin, double t_end, const ContactMode& mode, const double* x_end,
               const CvodesIntegrator& integrator, const double* energy) override;
   void OnEvent(const EventRecord& event) override;
   void OnPeriodStart(int index, const HybridState& state, const double* energy) override;

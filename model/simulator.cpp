@@ -255,7 +255,12 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
       stepped_since_reinit = true;
       s.t = integrator.time();
       s.x.assign(integrator.state(), integrator.state() + s.x.size());
-      if (observer) observer->OnStep(t_begin, s.t, s.mode, integrator, cumulative_energy());
+      // Steps are projected onto |q| = 1 by CVODES; states interpolated to a
+      // root are not, so they are normalised here (and at every restart).
+      NormaliseQuaternion(model_, s.x.data());
+      if (observer) {
+        observer->OnStep(t_begin, s.t, s.mode, s.x.data(), integrator, cumulative_energy());
+      }
 
       bool terminated = false;
       if (step == CvodesIntegrator::StepResult::kRoot) {

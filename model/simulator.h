@@ -70,8 +70,10 @@ class SimulationObserver {
   /// After each accepted internal step (t_begin, t_end] in `mode`. The
   /// integrator can interpolate the state anywhere in that interval.
   /// `energy` holds the cumulative energy quadratures at t_end (or nullptr).
+  /// `x_end` is the state at t_end with its quaternion normalised.
   virtual void OnStep(double /*t_begin*/, double /*t_end*/, const ContactMode& /*mode*/,
-                      const CvodesIntegrator& /*integrator*/, const double* /*energy*/) {}
+                      const double* /*x_end*/, const CvodesIntegrator& /*integrator*/,
+                      const double* /*energy*/) {}
   virtual void OnEvent(const EventRecord& /*event*/) {}
   /// At the start of period `index` (0 = start of the run) with the state there.
   virtual void OnPeriodStart(int /*index*/, const HybridState& /*state*/,

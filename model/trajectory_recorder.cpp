@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "model/finger.h"
+#include "model/hybrid_ode.h"
 
 namespace dribble {
 
@@ -35,11 +36,13 @@ void TrajectoryRecorder::OnPeriodStart(int /*index*/, const HybridState& state,
 }
 
 void TrajectoryRecorder::OnStep(double /*t_begin*/, double t_end, const ContactMode& mode,
-                                const CvodesIntegrator& integrator, const double* /*energy*/) {
+                                const double* /*x_end*/, const CvodesIntegrator& integrator,
+                                const double* /*energy*/) {
   // Samples on a fixed grid: k * interval from the start (robust to drift).
   for (double t = t_first_ + next_index_ * interval_; t <= t_end;
        t = t_first_ + (++next_index_) * interval_) {
     integrator.StateAt(t, scratch_.data());
+    NormaliseQuaternion(model_, scratch_.data());
     Add(t, mode, scratch_.data(), false);
   }
 }

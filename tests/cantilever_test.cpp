@@ -11,14 +11,14 @@ namespace dribble {
 namespace {
 
 TEST(Cantilever, StiffnessIsThreeEIOverACubed) {
-  // 40 x 2.34 mm steel strip, a = 0.15 m: I = 4.2713e-11 m^4, K = 7.97 kN/m.
+  // 40 x 2.34 mm steel strip, a = 0.15 m: I = 4.27097e-11 m^4, K = 7.97 kN/m.
   FingerParams f;
   const double I = StripAreaMoment(0.040, 2.34e-3);
   EXPECT_NEAR(I, 0.040 * std::pow(2.34e-3, 3) / 12.0, 1e-24);
-  EXPECT_NEAR(I, 4.2713e-11, 1e-15);
+  EXPECT_NEAR(I, 4.27097e-11, 1e-16);
   const double K = CantileverStiffness(210e9 * I, 0.15);
   EXPECT_NEAR(K, 3 * 210e9 * I / std::pow(0.15, 3), 1e-9);
-  EXPECT_NEAR(K, 7974.4, 0.5);
+  EXPECT_NEAR(K, 7972.47, 0.01);  // physics.md §8: 7.97 kN/m
   // The seed's E I / (3 a^3) is 9x smaller.
   EXPECT_NEAR(K / (210e9 * I / (3 * std::pow(0.15, 3))), 9.0, 1e-12);
 }

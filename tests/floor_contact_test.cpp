@@ -94,8 +94,11 @@ TEST(FloorContact, HuntCrossleyChiMatchesTheExactRelationTable) {
   }
 }
 
-TEST(FloorContact, GravityDuringContactLowersTheReboundByAboutGTimesContactTime) {
-  // With gravity the calibration (gravity-free) is off by ~ g T_c / v.
+TEST(FloorContact, GravityChangesTheCalibratedRestitutionOnlyThroughTheDamping) {
+  // The calibration neglects gravity. For an undamped contact gravity does
+  // not change the rebound speed at all (energy: the potential is the same at
+  // both ends of the contact), so its effect is confined to the dissipated
+  // part: |e_g - e| < (1 - e) g T_c / v.
   ModelParams p = testing::PaperModel(1);
   testing::RemoveHand(&p);
   p.floor.contact.damping = HuntCrossleyDampingForRestitution(4.1e4, 0.8, 5.94);
@@ -116,8 +119,9 @@ TEST(FloorContact, GravityDuringContactLowersTheReboundByAboutGTimesContactTime)
   }
   const double contact_time = t_up - t_down;
   EXPECT_NEAR(contact_time, M_PI * std::sqrt(p.ball.mass / 4.1e4), 0.15 * contact_time);
-  const double shift = p.gravity * contact_time / 5.94;
-  EXPECT_NEAR(v_up / 5.94, 0.8 - shift, 0.3 * shift);
+  const double bound = (1.0 - 0.8) * p.gravity * contact_time / 5.94;
+  EXPECT_LT(v_up / 5.94, 0.8);  // deeper, longer contact: a little more loss
+  EXPECT_GT(v_up / 5.94, 0.8 - bound);
 }
 
 TEST(FloorContact, KelvinVoigtRestitutionIsConstantAndMatchesTheClosedForm) {

@@ -33,8 +33,10 @@ TEST(LuGre, SteadySlidingCoefficientIsStribeckPlusViscous) {
     const Vec2<double> mu = FrictionCoefficient(p, s, BristleRate(p, s, v_r), v_r);
     const double expected = StribeckCoefficient(p, std::abs(v)) * (v > 0 ? 1 : -1) + p.sigma2 * v;
     // The friction opposes the slip: mu = -(g sgn v + sigma2 v). The slip
-    // regularisation (1e-9 m/s) and RK4 error are < 1e-8 here.
-    EXPECT_NEAR(mu.x(), -expected, 1e-8) << "v = " << v;
+    // regularisation shifts the steady bristle by eps / |v| relative (eps =
+    // 1e-9 m/s); RK4 adds < 1e-12.
+    const double tolerance = 2.0 * kSlipSpeedRegularisation / std::abs(v) + 1e-12;
+    EXPECT_NEAR(mu.x(), -expected, tolerance) << "v = " << v;
     EXPECT_NEAR(SteadyStateFrictionCoefficient(p, v), expected, 1e-15);
     EXPECT_NEAR(mu.y(), 0.0, 1e-15);
   }

@@ -11,10 +11,10 @@ namespace {
 class QuaternionNormWatch : public SimulationObserver {
  public:
   explicit QuaternionNormWatch(const StateLayout& layout) : layout_(layout) {}
-  void OnStep(double, double, const ContactMode&, const CvodesIntegrator& integrator,
+  void OnStep(double, double, const ContactMode&, const double* x, const CvodesIntegrator&,
               const double*) override {
     double norm2 = 0.0;
-    for (int i : layout_.quaternion) norm2 += integrator.state()[i] * integrator.state()[i];
+    for (int i : layout_.quaternion) norm2 += x[i] * x[i];
     worst = std::max(worst, std::abs(std::sqrt(norm2) - 1.0));
     ++steps;
   }

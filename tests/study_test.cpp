@@ -218,10 +218,12 @@ TEST(StudyParser, MaterialObjectMayStartFromACatalogueEntry) {
 }
 
 TEST(StudyParser, CustomMaterialTakesItsValues) {
-  const StudyParseResult result = ParseWith(
-      "/model/finger/material",
-      {{"name", "spring_bronze"}, {"youngs_modulus", 110e9}, {"density", 8800},
-       {"yield_strength", 600e6}, {"fatigue_strength", 200e6}});
+  const StudyParseResult result =
+      ParseWith("/model/finger/material", {{"name", "spring_bronze"},
+                                           {"youngs_modulus", 110e9},
+                                           {"density", 8800},
+                                           {"yield_strength", 600e6},
+                                           {"fatigue_strength", 200e6}});
   ASSERT_TRUE(result.ok()) << result.report.ToString();
   const Material& m = result.study.model.finger.material;
   EXPECT_EQ(m.name, "spring_bronze");
@@ -299,21 +301,20 @@ TEST(StudyParser, RejectsUnknownModelKeyNamingTheKnownOnes) {
 }
 
 TEST(StudyParser, RejectsUnknownKeyInNestedFriction) {
-  EXPECT_TRUE(HasProblemAt(ParseWith("/model/floor/friction/mu", 0.5),
-                           "model.floor.friction.mu"));
+  EXPECT_TRUE(HasProblemAt(ParseWith("/model/floor/friction/mu", 0.5), "model.floor.friction.mu"));
 }
 
 TEST(StudyParser, RejectsUnknownKeysInInitialStateAndTrajectory) {
-  EXPECT_TRUE(HasProblemAt(ParseWith("/initial_state/pos", json::array({0, 0, 1})),
-                           "initial_state.pos"));
-  EXPECT_TRUE(HasProblemAt(ParseWith("/model/hand/trajectory/perod", 0.5),
-                           "model.hand.trajectory.perod"));
+  EXPECT_TRUE(
+      HasProblemAt(ParseWith("/initial_state/pos", json::array({0, 0, 1})), "initial_state.pos"));
+  EXPECT_TRUE(
+      HasProblemAt(ParseWith("/model/hand/trajectory/perod", 0.5), "model.hand.trajectory.perod"));
 }
 
 TEST(StudyParser, RejectsSineKeysInACsvTrajectory) {
-  const StudyParseResult result = ParseWith(
-      "/model/hand/trajectory",
-      {{"type", "csv"}, {"file", "hand_trajectory_example.csv"}, {"amplitude", 0.1}});
+  const StudyParseResult result =
+      ParseWith("/model/hand/trajectory",
+                {{"type", "csv"}, {"file", "hand_trajectory_example.csv"}, {"amplitude", 0.1}});
   EXPECT_TRUE(HasProblemAt(result, "model.hand.trajectory.amplitude"));
   EXPECT_EQ(result.report.problems().size(), 1u) << result.report.ToString();
 }
@@ -356,9 +357,7 @@ TEST(StudyParser, RejectsMissingSchemaVersionAndName) {
   EXPECT_TRUE(HasProblemAt(result, "name"));
 }
 
-TEST(StudyParser, RejectsAnEmptyName) {
-  EXPECT_TRUE(HasProblemAt(ParseWith("/name", ""), "name"));
-}
+TEST(StudyParser, RejectsAnEmptyName) { EXPECT_TRUE(HasProblemAt(ParseWith("/name", ""), "name")); }
 
 TEST(StudyParser, RejectsAnUnsupportedSchemaVersion) {
   EXPECT_TRUE(HasProblemAt(ParseWith("/schema_version", 2), "schema_version"));
@@ -375,30 +374,29 @@ TEST(StudyParser, RejectsAFractionalInteger) {
 }
 
 TEST(StudyParser, RejectsMuSBelowMuC) {
-  EXPECT_TRUE(HasProblemAt(ParseWith("/model/finger/friction/mu_s", 0.7),
-                           "model.finger.friction.mu_s"));
+  EXPECT_TRUE(
+      HasProblemAt(ParseWith("/model/finger/friction/mu_s", 0.7), "model.finger.friction.mu_s"));
 }
 
 TEST(StudyParser, RejectsAnUnknownMaterialName) {
   const StudyParseResult result = ParseWith("/model/finger/material", "Unobtainium");
   EXPECT_TRUE(HasProblemAt(result, "model.finger.material"));
-  EXPECT_NE(ProblemText(result, "model.finger.material").find(MaterialNames()),
-            std::string::npos);
+  EXPECT_NE(ProblemText(result, "model.finger.material").find(MaterialNames()), std::string::npos);
 }
 
 TEST(StudyParser, RejectsAnIncompleteCustomMaterialOnce) {
-  const StudyParseResult result =
-      ParseWith("/model/finger/material", {{"name", "x"}, {"density", 7800}, {"yield_strength", 1e9}});
+  const StudyParseResult result = ParseWith(
+      "/model/finger/material", {{"name", "x"}, {"density", 7800}, {"yield_strength", 1e9}});
   EXPECT_EQ(ProblemText(result, "model.finger.material.youngs_modulus"),
             "model.finger.material.youngs_modulus: is required but missing");
   EXPECT_EQ(result.report.problems().size(), 1u) << result.report.ToString();
 }
 
 TEST(StudyParser, RejectsANegativeCustomDensity) {
-  EXPECT_TRUE(HasProblemAt(ParseWith("/model/finger/material",
-                                     {{"youngs_modulus", 2e11}, {"density", -1},
-                                      {"yield_strength", 1e9}}),
-                           "model.finger.material.density"));
+  EXPECT_TRUE(
+      HasProblemAt(ParseWith("/model/finger/material",
+                             {{"youngs_modulus", 2e11}, {"density", -1}, {"yield_strength", 1e9}}),
+                   "model.finger.material.density"));
 }
 
 TEST(StudyParser, RejectsRestitutionOutOfRange) {
@@ -437,8 +435,8 @@ TEST(StudyParser, RejectsUnknownEnumerationValues) {
 }
 
 TEST(StudyParser, RejectsMountWithThreeEntries) {
-  EXPECT_TRUE(HasProblemAt(ParseWith("/model/finger/mount", json::array({0, 0, 0})),
-                           "model.finger.mount"));
+  EXPECT_TRUE(
+      HasProblemAt(ParseWith("/model/finger/mount", json::array({0, 0, 0})), "model.finger.mount"));
 }
 
 TEST(StudyParser, RejectsANegativePeriod) {
@@ -531,9 +529,9 @@ TEST(StudyParser, ReportsEveryProblemOfAStudy) {
     root["simulate"]["cycles"] = 0;
     root["initial_state"]["velocity"] = json::array({0, 0});
   });
-  for (const char* path : {"model.ball.mass", "model.finger.thickness", "model.fingr",
-                           "model.finger.friction.mu_s", "solver.rtol", "simulate.cycles",
-                           "initial_state.velocity"}) {
+  for (const char* path :
+       {"model.ball.mass", "model.finger.thickness", "model.fingr", "model.finger.friction.mu_s",
+        "solver.rtol", "simulate.cycles", "initial_state.velocity"}) {
     EXPECT_TRUE(HasProblemAt(result, path));
   }
   EXPECT_EQ(result.report.problems().size(), 7u) << result.report.ToString();
