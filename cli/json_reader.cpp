@@ -138,7 +138,7 @@ bool JsonObjectReader::Read(const std::string& key, double* out) {
 bool JsonObjectReader::ReadInteger(const std::string& key, double lo, double hi, double* out) {
   const json* value = Get(key);
   if (value == nullptr) return false;
-  const double number = value->is_number() ? value->get<double>() : 0.5;
+  const double number = value->is_number() ? value->get<double>() : 0.0;
   if (!value->is_number() || number != std::floor(number) || number < lo || number > hi) {
     TypeProblem(PathOf(key), "an integer", *value);
     return false;

@@ -223,15 +223,18 @@ void ReadInitialState(JsonObjectReader r, InitialState* s) {
 }
 
 void ReadSolver(JsonObjectReader r, SolverParams* s) {
-  r.ReadEnum<IntegrationMethod>(
-      "method", {{"bdf", IntegrationMethod::kBdf}, {"adams", IntegrationMethod::kAdams}},
-      &s->method);
+  r.ReadEnum<IntegrationMethod>("method",
+                                {{"auto", IntegrationMethod::kAuto},
+                                 {"bdf", IntegrationMethod::kBdf},
+                                 {"adams", IntegrationMethod::kAdams}},
+                                &s->method);
   r.Read("rtol", &s->rtol);
   r.Read("atol", &s->atol);
   r.Read("atol_bristle", &s->atol_bristle);
   r.Read("max_step", &s->max_step);
   r.Read("max_steps_per_period", &s->max_steps_per_period);
   r.Read("max_events_per_period", &s->max_events_per_period);
+  r.Read("energy_error_control", &s->energy_error_control);
   r.ReportUnknownKeys();
   r.report()->Merge(Validate(*s), r.path());
 }

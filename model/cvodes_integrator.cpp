@@ -117,7 +117,8 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
     m.Check(CVodeQuadInit(m.memory, &Impl::QuadratureCallback, m.q), "CVodeQuadInit");
     m.Check(CVodeQuadSStolerances(m.memory, options.quadrature_rtol, options.quadrature_atol),
             "CVodeQuadSStolerances");
-    m.Check(CVodeSetQuadErrCon(m.memory, SUNTRUE), "CVodeSetQuadErrCon");
+    m.Check(CVodeSetQuadErrCon(m.memory, options.quadrature_error_control ? SUNTRUE : SUNFALSE),
+            "CVodeSetQuadErrCon");
   }
   if (system.HasProjection()) {
     m.Check(CVodeSetProjFn(m.memory, &Impl::ProjectionCallback), "CVodeSetProjFn");

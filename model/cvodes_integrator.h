@@ -40,6 +40,7 @@ struct IntegratorOptions {
   std::vector<double> atol;        ///< one per state entry
   double quadrature_rtol = 1e-8;
   double quadrature_atol = 1e-10;
+  bool quadrature_error_control = false;  ///< include quadratures in the step-size control
   double max_step = 0.0;           ///< 0: unlimited
   long max_num_steps = 100000;     ///< per call to Step
 };

@@ -112,8 +112,15 @@ HandPose<T> HandTrajectory::Evaluate(const T& t) const {
       for (int i = 0; i < 3; ++i) angle_splines_[i].Evaluate(t, &angles[i], &rates[i], &second);
     }
   }
-  pose.rotation = HandRotation(angles);
-  pose.angular_velocity = HandAngularVelocity(angles, rates);
+  if (angle_splines_.empty()) {
+    // Fixed orientation: skip the trigonometry of the Euler sequence (it is
+    // a sizeable part of a 1-DoF right-hand side).
+    pose.rotation = NominalHandRotation<T>();
+    pose.angular_velocity = Vec3<T>::Zero();
+  } else {
+    pose.rotation = HandRotation(angles);
+    pose.angular_velocity = HandAngularVelocity(angles, rates);
+  }
   return pose;
 }
 

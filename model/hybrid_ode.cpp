@@ -8,8 +8,11 @@
 
 namespace dribble {
 
-HybridOde::HybridOde(const DribbleModel& model, bool energy_quadratures)
-    : model_(model), energy_quadratures_(energy_quadratures) {}
+HybridOde::HybridOde(const DribbleModel& model, bool energy_quadratures,
+                     bool project_quaternion)
+    : model_(model),
+      energy_quadratures_(energy_quadratures),
+      project_quaternion_(project_quaternion) {}
 
 int HybridOde::StateSize() const { return model_.layout().size; }
 int HybridOde::NumRoots() const { return kNumGuards; }
@@ -60,7 +63,9 @@ int HybridOde::Quadratures(double t, const double* x, double* qdot) {
   return 0;
 }
 
-bool HybridOde::HasProjection() const { return model_.layout().quaternion[0] >= 0; }
+bool HybridOde::HasProjection() const {
+  return project_quaternion_ && model_.layout().quaternion[0] >= 0;
+}
 
 void HybridOde::Project(double /*t*/, const double* x, double* corr) {
   const auto& q = model_.layout().quaternion;

@@ -10,7 +10,8 @@ namespace dribble {
 
 class HybridOde final : public OdeSystem {
  public:
-  HybridOde(const DribbleModel& model, bool energy_quadratures);
+  /// `project_quaternion`: offer CVODES the projection onto |q| = 1 (BDF only).
+  HybridOde(const DribbleModel& model, bool energy_quadratures, bool project_quaternion = true);
 
   void set_mode(const ContactMode& mode) { mode_ = mode; }
   const ContactMode& mode() const { return mode_; }
@@ -29,6 +30,7 @@ class HybridOde final : public OdeSystem {
   const DribbleModel& model_;
   ContactMode mode_;
   bool energy_quadratures_;
+  bool project_quaternion_;
 };
 
 /// Normalises the 6-DoF quaternion of x in place (no-op in reduced models).

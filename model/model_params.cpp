@@ -1,9 +1,24 @@
 #include "model/model_params.h"
 
+#include <stdexcept>
+
 namespace dribble {
 
 std::string ToString(IntegrationMethod method) {
-  return method == IntegrationMethod::kAdams ? "adams" : "bdf";
+  switch (method) {
+    case IntegrationMethod::kAdams: return "adams";
+    case IntegrationMethod::kBdf: return "bdf";
+    case IntegrationMethod::kAuto: break;
+  }
+  return "auto";
+}
+
+IntegrationMethod IntegrationMethodFromString(const std::string& name) {
+  if (name == "auto") return IntegrationMethod::kAuto;
+  if (name == "bdf") return IntegrationMethod::kBdf;
+  if (name == "adams") return IntegrationMethod::kAdams;
+  throw std::invalid_argument("unknown integration method '" + name +
+                              "' (expected auto, bdf or adams)");
 }
 
 ValidationReport Validate(const ModelParams& m) {

@@ -34,18 +34,26 @@ struct InitialState {
   double time = 0.0;                               ///< [s]
 };
 
-enum class IntegrationMethod { kBdf, kAdams };
+/// kAuto: Adams-Moulton when the state has no stiff part (no LuGre bristle
+/// state: the 1-DoF model), BDF otherwise. Chosen by measurement: on the
+/// 1-DoF paper orbit Adams needs about half the steps of BDF at equal rtol.
+enum class IntegrationMethod { kAuto, kBdf, kAdams };
 std::string ToString(IntegrationMethod method);
+/// Throws std::invalid_argument for an unknown name ("auto", "bdf", "adams").
+IntegrationMethod IntegrationMethodFromString(const std::string& name);
 
 /// Integrator settings (CVODES).
 struct SolverParams {
-  IntegrationMethod method = IntegrationMethod::kBdf;
+  IntegrationMethod method = IntegrationMethod::kAuto;
   double rtol = 1e-8;              ///< relative tolerance, > 0
   double atol = 1e-10;             ///< absolute tolerance of positions [m] and velocities, > 0
   double atol_bristle = 1e-11;     ///< absolute tolerance of LuGre bristle states [m], > 0
   double max_step = 0.0;           ///< [s], 0 = no limit
   long max_steps_per_period = 200000;
   int max_events_per_period = 200;  ///< more than this is reported as event chatter (Zeno)
+  /// Let the energy quadratures steer the step size (tighter energy balance,
+  /// ~25 % more steps). Off: they ride on the state's steps.
+  bool energy_error_control = false;
 };
 
 ValidationReport Validate(const SolverParams& solver);

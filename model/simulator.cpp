@@ -48,7 +48,10 @@ namespace {
 IntegratorOptions MakeIntegratorOptions(const DribbleModel& model, const SolverParams& solver) {
   const StateLayout& L = model.layout();
   IntegratorOptions o;
-  o.bdf = solver.method == IntegrationMethod::kBdf;
+  const bool stiff = L.HasFloorBristle() || L.HasFingerBristle();
+  o.bdf = solver.method == IntegrationMethod::kBdf ||
+          (solver.method == IntegrationMethod::kAuto && stiff);
+  o.quadrature_error_control = solver.energy_error_control;
   o.rtol = solver.rtol;
   o.atol.assign(L.size, solver.atol);
   for (int i : {L.floor_bristle[0], L.floor_bristle[1], L.finger_bristle[0], L.finger_bristle[1]}) {
@@ -202,9 +205,12 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   NormaliseQuaternion(model_, s.x.data());
   if (recompute_mode) s.mode = model_.ModeAt(s.t, s.x);
 
-  HybridOde ode(model_, options.energy_quadratures);
+  const IntegratorOptions integrator_options = MakeIntegratorOptions(model_, solver_);
+  // CVODES projects onto |q| = 1 with BDF only; with Adams the quaternion is
+  // normalised at events and in every reported state.
+  HybridOde ode(model_, options.energy_quadratures, integrator_options.bdf);
   ode.set_mode(s.mode);
-  CvodesIntegrator integrator(ode, MakeIntegratorOptions(model_, solver_), s.t, s.x.data());
+  CvodesIntegrator integrator(ode, integrator_options, s.t, s.x.data());
   const int nq = ode.NumQuadratures();
   std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
   bool stepped_since_reinit = false;  // CVodeGetQuad needs a step after (re)init

@@ -105,7 +105,9 @@ TEST(StudyParser, PaperStudiesDifferOnlyInDof) {
         LoadStudy(StudiesDir() + "/paper_" + std::to_string(dof) + "dof.json");
     ASSERT_TRUE(result.ok()) << result.report.ToString();
     EXPECT_EQ(result.study.model.dof, dof);
-    EXPECT_EQ(result.study.initial_state.position, Eigen::Vector3d(0.0, 0.0, 0.55));
+    EXPECT_EQ(result.study.initial_state.position, Eigen::Vector3d(0.0, 0.0, 0.6214));
+    EXPECT_EQ(result.study.initial_state.velocity, Eigen::Vector3d(0.0, 0.0, -3.8673));
+    EXPECT_DOUBLE_EQ(result.study.model.hand.trajectory.sine.phase, M_PI);
     EXPECT_DOUBLE_EQ(result.study.model.finger.contact_position, 0.15);
   }
 }
@@ -162,7 +164,9 @@ TEST(StudyParser, MinimalStudyTakesTheDocumentedDefaults) {
   EXPECT_EQ(s.model.hand.impedance.stiffness, m.hand.impedance.stiffness);
   EXPECT_EQ(s.initial_state.position, InitialState().position);
   EXPECT_EQ(s.initial_state.time, 0.0);
+  EXPECT_EQ(s.solver.method, SolverParams().method);
   EXPECT_EQ(s.solver.atol_bristle, SolverParams().atol_bristle);
+  EXPECT_FALSE(s.solver.energy_error_control);
   EXPECT_EQ(s.solver.max_steps_per_period, SolverParams().max_steps_per_period);
   EXPECT_EQ(s.simulate.periods, SimulationOptions().periods);
   EXPECT_EQ(s.simulate.max_periods_without_hand_contact,

@@ -43,6 +43,7 @@ inline SolverParams TightSolver(double rtol = 1e-10) {
   s.rtol = rtol;
   s.atol = rtol * 1e-2;
   s.atol_bristle = rtol * 1e-3;
+  s.energy_error_control = true;
   return s;
 }
 
