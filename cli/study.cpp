@@ -239,26 +239,17 @@ void ReadSolver(JsonObjectReader r, SolverParams* s) {
   r.report()->Merge(Validate(*s), r.path());
 }
 
-void RequireAtLeastOne(JsonObjectReader& r, const std::string& key, int value) {
-  if (value < 1) r.Problem(key, "must be >= 1, got " + std::to_string(value));
-}
-
-// The rules of SimulationOptions (model/simulator.h documents them but has
-// no Validate() yet), with the study's key names.
 void ReadSimulate(JsonObjectReader r, Study* study) {
   SimulationOptions& o = study->simulate;
-  if (r.Read("cycles", &o.periods)) RequireAtLeastOne(r, "cycles", o.periods);
-  if (r.Read("max_wall_time_s", &o.max_wall_time_s)) {
-    r.report()->RequirePositive(r.PathOf("max_wall_time_s"), o.max_wall_time_s);
-  }
-  if (r.Read("max_periods_without_hand_contact", &o.max_periods_without_hand_contact)) {
-    RequireAtLeastOne(r, "max_periods_without_hand_contact", o.max_periods_without_hand_contact);
-  }
+  r.Read("cycles", &o.periods);
+  r.Read("max_wall_time_s", &o.max_wall_time_s);
+  r.Read("max_periods_without_hand_contact", &o.max_periods_without_hand_contact);
   r.Read("energy_quadratures", &o.energy_quadratures);
   if (r.Read("output_interval", &study->simulate_output_interval)) {
     r.report()->RequireNonNegative(r.PathOf("output_interval"), study->simulate_output_interval);
   }
   r.ReportUnknownKeys();
+  r.report()->Merge(Validate(o), r.path());
 }
 
 // "notes": a string, or an array of strings (lines) for long traces.
@@ -322,6 +313,7 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   ReadInitialState(r.Object("initial_state"), &study.initial_state);
   ReadSolver(r.Object("solver"), &study.solver);
   ReadSimulate(r.Object("simulate"), &study);
+  report.Merge(Validate(study.initial_state, study.model), "initial_state");
   study.poincare = r.RawObject("poincare");
   study.sweep = r.RawObject("sweep");
   study.optimize = r.RawObject("optimize");

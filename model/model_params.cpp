@@ -1,5 +1,6 @@
 #include "model/model_params.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace dribble {
@@ -32,6 +33,23 @@ ValidationReport Validate(const ModelParams& m) {
   report.Merge(Validate(m.floor), "floor");
   report.Merge(Validate(m.finger), "finger");
   report.Merge(Validate(m.hand), "hand");
+  return report;
+}
+
+ValidationReport Validate(const InitialState& s, const ModelParams& m) {
+  ValidationReport report;
+  for (int i = 0; i < 3; ++i) {
+    const std::string index = "[" + std::to_string(i) + "]";
+    report.RequireFinite("position" + index, s.position[i]);
+    report.RequireFinite("velocity" + index, s.velocity[i]);
+    report.RequireFinite("angular_velocity" + index, s.angular_velocity[i]);
+  }
+  report.RequireFinite("time", s.time);
+  if (std::isfinite(s.position.z()) && !(s.position.z() >= 0.5 * m.ball.radius)) {
+    report.Add("position[2]", "must be >= radius / 2 = " + FormatNumber(0.5 * m.ball.radius) +
+                                  " (ball centre above the floor), got " +
+                                  FormatNumber(s.position.z()));
+  }
   return report;
 }
 

@@ -37,6 +37,11 @@ struct InitialState {
 /// kAuto: Adams-Moulton when the state has no stiff part (no LuGre bristle
 /// state: the 1-DoF model), BDF otherwise. Chosen by measurement: on the
 /// 1-DoF paper orbit Adams needs about half the steps of BDF at equal rtol.
+/// Field names as in the study's "initial_state" section; `model` gives the
+/// ball radius (the centre may not start deeper than r/2 into the floor,
+/// outside the contact law's range).
+ValidationReport Validate(const InitialState& initial, const ModelParams& model);
+
 enum class IntegrationMethod { kAuto, kBdf, kAdams };
 std::string ToString(IntegrationMethod method);
 /// Throws std::invalid_argument for an unknown name ("auto", "bdf", "adams").

@@ -35,6 +35,17 @@ std::string ToString(EventAction action) {
   return "unknown";
 }
 
+ValidationReport Validate(const SimulationOptions& o) {
+  ValidationReport report;
+  if (o.periods < 1) report.Add("cycles", "must be >= 1, got " + std::to_string(o.periods));
+  report.RequirePositive("max_wall_time_s", o.max_wall_time_s);
+  if (o.max_periods_without_hand_contact < 1) {
+    report.Add("max_periods_without_hand_contact",
+               "must be >= 1, got " + std::to_string(o.max_periods_without_hand_contact));
+  }
+  return report;
+}
+
 HybridState MakeHybridState(const DribbleModel& model, const InitialState& initial) {
   HybridState s;
   s.t = initial.time;

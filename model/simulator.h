@@ -63,6 +63,9 @@ struct SimulationOptions {
   bool energy_quadratures = true;      ///< integrate the energy balance terms
 };
 
+/// Field names as in the study's "simulate" section ("cycles" = periods).
+ValidationReport Validate(const SimulationOptions& options);
+
 /// Receives the simulation as it runs (trajectory recording, metrics).
 class SimulationObserver {
  public:

@@ -130,7 +130,7 @@ TEST(StudyParser, DefaultStudyHoldsTheReferenceParameterSet) {
   EXPECT_DOUBLE_EQ(s.model.hand.trajectory.sine.center, 0.85);
   EXPECT_DOUBLE_EQ(s.model.hand.trajectory.sine.period, 0.45);
   EXPECT_EQ(s.simulate.periods, 20);
-  EXPECT_EQ(s.solver.method, IntegrationMethod::kBdf);
+  EXPECT_EQ(s.solver.method, IntegrationMethod::kAuto);
   EXPECT_DOUBLE_EQ(s.solver.rtol, 1e-8);
   EXPECT_EQ(s.source_path, StudiesDir() + "/default.json");
 }
