@@ -1,6 +1,7 @@
 #include "model/dribble_model.h"
 
 #include "model/dynamics.h"
+#include "model/guards.h"
 
 namespace dribble {
 
@@ -53,8 +54,8 @@ ContactMode DribbleModel::ModeAt(double t, const std::vector<double>& x) const {
   const ContactState<double> c = EvaluateContacts(*this, ContactMode{}, s);
   ContactMode mode;
   mode.floor = c.floor_penetration > 0.0;
-  mode.finger = c.deflection > 0.0 && c.arc_length > params_.finger.clamp_margin &&
-                c.arc_length <= params_.finger.length;
+  mode.finger = FingerContactAdmissible(params_.finger, params_.ball.radius, c.arc_length,
+                                        c.ball_in_hand.y(), c.deflection);
   return mode;
 }
 

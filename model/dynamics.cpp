@@ -90,7 +90,7 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
     const T& a = c.arc_length;
     const T& d = c.deflection;
     const T& d_dot = c.deflection_rate;
-    c.finger_stiffness = CantileverStiffness(model.flexural_rigidity(), a);
+    c.finger_stiffness = FingerContactStiffness(f, model.flexural_rigidity(), a);
     const T& K = c.finger_stiffness;
     c.finger_normal_force = K * d + f.damping * d * d_dot;
     c.finger_damping_power = f.damping * d * d_dot * d_dot;
@@ -102,9 +102,15 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
     const Vec3<T> v_surface = s.hand.velocity + s.hand.angular_velocity.cross(surface_offset);
     const Vec3<T> r_c = -r * x_h;
     const Vec3<T> slip = s.velocity + s.angular_velocity.cross(r_c) - v_surface;
+    // dK/da: -3 K / a for the strip; in series with the ball, scaled by
+    // (K_eff / K_strip)^2.
+    const T k_strip = CantileverStiffness(model.flexural_rigidity(), a);
+    const T ratio = K / k_strip;
+    const T stiffness_slope = -3.0 * k_strip / a * ratio * ratio;
+    // The slope force is the tilt of the deflected strip's normal: like the
+    // normal force it passes through the ball's centre and exerts no torque.
+    const T slope_force = f.slope_force ? T(-0.5 * stiffness_slope * d * d) : T(0);
     Vec3<T> tangential = Vec3<T>::Zero();
-    const T slope_force = f.slope_force ? T(1.5 * K * d * d / a) : T(0);
-    tangential += slope_force * z_h;
     if (L.HasFingerBristle()) {
       const Vec2<T> v_r(y_h.dot(slip), z_h.dot(slip));
       c.finger_bristle_rate = BristleRate(f.friction, s.finger_bristle, v_r);
@@ -115,13 +121,14 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
       tangential += friction;
     }
     c.finger_tangential_force = tangential;
-    c.finger_force = c.finger_normal_force * x_h + tangential;
+    c.finger_force = c.finger_normal_force * x_h + slope_force * z_h + tangential;
     c.hand_power = c.finger_force.dot(v_surface);
-    // Without the slope force, K(a) d^2/2 changes with a at no force's expense;
-    // this term closes the energy balance (zero in 1-DoF, where a is fixed).
-    const T stiffness_slope = -3.0 * K / a;  // dK/da
-    c.finger_nonconservative_power =
-        slope_force * z_h.dot(slip) + 0.5 * stiffness_slope * c.arc_length_rate * d * d;
+    // Without the slope force, K(a) d^2/2 changes with a at no force's
+    // expense; this term closes the energy balance. It vanishes when a is
+    // constant (1-DoF with a hand that neither rotates nor moves sideways).
+    const Vec3<T> centre_slip = s.velocity - v_surface;
+    c.finger_nonconservative_power = slope_force * z_h.dot(centre_slip) +
+                                     0.5 * stiffness_slope * c.arc_length_rate * d * d;
   }
   return c;
 }

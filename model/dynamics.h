@@ -34,7 +34,7 @@ struct ContactState {
   T finger_normal_force{0};
   Vec3<T> finger_force = Vec3<T>::Zero();  ///< total finger force on the ball, world
   Vec3<T> finger_normal_world = Vec3<T>::Zero();  ///< x_H in the world
-  Vec3<T> finger_tangential_force = Vec3<T>::Zero();  ///< friction + slope force, world
+  Vec3<T> finger_tangential_force = Vec3<T>::Zero();  ///< friction at the contact point, world
   Vec2<T> finger_bristle_rate = Vec2<T>::Zero();
   // Power [W]
   T hand_power{0};                    ///< finger force . hand material-point velocity

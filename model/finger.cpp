@@ -15,6 +15,7 @@ ValidationReport Validate(const FingerParams& f) {
   report.RequireFinite("mount[1]", f.mount_dz);
   report.RequireNonNegative("damping", f.damping);
   report.RequireNonNegative("clamp_margin", f.clamp_margin);
+  report.RequireNonNegative("ball_stiffness", f.ball_stiffness);
   report.RequirePositive("deflection_ratio_limit", f.deflection_ratio_limit);
   if (!(f.contact_position > 0.0 && f.contact_position <= f.length)) {
     report.Add("contact_position", "must be in (0, length = " + FormatNumber(f.length) +

@@ -29,6 +29,11 @@ struct FingerParams {
   /// It makes the finger force conservative when the ball slides along the
   /// strip; off by default to match the seed's eq. (10).
   bool slope_force = false;
+  /// Stiffness of the ball's own deformation at the finger contact [N/m],
+  /// in series with the strip: K_eff = K K_b / (K + K_b). 0 = rigid ball, as
+  /// in the seed's eq. (10). The floor contact stiffness is a fair value
+  /// (the ball's shell deforms the same way against the strip).
+  double ball_stiffness = 0.0;
   LuGreParams friction;
   /// Deflection ratio d/a above which linear beam theory errs by more than
   /// about 5 % in stiffness (physics.md §4 elastica table): warned about.
@@ -52,6 +57,15 @@ inline double FlexuralRigidity(const FingerParams& f) {
 template <class T>
 T CantileverStiffness(double flexural_rigidity, const T& a) {
   return 3.0 * flexural_rigidity / (a * a * a);
+}
+
+/// Contact stiffness at arc length a: the cantilever, in series with the
+/// ball's own stiffness when that is given (> 0).
+template <class T>
+T FingerContactStiffness(const FingerParams& f, double flexural_rigidity, const T& a) {
+  const T k_strip = CantileverStiffness(flexural_rigidity, a);
+  if (f.ball_stiffness <= 0.0) return k_strip;
+  return k_strip * f.ball_stiffness / (k_strip + f.ball_stiffness);
 }
 
 /// Bending stress at the clamp for a load F at arc length a: sigma = F a (h/2) / I_y [Pa].

@@ -33,6 +33,22 @@ ValidationReport Validate(const ModelParams& m) {
   report.Merge(Validate(m.floor), "floor");
   report.Merge(Validate(m.finger), "finger");
   report.Merge(Validate(m.hand), "hand");
+  const CsvTrajectory& csv = m.hand.trajectory.csv;
+  if (m.dof == 3 && m.hand.trajectory.type == TrajectoryType::kCsv && !csv.time.empty()) {
+    // The 3-DoF model lives in the y-z plane: a hand that moves along x or
+    // turns about anything but x would act through locked coordinates.
+    bool planar = true;
+    for (std::size_t k = 0; k < csv.position.size(); ++k) {
+      if (std::abs(csv.position[k].x() - csv.position[0].x()) > 1e-12) planar = false;
+      if (!csv.angles.empty() && (csv.angles[k][0] != 0.0 || csv.angles[k][2] != 0.0)) {
+        planar = false;
+      }
+    }
+    if (!planar) {
+      report.Add("hand.trajectory.file",
+                 "with dof 3 the hand must stay in the y-z plane (constant x, phi = gamma = 0)");
+    }
+  }
   return report;
 }
 

@@ -105,7 +105,8 @@ void PeriodMetricsRecorder::OnEvent(const EventRecord& event) {
   if (event.action == EventAction::kApex) {
     const double z = Unpack(model_, event.t, event.state.data()).position.z();
     current_.apex_height = std::max(current_.apex_height, z);
-  } else if (event.action == EventAction::kTouchdown || event.action == EventAction::kTipEntry) {
+  } else if (event.action == EventAction::kTouchdown || event.action == EventAction::kTipEntry ||
+             event.action == EventAction::kSideEntry) {
     (event.at_finger ? current_.hand_contacts : current_.floor_contacts) += 1;
   }
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "model/dynamics.h"
 #include "model/hybrid_ode.h"
@@ -27,6 +28,8 @@ std::string ToString(EventAction action) {
     case EventAction::kLiftoffByForce: return "liftoff_by_force";
     case EventAction::kTipExit: return "tip_exit";
     case EventAction::kTipEntry: return "tip_entry";
+    case EventAction::kSideExit: return "side_exit";
+    case EventAction::kSideEntry: return "side_entry";
     case EventAction::kMiss: return "miss";
     case EventAction::kApex: return "apex";
     case EventAction::kClampReached: return "clamp_reached";
@@ -102,8 +105,20 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
   const StateLayout& L = model.layout();
   const FingerParams& f = model.params().finger;
   EventOutcome out;
-  auto finger_geometry = [&]() {
+  auto geometry = [&]() {
     return EvaluateContacts(model, ContactMode{}, Unpack(model, t, x->data()));
+  };
+  const double r = model.params().ball.radius;
+  // Contact that starts with the ball already inside the strip's surface
+  // (tip, side, or a re-press after a lift-off by tension).
+  auto start_finger_contact_if_admissible = [&](EventAction action) {
+    const ContactState<double> c = geometry();
+    if (FingerContactAdmissible(f, r, c.arc_length, c.ball_in_hand.y(), c.deflection)) {
+      mode->finger = true;
+      ZeroEntries(L.finger_bristle, x);
+      return EventOutcome{true, action, true, false, ""};
+    }
+    return EventOutcome{};
   };
   switch (guard) {
     case Guard::kFloorPenetration:
@@ -122,13 +137,18 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
         out = {true, EventAction::kLiftoffByForce, false, false, ""};
         mode->floor = false;
         ZeroEntries(L.floor_bristle, x);
+      } else if (!mode->floor && direction > 0 && geometry().floor_penetration > 0.0) {
+        out = {true, EventAction::kTouchdown, false, false, ""};
+        mode->floor = true;
+        ZeroEntries(L.floor_bristle, x);
       }
       break;
     case Guard::kFingerDeflection:
       if (!mode->finger && direction > 0) {
-        const double a = finger_geometry().arc_length;
-        if (a > f.length) {
-          out = {true, EventAction::kMiss, true, false, ""};  // passes beside the tip
+        const ContactState<double> c = geometry();
+        const double a = c.arc_length;
+        if (a > f.length || std::abs(c.ball_in_hand.y()) > 0.5 * f.width) {
+          out = {true, EventAction::kMiss, true, false, ""};  // passes beside the strip
         } else if (a <= f.clamp_margin) {
           out = {true, EventAction::kClampReached, true, true,
                  "ball struck the hand at the finger clamp (a = " + FormatNumber(a) + " m)"};
@@ -148,6 +168,8 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
         out = {true, EventAction::kLiftoffByForce, true, false, ""};
         mode->finger = false;
         ZeroEntries(L.finger_bristle, x);
+      } else if (!mode->finger && direction > 0) {
+        out = start_finger_contact_if_admissible(EventAction::kTouchdown);
       }
       break;
     case Guard::kFingerTip:
@@ -155,12 +177,19 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
         out = {true, EventAction::kTipExit, true, false, ""};
         mode->finger = false;
         ZeroEntries(L.finger_bristle, x);
-      } else if (!mode->finger && direction > 0 && finger_geometry().deflection > 0.0) {
+      } else if (!mode->finger && direction > 0) {
         // The tip comes down onto a ball beside it: contact starts with a
         // finite deflection (a force jump, like a Kelvin-Voigt touch-down).
-        out = {true, EventAction::kTipEntry, true, false, ""};
-        mode->finger = true;
+        out = start_finger_contact_if_admissible(EventAction::kTipEntry);
+      }
+      break;
+    case Guard::kFingerSide:
+      if (mode->finger && direction < 0) {
+        out = {true, EventAction::kSideExit, true, false, ""};
+        mode->finger = false;
         ZeroEntries(L.finger_bristle, x);
+      } else if (!mode->finger && direction > 0) {
+        out = start_finger_contact_if_admissible(EventAction::kSideEntry);
       }
       break;
     case Guard::kFingerClamp:
@@ -221,7 +250,30 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   // normalised at events and in every reported state.
   HybridOde ode(model_, options.energy_quadratures, integrator_options.bdf);
   ode.set_mode(s.mode);
-  CvodesIntegrator integrator(ode, integrator_options, s.t, s.x.data());
+  {
+    // A ball that starts pressed into the finger at the clamp is outside the
+    // beam model from the outset.
+    const ContactState<double> c = EvaluateContacts(model_, ContactMode{},
+                                                    Unpack(model_, s.t, s.x.data()));
+    const FingerParams& f = model_.params().finger;
+    if (!s.mode.finger && c.deflection > 0.0 && c.deflection < model_.params().ball.radius &&
+        c.arc_length <= f.clamp_margin && c.arc_length > -model_.params().ball.radius &&
+        std::abs(c.ball_in_hand.y()) <= 0.5 * f.width) {
+      result.status = {SimulationOutcome::kBallLost, s.t,
+                       "ball starts pressed into the hand at the finger clamp (a = " +
+                           FormatNumber(c.arc_length) + " m)"};
+      return result;
+    }
+  }
+  std::unique_ptr<CvodesIntegrator> integrator_memory;
+  try {
+    integrator_memory =
+        std::make_unique<CvodesIntegrator>(ode, integrator_options, s.t, s.x.data());
+  } catch (const IntegratorError& e) {
+    result.status = {SimulationOutcome::kIntegratorFailure, s.t, e.what()};
+    return result;
+  }
+  CvodesIntegrator& integrator = *integrator_memory;
   const int nq = ode.NumQuadratures();
   std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
   bool stepped_since_reinit = false;  // CVodeGetQuad needs a step after (re)init
@@ -253,6 +305,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   double period_end = t0 + period;
   integrator.SetStopTime(period_end);
   int events_this_period = 0;
+  long steps_this_period = 0;
   int periods_without_hand_contact = 0;
   bool hand_contact_this_period = s.mode.finger;
   auto finish = [&](SimulationOutcome outcome, const std::string& message) {
@@ -268,6 +321,12 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         break;
       }
       const double t_begin = integrator.time();
+      if (++steps_this_period > solver_.max_steps_per_period) {
+        finish(SimulationOutcome::kIntegratorFailure,
+               "more than " + std::to_string(solver_.max_steps_per_period) +
+                   " integration steps in one period near t = " + FormatNumber(s.t) + " s");
+        break;
+      }
       const auto step = integrator.Step(period_end);
       stepped_since_reinit = true;
       s.t = integrator.time();
@@ -334,6 +393,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         }
         if (observer) observer->OnPeriodStart(period_index, s, cumulative_energy());
         events_this_period = 0;
+        steps_this_period = 0;
         hand_contact_this_period = s.mode.finger;
         period_end = t0 + (period_index + 1) * period;
         integrator.SetStopTime(period_end);

@@ -38,8 +38,8 @@ struct SimulationStatus {
 
 /// What happened at an event.
 enum class EventAction {
-  kTouchdown, kLiftoff, kLiftoffByForce, kTipExit, kTipEntry, kMiss, kApex, kClampReached,
-  kEscape
+  kTouchdown, kLiftoff, kLiftoffByForce, kTipExit, kTipEntry, kSideExit, kSideEntry, kMiss,
+  kApex, kClampReached, kEscape
 };
 std::string ToString(EventAction action);
 

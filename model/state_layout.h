@@ -3,7 +3,7 @@
 /// given reduced model. Locked coordinates have index -1.
 ///   dof 1: z, vz                       (no rotation, no friction: no slip)
 ///   dof 3: y, z, theta_x, vy, vz, wx  (+ floor bristle y, finger bristle z_H)
-///   dof 6: p(3), v(3), q(4, w first), w(3) (+ floor bristle xy, finger bristle y_H z_H)
+///   dof 6: p(3), q(4, w first), v(3), w(3) (+ floor bristle xy, finger bristle y_H z_H)
 /// plus, for the impedance hand, the hand position and velocity components
 /// that are free in the same model.
 #include <array>

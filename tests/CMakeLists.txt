@@ -18,6 +18,7 @@ dribble_add_test(dof_consistency_test SOURCES dof_consistency_test.cpp LIBS ${mo
 dribble_add_test(energy_balance_test SOURCES energy_balance_test.cpp LIBS ${model_libs})
 dribble_add_test(hand_trajectory_test SOURCES hand_trajectory_test.cpp LIBS ${model_libs})
 dribble_add_test(jacobian_test SOURCES jacobian_test.cpp LIBS ${model_libs})
+dribble_add_test(hybrid_events_test SOURCES hybrid_events_test.cpp LIBS ${model_libs})
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/study_test.cpp)
   dribble_add_test(study_test SOURCES study_test.cpp LIBS ${cli_libs})
 endif()
