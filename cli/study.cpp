@@ -130,6 +130,7 @@ void ReadFinger(JsonObjectReader r, FingerParams* f) {
   r.Read("damping", &f->damping);
   r.Read("clamp_margin", &f->clamp_margin);
   r.Read("slope_force", &f->slope_force);
+  r.Read("ball_stiffness", &f->ball_stiffness);
   r.Read("deflection_ratio_limit", &f->deflection_ratio_limit);
   ReadLuGre(r.Object("friction"), &f->friction);
   r.ReportUnknownKeys();
