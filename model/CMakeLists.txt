@@ -16,6 +16,10 @@ add_library(dribble_model
   guards.cpp
   cvodes_integrator.cpp
   hybrid_ode.cpp
+  saltation.cpp
+  return_map.cpp
+  floquet.cpp
+  periodic_orbit.cpp
   simulator.cpp
   period_metrics.cpp
   trajectory_recorder.cpp

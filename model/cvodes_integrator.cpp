@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cstring>
 
 namespace dribble {
@@ -14,6 +15,12 @@ struct CvodesIntegrator::Impl {
   OdeSystem* system = nullptr;
   SUNContext context = nullptr;
   N_Vector y = nullptr, atol = nullptr, q = nullptr, scratch = nullptr;
+  N_Vector* sens = nullptr;
+  int ns = 0;
+  std::vector<double> jacobian;  // cached for the sensitivity right-hand side
+  std::vector<double> jacobian_state;
+  double jacobian_time = 0.0;
+  bool jacobian_valid = false;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
   void* memory = nullptr;
@@ -34,6 +41,7 @@ struct CvodesIntegrator::Impl {
 
   ~Impl() {
     if (memory) CVodeFree(&memory);
+    if (sens) N_VDestroyVectorArray(sens, ns);
     if (solver) SUNLinSolFree(solver);
     if (matrix) SUNMatDestroy(matrix);
     for (N_Vector v : {y, atol, q, scratch}) {
@@ -58,6 +66,34 @@ struct CvodesIntegrator::Impl {
     auto* self = static_cast<Impl*>(data);
     // The dense matrix is column-major with leading dimension n.
     return self->system->Jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac));
+  }
+  static int SensitivityCallback(int ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS,
+                                 N_Vector* ySdot, void* data, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(data);
+    const int n = self->system->StateSize();
+    double* jac = self->jacobian.data();
+    const double* x = N_VGetArrayPointer(y);
+    // The staggered corrector calls this repeatedly at the same (t, y).
+    if (!self->jacobian_valid || t != self->jacobian_time ||
+        !std::equal(x, x + n, self->jacobian_state.begin())) {
+      const int flag = self->system->Jacobian(t, x, jac);
+      if (flag != 0) return flag;
+      self->jacobian_time = t;
+      self->jacobian_state.assign(x, x + n);
+      self->jacobian_valid = true;
+    }
+    for (int k = 0; k < ns; ++k) {
+      const double* s = N_VGetArrayPointer(yS[k]);
+      double* out = N_VGetArrayPointer(ySdot[k]);
+      for (int i = 0; i < n; ++i) out[i] = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const double sj = s[j];
+        if (sj == 0.0) continue;
+        const double* column = jac + j * n;
+        for (int i = 0; i < n; ++i) out[i] += column[i] * sj;
+      }
+    }
+    return 0;
   }
   static int RootCallback(realtype t, N_Vector y, realtype* g, void* data) {
     auto* self = static_cast<Impl*>(data);
@@ -129,7 +165,35 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
 
 CvodesIntegrator::~CvodesIntegrator() = default;
 
-void CvodesIntegrator::Reinit(double t, const double* x) {
+void CvodesIntegrator::EnableSensitivities(int ns, const double* s0) {
+  Impl& m = *impl_;
+  const int n = m.system->StateSize();
+  m.ns = ns;
+  m.sens = N_VCloneVectorArray(ns, m.y);
+  for (int k = 0; k < ns; ++k) {
+    std::memcpy(N_VGetArrayPointer(m.sens[k]), s0 + k * n, sizeof(double) * n);
+  }
+  m.jacobian.assign(static_cast<std::size_t>(n) * n, 0.0);
+  m.jacobian_state.assign(n, 0.0);
+  m.Check(CVodeSensInit(m.memory, ns, CV_STAGGERED, &Impl::SensitivityCallback, m.sens),
+          "CVodeSensInit");
+  m.Check(CVodeSensEEtolerances(m.memory), "CVodeSensEEtolerances");
+  m.Check(CVodeSetSensErrCon(m.memory, SUNTRUE), "CVodeSetSensErrCon");
+}
+
+int CvodesIntegrator::num_sensitivities() const { return impl_->ns; }
+
+void CvodesIntegrator::Sensitivities(double* s) const {
+  Impl& m = *impl_;
+  realtype t_reached = 0.0;
+  m.Check(CVodeGetSens(m.memory, &t_reached, m.sens), "CVodeGetSens");
+  const int n = m.system->StateSize();
+  for (int k = 0; k < m.ns; ++k) {
+    std::memcpy(s + k * n, N_VGetArrayPointer(m.sens[k]), sizeof(double) * n);
+  }
+}
+
+void CvodesIntegrator::Reinit(double t, const double* x, const double* sensitivities) {
   Impl& m = *impl_;
   const IntegratorStats current = m.Current();
   m.before_reinit.steps += current.steps;
@@ -145,6 +209,15 @@ void CvodesIntegrator::Reinit(double t, const double* x) {
   if (m.q) {
     N_VConst(0.0, m.q);
     m.Check(CVodeQuadReInit(m.memory, m.q), "CVodeQuadReInit");
+  }
+  if (m.ns > 0) {
+    if (sensitivities == nullptr) throw std::invalid_argument("Reinit needs the sensitivities");
+    const int n = m.system->StateSize();
+    for (int k = 0; k < m.ns; ++k) {
+      std::memcpy(N_VGetArrayPointer(m.sens[k]), sensitivities + k * n, sizeof(double) * n);
+    }
+    m.Check(CVodeSensReInit(m.memory, CV_STAGGERED, m.sens), "CVodeSensReInit");
+    m.jacobian_valid = false;  // the mode (and so the Jacobian) may have changed
   }
   t_ = t;
 }

@@ -62,7 +62,17 @@ class CvodesIntegrator {
   CvodesIntegrator& operator=(const CvodesIntegrator&) = delete;
 
   /// Restarts from (t, x) with quadratures reset to zero (after an event).
-  void Reinit(double t, const double* x);
+  /// With sensitivities enabled, `sensitivities` (n x ns, column-major) must
+  /// give their values at the restart.
+  void Reinit(double t, const double* x, const double* sensitivities = nullptr);
+
+  /// Forward sensitivities of the state to its initial value along `ns`
+  /// directions, initial values `s0` (n x ns column-major). Their right-hand
+  /// side is J s with the system's exact Jacobian; they are in the error test.
+  void EnableSensitivities(int ns, const double* s0);
+  int num_sensitivities() const;
+  /// Sensitivities at the current time (after a step or root return).
+  void Sensitivities(double* s) const;
   void SetRootDirections(const int* directions);
   void SetStopTime(double t_stop);
 

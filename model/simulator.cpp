@@ -7,6 +7,7 @@
 
 #include "model/dynamics.h"
 #include "model/hybrid_ode.h"
+#include "model/saltation.h"
 
 namespace dribble {
 
@@ -248,7 +249,13 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   const IntegratorOptions integrator_options = MakeIntegratorOptions(model_, solver_);
   // CVODES projects onto |q| = 1 with BDF only; with Adams the quaternion is
   // normalised at events and in every reported state.
-  HybridOde ode(model_, options.energy_quadratures, integrator_options.bdf);
+  const int ns = static_cast<int>(options.initial_sensitivities.cols());
+  if (ns > 0 && options.initial_sensitivities.rows() != model_.layout().size) {
+    throw std::invalid_argument("initial_sensitivities must have one row per state entry");
+  }
+  // Projection is not combined with sensitivities (the quaternion is not a
+  // return-map coordinate; it is normalised at events instead).
+  HybridOde ode(model_, options.energy_quadratures, integrator_options.bdf && ns == 0);
   ode.set_mode(s.mode);
   {
     // A ball that starts pressed into the finger at the clamp is outside the
@@ -274,6 +281,8 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     return result;
   }
   CvodesIntegrator& integrator = *integrator_memory;
+  Eigen::MatrixXd sens = options.initial_sensitivities;
+  if (ns > 0) integrator.EnableSensitivities(ns, sens.data());
   const int nq = ode.NumQuadratures();
   std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
   bool stepped_since_reinit = false;  // CVodeGetQuad needs a step after (re)init
@@ -292,7 +301,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     energy_before_reinit = energy;
     NormaliseQuaternion(model_, s.x.data());
     ode.set_mode(s.mode);
-    integrator.Reinit(s.t, s.x.data());
+    integrator.Reinit(s.t, s.x.data(), ns > 0 ? sens.data() : nullptr);
     stepped_since_reinit = false;
     const auto directions = GuardDirections(model_, s.mode);
     integrator.SetRootDirections(directions.data());
@@ -342,13 +351,20 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
       if (step == CvodesIntegrator::StepResult::kRoot) {
         const std::vector<int> found = integrator.RootsFound();
         bool changed = false;
+        if (ns > 0) integrator.Sensitivities(sens.data());
         for (int g = 0; g < kNumGuards && !terminated; ++g) {
           if (found[g] == 0) continue;
           const ContactMode before = s.mode;
+          const std::vector<double> x_minus = s.x;
           const EventOutcome out =
               ApplyGuard(model_, static_cast<Guard>(g), found[g], s.t, &s.mode, &s.x);
           if (!out.applies) continue;
           const bool mode_changed = s.mode != before;
+          if (ns > 0 && mode_changed) {
+            sens = SaltationMatrix(model_, static_cast<Guard>(g), s.t, x_minus, before, s.x,
+                                   s.mode) *
+                   sens;
+          }
           changed = changed || mode_changed;
           if (mode_changed) {
             ++events_this_period;
@@ -404,6 +420,10 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   }
   cumulative_energy();
   result.energy = energy;
+  if (ns > 0) {
+    if (stepped_since_reinit) integrator.Sensitivities(sens.data());
+    result.sensitivities = sens;
+  }
   result.stats = integrator.stats();
   if (observer) observer->OnFinish(s, result.status, nq ? energy.data() : nullptr);
   return result;

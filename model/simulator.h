@@ -2,6 +2,8 @@
 /// Hybrid simulation: CVODES between events, root finding for the guards,
 /// mode switches and resets at events, per-period bookkeeping, typed outcome.
 #include <memory>
+
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -61,6 +63,9 @@ struct SimulationOptions {
   /// (it rests on the floor or bounces below the hand). >= 1
   int max_periods_without_hand_contact = 3;
   bool energy_quadratures = true;      ///< integrate the energy balance terms
+  /// Forward sensitivities: initial values dx(t0)/dy (n x ns); empty = none.
+  /// Propagated through every event by its saltation matrix.
+  Eigen::MatrixXd initial_sensitivities;
 };
 
 /// Field names as in the study's "simulate" section ("cycles" = periods).
@@ -91,6 +96,7 @@ struct SimulationResult {
   int periods_completed = 0;
   IntegratorStats stats;
   std::vector<double> energy;  ///< cumulative energy quadratures (kNumEnergyQuadratures)
+  Eigen::MatrixXd sensitivities;  ///< dx(t_end)/dy when requested (n x ns)
 };
 
 /// Owns one CVODES instance (its workspace); not shareable between threads.

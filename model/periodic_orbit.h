@@ -1,0 +1,54 @@
+#pragma once
+/// Periodic orbits of the return map by Newton shooting on P(y) - y = 0,
+/// with a backtracking line search and a least-squares step that ignores
+/// neutral directions (M - I is singular along them).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/floquet.h"
+#include "model/return_map.h"
+
+namespace dribble {
+
+enum class OrbitStatus {
+  kConverged,     ///< period-1 orbit found
+  kNoOrbit,       ///< Newton stalled and no period-k cycle was found either
+  kPeriodKFound,  ///< the motion settles on a period-k cycle (k in `period`)
+  kBallLost,      ///< a simulation lost the ball (or failed)
+  kNotConverged,  ///< iteration limit reached; `residual` says how close
+};
+std::string ToString(OrbitStatus status);
+
+struct OrbitOptions {
+  int max_iterations = 20;
+  double tolerance = 1e-10;        ///< on ||P(y) - y|| [SI units of y]
+  int transient_periods = 0;       ///< forward-simulate this many periods first
+  double neutral_tolerance = 1e-6;
+  int max_period_to_check = 4;     ///< for kPeriodKFound
+  int period_check_transient = 60; ///< periods simulated before testing P^k(y) = y
+  /// Map coordinates held at the guess by Newton (their equations dropped):
+  /// the ball's lateral position, so that an open-loop orbit is found at the
+  /// study's contact position rather than anywhere on the neutral family
+  /// of orbits along the finger. Names absent from the map are ignored.
+  std::vector<std::string> pinned = {"ball_x", "ball_y"};
+};
+
+struct PeriodicOrbit {
+  OrbitStatus status = OrbitStatus::kNotConverged;
+  std::string message;
+  int period = 1;
+  Eigen::VectorXd fixed_point;
+  Eigen::MatrixXd monodromy;
+  int newton_iterations = 0;
+  double residual = 0.0;
+  FloquetAnalysis floquet;
+  PeriodMetrics metrics;  ///< of one period on the orbit
+  bool ok() const { return status == OrbitStatus::kConverged; }
+};
+
+PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
+                                const OrbitOptions& options);
+
+}  // namespace dribble

@@ -1,0 +1,87 @@
+#pragma once
+/// The stroboscopic return map P: y(t0) -> y(t0 + T) of the hand-driven
+/// (T-periodic) system, its Jacobian (the monodromy matrix) by forward
+/// sensitivities through every event, or by central finite differences.
+///
+/// The map's state y is the reduced state: the integrator state without
+///  - the attitude (6-DoF quaternion, 3-DoF angle): a homogeneous sphere's
+///    forces do not depend on it, so it cannot affect the cycle, and the
+///    4-component quaternion would add a meaningless norm direction;
+///  - the bristle states of contacts that are open at the section: they are
+///    reset to zero at every touch-down and lift-off, so they are 0 there and
+///    would only add zero multipliers.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/dribble_model.h"
+#include "model/period_metrics.h"
+#include "model/simulator.h"
+
+namespace dribble {
+
+enum class MonodromyMethod { kSensitivity, kFiniteDifference };
+std::string ToString(MonodromyMethod method);
+/// Throws std::invalid_argument for a name other than "sensitivity" or "fd".
+MonodromyMethod MonodromyMethodFromString(const std::string& name);
+
+struct ReturnMapOptions {
+  double section_time = 0.0;  ///< t0 [s]: the section is t = t0 + k T
+  MonodromyMethod method = MonodromyMethod::kSensitivity;
+  /// Central-difference step as a fraction of max(|y_i|, 1) (0: derived from
+  /// rtol as rtol^(1/3), balancing truncation h^2 and integration error rtol/h).
+  double fd_relative_step = 0.0;
+};
+
+/// Result of one application of the map.
+struct MapEvaluation {
+  SimulationStatus status;
+  Eigen::VectorXd image;       ///< P(y)
+  Eigen::MatrixXd monodromy;   ///< dP/dy (when requested)
+  PeriodMetrics metrics;       ///< of the period simulated
+  ContactMode mode_at_section;
+  bool ok() const { return status.ok(); }
+};
+
+/// Owns a simulator (its CVODES workspace): one ReturnMap per thread.
+class ReturnMap {
+ public:
+  /// `reference` supplies the coordinates that are not map coordinates and,
+  /// through its mode at t0, which bristle states are removed.
+  ReturnMap(const DribbleModel& model, const SolverParams& solver, const ReturnMapOptions& options,
+            const std::vector<double>& reference);
+
+  const DribbleModel& model() const { return model_; }
+  const ReturnMapOptions& options() const { return options_; }
+  int dimension() const { return static_cast<int>(coordinates_.size()); }
+  /// Indices of the map coordinates in the integrator state.
+  const std::vector<int>& coordinates() const { return coordinates_; }
+  std::vector<std::string> coordinate_names() const;
+
+  Eigen::VectorXd Reduce(const std::vector<double>& x) const;
+  std::vector<double> Expand(const Eigen::VectorXd& y) const;
+
+  /// P(y), optionally with the monodromy and the period's metrics (these cost
+  /// extra work at every step); never throws for a failed run (the status
+  /// says why).
+  MapEvaluation Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
+                         bool with_metrics = false);
+  /// y after `periods` applications, each state recorded (front = y).
+  std::vector<Eigen::VectorXd> Iterate(const Eigen::VectorXd& y, int periods,
+                                       SimulationStatus* status);
+
+ private:
+  MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
+                         bool metrics, std::vector<Eigen::VectorXd>* trajectory);
+
+  const DribbleModel& model_;
+  SolverParams solver_;
+  ReturnMapOptions options_;
+  std::vector<double> reference_;
+  ContactMode reference_mode_;
+  std::vector<int> coordinates_;
+  HybridSimulator simulator_;
+};
+
+}  // namespace dribble

@@ -1,0 +1,32 @@
+#pragma once
+/// Saltation matrices: how a perturbation of the state jumps across an
+/// event (Kong et al., Proc. IEEE 112(6), 2024; DESIGN.md Return map):
+///   S = DR + (f+ - DR f- - dR/dt) grad_x g^T / (dg/dt + grad_x g . f-)
+/// with the guard g of the mode before the event, its time derivative (the
+/// finger moves with the hand, so finger guards depend on t), the reset R
+/// and the vector fields f- before and f+ after. dR/dt = 0 for our resets.
+#include <Eigen/Core>
+#include <vector>
+
+#include "model/contact_mode.h"
+#include "model/dribble_model.h"
+#include "model/guards.h"
+
+namespace dribble {
+
+/// Jacobian of the reset applied when the mode goes from `before` to
+/// `after`: the bristle state of each contact that opened or closed is zeroed.
+Eigen::MatrixXd ResetJacobian(const DribbleModel& model, const ContactMode& before,
+                              const ContactMode& after);
+
+/// Gradient of guard `guard` (in mode `mode`) with respect to x, and dg/dt.
+void GuardGradient(const DribbleModel& model, const ContactMode& mode, Guard guard, double t,
+                   const double* x, Eigen::VectorXd* grad_x, double* dg_dt);
+
+/// Saltation matrix of the transition through `guard` at time t from state
+/// x_minus in mode `before` to x_plus in mode `after`.
+Eigen::MatrixXd SaltationMatrix(const DribbleModel& model, Guard guard, double t,
+                                const std::vector<double>& x_minus, const ContactMode& before,
+                                const std::vector<double>& x_plus, const ContactMode& after);
+
+}  // namespace dribble
