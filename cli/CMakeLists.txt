@@ -6,6 +6,7 @@ add_library(dribble_cli_lib
   output_writers.cpp
   simulate_command.cpp
   validate_command.cpp
+  poincare_command.cpp
 )
 target_link_libraries(dribble_cli_lib PUBLIC dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
 dribble_warnings(dribble_cli_lib)

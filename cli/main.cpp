@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/poincare_command.h"
 #include "cli/simulate_command.h"
 #include "cli/validate_command.h"
 #include "model/validation.h"
@@ -26,6 +27,17 @@ int main(int argc, char** argv) {
   val->add_option("study", validate_path, "study JSON file")->required();
   val->add_flag("--json", validate_json, "print the problems as JSON");
 
+  PoincareCommandOptions poincare;
+  CLI::App* poi = app.add_subcommand(
+      "poincare", "periodic orbit, Floquet multipliers and error evolution of a study");
+  poi->add_option("study", poincare.study_path, "study JSON file")->required();
+  poi->add_flag("--json", poincare.json, "print the result as JSON on stdout");
+  poi->add_option("--perturb", poincare.perturb,
+                  "error-evolution perturbation NAME=VALUE of a map coordinate (repeatable)");
+  poi->add_option("--jacobian", poincare.jacobian, "monodromy by 'sensitivity' or 'fd'")
+      ->check(CLI::IsMember({"sensitivity", "fd"}));
+  poi->add_option("--cycles", poincare.cycles, "periods of the error evolution");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,6 +47,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return RunSimulate(simulate, std::cout, std::cerr);
     if (*val) return RunValidate(validate_path, validate_json, std::cout, std::cerr);
+    if (*poi) return RunPoincare(poincare, std::cout, std::cerr);
   } catch (const InvalidParameters& e) {
     std::cerr << e.what();
     return kExitBadInput;

@@ -253,6 +253,50 @@ void ReadSimulate(JsonObjectReader r, Study* study) {
   r.report()->Merge(Validate(o), r.path());
 }
 
+void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
+  r.Read("section_time", &p->map.section_time);
+  r.ReadEnum<MonodromyMethod>("jacobian",
+                              {{"sensitivity", MonodromyMethod::kSensitivity},
+                               {"fd", MonodromyMethod::kFiniteDifference}},
+                              &p->map.method);
+  if (r.Read("fd_relative_step", &p->map.fd_relative_step)) {
+    r.report()->RequireNonNegative(r.PathOf("fd_relative_step"), p->map.fd_relative_step);
+  }
+  if (r.Read("max_iterations", &p->orbit.max_iterations) && p->orbit.max_iterations < 1) {
+    r.Problem("max_iterations", "must be >= 1, got " + std::to_string(p->orbit.max_iterations));
+  }
+  if (r.Read("tolerance", &p->orbit.tolerance)) {
+    r.report()->RequirePositive(r.PathOf("tolerance"), p->orbit.tolerance);
+  }
+  if (r.Read("transient_periods", &p->orbit.transient_periods) && p->orbit.transient_periods < 0) {
+    r.Problem("transient_periods",
+              "must be >= 0, got " + std::to_string(p->orbit.transient_periods));
+  }
+  if (r.Read("neutral_tolerance", &p->orbit.neutral_tolerance)) {
+    r.report()->RequirePositive(r.PathOf("neutral_tolerance"), p->orbit.neutral_tolerance);
+  }
+  if (r.Read("error_evolution_periods", &p->error_evolution_periods) &&
+      p->error_evolution_periods < 1) {
+    r.Problem("error_evolution_periods",
+              "must be >= 1, got " + std::to_string(p->error_evolution_periods));
+  }
+  if (const json* perturbation = r.Get("perturbation")) {
+    if (!perturbation->is_object()) {
+      r.Problem("perturbation", "must be an object {coordinate: value}, got " +
+                                    DescribeJson(*perturbation));
+    } else {
+      for (const auto& [name, value] : perturbation->items()) {
+        if (!value.is_number()) {
+          r.Problem("perturbation." + name, "must be a number, got " + DescribeJson(value));
+        } else {
+          p->perturbation.emplace_back(name, value.get<double>());
+        }
+      }
+    }
+  }
+  r.ReportUnknownKeys();
+}
+
 // "notes": a string, or an array of strings (lines) for long traces.
 void ReadNotes(JsonObjectReader& r, std::string* notes) {
   const json* value = r.Get("notes");
@@ -316,6 +360,8 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   ReadSimulate(r.Object("simulate"), &study);
   report.Merge(Validate(study.initial_state, study.model), "initial_state");
   study.poincare = r.RawObject("poincare");
+  // Parsed from the raw copy, so a non-object is reported once (above).
+  ReadPoincare(JsonObjectReader(&study.poincare, "poincare", &report), &study.poincare_settings);
   study.sweep = r.RawObject("sweep");
   study.optimize = r.RawObject("optimize");
   study.export_section = r.RawObject("export");

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "model/model_params.h"
+#include "model/periodic_orbit.h"
+#include "model/return_map.h"
 #include "model/simulator.h"
 #include "model/validation.h"
 
@@ -24,6 +26,17 @@ inline constexpr int kStudySchemaVersion = 1;
 /// "impact_speed" is not given: a drop from 1.80 m, the FIBA test
 /// (physics.md §1), sqrt(2 * 9.81 * 1.8).
 inline constexpr double kDefaultRestitutionImpactSpeed = 5.94;
+
+/// The study's "poincare" section: return map, Newton shooting, error
+/// evolution (docs/study_format.md).
+struct PoincareSettings {
+  ReturnMapOptions map;
+  OrbitOptions orbit;
+  int error_evolution_periods = 20;  ///< periods of the error-evolution run, >= 1
+  /// Initial perturbation of the error evolution, by map coordinate name
+  /// (e.g. {"ball_z": 1e-3}); empty: 1e-3 m on the ball's height.
+  std::vector<std::pair<std::string, double>> perturbation;
+};
 
 /// A parsed, validated study. The raw sections are the JSON objects as
 /// written ({} when absent), for the subcommands that read them.
@@ -41,6 +54,7 @@ struct Study {
   /// sample per period / 200.
   double simulate_output_interval = 0.0;
   nlohmann::json poincare = nlohmann::json::object();
+  PoincareSettings poincare_settings;  ///< "poincare", parsed
   nlohmann::json sweep = nlohmann::json::object();
   nlohmann::json optimize = nlohmann::json::object();
   nlohmann::json export_section = nlohmann::json::object();  ///< the "export" key

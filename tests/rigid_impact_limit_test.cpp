@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -74,10 +73,12 @@ double HcRestitution(double chi) {
   return BisectRoot([&](double e) { return HcResidual(chi, e); }, 0.0, hi);
 }
 
-// Inverse: for fixed e < 1, G(., e) < 0 on (0, chi*) and > 0 on (chi*, 1/e).
+// Inverse: for fixed e < 1, G(0, e) = 0 with dG/dchi = 0 and
+// d2G/dchi2 = e^2 - 1 < 0 there, so G(., e) < 0 on (0, chi*) and rises to
+// +infinity at chi = 1/e.
 double HcChi(double e) {
   if (e >= 1.0) return 0.0;
-  return BisectRoot([&](double chi) { return -HcResidual(chi, e); }, 1e-12, 1.0 / e);
+  return BisectRoot([&](double chi) { return HcResidual(chi, e); }, 1e-12, 1.0 / e);
 }
 
 // de/dchi by implicit differentiation of G.
@@ -272,10 +273,13 @@ RigidSystem MakeRigid(bool hunt_crossley) {
 // Reference: the rigid impact map's Jacobian is right (central differences of
 // the map itself) and the restitution helpers are consistent.
 TEST(RigidImpactMap, RestitutionRelationsMatchTheirDefinitions) {
-  // physics.md §2 table: exact chi for e = 0.9, 0.8, 0.6.
-  EXPECT_NEAR(HcChi(0.9), 0.167, 5e-4);
-  EXPECT_NEAR(HcChi(0.8), 0.373, 5e-4);
-  EXPECT_NEAR(HcChi(0.6), 0.975, 5e-4);
+  // physics.md §2 table (exact column): 0.167, 0.373, 0.975 for e = 0.9,
+  // 0.8, 0.6. The first is the root 0.166482 rounded up (G(0.167, 0.9) =
+  // 8e-6 > 0, G(0.1665, 0.9) = 3e-7 > 0, G(0.1664, 0.9) < 0).
+  EXPECT_NEAR(HcChi(0.9), 0.16648, 1e-5);
+  EXPECT_NEAR(HcChi(0.8), 0.37315, 1e-5);
+  EXPECT_NEAR(HcChi(0.6), 0.97487, 1e-5);
+  for (double e : {0.9, 0.8, 0.6}) EXPECT_NEAR(HcResidual(HcChi(e), e), 0.0, 1e-15);
   for (double chi : {0.05, 0.2, 0.373, 0.8, 1.5}) {
     EXPECT_NEAR(HcChi(HcRestitution(chi)), chi, 1e-12 * std::max(1.0, chi));
     const double h = 1e-5;
@@ -323,6 +327,9 @@ TEST(RigidImpactMap, JacobianEqualsFiniteDifferencesAtTheFixedPoint) {
       // phi'(u) e(u) at the floor impact speed u.
       const double u = -m.impacts[0].v_before;
       EXPECT_NEAR(det, p.PhiSlope(u) * p.Phi(u) / u, 1e-12);
+      // d(e v)/dv differs markedly from e: a Jacobian built with e would
+      // fail the finite-difference check above.
+      EXPECT_GT(p.Phi(u) / u - p.PhiSlope(u), 0.05);
     }
     const Pair lam = Eigenvalues(m.jacobian);
     EXPECT_LT(std::abs(lam[0]), 1.0);
@@ -358,6 +365,7 @@ struct CompliantResult {
   std::string message;
   Pair multipliers;
   Eigen::VectorXd fixed_point;
+  PeriodMetrics metrics;
 };
 
 CompliantResult SolveCompliant(bool hunt_crossley, double stiffness, const Vec2& guess,
@@ -378,6 +386,7 @@ CompliantResult SolveCompliant(bool hunt_crossley, double stiffness, const Vec2&
   if (!out.ok) return out;
   out.multipliers = {orbit.floquet.multipliers[0], orbit.floquet.multipliers[1]};
   out.fixed_point = orbit.fixed_point;
+  out.metrics = orbit.metrics;
   return out;
 }
 
@@ -390,22 +399,100 @@ void CheckConvergence(bool hunt_crossley) {
   std::printf("%s rigid: y* = (%.6f, %.6f), multipliers %.6f%+.6fi, %.6f%+.6fi\n", law,
               y_star[0], y_star[1], lam_rigid[0].real(), lam_rigid[0].imag(),
               lam_rigid[1].real(), lam_rigid[1].imag());
-  const std::vector<double> stiffnesses = {1e4, 1e5, 1e6, 1e7};
-  std::vector<double> errors;
+  // Half decades from 1e4 to 1e7 N/m.
+  std::vector<double> stiffnesses;
+  for (int i = 0; i <= 6; ++i) stiffnesses.push_back(1e4 * std::pow(10.0, 0.5 * i));
+  std::vector<double> errors, fixed_point_errors;
+  std::vector<Pair> multipliers;
   for (double k : stiffnesses) {
-    const auto start = std::chrono::steady_clock::now();
     const CompliantResult c = SolveCompliant(hunt_crossley, k, y_star, 1e-10);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_TRUE(c.ok) << law << " K = " << k << ": " << c.message;
-    const double error = PairDistance(c.multipliers, lam_rigid);
-    errors.push_back(error);
-    std::printf("%s K = %.0e: y* = (%.6f, %.6f) multipliers %.6f%+.6fi, %.6f%+.6fi error %.3e"
-                " (%.2f s)\n",
+    // The same kind of orbit as the rigid map's: one floor contact, then
+    // one hand contact per period.
+    EXPECT_EQ(c.metrics.floor_contacts, 1) << law << " K = " << k;
+    EXPECT_EQ(c.metrics.hand_contacts, 1) << law << " K = " << k;
+    // The elastic finger contact lasts about half a period of the ball on
+    // the spring, pi sqrt(m/K): the time scale of the error.
+    const double half_wave = M_PI * std::sqrt(kMass / k);
+    std::printf("%s K = %.3e: contact time hand %.4f, floor %.4f x pi sqrt(m/K) = %.3e s\n", law,
+                k, c.metrics.contact_time_hand / half_wave, c.metrics.contact_time_floor / half_wave,
+                half_wave);
+    if (k >= 1e6) {
+      EXPECT_NEAR(c.metrics.contact_time_hand / half_wave, 1.0, 0.05) << law;
+    }
+    multipliers.push_back(c.multipliers);
+    errors.push_back(PairDistance(c.multipliers, lam_rigid));
+    fixed_point_errors.push_back(std::hypot(c.fixed_point[0] - y_star[0],
+                                            c.fixed_point[1] - y_star[1]) /
+                                 std::hypot(y_star[0], y_star[1]));
+    std::printf("%s K = %.3e: y* = (%.6f, %.6f) multipliers %.6f%+.6fi, %.6f%+.6fi, "
+                "multiplier error %.3e, fixed-point error %.3e\n",
                 law, k, c.fixed_point[0], c.fixed_point[1], c.multipliers[0].real(),
                 c.multipliers[0].imag(), c.multipliers[1].real(), c.multipliers[1].imag(),
-                error, seconds);
+                errors.back(), fixed_point_errors.back());
   }
+  const int n = static_cast<int>(stiffnesses.size());
+
+  // The integration error is not what is measured: at the stiffest contact,
+  // rtol 1e-12 moves the multipliers by far less than their distance to the
+  // rigid map's.
+  const CompliantResult fine = SolveCompliant(hunt_crossley, stiffnesses.back(), y_star, 1e-12);
+  ASSERT_TRUE(fine.ok) << fine.message;
+  const double solver_effect = PairDistance(fine.multipliers, multipliers.back());
+  std::printf("%s K = %.0e: rtol 1e-10 -> 1e-12 moves the multipliers by %.2e\n", law,
+              stiffnesses.back(), solver_effect);
+  EXPECT_LT(solver_effect, 1e-2 * errors.back());
+
+  // The error falls monotonically and is below 1e-2 at 1e7 N/m.
+  for (int i = 1; i < n; ++i) {
+    EXPECT_LT(errors[i], errors[i - 1]) << law << " K = " << stiffnesses[i];
+    EXPECT_LT(fixed_point_errors[i], fixed_point_errors[i - 1]) << law << " K = " << stiffnesses[i];
+  }
+  EXPECT_LT(errors.back(), 1e-2) << law;
+  EXPECT_LT(fixed_point_errors.back(), 1e-2) << law;
+
+  // Rate: least-squares slope of log(error) over log(K) on the last decade
+  // (three points). The contacts last t_c = pi sqrt(m/K) (linear spring;
+  // the floor damping and the finger only shift the constant), and the
+  // impact map is exact to first order in t_c (the hand moves by s' t_c and
+  // gravity acts for t_c during a contact), so error = a K^-1/2 + b K^-1 + ...
+  // and the local slope is -1/2 + O(sqrt(K_0/K)): its departure from -1/2
+  // shrinks by sqrt(10) per decade. A band of +-0.1 around -1/2 on the last
+  // decade tolerates a second-order term as large as the first at 1e5 N/m,
+  // and excludes both a first-order (K^-1) and a square-root-of-error
+  // (K^-1/4, e.g. a double multiplier) convergence.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int i = n - 3; i < n; ++i) {
+    const double x = std::log(stiffnesses[i]), y = std::log(errors[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double slope = (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
+  const double first_decade_slope = std::log(errors[2] / errors[0]) / std::log(10.0);
+  std::printf("%s: error ~ K^%.3f on 1e6..1e7 (K^%.3f on 1e4..1e5)\n", law, slope,
+              first_decade_slope);
+  ::testing::Test::RecordProperty(std::string(hunt_crossley ? "hc" : "kv") + "_rate",
+                                  std::to_string(slope));
+  EXPECT_GT(slope, -0.6) << law << ": observed rate K^" << slope;
+  EXPECT_LT(slope, -0.4) << law << ": observed rate K^" << slope;
+
+  // The limit is the rigid impact map itself, not merely something near it:
+  // eliminating the K^-1/2 term (Richardson, K and 10 K) leaves a remainder
+  // of the second order, well below the error at 1e7.
+  const double q = std::sqrt(10.0);
+  const Pair& a = multipliers[n - 3];  // 1e6
+  const Pair& b = multipliers[n - 1];  // 1e7
+  Pair extrapolated;
+  // Match b's ordering to a's before combining.
+  const bool swap = std::abs(a[0] - b[1]) < std::abs(a[0] - b[0]);
+  for (int i = 0; i < 2; ++i) {
+    extrapolated[i] = (q * b[swap ? 1 - i : i] - a[i]) / (q - 1.0);
+  }
+  const double extrapolated_error = PairDistance(extrapolated, lam_rigid);
+  std::printf("%s: Richardson (1e6, 1e7) error %.2e\n", law, extrapolated_error);
+  EXPECT_LT(extrapolated_error, 0.1 * errors.back()) << law;
 }
 
 TEST(RigidImpactLimit, KelvinVoigtFloorMultipliersConverge) { CheckConvergence(false); }

@@ -1,0 +1,177 @@
+#include "cli/poincare_command.h"
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/output_writers.h"
+#include "cli/study.h"
+#include "model/floquet.h"
+#include "model/periodic_orbit.h"
+
+namespace dribble {
+
+namespace {
+
+nlohmann::json ComplexList(const std::vector<std::complex<double>>& values) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& v : values) list.push_back({v.real(), v.imag()});
+  return list;
+}
+
+// Perturbation vector from "name=value" pairs; problems name the option.
+bool BuildPerturbation(const std::vector<std::pair<std::string, double>>& pairs,
+                       const std::vector<std::string>& names, Eigen::VectorXd* delta,
+                       std::string* problem) {
+  *delta = Eigen::VectorXd::Zero(names.size());
+  for (const auto& [name, value] : pairs) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      *problem = "unknown map coordinate '" + name + "' (expected one of: " + list + ")";
+      return false;
+    }
+    (*delta)[it - names.begin()] = value;
+  }
+  return true;
+}
+
+}  // namespace
+
+int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::ostream& err) {
+  const StudyParseResult parsed = LoadStudy(options.study_path);
+  if (!parsed.ok()) {
+    err << options.study_path << ": " << parsed.report.problems().size() << " problem(s)\n"
+        << parsed.report.ToString();
+    return kExitBadInput;
+  }
+  const Study& study = parsed.study;
+  PoincareSettings settings = study.poincare_settings;
+  if (!options.jacobian.empty()) {
+    try {
+      settings.map.method = MonodromyMethodFromString(options.jacobian);
+    } catch (const std::invalid_argument& e) {
+      err << "--jacobian: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (options.cycles < 0) {
+    err << "--cycles: must be >= 1, got " << options.cycles << "\n";
+    return kExitBadInput;
+  }
+  if (options.cycles > 0) settings.error_evolution_periods = options.cycles;
+  std::vector<std::pair<std::string, double>> perturbation = settings.perturbation;
+  if (!options.perturb.empty()) {
+    perturbation.clear();
+    for (const std::string& text : options.perturb) {
+      const auto eq = text.find('=');
+      char* end = nullptr;
+      const double value = eq == std::string::npos ? 0.0 : std::strtod(text.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || end == text.c_str() + eq + 1 || *end != '\0') {
+        err << "--perturb: expected NAME=VALUE, got '" << text << "'\n";
+        return kExitBadInput;
+      }
+      perturbation.emplace_back(text.substr(0, eq), value);
+    }
+  }
+  if (perturbation.empty()) perturbation.emplace_back("ball_z", 1e-3);
+
+  const DribbleModel model(study.model, study.initial_state.position);
+  // The initial state is given at initial_state.time; the section must be the
+  // same instant (mod T) for it to be a point of the map.
+  settings.map.section_time = study.initial_state.time;
+  const std::vector<double> x0 = model.MakeState(study.initial_state);
+  ReturnMap map(model, study.solver, settings.map, x0);
+  Eigen::VectorXd delta;
+  std::string problem;
+  if (!BuildPerturbation(perturbation, map.coordinate_names(), &delta, &problem)) {
+    err << "poincare.perturbation / --perturb: " << problem << "\n";
+    return kExitBadInput;
+  }
+
+  const PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), settings.orbit);
+  nlohmann::json result = {
+      {"study", study.name},
+      {"status", ToString(orbit.status)},
+      {"message", orbit.message},
+      {"coordinates", map.coordinate_names()},
+      {"section_time", settings.map.section_time},
+      {"jacobian", ToString(settings.map.method)},
+      {"newton_iterations", orbit.newton_iterations},
+      {"residual", orbit.residual},
+  };
+  nlohmann::json fixed = nlohmann::json::object();
+  const auto names = map.coordinate_names();
+  for (int i = 0; i < orbit.fixed_point.size(); ++i) fixed[names[i]] = orbit.fixed_point[i];
+  result["fixed_point"] = fixed;
+  if (orbit.status == OrbitStatus::kPeriodKFound) result["period"] = orbit.period;
+  if (orbit.ok()) {
+    nlohmann::json monodromy = nlohmann::json::array();
+    for (int r = 0; r < orbit.monodromy.rows(); ++r) {
+      std::vector<double> row(orbit.monodromy.cols());
+      for (int c = 0; c < orbit.monodromy.cols(); ++c) row[c] = orbit.monodromy(r, c);
+      monodromy.push_back(row);
+    }
+    result["monodromy"] = monodromy;
+    result["multipliers"] = ComplexList(orbit.floquet.multipliers);
+    result["spectral_radius"] = orbit.floquet.spectral_radius;
+    result["stable"] = orbit.floquet.stable;
+    nlohmann::json neutral = nlohmann::json::array();
+    for (const auto& n : orbit.floquet.neutral) {
+      neutral.push_back({{"multiplier", {n.multiplier.real(), n.multiplier.imag()}},
+                         {"meaning", n.meaning},
+                         {"coordinates", n.dominant_coordinates}});
+    }
+    result["neutral"] = neutral;
+    // The orbit's metrics, with the DESIGN.md names, at the top level.
+    const nlohmann::json metrics = PeriodMetricsToJson(orbit.metrics, model.layout());
+    for (auto it = metrics.begin(); it != metrics.end(); ++it) {
+      if (it.key() != "cycle" && it.key() != "state_start") result[it.key()] = it.value();
+    }
+    const ErrorEvolution evolution =
+        ComputeErrorEvolution(map, orbit.fixed_point, delta, settings.error_evolution_periods);
+    result["error_evolution"] = {
+        {"perturbation", std::vector<double>(delta.data(), delta.data() + delta.size())},
+        {"errors", evolution.errors},
+        {"observed_ratio", evolution.observed_ratio},
+        {"predicted_ratio", orbit.floquet.spectral_radius},
+        {"status", ToString(evolution.status.outcome)},
+    };
+  }
+  if (options.json) {
+    out << result.dump(2) << "\n";
+  } else {
+    out << "study '" << study.name << "': " << ToString(orbit.status);
+    if (!orbit.message.empty()) out << " (" << orbit.message << ")";
+    out << ", " << orbit.newton_iterations << " Newton iteration(s), residual "
+        << FormatNumber(orbit.residual) << "\n";
+    for (int i = 0; i < orbit.fixed_point.size(); ++i) {
+      out << "  " << names[i] << " = " << FormatNumber(orbit.fixed_point[i]) << "\n";
+    }
+    if (orbit.ok()) {
+      out << "multipliers (" << ToString(settings.map.method) << "):\n";
+      for (const auto& m : orbit.floquet.multipliers) {
+        char line[96];
+        std::snprintf(line, sizeof line, "  %+.6f %+.6fi   |%.6f|\n", m.real(), m.imag(),
+                      std::abs(m));
+        out << line;
+      }
+      for (const auto& n : orbit.floquet.neutral) out << "  neutral: " << n.meaning << "\n";
+      out << "spectral radius " << FormatNumber(orbit.floquet.spectral_radius) << ": "
+          << (orbit.floquet.stable ? "stable" : "UNSTABLE") << "\n";
+      out << "contact_time_hand " << FormatNumber(orbit.metrics.contact_time_hand)
+          << " s, peak_power " << FormatNumber(orbit.metrics.peak_power) << " W, apex_height "
+          << FormatNumber(orbit.metrics.apex_height) << " m\n";
+      const auto& ev = result["error_evolution"];
+      out << "error evolution over " << settings.error_evolution_periods
+          << " periods: observed contraction " << FormatNumber(ev["observed_ratio"].get<double>())
+          << " per period (spectral radius predicts "
+          << FormatNumber(orbit.floquet.spectral_radius) << ")\n";
+    }
+  }
+  return orbit.ok() ? kExitSuccess : kExitComputationFailed;
+}
+
+}  // namespace dribble

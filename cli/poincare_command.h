@@ -1,0 +1,20 @@
+#pragma once
+/// `dribble poincare STUDY [--json] [--perturb NAME=VALUE ...] [--jacobian sensitivity|fd]`:
+/// the periodic orbit, its Floquet multipliers and the error evolution.
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace dribble {
+
+struct PoincareCommandOptions {
+  std::string study_path;
+  bool json = false;
+  std::vector<std::string> perturb;  ///< "NAME=VALUE", overrides the study's perturbation
+  std::string jacobian;              ///< "" = the study's poincare.jacobian
+  int cycles = 0;                    ///< error-evolution periods; 0 = the study's
+};
+
+int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace dribble
