@@ -7,6 +7,7 @@ add_library(dribble_cli_lib
   simulate_command.cpp
   validate_command.cpp
   poincare_command.cpp
+  sweep_command.cpp
 )
 target_link_libraries(dribble_cli_lib PUBLIC dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
 dribble_warnings(dribble_cli_lib)

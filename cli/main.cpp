@@ -6,6 +6,7 @@
 #include "cli/exit_codes.h"
 #include "cli/poincare_command.h"
 #include "cli/simulate_command.h"
+#include "cli/sweep_command.h"
 #include "cli/validate_command.h"
 #include "model/validation.h"
 
@@ -38,6 +39,18 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sensitivity", "fd"}));
   poi->add_option("--cycles", poincare.cycles, "periods of the error evolution");
 
+  SweepCommandOptions sweep;
+  CLI::App* swp = app.add_subcommand("sweep", "periodic orbit and multipliers over a parameter range");
+  swp->add_option("study", sweep.study_path, "study JSON file")->required();
+  swp->add_option("--param", sweep.param, "parameter path, e.g. model.finger.youngs_modulus");
+  swp->add_option("--from", sweep.from, "first value");
+  swp->add_option("--to", sweep.to, "last value");
+  swp->add_option("--steps", sweep.steps, "number of values (default 11)");
+  swp->add_flag("--log", sweep.log_scale, "logarithmic spacing");
+  swp->add_option("--threads", sweep.threads, "worker threads (each with its own solver)");
+  swp->add_option("--out", sweep.out_dir, "write sweep.csv and sweep_summary.json here");
+  swp->add_flag("--json", sweep.json, "print the summary as JSON on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -48,6 +61,7 @@ int main(int argc, char** argv) {
     if (*sim) return RunSimulate(simulate, std::cout, std::cerr);
     if (*val) return RunValidate(validate_path, validate_json, std::cout, std::cerr);
     if (*poi) return RunPoincare(poincare, std::cout, std::cerr);
+    if (*swp) return RunSweepCommand(sweep, std::cout, std::cerr);
   } catch (const InvalidParameters& e) {
     std::cerr << e.what();
     return kExitBadInput;

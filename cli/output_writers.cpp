@@ -9,14 +9,15 @@
 
 namespace dribble {
 
-namespace {
-
-// Full precision, so a CSV read back reproduces the numbers.
-std::string Num(double v) {
+std::string FormatFull(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
 }
+
+namespace {
+
+std::string Num(double v) { return FormatFull(v); }
 
 // JSON has no inf/nan: those become null.
 nlohmann::json JsonNumber(double v) {

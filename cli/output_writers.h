@@ -27,6 +27,9 @@ nlohmann::json PeriodMetricsToJson(const PeriodMetrics& m, const StateLayout& la
 /// Human-readable per-cycle table.
 void PrintPeriodTable(const std::vector<PeriodMetrics>& periods, std::ostream& out);
 
+/// Full-precision decimal text ("%.17g"), so a CSV read back reproduces the numbers.
+std::string FormatFull(double value);
+
 /// Writes `text` to `path`, creating parent folders; throws std::runtime_error.
 void WriteTextFile(const std::string& path, const std::string& text);
 

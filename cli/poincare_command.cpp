@@ -41,12 +41,8 @@ bool BuildPerturbation(const std::vector<std::pair<std::string, double>>& pairs,
 }  // namespace
 
 int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::ostream& err) {
-  const StudyParseResult parsed = LoadStudy(options.study_path);
-  if (!parsed.ok()) {
-    err << options.study_path << ": " << parsed.report.problems().size() << " problem(s)\n"
-        << parsed.report.ToString();
-    return kExitBadInput;
-  }
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
   const Study& study = parsed.study;
   PoincareSettings settings = study.poincare_settings;
   if (!options.jacobian.empty()) {

@@ -42,12 +42,8 @@ class ObserverFan : public SimulationObserver {
 }  // namespace
 
 int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
-  const StudyParseResult parsed = LoadStudy(options.study_path);
-  if (!parsed.ok()) {
-    err << options.study_path << ": " << parsed.report.problems().size() << " problem(s)\n"
-        << parsed.report.ToString();
-    return kExitBadInput;
-  }
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
   if (options.cycles < 0) {
     err << "--cycles: must be >= 1, got " << options.cycles << "\n";
     return kExitBadInput;

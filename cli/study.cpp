@@ -297,6 +297,39 @@ void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
   r.ReportUnknownKeys();
 }
 
+void ReadSweepAxis(JsonObjectReader& r, SweepAxis* axis) {
+  r.ReadRequired("param", &axis->path);
+  r.ReadRequired("from", &axis->from);
+  r.ReadRequired("to", &axis->to);
+  r.Read("steps", &axis->steps);
+  r.Read("log", &axis->log_scale);
+}
+
+void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
+  if (!r.present()) return;
+  s->present = true;
+  ReadSweepAxis(r, &s->options.first);
+  JsonObjectReader second = r.Object("second");
+  if (second.present()) {
+    SweepAxis axis;
+    ReadSweepAxis(second, &axis);
+    second.ReportUnknownKeys();
+    s->options.second = axis;
+  }
+  r.Read("threads", &s->options.threads);
+  r.Read("chunk_size", &s->options.chunk_size);
+  r.Read("chunk_transient_periods", &s->options.chunk_transient_periods);
+  r.Read("locate_bifurcations", &s->options.locate_bifurcations);
+  r.Read("bisection_steps", &s->options.bisection_steps);
+  r.ReportUnknownKeys();
+  ValidationReport rules = Validate(s->options, model);
+  // Validate() names the axes "sweep" and "sweep.second"; the JSON keys are
+  // param/from/to/steps/log under them, threads at the top of the section.
+  for (const auto& p : rules.problems()) {
+    r.report()->Add(p.path.rfind("sweep", 0) == 0 ? p.path : "sweep." + p.path, p.message);
+  }
+}
+
 // "notes": a string, or an array of strings (lines) for long traces.
 void ReadNotes(JsonObjectReader& r, std::string* notes) {
   const json* value = r.Get("notes");
@@ -363,6 +396,9 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   // Parsed from the raw copy, so a non-object is reported once (above).
   ReadPoincare(JsonObjectReader(&study.poincare, "poincare", &report), &study.poincare_settings);
   study.sweep = r.RawObject("sweep");
+  if (study.sweep.is_object() && !study.sweep.empty()) {
+    ReadSweep(JsonObjectReader(&study.sweep, "sweep", &report), study.model, &study.sweep_settings);
+  }
   study.optimize = r.RawObject("optimize");
   study.export_section = r.RawObject("export");
   r.ReportUnknownKeys();
@@ -392,6 +428,14 @@ StudyParseResult LoadStudy(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseStudyText(text.str(), std::filesystem::path(path).parent_path().string(), path);
+}
+
+bool LoadStudyOrReport(const std::string& path, std::ostream& err, StudyParseResult* parsed) {
+  *parsed = LoadStudy(path);
+  if (parsed->ok()) return true;
+  err << path << ": " << parsed->report.problems().size() << " problem(s)\n"
+      << parsed->report.ToString();
+  return false;
 }
 
 }  // namespace dribble

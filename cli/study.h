@@ -7,11 +7,13 @@
 /// trajectory CSV); the physical rules live in model/ (the Validate()
 /// functions), whose reports are merged under the JSON prefix of each struct
 /// ("model", "solver", ...). Every problem of a study is reported at once.
+#include <ostream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "model/model_params.h"
+#include "model/parameter_sweep.h"
 #include "model/periodic_orbit.h"
 #include "model/return_map.h"
 #include "model/simulator.h"
@@ -38,6 +40,13 @@ struct PoincareSettings {
   std::vector<std::pair<std::string, double>> perturbation;
 };
 
+/// The study's "sweep" section (docs/study_format.md); `present` is false
+/// when the study has none.
+struct SweepSettings {
+  bool present = false;
+  SweepOptions options;
+};
+
 /// A parsed, validated study. The raw sections are the JSON objects as
 /// written ({} when absent), for the subcommands that read them.
 struct Study {
@@ -55,6 +64,7 @@ struct Study {
   double simulate_output_interval = 0.0;
   nlohmann::json poincare = nlohmann::json::object();
   PoincareSettings poincare_settings;  ///< "poincare", parsed
+  SweepSettings sweep_settings;        ///< "sweep", parsed
   nlohmann::json sweep = nlohmann::json::object();
   nlohmann::json optimize = nlohmann::json::object();
   nlohmann::json export_section = nlohmann::json::object();  ///< the "export" key
@@ -80,6 +90,10 @@ StudyParseResult ParseStudyText(const std::string& text, const std::string& base
 /// resolved against the file's folder. A file that cannot be read or is not
 /// JSON is a problem under the path `path`.
 StudyParseResult LoadStudy(const std::string& path);
+
+/// For commands: loads the study at `path`; on problems prints them to `err`
+/// (one a line, prefixed by the count) and returns false.
+bool LoadStudyOrReport(const std::string& path, std::ostream& err, StudyParseResult* parsed);
 
 /// FNV-1a 64-bit hash of `text`, as 16 lower-case hex digits.
 std::string Fnv1aHex(const std::string& text);

@@ -20,6 +20,8 @@ add_library(dribble_model
   return_map.cpp
   floquet.cpp
   periodic_orbit.cpp
+  parameter_path.cpp
+  parameter_sweep.cpp
   simulator.cpp
   period_metrics.cpp
   trajectory_recorder.cpp
@@ -28,6 +30,6 @@ target_include_directories(dribble_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/dribble>)
 target_link_libraries(dribble_model
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 dribble_warnings(dribble_model)

@@ -1,0 +1,135 @@
+#include "cli/sweep_command.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/output_writers.h"
+#include "cli/study.h"
+#include "model/parameter_sweep.h"
+
+namespace dribble {
+
+namespace {
+
+std::string Num(double v) { return FormatFull(v); }
+
+// One row per point: parameters, outcome, stability, the two largest
+// multipliers and the orbit's metrics.
+std::string SweepCsv(const SweepResult& r, const SweepOptions& o) {
+  std::ostringstream csv;
+  csv << o.first.path;
+  if (o.second) csv << ',' << o.second->path;
+  csv << ",status,newton_iterations,spectral_radius,stable,"
+         "multiplier0_re,multiplier0_im,multiplier1_re,multiplier1_im,"
+         "contact_time_hand,contact_time_floor,peak_power,energy_per_cycle,peak_hand_force,"
+         "peak_floor_force,apex_height,peak_deflection,deflection_ratio,max_stress\n";
+  for (const SweepPoint& p : r.points) {
+    csv << Num(p.first);
+    if (o.second) csv << ',' << Num(p.second);
+    csv << ',' << ToString(p.status) << ',' << p.newton_iterations << ','
+        << Num(p.spectral_radius) << ',' << (p.stable ? 1 : 0);
+    for (int k = 0; k < 2; ++k) {
+      const std::complex<double> m =
+          k < static_cast<int>(p.multipliers.size()) ? p.multipliers[k] : 0.0;
+      csv << ',' << Num(m.real()) << ',' << Num(m.imag());
+    }
+    const PeriodMetrics& m = p.metrics;
+    for (double v : {m.contact_time_hand, m.contact_time_floor, m.peak_power, m.energy_per_cycle,
+                     m.peak_hand_force, m.peak_floor_force, m.apex_height, m.peak_deflection,
+                     m.deflection_ratio, m.max_stress}) {
+      csv << ',' << Num(p.ok() ? v : 0.0);
+    }
+    csv << '\n';
+  }
+  return csv.str();
+}
+
+nlohmann::json Summary(const SweepResult& r, const SweepOptions& o, const std::string& study) {
+  nlohmann::json intervals = nlohmann::json::array();
+  for (const auto& s : r.stable_intervals) {
+    nlohmann::json j = {{"from", s.from}, {"to", s.to}};
+    if (o.second) j["second"] = s.second;
+    intervals.push_back(j);
+  }
+  nlohmann::json bifurcations = nlohmann::json::array();
+  for (const auto& b : r.bifurcations) {
+    nlohmann::json j = {{"kind", b.kind},
+                        {"value", b.first},
+                        {"multiplier", {b.multiplier.real(), b.multiplier.imag()}},
+                        {"stable_below", b.stable_below}};
+    if (o.second) j["second"] = b.second;
+    bifurcations.push_back(j);
+  }
+  int converged = 0;
+  for (const auto& p : r.points) converged += p.ok();
+  nlohmann::json summary = {{"study", study},
+                            {"param", o.first.path},
+                            {"from", o.first.from},
+                            {"to", o.first.to},
+                            {"steps", o.first.steps},
+                            {"points", r.points.size()},
+                            {"converged", converged},
+                            {"coordinates", r.coordinates},
+                            {"stable_intervals", intervals},
+                            {"bifurcations", bifurcations}};
+  if (o.second) {
+    summary["second"] = {{"param", o.second->path}, {"from", o.second->from},
+                         {"to", o.second->to}, {"steps", o.second->steps}};
+  }
+  return summary;
+}
+
+}  // namespace
+
+int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::ostream& err) {
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
+  const Study& study = parsed.study;
+  SweepOptions sweep = study.sweep_settings.options;
+  if (!options.param.empty()) {
+    sweep.first = {options.param, options.from, options.to,
+                   options.steps > 0 ? options.steps : 11, options.log_scale};
+    sweep.second.reset();
+  } else if (!study.sweep_settings.present) {
+    err << options.study_path << ": no sweep section; give --param PATH --from A --to B --steps N\n";
+    return kExitBadInput;
+  }
+  if (options.threads > 0) sweep.threads = options.threads;
+  const ValidationReport report = Validate(sweep, study.model);
+  if (!report.ok()) {
+    err << report.ToString();
+    return kExitBadInput;
+  }
+  ReturnMapOptions map_options = study.poincare_settings.map;
+  const SweepResult result = RunSweep(study.model, study.initial_state, study.solver, map_options,
+                                      study.poincare_settings.orbit, sweep);
+  const nlohmann::json summary = Summary(result, sweep, study.name);
+  if (!options.out_dir.empty()) {
+    WriteTextFile(options.out_dir + "/sweep.csv", SweepCsv(result, sweep));
+    WriteTextFile(options.out_dir + "/sweep_summary.json", summary.dump(2) + "\n");
+  }
+  if (options.json) {
+    out << summary.dump(2) << "\n";
+  } else {
+    out << "sweep of " << sweep.first.path << " over [" << FormatNumber(sweep.first.from) << ", "
+        << FormatNumber(sweep.first.to) << "], " << result.points.size() << " points, "
+        << summary["converged"].get<int>() << " with a period-1 orbit\n";
+    for (const auto& s : result.stable_intervals) {
+      out << "  stable for " << FormatNumber(s.from) << " .. " << FormatNumber(s.to);
+      if (sweep.second) out << " at " << sweep.second->path << " = " << FormatNumber(s.second);
+      out << "\n";
+    }
+    for (const auto& b : result.bifurcations) {
+      out << "  " << b.kind << " at " << FormatNumber(b.first) << " (multiplier "
+          << FormatNumber(b.multiplier.real()) << (b.multiplier.imag() >= 0 ? "+" : "")
+          << FormatNumber(b.multiplier.imag()) << "i)\n";
+    }
+    if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/sweep.csv, sweep_summary.json\n";
+  }
+  return summary["converged"].get<int>() > 0 ? kExitSuccess : kExitComputationFailed;
+}
+
+}  // namespace dribble

@@ -1,0 +1,86 @@
+#pragma once
+/// Sweeps of the periodic orbit over one or two model parameters: per point
+/// the orbit, its multipliers and metrics; the stable intervals; and where a
+/// multiplier leaves the unit circle, located by bisection and classified
+/// (fold at +1, period doubling at -1, Neimark-Sacker for a complex pair).
+///
+/// Determinism: the points are processed in fixed chunks of consecutive
+/// values of the first parameter; within a chunk each Newton solve starts
+/// from the previous point's orbit (continuation), the first from the study's
+/// initial state after a transient. Threads take whole chunks, each with its
+/// own model and CVODES memory, so the result is bit-identical to the serial
+/// run whatever the thread count.
+#include <complex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/model_params.h"
+#include "model/periodic_orbit.h"
+#include "model/return_map.h"
+
+namespace dribble {
+
+struct SweepAxis {
+  std::string path;  ///< parameter path, e.g. "model.finger.youngs_modulus"
+  double from = 0.0, to = 0.0;
+  int steps = 11;    ///< number of values, >= 2 (1 for a single value)
+  bool log_scale = false;
+  double Value(int index) const;
+};
+
+struct SweepOptions {
+  SweepAxis first;
+  std::optional<SweepAxis> second;
+  int threads = 1;
+  int chunk_size = 8;            ///< consecutive first-axis points per continuation chunk
+  int chunk_transient_periods = 30;
+  bool locate_bifurcations = true;
+  int bisection_steps = 24;
+};
+
+ValidationReport Validate(const SweepOptions& options, const ModelParams& base);
+
+struct SweepPoint {
+  double first = 0.0, second = 0.0;  ///< parameter values
+  int first_index = 0, second_index = 0;
+  OrbitStatus status = OrbitStatus::kNotConverged;
+  std::string message;
+  Eigen::VectorXd fixed_point;
+  std::vector<std::complex<double>> multipliers;
+  double spectral_radius = 0.0;
+  bool stable = false;
+  int newton_iterations = 0;
+  PeriodMetrics metrics;
+  bool ok() const { return status == OrbitStatus::kConverged; }
+};
+
+struct Bifurcation {
+  std::string kind;  ///< "fold", "period_doubling" or "neimark_sacker"
+  double first = 0.0;   ///< located value of the first parameter
+  double second = 0.0;  ///< the row's second parameter (2-D sweeps)
+  int after_index = 0;  ///< between first-axis points after_index and after_index + 1
+  std::complex<double> multiplier;  ///< the critical multiplier on the unstable side
+  bool stable_below = false;        ///< stable for first < located value
+};
+
+struct StableInterval {
+  double from = 0.0, to = 0.0;  ///< in the first parameter
+  double second = 0.0;
+};
+
+struct SweepResult {
+  std::vector<SweepPoint> points;  ///< row-major: second index outer, first index inner
+  std::vector<Bifurcation> bifurcations;
+  std::vector<StableInterval> stable_intervals;
+  std::vector<std::string> coordinates;
+};
+
+/// Runs the sweep. Throws InvalidParameters for an invalid sweep definition.
+SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
+                     const SolverParams& solver, const ReturnMapOptions& map_options,
+                     const OrbitOptions& orbit_options, const SweepOptions& options);
+
+}  // namespace dribble
