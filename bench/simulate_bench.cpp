@@ -60,4 +60,4 @@ BENCHMARK(BM_Paper6DofWithMetrics)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace dribble
 
-BENCHMARK_MAIN();
+

@@ -1,6 +1,7 @@
 // The command layer: exit codes and the files `dribble simulate` writes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -8,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/poincare_command.h"
 #include "cli/simulate_command.h"
+#include "cli/sweep_command.h"
 #include "cli/validate_command.h"
 #include "test_support.h"
 
@@ -92,6 +95,72 @@ TEST(Cli, SimulateReportsAComputationFailureWithExitCodeOne) {
   std::ostringstream out, err;
   EXPECT_EQ(RunSimulate(sim, out, err), kExitComputationFailed);
   EXPECT_EQ(nlohmann::json::parse(out.str())["outcome"], "ball_lost");
+}
+
+TEST(Cli, PoincarePrintsTheOrbitMultipliersAndMetricsAsJson) {
+  PoincareCommandOptions options;
+  options.study_path = Study("default.json");
+  options.json = true;
+  options.perturb = {"ball_z=0.002"};
+  std::ostringstream out, err;
+  ASSERT_EQ(RunPoincare(options, out, err), kExitSuccess) << err.str();
+  const nlohmann::json r = nlohmann::json::parse(out.str());
+  for (const char* key : {"fixed_point", "multipliers", "spectral_radius", "stable", "neutral",
+                          "newton_iterations", "residual", "monodromy", "contact_time_hand",
+                          "contact_time_floor", "peak_power", "energy_per_cycle", "apex_height",
+                          "peak_hand_force", "peak_floor_force", "peak_deflection", "max_stress",
+                          "error_evolution"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+  EXPECT_EQ(r["status"], "converged");
+  EXPECT_TRUE(r["stable"].get<bool>());
+  ASSERT_EQ(r["multipliers"].size(), 2u);
+  // |multiplier| of the pair = spectral radius.
+  const double re = r["multipliers"][0][0], im = r["multipliers"][0][1];
+  EXPECT_NEAR(std::hypot(re, im), r["spectral_radius"].get<double>(), 1e-12);
+  EXPECT_NEAR(r["error_evolution"]["errors"][0].get<double>(), 0.002, 1e-15);
+}
+
+TEST(Cli, PoincareRejectsAnUnknownPerturbationCoordinate) {
+  PoincareCommandOptions options;
+  options.study_path = Study("default.json");
+  options.perturb = {"ball_q=1"};
+  std::ostringstream out, err;
+  EXPECT_EQ(RunPoincare(options, out, err), kExitBadInput);
+  EXPECT_NE(err.str().find("ball_z"), std::string::npos) << err.str();
+}
+
+TEST(Cli, SweepWritesOneCsvRowPerPointAndASummary) {
+  SweepCommandOptions options;
+  options.study_path = Study("default.json");
+  options.param = "model.hand.trajectory.amplitude";
+  options.from = 0.09;
+  options.to = 0.15;
+  options.steps = 4;
+  options.out_dir = TempDir("sweep");
+  std::ostringstream out, err;
+  ASSERT_EQ(RunSweepCommand(options, out, err), kExitSuccess) << err.str();
+  std::ifstream csv(options.out_dir + "/sweep.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+  std::ifstream summary_file(options.out_dir + "/sweep_summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  ASSERT_EQ(summary["bifurcations"].size(), 1u);
+  EXPECT_EQ(summary["bifurcations"][0]["kind"], "period_doubling");
+  EXPECT_EQ(summary["stable_intervals"].size(), 1u);
+}
+
+TEST(Cli, SweepWithAnUnknownParameterIsBadInput) {
+  SweepCommandOptions options;
+  options.study_path = Study("default.json");
+  options.param = "model.finger.stiffnes";
+  options.from = 1;
+  options.to = 2;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunSweepCommand(options, out, err), kExitBadInput);
+  EXPECT_NE(err.str().find("sweep.param"), std::string::npos) << err.str();
 }
 
 }  // namespace

@@ -1,0 +1,84 @@
+// Return-map speed (issue 3 targets, rtol 1e-10: fixed point + monodromy of
+// paper_1dof <= 0.5 ms from a guess near the orbit, 6-DoF <= 20 ms; a
+// 100 x 100 sweep <= 20 s on 2 threads with a speed-up >= 1.8).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "cli/study.h"
+#include "model/dribble_model.h"
+#include "model/parameter_sweep.h"
+#include "model/periodic_orbit.h"
+
+namespace dribble {
+namespace {
+
+Study Load(const std::string& name) {
+  const char* env = std::getenv("DRIBBLE_SOURCE_DIR");
+  const std::string dir = env ? env : DRIBBLE_SOURCE_DIR_DEFAULT;
+  StudyParseResult parsed = LoadStudy(dir + "/studies/" + name);
+  if (!parsed.ok()) throw std::runtime_error(parsed.report.ToString());
+  Study s = parsed.study;
+  s.solver.rtol = 1e-10;
+  s.solver.atol = 1e-12;
+  s.solver.atol_bristle = 1e-13;
+  return s;
+}
+
+void FixedPointAndMonodromy(benchmark::State& state, const std::string& name) {
+  const Study study = Load(name);
+  const DribbleModel model(study.model, study.initial_state.position);
+  const std::vector<double> x0 = model.MakeState(study.initial_state);
+  ReturnMap map(model, study.solver, ReturnMapOptions{}, x0);
+  OrbitOptions options;
+  // The converged orbit, then a guess 1 mm / 1 cm/s off it.
+  const PeriodicOrbit reference = FindPeriodicOrbit(map, map.Reduce(x0), options);
+  if (!reference.ok()) {
+    state.SkipWithError(reference.message.c_str());
+    return;
+  }
+  Eigen::VectorXd guess = reference.fixed_point;
+  for (int i = 0; i < guess.size(); ++i) guess[i] += (i % 2 == 0 ? 1e-3 : -1e-2);
+  int iterations = 0;
+  for (auto _ : state) {
+    const PeriodicOrbit orbit = FindPeriodicOrbit(map, guess, options);
+    iterations = orbit.newton_iterations;
+    benchmark::DoNotOptimize(orbit.floquet.spectral_radius);
+  }
+  state.counters["newton_iterations"] = iterations;
+}
+
+void BM_FixedPointAndMonodromy1Dof(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json");
+}
+void BM_FixedPointAndMonodromy6Dof(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json");
+}
+
+// Finger stiffness (E) x hand period, n x n points; the 100 x 100 target is
+// extrapolated from the per-point time (the sweep's cost is linear in points).
+void BM_StiffnessPeriodSweep(benchmark::State& state) {
+  const Study study = Load("paper_1dof.json");
+  SweepOptions options;
+  const int n = static_cast<int>(state.range(0));
+  options.first = {"model.finger.youngs_modulus", 1e11, 4e11, n, true};
+  options.second = SweepAxis{"model.hand.trajectory.period", 0.42, 0.48, n, false};
+  options.threads = static_cast<int>(state.range(1));
+  options.locate_bifurcations = false;
+  for (auto _ : state) {
+    const SweepResult r = RunSweep(study.model, study.initial_state, study.solver,
+                                   ReturnMapOptions{}, OrbitOptions{}, options);
+    benchmark::DoNotOptimize(r.points.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n * n);  // items/s = points per second
+}
+
+BENCHMARK(BM_FixedPointAndMonodromy1Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy6Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StiffnessPeriodSweep)->Args({20, 1})->Args({20, 2})->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace dribble
+BENCHMARK_MAIN();
