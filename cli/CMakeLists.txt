@@ -4,12 +4,14 @@ add_library(dribble_cli_lib
   study.cpp
   trajectory_csv.cpp
   output_writers.cpp
+  part_writers.cpp
   simulate_command.cpp
   validate_command.cpp
   poincare_command.cpp
   sweep_command.cpp
+  optimize_command.cpp
 )
-target_link_libraries(dribble_cli_lib PUBLIC dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(dribble_cli_lib PUBLIC dribble_optim dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
 dribble_warnings(dribble_cli_lib)
 
 add_executable(dribble main.cpp)

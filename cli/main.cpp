@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/optimize_command.h"
 #include "cli/poincare_command.h"
 #include "cli/simulate_command.h"
 #include "cli/sweep_command.h"
@@ -42,14 +43,27 @@ int main(int argc, char** argv) {
   SweepCommandOptions sweep;
   CLI::App* swp = app.add_subcommand("sweep", "periodic orbit and multipliers over a parameter range");
   swp->add_option("study", sweep.study_path, "study JSON file")->required();
-  swp->add_option("--param", sweep.param, "parameter path, e.g. model.finger.youngs_modulus");
-  swp->add_option("--from", sweep.from, "first value");
-  swp->add_option("--to", sweep.to, "last value");
-  swp->add_option("--steps", sweep.steps, "number of values (default 11)");
+  CLI::Option* param =
+      swp->add_option("--param", sweep.param, "parameter path, e.g. model.finger.youngs_modulus");
+  CLI::Option* from = swp->add_option("--from", sweep.from, "first value");
+  CLI::Option* to = swp->add_option("--to", sweep.to, "last value");
+  swp->add_option("--steps", sweep.steps, "number of values (default 11)")
+      ->check(CLI::PositiveNumber);
+  param->needs(from)->needs(to);
+  from->needs(param);
+  to->needs(param);
   swp->add_flag("--log", sweep.log_scale, "logarithmic spacing");
   swp->add_option("--threads", sweep.threads, "worker threads (each with its own solver)");
   swp->add_option("--out", sweep.out_dir, "write sweep.csv and sweep_summary.json here");
   swp->add_flag("--json", sweep.json, "print the summary as JSON on stdout");
+
+  OptimizeCommandOptions optimize;
+  CLI::App* opt = app.add_subcommand("optimize", "optimise the finger design of a study");
+  opt->add_option("study", optimize.study_path, "study JSON file")->required();
+  opt->add_option("--store", optimize.store_path,
+                  "SQLite journal: every evaluation is stored; a rerun resumes without repeating");
+  opt->add_option("--out", optimize.out_dir, "write optimization_result.json here");
+  opt->add_flag("--json", optimize.json, "print the result as JSON on stdout");
 
   try {
     app.parse(argc, argv);
@@ -62,6 +76,7 @@ int main(int argc, char** argv) {
     if (*val) return RunValidate(validate_path, validate_json, std::cout, std::cerr);
     if (*poi) return RunPoincare(poincare, std::cout, std::cerr);
     if (*swp) return RunSweepCommand(sweep, std::cout, std::cerr);
+    if (*opt) return RunOptimize(optimize, std::cout, std::cerr);
   } catch (const InvalidParameters& e) {
     std::cerr << e.what();
     return kExitBadInput;

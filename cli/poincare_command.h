@@ -1,5 +1,6 @@
 #pragma once
-/// `dribble poincare STUDY [--json] [--perturb NAME=VALUE ...] [--jacobian sensitivity|fd]`:
+/// `dribble poincare STUDY [--json] [--perturb NAME=VALUE ...] [--jacobian sensitivity|fd]
+/// [--cycles N]`:
 /// the periodic orbit, its Floquet multipliers and the error evolution.
 #include <ostream>
 #include <string>

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "cli/json_reader.h"
@@ -330,6 +331,90 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   }
 }
 
+void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings* s) {
+  if (!r.present()) return;
+  s->present = true;
+  const auto read_array = [&](const char* key, auto&& read_item) {
+    const json* value = r.Get(key);
+    if (value == nullptr) return;
+    if (!value->is_array()) {
+      r.Problem(key, "must be an array, got " + DescribeJson(*value));
+      return;
+    }
+    for (std::size_t i = 0; i < value->size(); ++i) {
+      JsonObjectReader item(&(*value)[i], r.PathOf(key) + "[" + std::to_string(i) + "]",
+                            r.report());
+      read_item(item);
+      item.ReportUnknownKeys();
+    }
+  };
+  read_array("variables", [&](JsonObjectReader& item) {
+    DesignVariable v;
+    v.initial = std::numeric_limits<double>::quiet_NaN();
+    item.Read("name", &v.name);
+    item.ReadRequired("path", &v.path);
+    item.ReadRequired("lower", &v.lower);
+    item.ReadRequired("upper", &v.upper);
+    item.Read("log", &v.log_scale);
+    item.Read("initial", &v.initial);
+    if (v.name.empty()) v.name = v.path;
+    const ValidationReport rules = Validate(v, model);
+    item.report()->Merge(rules, item.path());
+    s->variables.push_back(v);
+  });
+  read_array("objective", [&](JsonObjectReader& item) {
+    ObjectiveTerm t;
+    item.ReadRequired("metric", &t.metric);
+    item.Read("weight", &t.weight);
+    item.Read("scale", &t.scale);
+    std::size_t goal = 0;
+    if (item.ReadChoice("goal", {"minimize", "maximize"}, &goal)) t.maximize = goal == 1;
+    s->objective.terms.push_back(t);
+  });
+  read_array("constraints", [&](JsonObjectReader& item) {
+    MetricConstraint c;
+    item.ReadRequired("metric", &c.metric);
+    item.Read("lower", &c.lower);
+    item.Read("upper", &c.upper);
+    item.Read("scale", &c.scale);
+    s->objective.constraints.push_back(c);
+  });
+  if (s->variables.empty()) r.Problem("variables", "is required: at least one design variable");
+  // Objective/constraint rules with their JSON paths.
+  const ValidationReport objective_rules = Validate(s->objective);
+  for (const auto& p : objective_rules.problems()) r.report()->Add(r.PathOf(p.path), p.message);
+  OptimizerOptions& o = s->optimizer;
+  r.Read("backend", &o.backend);
+  r.Read("max_evaluations", &o.max_evaluations);
+  r.Read("xtol_rel", &o.xtol_rel);
+  r.Read("ftol_rel", &o.ftol_rel);
+  r.Read("multistart", &o.multistart);
+  int seed = static_cast<int>(o.seed);
+  if (r.Read("seed", &seed)) o.seed = static_cast<unsigned>(seed);
+  r.Read("failure_penalty", &o.failure_penalty);
+  r.Read("fd_step", &o.fd_step);
+  r.Read("ipopt_tolerance", &o.ipopt_tolerance);
+  const ValidationReport optimizer_rules = Validate(o);
+  for (const auto& p : optimizer_rules.problems()) r.report()->Add(p.path, p.message);
+  if (const json* materials = r.Get("materials")) {
+    if (!materials->is_array()) {
+      r.Problem("materials", "must be an array of catalogue names, got " + DescribeJson(*materials));
+    } else {
+      for (std::size_t i = 0; i < materials->size(); ++i) {
+        const json& m = (*materials)[i];
+        const std::string path = "materials[" + std::to_string(i) + "]";
+        if (!m.is_string() || FindMaterial(m.get<std::string>()) == nullptr) {
+          r.Problem(path, "must be a catalogue material (" + MaterialNames() + "), got " +
+                              DescribeJson(m));
+        } else {
+          s->materials.push_back(m.get<std::string>());
+        }
+      }
+    }
+  }
+  r.ReportUnknownKeys();
+}
+
 // "notes": a string, or an array of strings (lines) for long traces.
 void ReadNotes(JsonObjectReader& r, std::string* notes) {
   const json* value = r.Get("notes");
@@ -395,11 +480,35 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   study.poincare = r.RawObject("poincare");
   // Parsed from the raw copy, so a non-object is reported once (above).
   ReadPoincare(JsonObjectReader(&study.poincare, "poincare", &report), &study.poincare_settings);
+  {
+    // The map's first point is the initial state, so the section is its time
+    // (mod T); another section time would need a state there.
+    double& section = study.poincare_settings.map.section_time;
+    const double t0 = study.initial_state.time;
+    const double period = study.model.hand.trajectory.type == TrajectoryType::kSine
+                              ? study.model.hand.trajectory.sine.period
+                              : 0.0;
+    if (study.poincare.contains("section_time") && period > 0.0) {
+      const double k = std::round((section - t0) / period);
+      if (std::abs(section - t0 - k * period) > 1e-12 * std::max(1.0, std::abs(t0))) {
+        report.Add("poincare.section_time",
+                   "must equal initial_state.time (" + FormatNumber(t0) +
+                       ") modulo the hand period " + FormatNumber(period) +
+                       ": the section is where the initial state lies; got " +
+                       FormatNumber(section));
+      }
+    }
+    section = t0;
+  }
   study.sweep = r.RawObject("sweep");
   if (study.sweep.is_object() && !study.sweep.empty()) {
     ReadSweep(JsonObjectReader(&study.sweep, "sweep", &report), study.model, &study.sweep_settings);
   }
   study.optimize = r.RawObject("optimize");
+  if (study.optimize.is_object() && !study.optimize.empty()) {
+    ReadOptimize(JsonObjectReader(&study.optimize, "optimize", &report), study.model,
+                 &study.optimize_settings);
+  }
   study.export_section = r.RawObject("export");
   r.ReportUnknownKeys();
   return result;

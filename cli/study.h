@@ -14,6 +14,9 @@
 
 #include "model/model_params.h"
 #include "model/parameter_sweep.h"
+#include "optim/design_space.h"
+#include "optim/objective.h"
+#include "optim/optimizer.h"
 #include "model/periodic_orbit.h"
 #include "model/return_map.h"
 #include "model/simulator.h"
@@ -47,6 +50,17 @@ struct SweepSettings {
   SweepOptions options;
 };
 
+/// The study's "optimize" section; `present` is false when the study has none.
+struct OptimizeSettings {
+  bool present = false;
+  std::vector<DesignVariable> variables;
+  ObjectiveSpec objective;
+  OptimizerOptions optimizer;
+  /// Material candidates (catalogue names): one optimisation each, compared.
+  /// Empty: the study's finger material only.
+  std::vector<std::string> materials;
+};
+
 /// A parsed, validated study. The raw sections are the JSON objects as
 /// written ({} when absent), for the subcommands that read them.
 struct Study {
@@ -65,6 +79,7 @@ struct Study {
   nlohmann::json poincare = nlohmann::json::object();
   PoincareSettings poincare_settings;  ///< "poincare", parsed
   SweepSettings sweep_settings;        ///< "sweep", parsed
+  OptimizeSettings optimize_settings;  ///< "optimize", parsed
   nlohmann::json sweep = nlohmann::json::object();
   nlohmann::json optimize = nlohmann::json::object();
   nlohmann::json export_section = nlohmann::json::object();  ///< the "export" key

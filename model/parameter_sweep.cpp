@@ -80,7 +80,11 @@ SweepPoint SolvePoint(const ModelParams& base, const InitialState& initial,
     point.fixed_point = orbit.fixed_point;
     point.newton_iterations = orbit.newton_iterations;
     if (orbit.ok()) {
-      point.multipliers = orbit.floquet.multipliers;
+      // Neutral multipliers (symmetries) are counted, not listed.
+      for (const auto& m : orbit.floquet.multipliers) {
+        if (std::abs(m - 1.0) >= orbit_options.neutral_tolerance) point.multipliers.push_back(m);
+      }
+      point.neutral_count = static_cast<int>(orbit.floquet.neutral.size());
       point.spectral_radius = orbit.floquet.spectral_radius;
       point.stable = orbit.floquet.stable;
       point.metrics = orbit.metrics;
@@ -114,6 +118,14 @@ ValidationReport Validate(const SweepOptions& options, const ModelParams& base) 
   ValidateAxis(options.first, "sweep", base, &report);
   if (options.second) ValidateAxis(*options.second, "sweep.second", base, &report);
   if (options.threads < 1) report.Add("threads", "must be >= 1, got " + std::to_string(options.threads));
+  if (options.chunk_transient_periods < 0) {
+    report.Add("sweep.chunk_transient_periods",
+               "must be >= 0, got " + std::to_string(options.chunk_transient_periods));
+  }
+  if (options.bisection_steps < 0 || options.bisection_steps > 60) {
+    report.Add("sweep.bisection_steps",
+               "must be in [0, 60], got " + std::to_string(options.bisection_steps));
+  }
   if (options.chunk_size < 1) {
     report.Add("sweep.chunk_size", "must be >= 1, got " + std::to_string(options.chunk_size));
   }

@@ -26,7 +26,7 @@ namespace dribble {
 struct SweepAxis {
   std::string path;  ///< parameter path, e.g. "model.finger.youngs_modulus"
   double from = 0.0, to = 0.0;
-  int steps = 11;    ///< number of values, >= 2 (1 for a single value)
+  int steps = 11;    ///< number of values, >= 1
   bool log_scale = false;
   double Value(int index) const;
 };
@@ -49,7 +49,8 @@ struct SweepPoint {
   OrbitStatus status = OrbitStatus::kNotConverged;
   std::string message;
   Eigen::VectorXd fixed_point;
-  std::vector<std::complex<double>> multipliers;
+  std::vector<std::complex<double>> multipliers;  ///< non-neutral, largest modulus first
+  int neutral_count = 0;
   double spectral_radius = 0.0;
   bool stable = false;
   int newton_iterations = 0;

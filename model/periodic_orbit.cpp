@@ -19,6 +19,11 @@ std::string ToString(OrbitStatus status) {
 
 namespace {
 
+// The smallest residual the map's integration error allows: 10 rtol |y|.
+double AccuracyFloor(const ReturnMap& map, const Eigen::VectorXd& y, const OrbitOptions& options) {
+  return std::max(options.tolerance, 10.0 * map.solver().rtol * std::max(1.0, y.norm()));
+}
+
 // When Newton fails: does the motion settle on a period-k cycle instead?
 void CheckPeriodK(ReturnMap& map, const Eigen::VectorXd& start, const OrbitOptions& options,
                   PeriodicOrbit* out) {
@@ -124,6 +129,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
       }
     }
     ++out.newton_iterations;
+    if (!accepted && residual.norm() < AccuracyFloor(map, y, options)) break;
     if (!accepted) {
       out.fixed_point = y;
       out.residual = residual.norm();
@@ -140,6 +146,12 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
   out.floquet = AnalyseMonodromy(eval.monodromy, map.coordinate_names(), options.neutral_tolerance);
   if (out.residual < options.tolerance) {
     out.status = OrbitStatus::kConverged;
+  } else if (out.residual < AccuracyFloor(map, y, options)) {
+    // Newton cannot go below the integration error of the map.
+    out.status = OrbitStatus::kConverged;
+    out.message = "converged to the integration accuracy: residual " +
+                  FormatNumber(out.residual) + " (tolerance " + FormatNumber(options.tolerance) +
+                  ", 10 rtol |y| = " + FormatNumber(AccuracyFloor(map, y, options)) + ")";
   } else {
     out.status = OrbitStatus::kNotConverged;
     out.message = "residual " + FormatNumber(out.residual) + " after " +

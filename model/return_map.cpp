@@ -113,7 +113,13 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
   SimulationObserver* observer = metrics ? static_cast<SimulationObserver*>(&recorder)
                                  : trajectory ? static_cast<SimulationObserver*>(&boundaries)
                                               : nullptr;
-  const SimulationResult r = simulator_.Run(start, options, observer, false);
+  SimulationResult r;
+  try {
+    r = simulator_.Run(start, options, observer, false);
+  } catch (const std::exception& e) {  // e.g. a grazing event (saltation undefined)
+    out.status = {SimulationOutcome::kIntegratorFailure, start.t, e.what()};
+    return out;
+  }
   out.status = r.status;
   if (!r.status.ok()) return out;
   if (r.final_state.mode != reference_mode_) {

@@ -54,6 +54,7 @@ class ReturnMap {
 
   const DribbleModel& model() const { return model_; }
   const ReturnMapOptions& options() const { return options_; }
+  const SolverParams& solver() const { return solver_; }
   int dimension() const { return static_cast<int>(coordinates_.size()); }
   /// Indices of the map coordinates in the integrator state.
   const std::vector<int>& coordinates() const { return coordinates_; }

@@ -247,11 +247,11 @@ TEST(StudyParser, ContentHashIgnoresLayoutButNotContent) {
 
 TEST(StudyParser, RawSectionsAreKeptAsWritten) {
   const StudyParseResult result = ParseMutated([](json& root) {
-    root["poincare"] = {{"section_time", 0.1}};
+    root["poincare"] = {{"tolerance", 1e-9}};
     root["model"]["controller"] = {{"rate", 1000}};
   });
   ASSERT_TRUE(result.ok()) << result.report.ToString();
-  EXPECT_EQ(result.study.poincare.at("section_time"), 0.1);
+  EXPECT_EQ(result.study.poincare.at("tolerance"), 1e-9);
   EXPECT_EQ(result.study.controller.at("rate"), 1000);
 }
 

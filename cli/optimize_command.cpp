@@ -1,0 +1,158 @@
+#include "cli/optimize_command.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "cli/exit_codes.h"
+#include "cli/output_writers.h"
+#include "cli/study.h"
+#include "optim/design_problem.h"
+#include "optim/optimizer.h"
+#include "optim/study_store.h"
+
+namespace dribble {
+
+namespace {
+
+constexpr const char* kProgramVersion = "dribble 0.1.0";
+
+nlohmann::json MetricsJson(const DesignEvaluation& e) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& [name, value] : e.metrics) m[name] = value;
+  return m;
+}
+
+nlohmann::json RunJson(const OptimizationResult& r, const std::string& material) {
+  nlohmann::json design = nlohmann::json::object();
+  for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) design[r.names[i]] = r.design[i];
+  nlohmann::json constraints = nlohmann::json::array();
+  for (const auto& c : r.constraints) {
+    constraints.push_back({{"constraint", c.label}, {"metric", c.metric}, {"value", c.value},
+                           {"bound", c.bound}, {"active", c.active}, {"satisfied", c.satisfied}});
+  }
+  return {{"material", material},
+          {"design", design},
+          {"metrics", MetricsJson(r.evaluation)},
+          {"objective", std::isfinite(r.objective) ? nlohmann::json(r.objective) : nlohmann::json()},
+          {"constraints", constraints},
+          {"feasible", r.feasible},
+          {"termination", r.termination},
+          {"message", r.message},
+          {"evaluations", r.evaluations},
+          {"replayed", r.replayed},
+          {"failed_evaluations", r.failed},
+          {"wall_time_s", r.wall_time_s},
+          {"backend", r.backend}};
+}
+
+}  // namespace
+
+int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err) {
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
+  const Study& study = parsed.study;
+  const OptimizeSettings& settings = study.optimize_settings;
+  if (!settings.present) {
+    err << options.study_path << ": optimize: the study has no optimize section\n";
+    return kExitBadInput;
+  }
+  std::unique_ptr<StudyStore> store;
+  if (!options.store_path.empty()) {
+    try {
+      store = std::make_unique<StudyStore>(options.store_path, study.content_hash,
+                                           study.optimize.dump(), kProgramVersion);
+    } catch (const StoreMismatch& e) {
+      err << "--store " << options.store_path << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  EvaluationSettings evaluation;
+  evaluation.solver = study.solver;
+  evaluation.map = study.poincare_settings.map;
+  evaluation.orbit = study.poincare_settings.orbit;
+
+  std::vector<std::string> materials = settings.materials;
+  if (materials.empty()) materials.push_back(study.model.finger.material.name);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<OptimizationResult> runs;
+  for (std::size_t run = 0; run < materials.size(); ++run) {
+    ModelParams base = study.model;
+    if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
+    DesignProblem problem(base, study.initial_state, evaluation,
+                          DesignSpace(settings.variables, base), settings.objective, store.get(),
+                          static_cast<int>(run));
+    if (options.progress) {
+      problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation& e) {
+        const long n = static_cast<long>(p.history().size());
+        if (n % 20 != 0 && e.replayed) return;
+        if (n % 20 != 0) return;
+        const ProblemEvaluation* best = p.best();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double eta = elapsed / n * std::max(0L, settings.optimizer.max_evaluations *
+                                                         (settings.optimizer.multistart + 1) - n);
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "optimize [%s] %ld evaluations (%ld replayed), best %s%.6g, %.1f s, ETA <= %.0f s\n",
+                      materials[run].c_str(), n, p.replayed_count(),
+                      best && best->feasible ? "" : "(infeasible) ",
+                      best ? best->objective : NAN, elapsed, eta);
+        err << line;
+      };
+    }
+    runs.push_back(Optimize(problem, settings.optimizer, study.solver.rtol));
+  }
+  // The best feasible run (lowest objective).
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    const bool better = runs[i].feasible != runs[best].feasible
+                            ? runs[i].feasible
+                            : runs[i].objective < runs[best].objective;
+    if (better) best = i;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json result = RunJson(runs[best], materials[best]);
+  result["study"] = study.name;
+  result["study_path"] = study.source_path;
+  result["study_hash"] = study.content_hash;
+  result["wall_time_s"] = wall;
+  result["note"] = "K at the contact depends on E I_y / a^3 alone in the massless-finger model: "
+                   "stress, deflection and mass are what tell E and I_y apart.";
+  if (runs.size() > 1) {
+    nlohmann::json all = nlohmann::json::array();
+    for (std::size_t i = 0; i < runs.size(); ++i) all.push_back(RunJson(runs[i], materials[i]));
+    result["candidates"] = all;
+  }
+  if (!options.out_dir.empty()) {
+    WriteTextFile(options.out_dir + "/optimization_result.json", result.dump(2) + "\n");
+  }
+  const OptimizationResult& r = runs[best];
+  if (options.json) {
+    out << result.dump(2) << "\n";
+  } else {
+    out << "study '" << study.name << "': " << r.termination << " with " << r.backend << " ("
+        << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed
+        << " failed, " << FormatNumber(wall) << " s)\n";
+    if (runs.size() > 1) out << "best material: " << materials[best] << "\n";
+    for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) {
+      out << "  " << r.names[i] << " = " << FormatNumber(r.design[i]) << "\n";
+    }
+    out << "objective " << FormatNumber(r.objective) << "\n";
+    for (const auto& c : r.constraints) {
+      out << "  " << (c.satisfied ? (c.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
+          << c.label << "   (value " << FormatNumber(c.value) << ")\n";
+    }
+    for (const char* m : {"spectral_radius", "contact_time_hand", "peak_power", "max_stress",
+                          "stress_safety_factor", "deflection_ratio", "apex_height",
+                          "finger_mass"}) {
+      out << "  " << m << " = " << FormatNumber(r.evaluation.Metric(m)) << "\n";
+    }
+    if (!r.feasible) out << r.message << "\n";
+    if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/optimization_result.json\n";
+  }
+  return r.feasible ? kExitSuccess : kExitComputationFailed;
+}
+
+}  // namespace dribble

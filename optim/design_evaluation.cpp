@@ -1,0 +1,93 @@
+#include "optim/design_evaluation.h"
+
+#include <cmath>
+#include <limits>
+
+#include "model/dribble_model.h"
+#include "model/finger.h"
+
+namespace dribble {
+
+double DesignEvaluation::Metric(const std::string& name) const {
+  for (const auto& [key, value] : metrics) {
+    if (key == name) return value;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+const std::vector<std::string>& DesignMetricNames() {
+  static const std::vector<std::string> names = {
+      "spectral_radius", "contact_time_hand", "contact_time_floor", "peak_power",
+      "energy_per_cycle", "peak_finger_energy", "peak_hand_force", "peak_floor_force",
+      "apex_height", "peak_deflection", "deflection_ratio", "max_stress",
+      "stress_safety_factor", "fatigue_safety_factor", "clamp_moment", "finger_mass",
+      "first_natural_frequency", "stiffness_at_contact"};
+  return names;
+}
+
+DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& initial,
+                                const EvaluationSettings& settings) {
+  DesignEvaluation out;
+  const ValidationReport report = Validate(params);
+  if (!report.ok()) {
+    out.outcome = "invalid_parameters";
+    out.message = report.problems().front().ToString();
+    return out;
+  }
+  const FingerParams& f = params.finger;
+  // Static properties of the strip, known whatever the orbit does.
+  out.metrics.emplace_back("finger_mass", FingerMass(f));
+  out.metrics.emplace_back("first_natural_frequency", FirstNaturalFrequency(f));
+  out.metrics.emplace_back("stiffness_at_contact",
+                           FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position));
+  try {
+    const DribbleModel model(params, initial.position);
+    const std::vector<double> x0 = model.MakeState(initial);
+    ReturnMapOptions map_options = settings.map;
+    map_options.section_time = initial.time;
+    ReturnMap map(model, settings.solver, map_options, x0);
+    PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), settings.orbit);
+    if (!orbit.ok() && settings.fallback_transient_periods > 0) {
+      OrbitOptions retry = settings.orbit;
+      retry.transient_periods = settings.fallback_transient_periods;
+      PeriodicOrbit second = FindPeriodicOrbit(map, map.Reduce(x0), retry);
+      if (second.ok() || orbit.status == OrbitStatus::kBallLost) orbit = std::move(second);
+    }
+    if (!orbit.ok()) {
+      out.outcome = ToString(orbit.status);
+      out.message = orbit.message;
+      return out;
+    }
+    const PeriodMetrics& m = orbit.metrics;
+    const double fatigue_sf = (f.material.fatigue_strength > 0.0 && m.max_stress > 0.0)
+                                  ? f.material.fatigue_strength / m.max_stress
+                                  : std::numeric_limits<double>::quiet_NaN();
+    const MetricValues orbit_metrics = {
+        {"spectral_radius", orbit.floquet.spectral_radius},
+        {"contact_time_hand", m.contact_time_hand},
+        {"contact_time_floor", m.contact_time_floor},
+        {"peak_power", m.peak_power},
+        {"energy_per_cycle", m.energy_per_cycle},
+        {"peak_finger_energy", m.peak_finger_energy},
+        {"peak_hand_force", m.peak_hand_force},
+        {"peak_floor_force", m.peak_floor_force},
+        {"apex_height", m.apex_height},
+        {"peak_deflection", m.peak_deflection},
+        {"deflection_ratio", m.deflection_ratio},
+        {"max_stress", m.max_stress},
+        {"stress_safety_factor", m.stress_safety_factor},
+        {"fatigue_safety_factor", fatigue_sf},
+        // Moment the wrist must hold: peak force times the lever arm.
+        {"clamp_moment", m.peak_hand_force * f.contact_position},
+    };
+    for (const auto& entry : orbit_metrics) {
+      if (std::isfinite(entry.second)) out.metrics.push_back(entry);
+    }
+  } catch (const std::exception& e) {
+    out.outcome = "invalid_parameters";
+    out.message = e.what();
+  }
+  return out;
+}
+
+}  // namespace dribble

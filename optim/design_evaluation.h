@@ -1,0 +1,41 @@
+#pragma once
+/// One evaluation of a finger design: its periodic orbit, multipliers and
+/// every metric the objectives and constraints can use.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/model_params.h"
+#include "model/periodic_orbit.h"
+#include "model/return_map.h"
+
+namespace dribble {
+
+struct EvaluationSettings {
+  SolverParams solver;
+  ReturnMapOptions map;
+  OrbitOptions orbit;
+  /// Newton starts from the study's initial state; if it fails, again after
+  /// this many periods of forward simulation. The start never depends on
+  /// earlier evaluations, so a resumed optimisation repeats every value.
+  int fallback_transient_periods = 30;
+};
+
+using MetricValues = std::vector<std::pair<std::string, double>>;
+
+struct DesignEvaluation {
+  std::string outcome = "ok";  ///< "ok", "invalid_parameters" or an OrbitStatus name
+  std::string message;
+  MetricValues metrics;        ///< orbit metrics (when ok) and static finger metrics (always)
+  bool ok() const { return outcome == "ok"; }
+  /// The metric's value, or NaN when absent.
+  double Metric(const std::string& name) const;
+};
+
+/// Names of every metric EvaluateDesign can report.
+const std::vector<std::string>& DesignMetricNames();
+
+DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& initial,
+                                const EvaluationSettings& settings);
+
+}  // namespace dribble

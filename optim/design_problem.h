@@ -1,0 +1,77 @@
+#pragma once
+/// The solver-agnostic optimisation problem: scaled design u in [0, 1]^n,
+/// objective f(u) to minimise, constraints g(u) <= 0. Every evaluation is
+/// recorded and, with a store, journalled; a resumed run replays stored
+/// evaluations by their sequence number instead of recomputing them.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "optim/design_evaluation.h"
+#include "optim/design_space.h"
+#include "optim/objective.h"
+
+namespace dribble {
+
+class StudyStore;
+
+struct ProblemEvaluation {
+  long sequence = 0;
+  std::vector<double> design;  ///< physical units
+  DesignEvaluation evaluation;
+  double objective = 0.0;      ///< NaN when the evaluation failed
+  std::vector<double> constraints;
+  double max_violation = 0.0;  ///< max(0, max g)
+  bool feasible = false;
+  bool replayed = false;       ///< read back from the store
+  double wall_time_s = 0.0;
+};
+
+/// Evaluates one design's model parameters (EvaluateDesign by default; tests
+/// substitute analytic functions to check the optimisation machinery).
+using DesignEvaluator = std::function<DesignEvaluation(const ModelParams&)>;
+
+class DesignProblem {
+ public:
+  DesignProblem(ModelParams base, InitialState initial, EvaluationSettings settings,
+                DesignSpace space, ObjectiveSpec spec, StudyStore* store = nullptr, int run = 0,
+                double feasibility_tolerance = 1e-6);
+  /// With a custom evaluator instead of the simulation.
+  DesignProblem(ModelParams base, DesignEvaluator evaluator, DesignSpace space, ObjectiveSpec spec,
+                StudyStore* store = nullptr, int run = 0, double feasibility_tolerance = 1e-6);
+
+  int NumVariables() const { return space_.size(); }
+  int NumConstraints() const { return static_cast<int>(labels_.size()); }
+  const DesignSpace& space() const { return space_; }
+  const ObjectiveSpec& spec() const { return spec_; }
+  const ModelParams& base() const { return base_; }
+  const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
+  int run() const { return run_; }
+  void set_backend(const std::string& name) { backend_ = name; }
+
+  /// Evaluates the design at scaled coordinates u (clamped to [0, 1]).
+  const ProblemEvaluation& Evaluate(const std::vector<double>& u);
+
+  const std::vector<ProblemEvaluation>& history() const { return history_; }
+  /// The best feasible evaluation, else the least violating one; nullptr if none succeeded.
+  const ProblemEvaluation* best() const;
+  long replayed_count() const { return replayed_; }
+
+  /// Called after every evaluation (progress reports).
+  std::function<void(const DesignProblem&, const ProblemEvaluation&)> on_evaluation;
+
+ private:
+  ModelParams base_;
+  DesignEvaluator evaluator_;
+  DesignSpace space_;
+  ObjectiveSpec spec_;
+  std::vector<ConstraintLabel> labels_;
+  StudyStore* store_;
+  int run_;
+  double feasibility_tolerance_;
+  std::string backend_;
+  std::vector<ProblemEvaluation> history_;
+  long replayed_ = 0;
+};
+
+}  // namespace dribble

@@ -1,0 +1,111 @@
+#pragma once
+/// The study store: an SQLite database holding every evaluation of a design
+/// optimisation, one transaction per evaluation, so that an interrupted run
+/// resumes without repeating work. A store belongs to one study (its content
+/// hash); the program version is recorded with the study and with every
+/// evaluation. The tables are documented in docs/study_store.md and need
+/// nothing but `sqlite3` or pandas to read.
+///
+/// Evaluations are keyed by (run, sequence): an optimisation run (material
+/// candidate, multistart start ...) and the 0-based index of the evaluation
+/// within it. A rerun of the same study asks Find(run, sequence) before each
+/// evaluation and replays the stored one if there is one.
+///
+/// A StudyStore is one SQLite connection: not thread-safe (use one per thread
+/// or serialise the calls). Several processes may share a store file; writers
+/// wait for each other (busy timeout).
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+struct sqlite3;
+
+namespace dribble {
+
+/// One evaluation of a design, as stored.
+struct EvaluationRecord {
+  int run = 0;                 ///< optimisation run (material candidate, multistart start ...)
+  long sequence = 0;           ///< 0-based index of the evaluation within its run
+  std::vector<std::string> design_names;
+  std::vector<double> design;  ///< physical units
+  std::string outcome;         ///< "ok", "no_orbit", "ball_lost", "not_converged", ...
+  std::string message;
+  std::vector<std::pair<std::string, double>> metrics;  ///< name -> value (finite values only)
+  double objective = 0.0;      ///< NaN allowed for failed evaluations (stored as NULL)
+  double wall_time_s = 0.0;
+  std::string backend;         ///< e.g. "LN_COBYLA"
+  /// Set by the store on Append (ignored there), filled by Find and Evaluations:
+  /// the version of the program that wrote the evaluation, and when (UTC, ISO 8601).
+  std::string program_version;
+  std::string created_utc;
+};
+
+/// The store was written by another study (different content hash).
+class StoreMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class StudyStore {
+ public:
+  /// Opens `path` (created if missing). A new store records the study hash,
+  /// the study JSON and the program version; an existing one must carry the
+  /// same study hash, else StoreMismatch naming both hashes. Throws
+  /// std::runtime_error with the SQLite message on I/O errors, and for a file
+  /// that is not a study store (another SQLite database, a newer schema).
+  StudyStore(const std::string& path, const std::string& study_hash, const std::string& study_json,
+             const std::string& program_version);
+  ~StudyStore();  // closes
+  StudyStore(const StudyStore&) = delete;
+  StudyStore& operator=(const StudyStore&) = delete;
+
+  /// The stored evaluation (run, sequence), if any. Doubles are bit-identical
+  /// to the appended ones; a NULL objective reads back as NaN.
+  std::optional<EvaluationRecord> Find(int run, long sequence) const;
+
+  /// Appends one evaluation in its own transaction (durable when it returns).
+  /// Throws std::invalid_argument, before touching the store, when run or
+  /// sequence is negative, design_names and design differ in size, a design
+  /// or metric name is empty or repeated, or a design value, metric value or
+  /// wall_time_s is not finite. Throws std::runtime_error naming (run,
+  /// sequence) and with the SQLite message when the store refuses it, e.g. an
+  /// evaluation with the same (run, sequence) is already stored; the store is
+  /// then unchanged.
+  void Append(const EvaluationRecord& record);
+
+  /// All evaluations of `run` (all runs when run < 0), ordered by run, sequence.
+  std::vector<EvaluationRecord> Evaluations(int run = -1) const;
+
+  /// Number of stored evaluations (all runs).
+  long Count() const;
+
+  const std::string& path() const { return path_; }
+  const std::string& study_hash() const { return study_hash_; }
+  /// The version of this program (recorded with every Append).
+  const std::string& program_version() const { return program_version_; }
+  /// The version of the program that created the store.
+  const std::string& created_by_version() const { return created_by_version_; }
+
+ private:
+  struct DbCloser {
+    void operator()(sqlite3* db) const;
+  };
+
+  std::vector<EvaluationRecord> Read(bool all_runs, int run, bool all_sequences,
+                                     long sequence) const;
+
+  std::unique_ptr<sqlite3, DbCloser> db_;
+  std::string path_;
+  std::string study_hash_;
+  std::string program_version_;
+  std::string created_by_version_;
+  /// Value columns of the evaluations_wide view ("design.NAME", "metric.NAME")
+  /// known to this connection; a new name rebuilds the view.
+  std::set<std::string> wide_columns_;
+};
+
+}  // namespace dribble
