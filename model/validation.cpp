@@ -3,18 +3,25 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace dribble {
 
 std::string FormatNumber(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  // The shortest text that reads back exactly: "50" rather than "5e+01".
+  std::string best;
   char buffer[40];
+  int found_at = 0;
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
+    if (std::strtod(buffer, nullptr) != value) continue;
+    if (best.empty() || std::strlen(buffer) < best.size()) best = buffer;
+    if (found_at == 0) found_at = precision;
+    if (precision >= found_at + 2) break;
   }
-  return buffer;
+  return best;
 }
 
 std::string JoinPath(const std::string& prefix, const std::string& field) {

@@ -26,3 +26,4 @@ dribble_add_test(study_store_test SOURCES study_store_test.cpp LIBS dribble_opti
 dribble_add_test(study_test SOURCES study_test.cpp LIBS ${cli_libs})
 dribble_add_test(cli_test SOURCES cli_test.cpp LIBS ${cli_libs})
 dribble_add_test(finger_part_test SOURCES finger_part_test.cpp LIBS ${cli_libs})
+dribble_add_test(optimization_test SOURCES optimization_test.cpp LIBS dribble_optim dribble_test_support)

@@ -1,0 +1,189 @@
+// The optimisation machinery: a known analytic optimum through the same
+// design space and back-ends, agreement of NLopt and Ipopt on the paper
+// study, local optimality, resume from the study store, and infeasibility.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "model/finger.h"
+#include "optim/design_problem.h"
+#include "optim/optimizer.h"
+#include "optim/study_store.h"
+#include "test_support.h"
+
+namespace dribble {
+namespace {
+
+// min (x - 0.3)^2 + (y - 0.5)^2  s.t.  x + y <= 0.6  on [0, 1]^2, with x and y
+// the strip's width and thickness: the optimum is the projection of
+// (0.3, 0.5) onto the line, (0.2, 0.4), with the constraint active.
+DesignProblem AnalyticProblem() {
+  DesignEvaluator evaluator = [](const ModelParams& p) {
+    DesignEvaluation e;
+    const double x = p.finger.width, y = p.finger.thickness;
+    e.metrics = {{"peak_power", (x - 0.3) * (x - 0.3) + (y - 0.5) * (y - 0.5)},
+                 {"max_stress", x + y}};
+    return e;
+  };
+  DesignSpace space({{"x", "model.finger.width", 0.0, 1.0, false, 0.9},
+                     {"y", "model.finger.thickness", 0.0, 1.0, false, 0.1}},
+                    ModelParams{});
+  ObjectiveSpec spec;
+  spec.terms = {{"peak_power", 1.0, 1.0, false}};
+  MetricConstraint c;
+  c.metric = "max_stress";
+  c.upper = 0.6;
+  spec.constraints = {c};
+  return DesignProblem(ModelParams{}, evaluator, space, spec);
+}
+
+TEST(Optimization, AnalyticOptimumIsFoundByEveryBackEndToOnePartPerMillion) {
+  for (const char* backend : {"LN_COBYLA", "ipopt", "GN_DIRECT_L+LN_COBYLA"}) {
+    DesignProblem problem = AnalyticProblem();
+    OptimizerOptions options;
+    options.backend = backend;
+    options.max_evaluations = 2000;
+    options.xtol_rel = 1e-10;
+    options.ftol_rel = 1e-14;
+    options.ipopt_tolerance = 1e-10;
+    options.fd_step = 1e-6;  // analytic: truncation error only
+    const OptimizationResult r = Optimize(problem, options, 1e-12);
+    ASSERT_TRUE(r.feasible) << backend << ": " << r.message;
+    EXPECT_NEAR(r.design[0], 0.2, 1e-6) << backend;
+    EXPECT_NEAR(r.design[1], 0.4, 1e-6) << backend;
+    EXPECT_NEAR(r.objective, 0.02, 1e-6) << backend;
+    ASSERT_EQ(r.constraints.size(), 1u);
+    EXPECT_TRUE(r.constraints[0].active) << backend;
+  }
+}
+
+// The default study's optimisation (3 variables, 4 metric constraints).
+struct PaperOptimisation {
+  ModelParams base = testing::PaperModel(1);
+  EvaluationSettings settings;
+  std::vector<DesignVariable> variables = {
+      {"width", "model.finger.width", 0.010, 0.060, false, std::nan("")},
+      {"thickness", "model.finger.thickness", 1.0e-3, 3.0e-3, true, std::nan("")},
+      {"contact_position", "model.finger.contact_position", 0.08, 0.165, false, std::nan("")}};
+  ObjectiveSpec spec;
+  PaperOptimisation() {
+    spec.terms = {{"peak_power", 1.0, 100.0, false}, {"contact_time_hand", 1.0, 0.01, true}};
+    auto bound = [](const char* metric, double lower, double upper, double scale) {
+      MetricConstraint c;
+      c.metric = metric;
+      c.lower = lower;
+      c.upper = upper;
+      c.scale = scale;
+      return c;
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    spec.constraints = {bound("stress_safety_factor", 1.5, inf, 0.1),
+                        bound("deflection_ratio", -inf, 0.15, 0.01),
+                        bound("spectral_radius", -inf, 0.9, 0.05),
+                        bound("apex_height", 0.75, 0.95, 0.05)};
+  }
+  DesignProblem Problem(StudyStore* store = nullptr) const {
+    return DesignProblem(base, testing::PaperInitialState(), settings,
+                         DesignSpace(variables, base), spec, store);
+  }
+};
+
+TEST(Optimization, NloptAndIpoptReachTheSameOptimumOnThePaperStudy) {
+  const PaperOptimisation paper;
+  OptimizerOptions cobyla;
+  cobyla.xtol_rel = 1e-5;
+  DesignProblem p1 = paper.Problem();
+  const OptimizationResult a = Optimize(p1, cobyla, paper.settings.solver.rtol);
+  OptimizerOptions ipopt;
+  ipopt.backend = "ipopt";
+  DesignProblem p2 = paper.Problem();
+  const OptimizationResult b = Optimize(p2, ipopt, paper.settings.solver.rtol);
+  ASSERT_TRUE(a.feasible) << a.message;
+  ASSERT_TRUE(b.feasible) << b.message;
+  // K = 3 E I / a^3 is all the dynamics see, so the optimum is a ridge of
+  // (b, h) with equal I = b h^3 / 12: compare the objective and the identified
+  // quantities (I and a), not b and h. The metrics carry the integrator's
+  // noise (rtol 1e-8 on peaks and contact times): 1e-5 relative on f.
+  EXPECT_NEAR(a.objective, b.objective, 1e-5 * std::abs(a.objective));
+  const double ia = StripAreaMoment(a.design[0], a.design[1]);
+  const double ib = StripAreaMoment(b.design[0], b.design[1]);
+  EXPECT_NEAR(ia, ib, 2e-3 * ia);
+  EXPECT_NEAR(a.design[2], b.design[2], 1e-4);
+}
+
+TEST(Optimization, PaperOptimumIsNotImprovedByFeasibleOnePercentPerturbations) {
+  const PaperOptimisation paper;
+  DesignProblem problem = paper.Problem();
+  OptimizerOptions options;
+  options.xtol_rel = 1e-6;
+  const OptimizationResult r = Optimize(problem, options, paper.settings.solver.rtol);
+  ASSERT_TRUE(r.feasible) << r.message;
+  for (int i = 0; i < 3; ++i) {
+    for (double sign : {-1.0, 1.0}) {
+      std::vector<double> x = r.design;
+      x[i] *= 1.0 + 0.01 * sign;
+      const DesignVariable& v = paper.variables[i];
+      if (x[i] < v.lower || x[i] > v.upper) continue;
+      const ProblemEvaluation& e = problem.Evaluate(problem.space().ToScaled(x));
+      if (!e.feasible) continue;
+      // Allow the metrics' noise floor (1e-6 relative) below the optimum.
+      EXPECT_GE(e.objective, r.objective - 1e-6 * std::abs(r.objective))
+          << paper.variables[i].name << (sign > 0 ? " +1%" : " -1%");
+    }
+  }
+}
+
+std::string TempStore(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("dribble_opt_" + name + ".sqlite");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+  return path.string();
+}
+
+TEST(Optimization, ResumedRunRepeatsTheSequenceWithoutRecomputing) {
+  const PaperOptimisation paper;
+  OptimizerOptions options;
+  options.max_evaluations = 60;
+  // Uninterrupted reference.
+  DesignProblem reference = paper.Problem();
+  const OptimizationResult full = Optimize(reference, options, paper.settings.solver.rtol);
+  // Interrupted after 25 evaluations, then resumed on the same store.
+  const std::string path = TempStore("resume");
+  {
+    StudyStore store(path, "hash-paper", "{}", "test");
+    DesignProblem first = paper.Problem(&store);
+    OptimizerOptions stop = options;
+    stop.max_evaluations = 25;
+    Optimize(first, stop, paper.settings.solver.rtol);
+    EXPECT_EQ(store.Count(), 25);
+  }
+  StudyStore store(path, "hash-paper", "{}", "test");
+  DesignProblem resumed = paper.Problem(&store);
+  const OptimizationResult second = Optimize(resumed, options, paper.settings.solver.rtol);
+  EXPECT_EQ(second.replayed, 25);
+  EXPECT_EQ(store.Count(), full.evaluations);
+  ASSERT_EQ(resumed.history().size(), reference.history().size());
+  for (std::size_t k = 0; k < reference.history().size(); ++k) {
+    EXPECT_EQ(resumed.history()[k].design, reference.history()[k].design) << "evaluation " << k;
+    EXPECT_EQ(resumed.history()[k].replayed, k < 25) << "evaluation " << k;
+  }
+  EXPECT_EQ(second.design, full.design);
+  EXPECT_EQ(second.objective, full.objective);
+  // A store written for another study is refused.
+  EXPECT_THROW(StudyStore(path, "another-study", "{}", "test"), StoreMismatch);
+}
+
+TEST(Optimization, InfeasibleBoundsEndWithTheViolatedConstraintsNamed) {
+  PaperOptimisation paper;
+  paper.spec.constraints.front().lower = 50.0;  // safety factor 50: no strip is that safe
+  DesignProblem problem = paper.Problem();
+  OptimizerOptions options;
+  options.max_evaluations = 40;
+  const OptimizationResult r = Optimize(problem, options, paper.settings.solver.rtol);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_EQ(r.termination, "infeasible");
+  EXPECT_NE(r.message.find("stress_safety_factor >= 50"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace dribble
