@@ -10,6 +10,7 @@ add_library(dribble_cli_lib
   poincare_command.cpp
   sweep_command.cpp
   optimize_command.cpp
+  export_command.cpp
 )
 target_link_libraries(dribble_cli_lib PUBLIC dribble_optim dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
 dribble_warnings(dribble_cli_lib)

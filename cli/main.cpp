@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/export_command.h"
 #include "cli/optimize_command.h"
 #include "cli/poincare_command.h"
 #include "cli/simulate_command.h"
@@ -65,6 +66,15 @@ int main(int argc, char** argv) {
   opt->add_option("--out", optimize.out_dir, "write optimization_result.json here");
   opt->add_flag("--json", optimize.json, "print the result as JSON on stdout");
 
+  ExportCommandOptions export_options;
+  CLI::App* exp = app.add_subcommand("export", "the optimised finger as a part: JSON, CSV, SVG, DXF, STL");
+  exp->add_option("result", export_options.result_path, "optimization_result.json")->required();
+  exp->add_option("--format", export_options.formats, "comma-separated: json,csv,svg,dxf,stl");
+  exp->add_option("--out", export_options.out_dir, "output folder (default: the result's)");
+  exp->add_option("--gauges", export_options.gauges_mm, "stock thicknesses in mm, e.g. 0.5,1.0,1.5");
+  exp->add_option("--clamp-length", export_options.clamp_length, "strip held in the clamp [m]")
+      ->check(CLI::NonNegativeNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,6 +87,7 @@ int main(int argc, char** argv) {
     if (*poi) return RunPoincare(poincare, std::cout, std::cerr);
     if (*swp) return RunSweepCommand(sweep, std::cout, std::cerr);
     if (*opt) return RunOptimize(optimize, std::cout, std::cerr);
+    if (*exp) return RunExport(export_options, std::cout, std::cerr);
   } catch (const InvalidParameters& e) {
     std::cerr << e.what();
     return kExitBadInput;

@@ -15,6 +15,12 @@ std::string FormatFull(double v) {
   return buffer;
 }
 
+std::string FormatShort(double v, int digits) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
 namespace {
 
 std::string Num(double v) { return FormatFull(v); }

@@ -30,6 +30,9 @@ void PrintPeriodTable(const std::vector<PeriodMetrics>& periods, std::ostream& o
 /// Full-precision decimal text ("%.17g"), so a CSV read back reproduces the numbers.
 std::string FormatFull(double value);
 
+/// `digits` significant digits ("%.4g"), for human-readable summaries.
+std::string FormatShort(double value, int digits = 4);
+
 /// Writes `text` to `path`, creating parent folders; throws std::runtime_error.
 void WriteTextFile(const std::string& path, const std::string& text);
 

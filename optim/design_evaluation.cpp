@@ -25,6 +25,22 @@ const std::vector<std::string>& DesignMetricNames() {
   return names;
 }
 
+PeriodicOrbit SolveDesignOrbit(const DribbleModel& model, const InitialState& initial,
+                               const EvaluationSettings& settings) {
+  const std::vector<double> x0 = model.MakeState(initial);
+  ReturnMapOptions map_options = settings.map;
+  map_options.section_time = initial.time;
+  ReturnMap map(model, settings.solver, map_options, x0);
+  PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), settings.orbit);
+  if (!orbit.ok() && settings.fallback_transient_periods > 0) {
+    OrbitOptions retry = settings.orbit;
+    retry.transient_periods = settings.fallback_transient_periods;
+    PeriodicOrbit second = FindPeriodicOrbit(map, map.Reduce(x0), retry);
+    if (second.ok() || orbit.status == OrbitStatus::kBallLost) orbit = std::move(second);
+  }
+  return orbit;
+}
+
 DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& initial,
                                 const EvaluationSettings& settings) {
   DesignEvaluation out;
@@ -42,17 +58,7 @@ DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& i
                            FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position));
   try {
     const DribbleModel model(params, initial.position);
-    const std::vector<double> x0 = model.MakeState(initial);
-    ReturnMapOptions map_options = settings.map;
-    map_options.section_time = initial.time;
-    ReturnMap map(model, settings.solver, map_options, x0);
-    PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), settings.orbit);
-    if (!orbit.ok() && settings.fallback_transient_periods > 0) {
-      OrbitOptions retry = settings.orbit;
-      retry.transient_periods = settings.fallback_transient_periods;
-      PeriodicOrbit second = FindPeriodicOrbit(map, map.Reduce(x0), retry);
-      if (second.ok() || orbit.status == OrbitStatus::kBallLost) orbit = std::move(second);
-    }
+    const PeriodicOrbit orbit = SolveDesignOrbit(model, initial, settings);
     if (!orbit.ok()) {
       out.outcome = ToString(orbit.status);
       out.message = orbit.message;

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/dribble_model.h"
 #include "model/model_params.h"
 #include "model/periodic_orbit.h"
 #include "model/return_map.h"
@@ -37,5 +38,10 @@ const std::vector<std::string>& DesignMetricNames();
 
 DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& initial,
                                 const EvaluationSettings& settings);
+
+/// The periodic orbit of a design (Newton from the initial state, then after
+/// a transient if that fails), as EvaluateDesign computes it.
+PeriodicOrbit SolveDesignOrbit(const DribbleModel& model, const InitialState& initial,
+                               const EvaluationSettings& settings);
 
 }  // namespace dribble

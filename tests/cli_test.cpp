@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/export_command.h"
+#include "cli/optimize_command.h"
 #include "cli/poincare_command.h"
 #include "cli/simulate_command.h"
 #include "cli/sweep_command.h"
@@ -161,6 +163,42 @@ TEST(Cli, SweepWithAnUnknownParameterIsBadInput) {
   std::ostringstream out, err;
   EXPECT_EQ(RunSweepCommand(options, out, err), kExitBadInput);
   EXPECT_NE(err.str().find("sweep.param"), std::string::npos) << err.str();
+}
+
+TEST(Cli, OptimizeThenExportWritesTheRoundedPartInEveryFormat) {
+  OptimizeCommandOptions optimize;
+  optimize.study_path = Study("default.json");
+  optimize.out_dir = TempDir("optimize");
+  optimize.progress = false;
+  std::ostringstream out, err;
+  ASSERT_EQ(RunOptimize(optimize, out, err), kExitSuccess) << err.str();
+  const std::string result_path = optimize.out_dir + "/optimization_result.json";
+  std::ifstream result_file(result_path);
+  const nlohmann::json result = nlohmann::json::parse(result_file);
+  EXPECT_TRUE(result["feasible"].get<bool>());
+  for (const char* key : {"design", "metrics", "constraints", "termination", "evaluations",
+                          "wall_time_s"}) {
+    EXPECT_TRUE(result.contains(key)) << key;
+  }
+  ExportCommandOptions options;
+  options.result_path = result_path;
+  options.gauges_mm = "1.0,1.5,2.0,2.5,3.0";
+  ASSERT_EQ(RunExport(options, out, err), kExitSuccess) << err.str();
+  for (const char* ext : {"json", "csv", "svg", "dxf", "stl"}) {
+    EXPECT_GT(std::filesystem::file_size(optimize.out_dir + "/finger." + ext), 100u) << ext;
+  }
+  std::ifstream part_file(optimize.out_dir + "/finger.json");
+  const nlohmann::json part = nlohmann::json::parse(part_file);
+  const double designed = part["designed"]["thickness"];
+  const double rounded = part["rounded"]["thickness"];
+  EXPECT_NEAR(designed, result["design"]["thickness"].get<double>(), 1e-15);
+  // Nearest of the given gauges, and the rounded part has its own orbit.
+  double nearest = 1e9;
+  for (double g : {1.0e-3, 1.5e-3, 2.0e-3, 2.5e-3, 3.0e-3}) {
+    if (std::abs(g - designed) < std::abs(nearest - designed)) nearest = g;
+  }
+  EXPECT_NEAR(rounded, nearest, 1e-15);
+  EXPECT_NE(part["rounded"]["max_stress"], part["designed"]["max_stress"]);
 }
 
 }  // namespace
