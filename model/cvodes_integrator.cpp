@@ -178,7 +178,11 @@ void CvodesIntegrator::EnableSensitivities(int ns, const double* s0) {
   m.Check(CVodeSensInit(m.memory, ns, CV_STAGGERED, &Impl::SensitivityCallback, m.sens),
           "CVodeSensInit");
   m.Check(CVodeSensEEtolerances(m.memory), "CVodeSensEEtolerances");
-  m.Check(CVodeSetSensErrCon(m.memory, SUNTRUE), "CVodeSetSensErrCon");
+  // The sensitivities ride on the state's steps (no error test of their
+  // own): measured 1.5x faster on the 1-DoF orbit and 7x on the 6-DoF one
+  // (where the error-controlled run also needed 8 Newton steps, not 3), with
+  // the monodromy still within 1e-6 of central differences (return_map_test).
+  m.Check(CVodeSetSensErrCon(m.memory, SUNFALSE), "CVodeSetSensErrCon");
 }
 
 int CvodesIntegrator::num_sensitivities() const { return impl_->ns; }

@@ -68,7 +68,8 @@ class CvodesIntegrator {
 
   /// Forward sensitivities of the state to its initial value along `ns`
   /// directions, initial values `s0` (n x ns column-major). Their right-hand
-  /// side is J s with the system's exact Jacobian; they are in the error test.
+  /// side is J s with the system's exact Jacobian; they are not in the error
+  /// test (they follow the state's steps).
   void EnableSensitivities(int ns, const double* s0);
   int num_sensitivities() const;
   /// Sensitivities at the current time (after a step or root return).

@@ -33,8 +33,8 @@ FloquetAnalysis AnalyseMonodromy(const Eigen::MatrixXd& monodromy,
 /// The paper's error evolution: ||y_k - y*|| for k = 0..N from y* + delta.
 struct ErrorEvolution {
   std::vector<double> errors;
-  /// Geometric-mean contraction per period over the second half of the run
-  /// (the transient of the non-dominant multipliers is over by then).
+  /// Contraction per period of the error envelope (max over 5 periods)
+  /// between the middle and the end of the run; needs >= 12 periods.
   double observed_ratio = 0.0;
   SimulationStatus status;
 };
