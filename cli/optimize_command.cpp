@@ -73,6 +73,52 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   evaluation.map = study.poincare_settings.map;
   evaluation.orbit = study.poincare_settings.orbit;
 
+  if (options.pareto) {
+    if (settings.pareto.metrics.empty()) {
+      err << options.study_path << ": optimize.pareto: --pareto needs a pareto section\n";
+      return kExitBadInput;
+    }
+    const ParetoFront front = ComputeParetoFront(
+        [&](const ObjectiveSpec& spec, int run) {
+          return DesignProblem(study.model, study.initial_state, evaluation,
+                               DesignSpace(settings.variables, study.model), spec, store.get(),
+                               run);
+        },
+        settings.objective, settings.pareto, settings.optimizer, study.solver.rtol);
+    std::string csv;
+    for (const auto& n : front.names) csv += n + ",";
+    for (const auto& m : settings.pareto.metrics) csv += m.metric + ",";
+    csv += "dominated\n";
+    nlohmann::json points = nlohmann::json::array();
+    int kept = 0;
+    for (const ParetoPoint& p : front.points) {
+      for (double v : p.design) csv += FormatFull(v) + ",";
+      for (double v : p.values) csv += FormatFull(v) + ",";
+      csv += std::string(p.dominated ? "1" : "0") + "\n";
+      if (p.dominated) continue;
+      ++kept;
+      nlohmann::json design = nlohmann::json::object(), values = nlohmann::json::object();
+      for (std::size_t i = 0; i < front.names.size(); ++i) design[front.names[i]] = p.design[i];
+      for (std::size_t i = 0; i < p.values.size(); ++i) {
+        values[settings.pareto.metrics[i].metric] = p.values[i];
+      }
+      points.push_back({{"design", design}, {"metrics", values}});
+    }
+    const nlohmann::json summary = {{"study", study.name}, {"pareto", points},
+                                    {"evaluations", front.evaluations}};
+    if (!options.out_dir.empty()) {
+      WriteTextFile(options.out_dir + "/pareto.csv", csv);
+      WriteTextFile(options.out_dir + "/pareto.json", summary.dump(2) + "\n");
+    }
+    if (options.json) {
+      out << summary.dump(2) << "\n";
+    } else {
+      out << "Pareto front of '" << study.name << "': " << kept << " non-dominated of "
+          << front.points.size() << " feasible designs, " << front.evaluations << " evaluations\n"
+          << csv;
+    }
+    return kept > 0 ? kExitSuccess : kExitComputationFailed;
+  }
   std::vector<std::string> materials = settings.materials;
   if (materials.empty()) materials.push_back(study.model.finger.material.name);
   const auto t0 = std::chrono::steady_clock::now();

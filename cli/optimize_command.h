@@ -14,6 +14,7 @@ struct OptimizeCommandOptions {
   std::string out_dir;     ///< writes optimization_result.json (input of `dribble export`)
   bool json = false;
   bool progress = true;    ///< progress lines on stderr
+  bool pareto = false;     ///< compute the study's optimize.pareto front instead
 };
 
 int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err);

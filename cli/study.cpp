@@ -394,6 +394,29 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
   r.Read("failure_penalty", &o.failure_penalty);
   r.Read("fd_step", &o.fd_step);
   r.Read("ipopt_tolerance", &o.ipopt_tolerance);
+  JsonObjectReader pareto = r.Object("pareto");
+  if (pareto.present()) {
+    const json* list = pareto.Get("metrics");
+    if (list == nullptr || !list->is_array()) {
+      pareto.Problem("metrics", "is required: an array of {metric, goal, scale}");
+    } else {
+      for (std::size_t i = 0; i < list->size(); ++i) {
+        JsonObjectReader item(&(*list)[i], pareto.PathOf("metrics") + "[" + std::to_string(i) + "]",
+                              r.report());
+        ParetoMetric m;
+        item.ReadRequired("metric", &m.metric);
+        item.Read("scale", &m.scale);
+        std::size_t goal = 0;
+        if (item.ReadChoice("goal", {"minimize", "maximize"}, &goal)) m.maximize = goal == 1;
+        item.ReportUnknownKeys();
+        s->pareto.metrics.push_back(m);
+      }
+    }
+    pareto.Read("levels", &s->pareto.levels);
+    pareto.ReportUnknownKeys();
+    const ValidationReport pareto_rules = Validate(s->pareto);
+    for (const auto& p : pareto_rules.problems()) r.report()->Add(p.path, p.message);
+  }
   const ValidationReport optimizer_rules = Validate(o);
   for (const auto& p : optimizer_rules.problems()) r.report()->Add(p.path, p.message);
   if (const json* materials = r.Get("materials")) {

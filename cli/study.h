@@ -17,6 +17,7 @@
 #include "optim/design_space.h"
 #include "optim/objective.h"
 #include "optim/optimizer.h"
+#include "optim/pareto_front.h"
 #include "model/periodic_orbit.h"
 #include "model/return_map.h"
 #include "model/simulator.h"
@@ -59,6 +60,8 @@ struct OptimizeSettings {
   /// Material candidates (catalogue names): one optimisation each, compared.
   /// Empty: the study's finger material only.
   std::vector<std::string> materials;
+  /// "pareto": {metrics: [{metric, goal, scale}], levels}; empty metrics = none.
+  ParetoOptions pareto;
 };
 
 /// A parsed, validated study. The raw sections are the JSON objects as

@@ -10,6 +10,7 @@ add_library(dribble_optim
   ipopt_backend.cpp
   optimizer.cpp
   finger_part.cpp
+  pareto_front.cpp
 )
 target_include_directories(dribble_optim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

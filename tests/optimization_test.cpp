@@ -9,6 +9,7 @@
 #include "model/finger.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "optim/pareto_front.h"
 #include "optim/study_store.h"
 #include "test_support.h"
 
@@ -183,6 +184,43 @@ TEST(Optimization, InfeasibleBoundsEndWithTheViolatedConstraintsNamed) {
   EXPECT_FALSE(r.feasible);
   EXPECT_EQ(r.termination, "infeasible");
   EXPECT_NE(r.message.find("stress_safety_factor >= 50"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace dribble
+
+namespace dribble {
+namespace {
+
+// min f1 = x^2 and f2 = (x - 1)^2 on x in [0, 1]: every x is Pareto-optimal
+// and the front is sqrt(f1) + sqrt(f2) = 1.
+TEST(Optimization, EpsilonConstraintFrontOfTwoParabolasLiesOnTheKnownCurve) {
+  DesignEvaluator evaluator = [](const ModelParams& p) {
+    DesignEvaluation e;
+    const double x = p.finger.width;
+    e.metrics = {{"peak_power", x * x}, {"max_stress", (x - 1) * (x - 1)}};
+    return e;
+  };
+  ProblemFactory factory = [&](const ObjectiveSpec& spec, int run) {
+    DesignSpace space({{"x", "model.finger.width", 0.0, 1.0, false, 0.5}}, ModelParams{});
+    return DesignProblem(ModelParams{}, evaluator, space, spec, nullptr, run);
+  };
+  ParetoOptions options;
+  options.metrics = {{"peak_power", false, 1.0}, {"max_stress", false, 1.0}};
+  options.levels = 6;
+  OptimizerOptions optimizer;
+  optimizer.max_evaluations = 500;
+  optimizer.xtol_rel = 1e-10;
+  const ParetoFront front = ComputeParetoFront(factory, ObjectiveSpec{}, options, optimizer, 1e-12);
+  int kept = 0;
+  for (const ParetoPoint& p : front.points) {
+    if (p.dominated) continue;
+    ++kept;
+    // COBYLA's constraint tolerance and xtol leave ~1e-6 on the curve.
+    EXPECT_NEAR(std::sqrt(p.values[0]) + std::sqrt(p.values[1]), 1.0, 1e-5)
+        << "x = " << p.design[0];
+  }
+  EXPECT_GE(kept, options.levels);  // the two anchors plus levels - 1 interior points
 }
 
 }  // namespace
