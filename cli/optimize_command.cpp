@@ -126,9 +126,13 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   for (std::size_t run = 0; run < materials.size(); ++run) {
     ModelParams base = study.model;
     if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
-    DesignProblem problem(base, study.initial_state, evaluation,
-                          DesignSpace(settings.variables, base), settings.objective, store.get(),
-                          static_cast<int>(run));
+    // Nominal evaluation, or the robust aggregate over the seeded spread.
+    DesignEvaluator evaluator = [&](const ModelParams& p) {
+      if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);
+      return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness).aggregate;
+    };
+    DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
+                          settings.objective, store.get(), static_cast<int>(run));
     if (options.progress) {
       problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation& e) {
         const long n = static_cast<long>(p.history().size());

@@ -394,6 +394,30 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
   r.Read("failure_penalty", &o.failure_penalty);
   r.Read("fd_step", &o.fd_step);
   r.Read("ipopt_tolerance", &o.ipopt_tolerance);
+  JsonObjectReader robust = r.Object("robustness");
+  if (robust.present()) {
+    s->robust = true;
+    const json* list = robust.Get("spreads");
+    if (list != nullptr && !list->is_array()) {
+      robust.Problem("spreads", "must be an array of {path, relative}, got " + DescribeJson(*list));
+    } else if (list != nullptr) {
+      for (std::size_t i = 0; i < list->size(); ++i) {
+        JsonObjectReader item(&(*list)[i], robust.PathOf("spreads") + "[" + std::to_string(i) + "]",
+                              r.report());
+        ParameterSpread spread;
+        item.ReadRequired("path", &spread.path);
+        item.Read("relative", &spread.relative);
+        item.ReportUnknownKeys();
+        s->robustness.spreads.push_back(spread);
+      }
+    }
+    robust.Read("samples", &s->robustness.samples);
+    int robust_seed = static_cast<int>(s->robustness.seed);
+    if (robust.Read("seed", &robust_seed)) s->robustness.seed = static_cast<unsigned>(robust_seed);
+    robust.Read("quantile", &s->robustness.quantile);
+    robust.ReportUnknownKeys();
+    r.report()->Merge(Validate(s->robustness, model), robust.path());
+  }
   JsonObjectReader pareto = r.Object("pareto");
   if (pareto.present()) {
     const json* list = pareto.Get("metrics");

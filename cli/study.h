@@ -18,6 +18,7 @@
 #include "optim/objective.h"
 #include "optim/optimizer.h"
 #include "optim/pareto_front.h"
+#include "optim/robustness.h"
 #include "model/periodic_orbit.h"
 #include "model/return_map.h"
 #include "model/simulator.h"
@@ -62,6 +63,10 @@ struct OptimizeSettings {
   std::vector<std::string> materials;
   /// "pareto": {metrics: [{metric, goal, scale}], levels}; empty metrics = none.
   ParetoOptions pareto;
+  /// "robustness": optimise the worst case (or a quantile) over a seeded
+  /// spread of parameters instead of the nominal design; absent = nominal.
+  bool robust = false;
+  RobustnessOptions robustness;
 };
 
 /// A parsed, validated study. The raw sections are the JSON objects as

@@ -11,6 +11,7 @@ add_library(dribble_optim
   optimizer.cpp
   finger_part.cpp
   pareto_front.cpp
+  robustness.cpp
 )
 target_include_directories(dribble_optim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

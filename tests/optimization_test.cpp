@@ -10,6 +10,7 @@
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
 #include "optim/pareto_front.h"
+#include "optim/robustness.h"
 #include "optim/study_store.h"
 #include "test_support.h"
 
@@ -221,6 +222,55 @@ TEST(Optimization, EpsilonConstraintFrontOfTwoParabolasLiesOnTheKnownCurve) {
         << "x = " << p.design[0];
   }
   EXPECT_GE(kept, options.levels);  // the two anchors plus levels - 1 interior points
+}
+
+}  // namespace
+}  // namespace dribble
+
+namespace dribble {
+namespace {
+
+TEST(Robustness, ZeroSpreadReproducesTheNominalMetricsExactly) {
+  const ModelParams p = testing::PaperModel(1);
+  const EvaluationSettings settings;
+  RobustnessOptions options;
+  options.spreads = {{"model.finger.youngs_modulus", 0.0}};
+  options.samples = 3;
+  const RobustnessReport r = EvaluateRobustness(p, testing::PaperInitialState(), settings, options);
+  const DesignEvaluation nominal = EvaluateDesign(p, testing::PaperInitialState(), settings);
+  ASSERT_TRUE(r.aggregate.ok());
+  for (const auto& [name, value] : nominal.metrics) {
+    EXPECT_EQ(r.aggregate.Metric(name), value) << name;
+  }
+}
+
+TEST(Robustness, WorstCaseUnderAStiffnessSpreadBoundsEverySampleAndRepeatsWithTheSeed) {
+  const ModelParams p = testing::PaperModel(1);
+  const EvaluationSettings settings;
+  RobustnessOptions options;
+  options.spreads = {{"model.finger.youngs_modulus", 0.2}, {"model.ball.mass", 0.05}};
+  options.samples = 8;
+  options.quantile = 1.0;
+  const RobustnessReport a = EvaluateRobustness(p, testing::PaperInitialState(), settings, options);
+  const RobustnessReport b = EvaluateRobustness(p, testing::PaperInitialState(), settings, options);
+  ASSERT_TRUE(a.aggregate.ok()) << a.aggregate.message;
+  ASSERT_EQ(a.samples.size(), 8u);
+  double max_rho = 0, min_sf = 1e9, max_power = 0;
+  for (const auto& s : a.samples) {
+    ASSERT_TRUE(s.ok());
+    max_rho = std::max(max_rho, s.Metric("spectral_radius"));
+    min_sf = std::min(min_sf, s.Metric("stress_safety_factor"));
+    max_power = std::max(max_power, s.Metric("peak_power"));
+  }
+  // Worst case = the adverse extreme of the samples, metric by metric.
+  EXPECT_EQ(a.aggregate.Metric("spectral_radius"), max_rho);
+  EXPECT_EQ(a.aggregate.Metric("stress_safety_factor"), min_sf);
+  EXPECT_EQ(a.aggregate.Metric("peak_power"), max_power);
+  // The samples differ (the spread acts) and the seed makes them repeat.
+  EXPECT_NE(a.samples[0].Metric("peak_power"), a.samples[1].Metric("peak_power"));
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    EXPECT_EQ(a.samples[k].Metric("peak_power"), b.samples[k].Metric("peak_power"));
+  }
 }
 
 }  // namespace
