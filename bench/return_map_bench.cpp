@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "cli/study.h"
+#include "bench/bench_support.h"
 #include "model/dribble_model.h"
 #include "model/parameter_sweep.h"
 #include "model/periodic_orbit.h"
@@ -14,12 +14,9 @@
 namespace dribble {
 namespace {
 
+// The shipped study at the return-map targets' rtol of 1e-10.
 Study Load(const std::string& name) {
-  const char* env = std::getenv("DRIBBLE_SOURCE_DIR");
-  const std::string dir = env ? env : DRIBBLE_SOURCE_DIR_DEFAULT;
-  StudyParseResult parsed = LoadStudy(dir + "/studies/" + name);
-  if (!parsed.ok()) throw std::runtime_error(parsed.report.ToString());
-  Study s = parsed.study;
+  Study s = bench::LoadShippedStudy(name);
   s.solver.rtol = 1e-10;
   s.solver.atol = 1e-12;
   s.solver.atol_bristle = 1e-13;

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "cli/study.h"
+#include "bench/bench_support.h"
 #include "model/dribble_model.h"
 #include "model/period_metrics.h"
 #include "model/simulator.h"
@@ -13,13 +13,7 @@
 namespace dribble {
 namespace {
 
-Study LoadShippedStudy(const std::string& name) {
-  const char* env = std::getenv("DRIBBLE_SOURCE_DIR");
-  const std::string dir = env ? env : DRIBBLE_SOURCE_DIR_DEFAULT;
-  StudyParseResult parsed = LoadStudy(dir + "/studies/" + name);
-  if (!parsed.ok()) throw std::runtime_error(parsed.report.ToString());
-  return parsed.study;
-}
+using bench::LoadShippedStudy;
 
 // 100 periods per iteration; items = periods, so the "items_per_second"
 // column is periods per second.
