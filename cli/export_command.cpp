@@ -11,7 +11,9 @@
 #include "cli/part_writers.h"
 #include "cli/study.h"
 #include "optim/design_evaluation.h"
+#include "optim/design_space.h"
 #include "optim/finger_part.h"
+#include "optim/objective.h"
 
 namespace dribble {
 
@@ -79,17 +81,24 @@ int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostre
     return kExitBadInput;
   }
   ModelParams params = study.model;
-  if (const Material* m = FindMaterial(result["material"].get<std::string>())) {
-    params.finger.material = *m;
+  // A material candidate other than the study's own comes from the catalogue;
+  // the study's material keeps any values the study overrides.
+  const std::string material = result["material"].get<std::string>();
+  if (material != params.finger.material.name) {
+    if (const Material* m = FindMaterial(material)) params.finger.material = *m;
   }
   const auto& variables = study.optimize_settings.variables;
+  std::vector<double> design;
   for (const DesignVariable& v : variables) {
     if (!result["design"].contains(v.name)) {
       err << options.result_path << ": design." << v.name << ": is missing\n";
       return kExitBadInput;
     }
-    SetDesignParameter(&params, v.path, result["design"][v.name].get<double>());
+    design.push_back(result["design"][v.name].get<double>());
   }
+  // DesignSpace::Apply orders the variables as the optimiser did (the area
+  // moment after the width).
+  params = DesignSpace(variables, params).Apply(params, design);
   EvaluationSettings settings;
   settings.solver = study.solver;
   settings.map = study.poincare_settings.map;
@@ -158,6 +167,23 @@ int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostre
         << FormatShort(v.orbit.floquet.spectral_radius) << "\n";
   }
   for (const auto& w : written) out << "wrote " << w << "\n";
+  // The stock gauge moves the design: say which of the study's constraints
+  // the part to make no longer meets.
+  const DesignEvaluation rounded =
+      EvaluateDesign(variants[1].params, study.initial_state, settings);
+  const auto labels = ConstraintLabels(study.optimize_settings.objective);
+  const auto g = ConstraintValues(study.optimize_settings.objective, rounded);
+  for (std::size_t j = 0; j < labels.size() && j < g.size(); ++j) {
+    if (g[j] > 1e-6) {
+      err << "warning: the stock-gauge part violates " << labels[j].text << " (value "
+          << FormatShort(rounded.Metric(labels[j].metric), 6)
+          << "); choose another gauge with --gauges\n";
+    }
+  }
+  if (result.contains("feasible") && !result["feasible"].get<bool>()) {
+    err << "warning: the optimisation result is infeasible (" << result.value("message", "")
+        << ")\n";
+  }
   return kExitSuccess;
 }
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli/exit_codes.h"
@@ -60,6 +61,8 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   }
   std::unique_ptr<StudyStore> store;
   if (!options.store_path.empty()) {
+    const std::filesystem::path store_dir = std::filesystem::path(options.store_path).parent_path();
+    if (!store_dir.empty()) std::filesystem::create_directories(store_dir);
     try {
       store = std::make_unique<StudyStore>(options.store_path, study.content_hash,
                                            study.optimize.dump(), kProgramVersion);
@@ -125,7 +128,11 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   std::vector<OptimizationResult> runs;
   for (std::size_t run = 0; run < materials.size(); ++run) {
     ModelParams base = study.model;
-    if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
+    // Candidates come from the catalogue; without a list the study's own
+    // material is kept with its overrides.
+    if (!settings.materials.empty()) {
+      if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
+    }
     // Nominal evaluation, or the robust aggregate over the seeded spread.
     DesignEvaluator evaluator = [&](const ModelParams& p) {
       if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);

@@ -161,8 +161,8 @@ IpoptRun RunIpopt(DesignProblem& problem, const std::vector<double>& u0, int max
   app->Options()->SetNumericValue("tol", tolerance);
   app->Options()->SetNumericValue("acceptable_tol", 10 * tolerance);
   app->Options()->SetIntegerValue("max_iter", max_iterations);
-  // Finite-difference gradients: the problem is only as smooth as the
-  // integrator's error, so let Ipopt relax its tolerance on the dual.
+  // Constraints are scaled metrics carrying the integrator's error: a
+  // violation of 1e-6 is within their noise.
   app->Options()->SetNumericValue("constr_viol_tol", 1e-6);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     run.status = "initialisation_failed";

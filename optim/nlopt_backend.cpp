@@ -138,7 +138,7 @@ NloptRun RunNlopt(DesignProblem& problem, const std::string& algorithm,
   double f = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), u.data(), &f);
   run.result = ResultName(r);
-  run.ok = r > 0;
+  run.ok = r > 0 && r != NLOPT_MAXEVAL_REACHED && r != NLOPT_MAXTIME_REACHED;
   run.u = u;
   return run;
 }

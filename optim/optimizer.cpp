@@ -87,7 +87,10 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
       problem.set_backend(stages[s]);
       if (s > 0 && problem.best() != nullptr) u = problem.space().ToScaled(problem.best()->design);
       if (stages[s] == "ipopt") {
-        const IpoptRun run = RunIpopt(problem, u, budget, options.ipopt_tolerance, fd_step);
+        // Each Ipopt iteration costs about 2n + 1 evaluations (central
+        // differences of f and g): the budget in evaluations sets max_iter.
+        const int iterations = std::max(1, budget / (2 * n + 1));
+        const IpoptRun run = RunIpopt(problem, u, iterations, options.ipopt_tolerance, fd_step);
         last_status = run.status;
         any_ok = any_ok || run.ok;
         u = run.u;

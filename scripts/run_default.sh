@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, then on the default study:
-# optimise the finger, analyse the optimum's cycle, export the part, and
-# simulate a few cycles of the default design. Prints where the results are.
+# optimise the finger (journal in store.sqlite), export the optimum as a part
+# (with the orbit re-checked at the stock gauge), analyse the cycle of the
+# study's design and simulate a few of its cycles. Prints where the results are.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/install_deps.sh"
@@ -14,4 +15,4 @@ mkdir -p "$out"
 "$dribble" export "$out/optimization_result.json" --out "$out"
 "$dribble" poincare "$study" --json > "$out/poincare_default_design.json"
 "$dribble" simulate "$study" --cycles 5 --out "$out/simulation"
-echo "results written to $out: optimization_result.json, finger.{json,csv,svg,dxf,stl}, poincare_default_design.json, simulation/"
+echo "results written to $out: optimization_result.json, store.sqlite, finger.{json,csv,svg,dxf,stl}, poincare_default_design.json, simulation/"
