@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <atomic>
 #include <cstdio>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <memory>
 
@@ -125,8 +128,11 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   std::vector<std::string> materials = settings.materials;
   if (materials.empty()) materials.push_back(study.model.finger.material.name);
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<OptimizationResult> runs;
-  for (std::size_t run = 0; run < materials.size(); ++run) {
+  std::vector<OptimizationResult> runs(materials.size());
+  std::mutex progress_mutex;
+  // One optimisation per material candidate; threads take whole candidates,
+  // each with its own problem and solver memory (the store serialises).
+  auto optimise = [&](std::size_t run) {
     ModelParams base = study.model;
     // Candidates come from the catalogue; without a list the study's own
     // material is kept with its overrides.
@@ -156,11 +162,21 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
                       materials[run].c_str(), n, p.replayed_count(),
                       best && best->feasible ? "" : "(infeasible) ",
                       best ? best->objective : NAN, elapsed, eta);
+        const std::lock_guard<std::mutex> lock(progress_mutex);
         err << line;
       };
     }
-    runs.push_back(Optimize(problem, settings.optimizer, study.solver.rtol));
-  }
+    runs[run] = Optimize(problem, settings.optimizer, study.solver.rtol);
+  };
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t run = next++; run < materials.size(); run = next++) optimise(run);
+  };
+  std::vector<std::thread> pool;
+  const int threads = std::max(1, std::min<int>(options.threads, materials.size()));
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
   // The best feasible run (lowest objective).
   std::size_t best = 0;
   for (std::size_t i = 1; i < runs.size(); ++i) {

@@ -15,6 +15,7 @@ struct OptimizeCommandOptions {
   bool json = false;
   bool progress = true;    ///< progress lines on stderr
   bool pareto = false;     ///< compute the study's optimize.pareto front instead
+  int threads = 1;         ///< material candidates optimised in parallel (each its own solver)
 };
 
 int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err);

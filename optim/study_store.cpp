@@ -351,6 +351,7 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
 StudyStore::~StudyStore() = default;
 
 void StudyStore::Append(const EvaluationRecord& record) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   CheckRecord(record);
   const NamedValues design = DesignValues(record);
   sqlite3* db = db_.get();
@@ -454,16 +455,19 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
 }
 
 std::optional<EvaluationRecord> StudyStore::Find(int run, long sequence) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<EvaluationRecord> found = Read(false, run, false, sequence);
   if (found.empty()) return std::nullopt;
   return std::move(found.front());
 }
 
 std::vector<EvaluationRecord> StudyStore::Evaluations(int run) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   return Read(run < 0, run, true, 0);
 }
 
 long StudyStore::Count() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   Statement count(db_.get(), "SELECT COUNT(*) FROM evaluations");
   count.Step();
   return static_cast<long>(count.Int(0));

@@ -15,6 +15,7 @@
 /// or serialise the calls). Several processes may share a store file; writers
 /// wait for each other (busy timeout).
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -106,6 +107,8 @@ class StudyStore {
   /// Value columns of the evaluations_wide view ("design.NAME", "metric.NAME")
   /// known to this connection; a new name rebuilds the view.
   std::set<std::string> wide_columns_;
+  /// One connection shared by the threads of one process: calls are serialised.
+  mutable std::mutex mutex_;
 };
 
 }  // namespace dribble

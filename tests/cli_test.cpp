@@ -165,6 +165,31 @@ TEST(Cli, SweepWithAnUnknownParameterIsBadInput) {
   EXPECT_NE(err.str().find("sweep.param"), std::string::npos) << err.str();
 }
 
+TEST(Cli, MaterialCandidatesOptimisedInParallelGiveTheSerialResult) {
+  const std::string dir = TempDir("materials");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["optimize"]["materials"] = {"C75S", "Ti6Al4V", "301_full_hard"};
+  study["optimize"]["max_evaluations"] = 60;
+  std::ofstream(dir + "/materials.json") << study.dump();
+  std::string serial, parallel;
+  for (int threads : {1, 2}) {
+    OptimizeCommandOptions options;
+    options.study_path = dir + "/materials.json";
+    options.json = true;
+    options.progress = false;
+    options.threads = threads;
+    std::ostringstream out, err;
+    RunOptimize(options, out, err);
+    nlohmann::json r = nlohmann::json::parse(out.str());
+    ASSERT_EQ(r["candidates"].size(), 3u) << err.str();
+    for (auto& c : r["candidates"]) c.erase("wall_time_s");
+    (threads == 1 ? serial : parallel) = r["candidates"].dump();
+  }
+  EXPECT_EQ(serial, parallel);
+}
+
 TEST(Cli, OptimizeThenExportWritesTheRoundedPartInEveryFormat) {
   OptimizeCommandOptions optimize;
   optimize.study_path = Study("default.json");
