@@ -105,115 +105,91 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
                         ContactMode* mode, std::vector<double>* x) {
   const StateLayout& L = model.layout();
   const FingerParams& f = model.params().finger;
-  EventOutcome out;
+  const double r = model.params().ball.radius;
   auto geometry = [&]() {
     return EvaluateContacts(model, ContactMode{}, Unpack(model, t, x->data()));
   };
-  const double r = model.params().ball.radius;
+  // Opening or closing a contact resets its bristle state.
+  auto set_contact = [&](bool finger, bool closed, EventAction action) {
+    (finger ? mode->finger : mode->floor) = closed;
+    ZeroEntries(finger ? L.finger_bristle : L.floor_bristle, x);
+    return EventOutcome{true, action, finger, false, ""};
+  };
+  auto terminate = [](EventAction action, bool finger, const std::string& message) {
+    return EventOutcome{true, action, finger, true, message};
+  };
   // Contact that starts with the ball already inside the strip's surface
   // (tip, side, or a re-press after a lift-off by tension).
-  auto start_finger_contact_if_admissible = [&](EventAction action) {
+  auto close_finger_if_admissible = [&](EventAction action) {
     const ContactState<double> c = geometry();
     if (FingerContactAdmissible(f, r, c.arc_length, c.ball_in_hand.y(), c.deflection)) {
-      mode->finger = true;
-      ZeroEntries(L.finger_bristle, x);
-      return EventOutcome{true, action, true, false, ""};
+      return set_contact(true, true, action);
     }
     return EventOutcome{};
   };
+  const bool rising = direction > 0, falling = direction < 0;
   switch (guard) {
     case Guard::kFloorPenetration:
-      if (!mode->floor && direction > 0) {
-        out = {true, EventAction::kTouchdown, false, false, ""};
-        mode->floor = true;
-        ZeroEntries(L.floor_bristle, x);
-      } else if (mode->floor && direction < 0) {
-        out = {true, EventAction::kLiftoff, false, false, ""};
-        mode->floor = false;
-        ZeroEntries(L.floor_bristle, x);
-      }
+      if (!mode->floor && rising) return set_contact(false, true, EventAction::kTouchdown);
+      if (mode->floor && falling) return set_contact(false, false, EventAction::kLiftoff);
       break;
     case Guard::kFloorForce:
-      if (mode->floor && direction < 0) {
-        out = {true, EventAction::kLiftoffByForce, false, false, ""};
-        mode->floor = false;
-        ZeroEntries(L.floor_bristle, x);
-      } else if (!mode->floor && direction > 0 && geometry().floor_penetration > 0.0) {
-        out = {true, EventAction::kTouchdown, false, false, ""};
-        mode->floor = true;
-        ZeroEntries(L.floor_bristle, x);
+      if (mode->floor && falling) return set_contact(false, false, EventAction::kLiftoffByForce);
+      if (!mode->floor && rising && geometry().floor_penetration > 0.0) {
+        return set_contact(false, true, EventAction::kTouchdown);  // presses in again
       }
       break;
     case Guard::kFingerDeflection:
-      if (!mode->finger && direction > 0) {
+      if (!mode->finger && rising) {
         const ContactState<double> c = geometry();
         const double a = c.arc_length;
         if (a > f.length || std::abs(c.ball_in_hand.y()) > 0.5 * f.width) {
-          out = {true, EventAction::kMiss, true, false, ""};  // passes beside the strip
-        } else if (a <= f.clamp_margin) {
-          out = {true, EventAction::kClampReached, true, true,
-                 "ball struck the hand at the finger clamp (a = " + FormatNumber(a) + " m)"};
-        } else {
-          out = {true, EventAction::kTouchdown, true, false, ""};
-          mode->finger = true;
-          ZeroEntries(L.finger_bristle, x);
+          return EventOutcome{true, EventAction::kMiss, true, false, ""};  // beside the strip
         }
-      } else if (mode->finger && direction < 0) {
-        out = {true, EventAction::kLiftoff, true, false, ""};
-        mode->finger = false;
-        ZeroEntries(L.finger_bristle, x);
+        if (a <= f.clamp_margin) {
+          return terminate(EventAction::kClampReached, true,
+                           "ball struck the hand at the finger clamp (a = " + FormatNumber(a) +
+                               " m)");
+        }
+        return set_contact(true, true, EventAction::kTouchdown);
       }
+      if (mode->finger && falling) return set_contact(true, false, EventAction::kLiftoff);
       break;
     case Guard::kFingerForce:
-      if (mode->finger && direction < 0) {
-        out = {true, EventAction::kLiftoffByForce, true, false, ""};
-        mode->finger = false;
-        ZeroEntries(L.finger_bristle, x);
-      } else if (!mode->finger && direction > 0) {
-        out = start_finger_contact_if_admissible(EventAction::kTouchdown);
-      }
+      if (mode->finger && falling) return set_contact(true, false, EventAction::kLiftoffByForce);
+      if (!mode->finger && rising) return close_finger_if_admissible(EventAction::kTouchdown);
       break;
     case Guard::kFingerTip:
-      if (mode->finger && direction < 0) {
-        out = {true, EventAction::kTipExit, true, false, ""};
-        mode->finger = false;
-        ZeroEntries(L.finger_bristle, x);
-      } else if (!mode->finger && direction > 0) {
-        // The tip comes down onto a ball beside it: contact starts with a
-        // finite deflection (a force jump, like a Kelvin-Voigt touch-down).
-        out = start_finger_contact_if_admissible(EventAction::kTipEntry);
-      }
+      if (mode->finger && falling) return set_contact(true, false, EventAction::kTipExit);
+      // The tip comes down onto a ball beside it: contact starts with a
+      // finite deflection (a force jump, like a Kelvin-Voigt touch-down).
+      if (!mode->finger && rising) return close_finger_if_admissible(EventAction::kTipEntry);
       break;
     case Guard::kFingerSide:
-      if (mode->finger && direction < 0) {
-        out = {true, EventAction::kSideExit, true, false, ""};
-        mode->finger = false;
-        ZeroEntries(L.finger_bristle, x);
-      } else if (!mode->finger && direction > 0) {
-        out = start_finger_contact_if_admissible(EventAction::kSideEntry);
-      }
+      if (mode->finger && falling) return set_contact(true, false, EventAction::kSideExit);
+      if (!mode->finger && rising) return close_finger_if_admissible(EventAction::kSideEntry);
       break;
     case Guard::kFingerClamp:
-      if (mode->finger && direction < 0) {
-        out = {true, EventAction::kClampReached, true, true,
-               "ball slid to the finger clamp (a = " + FormatNumber(f.clamp_margin) +
-                   " m), where the beam model ends"};
+      if (mode->finger && falling) {
+        return terminate(EventAction::kClampReached, true,
+                         "ball slid to the finger clamp (a = " + FormatNumber(f.clamp_margin) +
+                             " m), where the beam model ends");
       }
       break;
     case Guard::kApex:
-      if (direction < 0) out = {true, EventAction::kApex, false, false, ""};
+      if (falling) return EventOutcome{true, EventAction::kApex, false, false, ""};
       break;
     case Guard::kBallEscape:
-      if (direction < 0) {
-        out = {true, EventAction::kEscape, false, true,
-               "ball rolled more than lost_radius = " +
-                   FormatNumber(model.params().lost_radius) + " m away laterally"};
+      if (falling) {
+        return terminate(EventAction::kEscape, false,
+                         "ball rolled more than lost_radius = " +
+                             FormatNumber(model.params().lost_radius) + " m away laterally");
       }
       break;
     case Guard::kCount:
       break;
   }
-  return out;
+  return EventOutcome{};
 }
 
 class WallClock {
