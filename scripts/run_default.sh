@@ -11,8 +11,12 @@ dribble="$here/build/cli/dribble"
 study="${STUDY:-$here/studies/default.json}"
 out="${OUT_DIR:-$here/results/default}"
 mkdir -p "$out"
-"$dribble" optimize "$study" --store "$out/store.sqlite" --out "$out"
+# One store per study content: an edited study starts a new journal instead
+# of being refused by the old one.
+hash=$("$dribble" validate "$study" | sed -n 's/.*hash \([0-9a-f]*\)).*/\1/p')
+store="$out/store-${hash:-unknown}.sqlite"
+"$dribble" optimize "$study" --store "$store" --out "$out"
 "$dribble" export "$out/optimization_result.json" --out "$out"
 "$dribble" poincare "$study" --json > "$out/poincare_default_design.json"
 "$dribble" simulate "$study" --cycles 5 --out "$out/simulation"
-echo "results written to $out: optimization_result.json, store.sqlite, finger.{json,csv,svg,dxf,stl}, poincare_default_design.json, simulation/"
+echo "results written to $out: optimization_result.json, $(basename "$store"), finger.{json,csv,svg,dxf,stl}, poincare_default_design.json, simulation/"
