@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, then on the default study:
-# optimise the finger (journal in store.sqlite), export the optimum as a part
+# optimise the finger (journal in store-<study hash>.sqlite), export the optimum as a part
 # (with the orbit re-checked at the stock gauge), analyse the cycle of the
 # study's design and simulate a few of its cycles. Prints where the results are.
 set -euo pipefail
