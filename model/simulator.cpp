@@ -248,17 +248,23 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
       return result;
     }
   }
+  // Every CVODES set-up call: a failure is a typed outcome, not an exception.
+  const double t0 = s.t;
+  double period_end = t0 + period;
   std::unique_ptr<CvodesIntegrator> integrator_memory;
+  Eigen::MatrixXd sens = options.initial_sensitivities;
   try {
     integrator_memory =
         std::make_unique<CvodesIntegrator>(ode, integrator_options, s.t, s.x.data());
+    if (ns > 0) integrator_memory->EnableSensitivities(ns, sens.data());
+    const auto directions = GuardDirections(model_, s.mode);
+    integrator_memory->SetRootDirections(directions.data());
+    integrator_memory->SetStopTime(period_end);
   } catch (const IntegratorError& e) {
     result.status = {SimulationOutcome::kIntegratorFailure, s.t, e.what()};
     return result;
   }
   CvodesIntegrator& integrator = *integrator_memory;
-  Eigen::MatrixXd sens = options.initial_sensitivities;
-  if (ns > 0) integrator.EnableSensitivities(ns, sens.data());
   const int nq = ode.NumQuadratures();
   std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
   bool stepped_since_reinit = false;  // CVodeGetQuad needs a step after (re)init
@@ -282,13 +288,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     const auto directions = GuardDirections(model_, s.mode);
     integrator.SetRootDirections(directions.data());
   };
-  const auto directions = GuardDirections(model_, s.mode);
-  integrator.SetRootDirections(directions.data());
-
-  const double t0 = s.t;
   int period_index = 0;
-  double period_end = t0 + period;
-  integrator.SetStopTime(period_end);
   int events_this_period = 0;
   long steps_this_period = 0;
   int periods_without_hand_contact = 0;
