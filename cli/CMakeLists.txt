@@ -2,8 +2,10 @@
 add_library(dribble_cli_lib
   json_reader.cpp
   study.cpp
+  controller_reader.cpp
   trajectory_csv.cpp
   output_writers.cpp
+  controller_csv.cpp
   part_writers.cpp
   simulate_command.cpp
   validate_command.cpp

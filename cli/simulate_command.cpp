@@ -1,12 +1,16 @@
 #include "cli/simulate_command.h"
 
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "cli/controller_csv.h"
 #include "cli/exit_codes.h"
 #include "cli/output_writers.h"
 #include "cli/study.h"
+#include "model/control/closed_loop.h"
+#include "model/control/closed_loop_metrics.h"
 #include "model/dribble_model.h"
 #include "model/period_metrics.h"
 #include "model/simulator.h"
@@ -58,8 +62,18 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   PeriodMetricsRecorder metrics(model);
   TrajectoryRecorder trajectory(model, interval);
   ObserverFan fan({&metrics, &trajectory});
-  const SimulationResult result =
-      simulator.Run(MakeHybridState(model, study.initial_state), sim_options, &fan);
+  const HybridState start = MakeHybridState(model, study.initial_state);
+  // Closed loop: the controller samples the plant (seed Fig. 6); its log
+  // becomes controller.csv.
+  std::unique_ptr<ClosedLoop> closed_loop;
+  std::vector<ControllerSample> controller_log;
+  if (model.params().controller.enabled) {
+    closed_loop = std::make_unique<ClosedLoop>(model);
+    closed_loop->Reset(start.t, start.x, start.mode);
+    closed_loop->set_log(&controller_log);
+    sim_options.sampled = closed_loop.get();
+  }
+  const SimulationResult result = simulator.Run(start, sim_options, &fan);
 
   nlohmann::json cycles = nlohmann::json::array();
   for (const PeriodMetrics& m : metrics.periods()) {
@@ -80,6 +94,14 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
         {"error_test_fails", st.error_test_fails}, {"root_evals", st.root_evals},
         {"reinits", st.reinits}}},
   };
+  std::vector<ClosedLoopPeriodMetrics> closed_loop_metrics;
+  if (closed_loop) {
+    closed_loop_metrics = SummariseClosedLoop(controller_log, model.params().controller.setpoint,
+                                              start.t, model.period());
+    summary["closed_loop"] = {{"sample_time", model.params().controller.sample_time},
+                              {"samples", controller_log.size()},
+                              {"cycles", ClosedLoopMetricsToJson(closed_loop_metrics)}};
+  }
   if (!options.out_dir.empty()) {
     std::ostringstream csv, events;
     WriteTrajectoryCsv(trajectory.samples(), csv);
@@ -89,6 +111,14 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     WriteTextFile(options.out_dir + "/summary.json", summary.dump(2) + "\n");
     summary["files"] = {options.out_dir + "/trajectory.csv", options.out_dir + "/events.csv",
                         options.out_dir + "/summary.json"};
+    if (closed_loop) {
+      std::ostringstream controller_csv;
+      WriteControllerCsv(controller_log, controller_csv);
+      WriteTextFile(options.out_dir + "/controller.csv", controller_csv.str());
+      summary["files"].push_back(options.out_dir + "/controller.csv");
+      // summary.json was written before: rewrite it with the full list.
+      WriteTextFile(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+    }
   }
   if (options.json) {
     out << summary.dump(2) << "\n";
@@ -96,6 +126,15 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     out << "study '" << study.name << "', dof " << study.model.dof << ", period "
         << model.period() << " s\n";
     PrintPeriodTable(metrics.periods(), out);
+    if (closed_loop) {
+      out << "closed loop (controller at " << 1.0 / model.params().controller.sample_time
+          << " Hz):\n  cycle  lateral error [mm]  max estimate error [mm]  peak normal force [N]\n";
+      for (const ClosedLoopPeriodMetrics& m : closed_loop_metrics) {
+        out << "  " << m.cycle << "      " << FormatShort(1e3 * m.lateral_error_start) << "      "
+            << FormatShort(1e3 * m.max_estimate_error) << "      "
+            << FormatShort(m.peak_normal_force) << "\n";
+      }
+    }
     out << "outcome: " << ToString(result.status.outcome);
     if (!result.status.message.empty()) out << " (" << result.status.message << ")";
     out << ", " << result.periods_completed << " period(s), " << st.steps << " steps\n";

@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cli/controller_reader.h"
 #include "cli/json_reader.h"
 #include "cli/trajectory_csv.h"
 #include "model/material.h"
@@ -183,6 +184,10 @@ bool ReadHand(JsonObjectReader r, const std::string& base_dir, HandParams* hand)
   impedance.Read("damping", &hand->impedance.damping);
   impedance.Read("acceleration_feedforward", &hand->impedance.acceleration_feedforward);
   impedance.ReportUnknownKeys();
+  JsonObjectReader servo = r.Object("servo");
+  servo.Read("frequency", &hand->servo.frequency);
+  servo.Read("damping", &hand->servo.damping);
+  servo.ReportUnknownKeys();
   r.ReportUnknownKeys();
   return csv_usable;
 }
@@ -200,7 +205,7 @@ void ReadModel(JsonObjectReader r, const std::string& base_dir, Study* study) {
   ReadFloor(r.Object("floor"), &m.floor);
   ReadFinger(r.Object("finger"), &m.finger);
   const bool csv_usable = ReadHand(r.Object("hand"), base_dir, &m.hand);
-  study->controller = r.RawObject("controller");
+  ReadController(r.Object("controller"), &m.controller);
   r.ReportUnknownKeys();
 
   // The physical rules live in model/. Problems of the trajectory samples get

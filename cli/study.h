@@ -91,7 +91,6 @@ struct Study {
   nlohmann::json sweep = nlohmann::json::object();
   nlohmann::json optimize = nlohmann::json::object();
   nlohmann::json export_section = nlohmann::json::object();  ///< the "export" key
-  nlohmann::json controller = nlohmann::json::object();      ///< the "model.controller" key
 };
 
 struct StudyParseResult {

@@ -25,6 +25,14 @@ add_library(dribble_model
   simulator.cpp
   period_metrics.cpp
   trajectory_recorder.cpp
+  control/controller_params.cpp
+  control/contact_locator.cpp
+  control/ball_observer.cpp
+  control/controller_model.cpp
+  control/controller.cpp
+  control/wrist_sensor.cpp
+  control/closed_loop.cpp
+  control/closed_loop_metrics.cpp
 )
 target_include_directories(dribble_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -23,7 +23,8 @@ const ModelParams& Validated(const ModelParams& params) {
 DribbleModel::DribbleModel(const ModelParams& params, const Eigen::Vector3d& locked_position)
     : params_(Validated(params)),
       layout_(MakeStateLayout(params.dof, params.hand.model == HandModelType::kImpedance,
-                              params.floor.friction.enabled, params.finger.friction.enabled)),
+                              params.floor.friction.enabled, params.finger.friction.enabled,
+                              params.controller.enabled)),
       trajectory_(params.hand.trajectory, NominalHandLateralOrigin(params.finger)),
       flexural_rigidity_(FlexuralRigidity(params.finger)),
       area_moment_(StripAreaMoment(params.finger.width, params.finger.thickness)),
@@ -38,8 +39,17 @@ std::vector<double> DribbleModel::MakeState(const InitialState& initial) const {
     if (L.angular_velocity[i] >= 0) x[L.angular_velocity[i]] = initial.angular_velocity[i];
   }
   if (L.quaternion[0] >= 0) x[L.quaternion[0]] = 1.0;
+  // Closed loop: the servo starts at rest on the nominal pose, which is also
+  // the first held set-point (the controller overwrites it at t0).
+  const Eigen::Vector2d lateral = NominalHandLateralOrigin(params_.finger);
+  for (int k = 0; k < kNumHandCoordinates; ++k) {
+    if (L.setpoint[k] < 0) continue;
+    const double nominal = k == kHandX ? lateral.x() : k == kHandY ? lateral.y() : 0.0;
+    x[L.servo_position[k]] = nominal;
+    x[L.setpoint[k]] = nominal;
+  }
   if (L.HasImpedanceHand()) {
-    const HandPose<double> cmd = trajectory_.Evaluate(initial.time);
+    const HandPose<double> cmd = Unpack(*this, initial.time, x.data()).hand_command;
     for (int i = 0; i < 3; ++i) {
       if (L.hand_position[i] < 0) continue;
       x[L.hand_position[i]] = cmd.position[i];

@@ -33,6 +33,27 @@ PhysicalState<T> Unpack(const DribbleModel& model, const T& t, const T* x) {
     s.finger_bristle[i] = L.finger_bristle[i] >= 0 ? x[L.finger_bristle[i]] : T(0);
   }
   s.hand_command = model.trajectory().Evaluate(t);
+  if (L.HasCommandedHand()) {
+    // Closed loop: the servo output replaces the lateral position and the
+    // orientation of the trajectory (z stays the sine, seed Fig. 6).
+    const ServoParams& servo = model.params().hand.servo;
+    Vec3<T> angles = Vec3<T>::Zero(), rates = Vec3<T>::Zero();
+    for (int k = 0; k < kNumHandCoordinates; ++k) {
+      if (L.setpoint[k] < 0) continue;
+      const T& q = x[L.servo_position[k]];
+      const T& q_dot = x[L.servo_rate[k]];
+      if (k == kHandX || k == kHandY) {
+        s.hand_command.position[k] = q;
+        s.hand_command.velocity[k] = q_dot;
+        s.hand_command.acceleration[k] = ServoAcceleration(servo, x[L.setpoint[k]], q, q_dot);
+      } else {
+        angles[k - kHandPhi] = q;
+        rates[k - kHandPhi] = q_dot;
+      }
+    }
+    s.hand_command.rotation = HandRotation(angles);
+    s.hand_command.angular_velocity = HandAngularVelocity(angles, rates);
+  }
   s.hand = s.hand_command;
   for (int i = 0; i < 3; ++i) {
     if (L.hand_position[i] >= 0) {
@@ -185,12 +206,22 @@ void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const 
     const HandPose<T>& cmd = s.hand_command;
     for (int i = 0; i < 3; ++i) {
       if (L.hand_position[i] < 0) continue;
-      const T spring = imp.stiffness * (cmd.position[i] - s.hand.position[i]) +
-                       imp.damping * (cmd.velocity[i] - s.hand.velocity[i]);
-      T accel = (spring - c.finger_force[i]) / imp.mass;
-      if (imp.acceleration_feedforward) accel += cmd.acceleration[i];
       xdot[L.hand_position[i]] = s.hand.velocity[i];
-      xdot[L.hand_velocity[i]] = accel;
+      xdot[L.hand_velocity[i]] =
+          ImpedanceAcceleration(imp, cmd.position[i], cmd.velocity[i], cmd.acceleration[i],
+                                s.hand.position[i], s.hand.velocity[i]) -
+          c.finger_force[i] / imp.mass;
+    }
+  }
+  if (L.HasCommandedHand()) {
+    const ServoParams& servo = p.hand.servo;
+    for (int k = 0; k < kNumHandCoordinates; ++k) {
+      if (L.setpoint[k] < 0) continue;
+      const T& q = x[L.servo_position[k]];
+      const T& q_dot = x[L.servo_rate[k]];
+      xdot[L.servo_position[k]] = q_dot;
+      xdot[L.servo_rate[k]] = ServoAcceleration(servo, x[L.setpoint[k]], q, q_dot);
+      xdot[L.setpoint[k]] = T(0);  // held between samples (zero-order hold)
     }
   }
   if (contacts != nullptr) *contacts = c;

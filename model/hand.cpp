@@ -38,6 +38,8 @@ ValidationReport Validate(const HandParams& hand) {
       }
     }
   }
+  report.RequirePositive("servo.frequency", hand.servo.frequency);
+  report.RequirePositive("servo.damping", hand.servo.damping);
   if (hand.model == HandModelType::kImpedance) {
     report.RequirePositive("impedance.mass", hand.impedance.mass);
     report.RequirePositive("impedance.stiffness", hand.impedance.stiffness);

@@ -52,10 +52,39 @@ struct ImpedanceParams {
   bool acceleration_feedforward = true;
 };
 
+/// The robot's position loop for the coordinates a closed-loop controller
+/// commands (lateral x, y and the angles phi, beta, gamma): each follows its
+/// zero-order-held set-point u as q'' = w^2 (u - q) - 2 zeta w q'. It keeps
+/// the hand pose continuous (C1) across the controller's sample instants.
+struct ServoParams {
+  double frequency = 20.0;  ///< natural frequency w / 2 pi [Hz], > 0
+  double damping = 1.0;     ///< zeta [-], > 0 (1: critically damped)
+};
+
+/// Servo acceleration toward the held set-point u.
+template <class T>
+T ServoAcceleration(const ServoParams& servo, const T& setpoint, const T& q, const T& q_dot) {
+  const double w = 2.0 * M_PI * servo.frequency;
+  return w * w * (setpoint - q) - 2.0 * servo.damping * w * q_dot;
+}
+
+/// Acceleration the impedance law gives a hand mass that nothing pushes on,
+/// per axis (the contact force is what a disturbance observer must find).
+template <class T>
+T ImpedanceAcceleration(const ImpedanceParams& imp, const T& command_position,
+                        const T& command_velocity, const T& command_acceleration,
+                        const T& position, const T& velocity) {
+  T a = (imp.stiffness * (command_position - position) +
+         imp.damping * (command_velocity - velocity)) / imp.mass;
+  if (imp.acceleration_feedforward) a += command_acceleration;
+  return a;
+}
+
 struct HandParams {
   HandModelType model = HandModelType::kIdeal;
   TrajectoryParams trajectory;
   ImpedanceParams impedance;
+  ServoParams servo;
 };
 
 ValidationReport Validate(const HandParams& hand);

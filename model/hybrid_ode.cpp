@@ -1,7 +1,10 @@
 #include "model/hybrid_ode.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "model/dynamics.h"
 #include "model/guards.h"
@@ -12,7 +15,12 @@ HybridOde::HybridOde(const DribbleModel& model, bool energy_quadratures,
                      bool project_quaternion)
     : model_(model),
       energy_quadratures_(energy_quadratures),
-      project_quaternion_(project_quaternion) {}
+      project_quaternion_(project_quaternion) {
+  if (model.layout().size > kMaxStateSize) {
+    throw std::invalid_argument("state of " + std::to_string(model.layout().size) +
+                                " entries exceeds kMaxStateSize = " + std::to_string(kMaxStateSize));
+  }
+}
 
 int HybridOde::StateSize() const { return model_.layout().size; }
 int HybridOde::NumRoots() const { return kNumGuards; }
@@ -28,15 +36,24 @@ int HybridOde::Rhs(double t, const double* x, double* xdot) {
 
 namespace {
 
-// Column-major df/dx by one forward pass with n independent directions.
+// Column-major df/dx by forward passes of at most N independent directions
+// each: one pass for the open-loop models; the closed loop's servo and
+// set-point states can make n larger than N, and then the columns are seeded
+// in blocks.
 template <class Scalar>
 void DualJacobian(const DribbleModel& model, const ContactMode& mode, double t, const double* x,
                   int n, double* jacobian) {
-  std::array<Scalar, kMaxDerivatives> xa, fa;
-  for (int i = 0; i < n; ++i) xa[i] = Scalar::Variable(x[i], i);
-  EvaluateDynamics(model, mode, Scalar(t), xa.data(), fa.data());
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) jacobian[j * n + i] = fa[i].d[j];
+  constexpr int kDirections = static_cast<int>(Scalar::Derivatives::RowsAtCompileTime);
+  std::array<Scalar, kMaxStateSize> xa, fa;
+  for (int first = 0; first < n; first += kDirections) {
+    const int last = std::min(n, first + kDirections);
+    for (int i = 0; i < n; ++i) {
+      xa[i] = i >= first && i < last ? Scalar::Variable(x[i], i - first) : Scalar(x[i]);
+    }
+    EvaluateDynamics(model, mode, Scalar(t), xa.data(), fa.data());
+    for (int i = 0; i < n; ++i) {
+      for (int j = first; j < last; ++j) jacobian[j * n + i] = fa[i].d[j - first];
+    }
   }
 }
 

@@ -33,6 +33,25 @@ ValidationReport Validate(const ModelParams& m) {
   report.Merge(Validate(m.floor), "floor");
   report.Merge(Validate(m.finger), "finger");
   report.Merge(Validate(m.hand), "hand");
+  if (m.controller.enabled) {
+    report.Merge(Validate(m.controller), "controller");
+    if (m.hand.trajectory.type != TrajectoryType::kSine) {
+      // The controller commands the lateral pose and the angles; z comes from
+      // the sine of seed Fig. 6 (a measured CSV pose would fight it).
+      report.Add("hand.trajectory.type", "must be sine when controller.enabled is true, got " +
+                                             ToString(m.hand.trajectory.type));
+    } else if (m.controller.sample_time > 0.0 && m.hand.trajectory.sine.period > 0.0) {
+      // The stroboscopic map of the sampled closed loop needs the sample
+      // instants to fall on the same phase every period.
+      const double ratio = m.hand.trajectory.sine.period / m.controller.sample_time;
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
+        report.Add("controller.sample_time",
+                   "must divide hand.trajectory.period = " +
+                       FormatNumber(m.hand.trajectory.sine.period) + " s into a whole number of samples, got " +
+                       FormatNumber(m.controller.sample_time));
+      }
+    }
+  }
   const CsvTrajectory& csv = m.hand.trajectory.csv;
   if (m.dof == 3 && m.hand.trajectory.type == TrajectoryType::kCsv && !csv.time.empty()) {
     // The 3-DoF model lives in the y-z plane: a hand that moves along x or

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include "model/ball.h"
+#include "model/control/controller_params.h"
 #include "model/finger.h"
 #include "model/floor.h"
 #include "model/hand.h"
@@ -17,6 +18,8 @@ struct ModelParams {
   FloorParams floor;
   FingerParams finger;
   HandParams hand;
+  /// The closed loop (seed Section III); `controller.enabled` false: open loop.
+  ControllerParams controller;
   /// Lateral distance [m] from the start beyond which the ball counts as lost
   /// (3- and 6-DoF).
   double lost_radius = 1.0;

@@ -86,8 +86,11 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
   // Newton runs on the free coordinates only.
   std::vector<int> free;
   const std::vector<std::string> names = map.coordinate_names();
+  // In closed loop the lateral position is set by the controller's
+  // set-point, not neutral: nothing is pinned.
   for (int i = 0; i < n; ++i) {
-    if (std::find(options.pinned.begin(), options.pinned.end(), names[i]) == options.pinned.end()) {
+    if (map.closed_loop() ||
+        std::find(options.pinned.begin(), options.pinned.end(), names[i]) == options.pinned.end()) {
       free.push_back(i);
     }
   }

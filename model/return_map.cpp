@@ -46,18 +46,46 @@ ReturnMap::ReturnMap(const DribbleModel& model, const SolverParams& solver,
   for (int i = 0; i < L.size; ++i) {
     if (!removed[i]) coordinates_.push_back(i);
   }
+  if (model.params().controller.enabled) {
+    closed_loop_ = std::make_unique<ClosedLoop>(model);
+    closed_loop_->Reset(options.section_time, reference, reference_mode_);
+    reference_controller_state_ = CurrentControllerState();
+    reference_controller_mode_ = closed_loop_->controller().mode();
+  }
+}
+
+ReturnMap::~ReturnMap() = default;
+
+MonodromyMethod ReturnMap::monodromy_method() const {
+  return closed_loop_ ? MonodromyMethod::kFiniteDifference : options_.method;
+}
+
+Eigen::VectorXd ReturnMap::CurrentControllerState() const {
+  Eigen::VectorXd state(controller_dimension());
+  if (closed_loop_) closed_loop_->controller().GetState(state.data());
+  return state;
+}
+
+Eigen::VectorXd ReturnMap::Compose(const std::vector<double>& x,
+                                   const Eigen::VectorXd& controller) const {
+  const int plant = static_cast<int>(coordinates_.size());
+  Eigen::VectorXd y(dimension());
+  for (int k = 0; k < plant; ++k) y[k] = x[coordinates_[k]];
+  y.tail(controller_dimension()) = controller;
+  return y;
 }
 
 std::vector<std::string> ReturnMap::coordinate_names() const {
   std::vector<std::string> names;
   for (int i : coordinates_) names.push_back(model_.layout().names[i]);
+  for (int i = 0; i < controller_dimension(); ++i) {
+    names.push_back(std::string("controller.") + Controller::StateName(i));
+  }
   return names;
 }
 
 Eigen::VectorXd ReturnMap::Reduce(const std::vector<double>& x) const {
-  Eigen::VectorXd y(coordinates_.size());
-  for (std::size_t k = 0; k < coordinates_.size(); ++k) y[k] = x[coordinates_[k]];
-  return y;
+  return Compose(x, reference_controller_state_);
 }
 
 std::vector<double> ReturnMap::Expand(const Eigen::VectorXd& y) const {
@@ -91,6 +119,12 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     return out;
   }
   SimulationOptions options;
+  if (closed_loop_) {
+    closed_loop_->controller().SetState(y.data() + coordinates_.size());
+    closed_loop_->controller().set_mode(reference_controller_mode_);
+    closed_loop_->sensor().Reseed();
+    options.sampled = closed_loop_.get();
+  }
   options.periods = periods;
   options.energy_quadratures = metrics;
   options.max_periods_without_hand_contact = std::max(periods + 1, 3);
@@ -104,7 +138,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     Boundaries(const ReturnMap& map, std::vector<Eigen::VectorXd>* states)
         : map_(map), states_(states) {}
     void OnPeriodStart(int, const HybridState& s, const double*) override {
-      states_->push_back(map_.Reduce(s.x));
+      states_->push_back(map_.Compose(s.x, map_.CurrentControllerState()));
     }
     const ReturnMap& map_;
     std::vector<Eigen::VectorXd>* states_;
@@ -129,7 +163,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
                       "': the section sits on an event; choose poincare.section_time in flight"};
     return out;
   }
-  out.image = Reduce(r.final_state.x);
+  out.image = Compose(r.final_state.x, CurrentControllerState());
   if (trajectory) trajectory->push_back(out.image);
   if (!recorder.periods().empty()) out.metrics = recorder.periods().back();
   if (sensitivities) {
@@ -142,7 +176,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
 MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
                                   bool with_metrics) {
   const bool sensitivities =
-      with_monodromy && options_.method == MonodromyMethod::kSensitivity;
+      with_monodromy && monodromy_method() == MonodromyMethod::kSensitivity;
   MapEvaluation out = Simulate(y, 1, sensitivities, with_metrics, nullptr);
   if (!out.ok() || !with_monodromy || sensitivities) return out;
   // Central differences; the default step balances the truncation error

@@ -10,11 +10,20 @@
 ///  - the bristle states of contacts that are open at the section: they are
 ///    reset to zero at every touch-down and lift-off, so they are 0 there and
 ///    would only add zero multipliers.
+///
+/// In closed loop (model.controller.enabled) the map's state is the plant's
+/// reduced state followed by the controller's continuous state (filters,
+/// observers, integrators, held command: Controller::kStateSize entries);
+/// the monodromy is then always by central differences (the controller's
+/// step is not differentiated), and the sensor noise restarts from its seed
+/// in every evaluation, so the map is a deterministic function.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "model/control/closed_loop.h"
 #include "model/dribble_model.h"
 #include "model/period_metrics.h"
 #include "model/simulator.h"
@@ -51,16 +60,25 @@ class ReturnMap {
   /// through its mode at t0, which bristle states are removed.
   ReturnMap(const DribbleModel& model, const SolverParams& solver, const ReturnMapOptions& options,
             const std::vector<double>& reference);
+  ~ReturnMap();
 
   const DribbleModel& model() const { return model_; }
   const ReturnMapOptions& options() const { return options_; }
   const SolverParams& solver() const { return solver_; }
-  int dimension() const { return static_cast<int>(coordinates_.size()); }
-  /// Indices of the map coordinates in the integrator state.
+  int dimension() const { return static_cast<int>(coordinates_.size()) + controller_dimension(); }
+  /// Closed loop: the controller's entries at the end of the map's state.
+  bool closed_loop() const { return closed_loop_ != nullptr; }
+  int controller_dimension() const { return closed_loop_ ? Controller::kStateSize : 0; }
+  /// The method actually used (closed loop: always finite differences).
+  MonodromyMethod monodromy_method() const;
+  /// Indices of the plant's map coordinates in the integrator state.
   const std::vector<int>& coordinates() const { return coordinates_; }
   std::vector<std::string> coordinate_names() const;
 
+  /// Map state of plant state x (closed loop: with the controller's state as
+  /// it was started at the section from the reference).
   Eigen::VectorXd Reduce(const std::vector<double>& x) const;
+  /// Plant state of map state y (the controller's entries are not used).
   std::vector<double> Expand(const Eigen::VectorXd& y) const;
 
   /// P(y), optionally with the monodromy and the period's metrics (these cost
@@ -75,6 +93,9 @@ class ReturnMap {
  private:
   MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
                          bool metrics, std::vector<Eigen::VectorXd>* trajectory);
+  // Plant coordinates of x and, in closed loop, the given controller state.
+  Eigen::VectorXd Compose(const std::vector<double>& x, const Eigen::VectorXd& controller) const;
+  Eigen::VectorXd CurrentControllerState() const;
 
   const DribbleModel& model_;
   SolverParams solver_;
@@ -83,6 +104,9 @@ class ReturnMap {
   ContactMode reference_mode_;
   std::vector<int> coordinates_;
   HybridSimulator simulator_;
+  std::unique_ptr<ClosedLoop> closed_loop_;
+  Eigen::VectorXd reference_controller_state_;
+  std::pair<bool, bool> reference_controller_mode_{false, false};
 };
 
 }  // namespace dribble

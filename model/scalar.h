@@ -86,6 +86,10 @@ inline constexpr int kMaxDerivatives = 24;
 /// Enough for the 1-DoF model with an impedance hand (4) + time.
 inline constexpr int kSmallDerivatives = 6;
 
+/// Largest integrator state: 6-DoF closed loop (17 ball + 6 impedance hand +
+/// 15 servo and set-point entries) with room to spare.
+inline constexpr int kMaxStateSize = 48;
+
 using AutoDiff = Dual<kMaxDerivatives>;
 using SmallAutoDiff = Dual<kSmallDerivatives>;
 

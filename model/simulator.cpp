@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "model/dynamics.h"
 #include "model/hybrid_ode.h"
@@ -250,7 +251,25 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   }
   // Every CVODES set-up call: a failure is a typed outcome, not an exception.
   const double t0 = s.t;
+  double period_start = t0;
   double period_end = t0 + period;
+  SampledSystem* const sampled = options.sampled;
+  if (sampled != nullptr && ns > 0) {
+    throw std::invalid_argument("sensitivities are not propagated through a sampled controller");
+  }
+  // Sample instants: period_start + j * dt, j = 1 .. samples_per_period (the
+  // last one is period_end itself, so the grid never drifts from the period).
+  const int samples_per_period =
+      sampled ? std::max(1, static_cast<int>(std::lround(period / sampled->sample_time()))) : 0;
+  int sample_in_period = 1;
+  auto next_sample_time = [&]() {
+    return sample_in_period >= samples_per_period
+               ? period_end
+               : period_start + sample_in_period * sampled->sample_time();
+  };
+  if (sampled) sampled->Sample(s.t, s.mode, &s.x);
+  // Integrate to the next period end or sample instant, whichever is first.
+  auto stop_time = [&]() { return sampled ? std::min(period_end, next_sample_time()) : period_end; };
   std::unique_ptr<CvodesIntegrator> integrator_memory;
   Eigen::MatrixXd sens = options.initial_sensitivities;
   try {
@@ -259,7 +278,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     if (ns > 0) integrator_memory->EnableSensitivities(ns, sens.data());
     const auto directions = GuardDirections(model_, s.mode);
     integrator_memory->SetRootDirections(directions.data());
-    integrator_memory->SetStopTime(period_end);
+    integrator_memory->SetStopTime(stop_time());
   } catch (const IntegratorError& e) {
     result.status = {SimulationOutcome::kIntegratorFailure, s.t, e.what()};
     return result;
@@ -312,7 +331,8 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
                    " integration steps in one period near t = " + FormatNumber(s.t) + " s");
         break;
       }
-      const auto step = integrator.Step(period_end);
+      const double t_stop = stop_time();
+      const auto step = integrator.Step(t_stop);
       stepped_since_reinit = true;
       s.t = integrator.time();
       s.x.assign(integrator.state(), integrator.state() + s.x.size());
@@ -366,10 +386,11 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         }
         if (changed) {
           restart();
-          integrator.SetStopTime(period_end);
+          integrator.SetStopTime(stop_time());
         }
       }
-      if (step == CvodesIntegrator::StepResult::kStopTime || s.t >= period_end) {
+      const bool at_stop = step == CvodesIntegrator::StepResult::kStopTime || s.t >= t_stop;
+      if (at_stop && t_stop >= period_end) {
         ++period_index;
         result.periods_completed = period_index;
         periods_without_hand_contact = hand_contact_this_period ? 0 : periods_without_hand_contact + 1;
@@ -387,8 +408,17 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         events_this_period = 0;
         steps_this_period = 0;
         hand_contact_this_period = s.mode.finger;
+        period_start = period_end;
         period_end = t0 + (period_index + 1) * period;
-        integrator.SetStopTime(period_end);
+        if (!sampled) integrator.SetStopTime(period_end);
+      }
+      if (sampled && at_stop) {
+        // A sample instant (possibly the period end just passed): the
+        // controller measures, then its new held set-points restart CVODES.
+        sampled->Sample(s.t, s.mode, &s.x);
+        sample_in_period = sample_in_period >= samples_per_period ? 1 : sample_in_period + 1;
+        restart();
+        integrator.SetStopTime(stop_time());
       }
     }
   } catch (const IntegratorError& e) {

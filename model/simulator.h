@@ -12,6 +12,7 @@
 #include "model/dribble_model.h"
 #include "model/guards.h"
 #include "model/model_params.h"
+#include "model/sampled_system.h"
 
 namespace dribble {
 
@@ -66,6 +67,10 @@ struct SimulationOptions {
   /// Forward sensitivities: initial values dx(t0)/dy (n x ns); empty = none.
   /// Propagated through every event by its saltation matrix.
   Eigen::MatrixXd initial_sensitivities;
+  /// Closed loop: called at t0 and every sample instant after it (nullable,
+  /// not owned). Not combined with sensitivities (the controller's step is
+  /// not differentiated; closed-loop monodromies are finite differences).
+  SampledSystem* sampled = nullptr;
 };
 
 /// Field names as in the study's "simulate" section ("cycles" = periods).

@@ -13,8 +13,13 @@ int Add(StateLayout* layout, const std::string& name) {
 
 }  // namespace
 
+const char* HandCoordinateName(int coordinate) {
+  static const char* const names[kNumHandCoordinates] = {"x", "y", "phi", "beta", "gamma"};
+  return coordinate >= 0 && coordinate < kNumHandCoordinates ? names[coordinate] : "?";
+}
+
 StateLayout MakeStateLayout(int dof, bool impedance_hand, bool floor_friction,
-                            bool finger_friction) {
+                            bool finger_friction, bool commanded_hand) {
   if (dof != 1 && dof != 3 && dof != 6) {
     throw std::invalid_argument("dof must be 1, 3 or 6, got " + std::to_string(dof));
   }
@@ -49,6 +54,19 @@ StateLayout MakeStateLayout(int dof, bool impedance_hand, bool floor_friction,
   if (impedance_hand) {
     for (int i = first_axis; i < 3; ++i) l.hand_position[i] = Add(&l, std::string("hand_") + axis[i]);
     for (int i = first_axis; i < 3; ++i) l.hand_velocity[i] = Add(&l, std::string("hand_v") + axis[i]);
+  }
+  if (commanded_hand && dof != 1) {
+    // The planar model can only take commands that keep the hand in the y-z
+    // plane: y, and beta (about y_H = -x_W in the nominal pose).
+    std::vector<int> commanded = {kHandY, kHandBeta};
+    if (dof == 6) commanded = {kHandX, kHandY, kHandPhi, kHandBeta, kHandGamma};
+    for (int k : commanded) {
+      l.servo_position[k] = Add(&l, std::string("servo_") + HandCoordinateName(k));
+    }
+    for (int k : commanded) {
+      l.servo_rate[k] = Add(&l, std::string("servo_rate_") + HandCoordinateName(k));
+    }
+    for (int k : commanded) l.setpoint[k] = Add(&l, std::string("setpoint_") + HandCoordinateName(k));
   }
   return l;
 }

@@ -5,12 +5,19 @@
 ///   dof 3: y, z, theta_x, vy, vz, wx  (+ floor bristle y, finger bristle z_H)
 ///   dof 6: p(3), q(4, w first), v(3), w(3) (+ floor bristle xy, finger bristle y_H z_H)
 /// plus, for the impedance hand, the hand position and velocity components
-/// that are free in the same model.
+/// that are free in the same model, and, in closed loop, the servo state and
+/// the held (zero-order-hold) set-point of each commanded hand coordinate:
+///   dof 3: y, beta;  dof 6: x, y, phi, beta, gamma;  dof 1: none.
 #include <array>
 #include <string>
 #include <vector>
 
 namespace dribble {
+
+/// Hand coordinates a closed-loop controller commands (seed eqs. 19-21).
+enum HandCoordinate { kHandX = 0, kHandY, kHandPhi, kHandBeta, kHandGamma, kNumHandCoordinates };
+/// "x", "y", "phi", "beta", "gamma".
+const char* HandCoordinateName(int coordinate);
 
 struct StateLayout {
   int dof = 1;
@@ -24,14 +31,23 @@ struct StateLayout {
   std::array<int, 2> finger_bristle{-1, -1};  ///< hand y_H, z_H
   std::array<int, 3> hand_position{-1, -1, -1};
   std::array<int, 3> hand_velocity{-1, -1, -1};
+  std::array<int, kNumHandCoordinates> servo_position{-1, -1, -1, -1, -1};
+  std::array<int, kNumHandCoordinates> servo_rate{-1, -1, -1, -1, -1};
+  std::array<int, kNumHandCoordinates> setpoint{-1, -1, -1, -1, -1};  ///< d/dt = 0 (held)
   std::vector<std::string> names;  ///< one per state entry, for CSV headers and reports
 
   bool HasFloorBristle() const { return floor_bristle[0] >= 0 || floor_bristle[1] >= 0; }
   bool HasFingerBristle() const { return finger_bristle[0] >= 0 || finger_bristle[1] >= 0; }
   bool HasImpedanceHand() const { return hand_position[2] >= 0; }
+  bool HasCommandedHand() const {
+    for (int i : setpoint) {
+      if (i >= 0) return true;
+    }
+    return false;
+  }
 };
 
 StateLayout MakeStateLayout(int dof, bool impedance_hand, bool floor_friction,
-                            bool finger_friction);
+                            bool finger_friction, bool commanded_hand = false);
 
 }  // namespace dribble

@@ -172,9 +172,10 @@ TEST(StudyParser, MinimalStudyTakesTheDocumentedDefaults) {
   EXPECT_EQ(s.simulate.max_periods_without_hand_contact,
             SimulationOptions().max_periods_without_hand_contact);
   EXPECT_EQ(s.simulate_output_interval, 0.0);
-  for (const json* raw : {&s.poincare, &s.sweep, &s.optimize, &s.export_section, &s.controller}) {
+  for (const json* raw : {&s.poincare, &s.sweep, &s.optimize, &s.export_section}) {
     EXPECT_EQ(*raw, json::object());
   }
+  EXPECT_FALSE(s.model.controller.enabled);
 }
 
 TEST(StudyParser, CsvStudyReadsTheExampleTrajectory) {
@@ -248,11 +249,30 @@ TEST(StudyParser, ContentHashIgnoresLayoutButNotContent) {
 TEST(StudyParser, RawSectionsAreKeptAsWritten) {
   const StudyParseResult result = ParseMutated([](json& root) {
     root["poincare"] = {{"tolerance", 1e-9}};
-    root["model"]["controller"] = {{"rate", 1000}};
   });
   ASSERT_TRUE(result.ok()) << result.report.ToString();
   EXPECT_EQ(result.study.poincare.at("tolerance"), 1e-9);
-  EXPECT_EQ(result.study.controller.at("rate"), 1000);
+}
+
+TEST(StudyParser, ControllerKeysAreReadAndChecked) {
+  const StudyParseResult ok = ParseMutated([](json& root) {
+    root["model"]["dof"] = 3;
+    root["model"]["controller"] = {{"enabled", true}, {"sample_time", 1e-3},
+                                   {"radial", {{"kp", 0.5}, {"kd", 0.1}}}};
+  });
+  ASSERT_TRUE(ok.ok()) << ok.report.ToString();
+  EXPECT_TRUE(ok.study.model.controller.enabled);
+  EXPECT_EQ(ok.study.model.controller.radial.kp, 0.5);
+  EXPECT_EQ(ok.study.model.controller.radial.kd, 0.1);
+  // A sample time that does not divide the 0.45 s period, and a typo.
+  const StudyParseResult bad = ParseMutated([](json& root) {
+    root["model"]["controller"] = {{"enabled", true}, {"sample_time", 7e-4}, {"radail", {}}};
+  });
+  ASSERT_FALSE(bad.ok());
+  const std::string text = bad.report.ToString();
+  EXPECT_NE(text.find("model.controller.sample_time: must divide hand.trajectory.period"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("model.controller.radail: unknown key"), std::string::npos) << text;
 }
 
 TEST(StudyParser, IntegersMayBeWrittenWithAnExponent) {
