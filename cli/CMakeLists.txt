@@ -13,10 +13,22 @@ add_library(dribble_cli_lib
   sweep_command.cpp
   optimize_command.cpp
   export_command.cpp
+  python_runner.cpp
+  plot_command.cpp
+  report_document.cpp
+  report_command.cpp
 )
 target_link_libraries(dribble_cli_lib PUBLIC dribble_optim dribble_model nlohmann_json::nlohmann_json CLI11::CLI11)
 dribble_warnings(dribble_cli_lib)
+# dribble plot runs this script; an installed dribble finds its copy in
+# ../share/dribble/ beside the executable first (cli/plot_command.h).
+target_compile_definitions(dribble_cli_lib PRIVATE
+  DRIBBLE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_plot.py")
 
 add_executable(dribble main.cpp)
 target_link_libraries(dribble PRIVATE dribble_cli_lib)
 dribble_warnings(dribble)
+
+# Beside the installed executable's ../share/dribble/, where RunPlot looks
+# first (the executable itself is installed with the package rules).
+install(FILES plot/dribble_plot.py DESTINATION share/dribble)

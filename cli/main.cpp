@@ -6,7 +6,9 @@
 #include "cli/exit_codes.h"
 #include "cli/export_command.h"
 #include "cli/optimize_command.h"
+#include "cli/plot_command.h"
 #include "cli/poincare_command.h"
+#include "cli/report_command.h"
 #include "cli/simulate_command.h"
 #include "cli/sweep_command.h"
 #include "cli/validate_command.h"
@@ -80,6 +82,22 @@ int main(int argc, char** argv) {
   exp->add_option("--clamp-length", export_options.clamp_length, "strip held in the clamp [m]")
       ->check(CLI::NonNegativeNumber);
 
+  PlotOptions plot;
+  CLI::App* plt = app.add_subcommand(
+      "plot", "PNG and SVG figures of result files (matplotlib, Debian python3-matplotlib)");
+  plt->add_option("result", plot.input,
+                  "a result file, or a folder (searched with its immediate subfolders)")
+      ->required();
+  plt->add_option("--out", plot.out_dir, "output folder (default: <folder>/plots)");
+
+  ReportOptions report;
+  CLI::App* rep = app.add_subcommand(
+      "report", "Markdown and HTML report of a result folder (runs plot when plots/ is absent)");
+  rep->add_option("result_dir", report.result_dir, "result folder, e.g. results/default")
+      ->required();
+  rep->add_option("--out", report.out_file,
+                  "Markdown file (default: <result_dir>/report.md); the HTML page goes beside it");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +111,8 @@ int main(int argc, char** argv) {
     if (*swp) return RunSweepCommand(sweep, std::cout, std::cerr);
     if (*opt) return RunOptimize(optimize, std::cout, std::cerr);
     if (*exp) return RunExport(export_options, std::cout, std::cerr);
+    if (*plt) return RunPlot(plot, std::cout, std::cerr);
+    if (*rep) return RunReport(report, std::cout, std::cerr);
   } catch (const InvalidParameters& e) {
     std::cerr << e.what();
     return kExitBadInput;

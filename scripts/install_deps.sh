@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libsqlite3-dev sqlite3   # the study store (issue 4)
+  python3-matplotlib       # dribble plot / report figures (Debian's /usr/bin/python3)
 )
 
 missing=()

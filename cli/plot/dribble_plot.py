@@ -1,0 +1,973 @@
+#!/usr/bin/env python3
+"""Figures of dribble's result files, as PNG and SVG (`dribble plot`, docs/plots.md).
+
+Usage: dribble_plot.py RESULT_OR_DIR --out DIR
+
+RESULT_OR_DIR is one result file (a JSON or CSV that `dribble` wrote) or a
+folder; a folder is searched for results itself and in its immediate
+subfolders. Every figure is written as DIR/NAME.png and DIR/NAME.svg, the
+list of figures as DIR/plots.json (what `dribble report` captions them with),
+and each file written is printed as "wrote PATH".
+
+Exit codes: 0 written, 1 a figure failed, 2 bad input (nothing to plot, a
+malformed result file: the message names the path), 3 matplotlib or numpy
+missing (the C++ command turns this into the Debian package to install).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_NO_MATPLOTLIB = 3
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")  # no display: files only
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle, Patch, Rectangle
+    import numpy as np
+except ImportError as error:  # the C++ side names the package to install
+    sys.stderr.write("dribble plot: %s\n" % error)
+    sys.exit(EXIT_NO_MATPLOTLIB)
+
+# Same input, same SVG bytes: fixed element ids, no date in the metadata.
+matplotlib.rcParams["svg.hashsalt"] = "dribble"
+matplotlib.rcParams["figure.dpi"] = 100
+matplotlib.rcParams["axes.grid"] = True
+matplotlib.rcParams["grid.alpha"] = 0.3
+# Nearly constant metrics (a periodic run, a flat sweep) would otherwise get
+# an offset axis that makes 1e-5 wiggles look like the whole signal.
+matplotlib.rcParams["axes.formatter.useoffset"] = False
+# Labels, legends and the title kept inside the canvas in one layout pass
+# at draw time (bbox_inches="tight" would draw every figure twice).
+matplotlib.rcParams["figure.constrained_layout.use"] = True
+
+HAND_CONTACT_COLOR = "tab:orange"
+FLOOR_CONTACT_COLOR = "tab:blue"
+STABLE_COLOR = "tab:green"
+
+# Files with a fixed meaning; any other *.json is looked at for a poincare result.
+KNOWN_JSON = {"summary.json", "sweep_summary.json", "optimization_result.json",
+              "pareto.json", "finger.json", "plots.json"}
+
+
+class BadInput(Exception):
+    """A result file that cannot be read; the message starts with its path."""
+
+
+# ---------------------------------------------------------------- reading
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except OSError as e:
+        raise BadInput("%s: cannot read (%s)" % (path, e.strerror))
+    except json.JSONDecodeError as e:
+        raise BadInput("%s: not JSON (%s)" % (path, e))
+
+
+def read_csv(path):
+    """Columns by header name: numpy float arrays where every cell is a
+    number, lists of strings otherwise."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        raise BadInput("%s: cannot read (%s)" % (path, e.strerror))
+    if not rows:
+        raise BadInput("%s: empty file, expected a header line" % path)
+    header = [h.strip() for h in rows[0]]
+    body = [r for r in rows[1:] if r]
+    for number, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise BadInput("%s:%d: expected %d fields as in the header, got %d"
+                           % (path, number, len(header), len(row)))
+    columns = {}
+    for i, name in enumerate(header):
+        cells = [r[i] for r in body]
+        try:
+            columns[name] = np.array([float(c) for c in cells])
+        except ValueError:
+            columns[name] = cells
+    return columns
+
+
+def numeric(columns, name):
+    """The column as floats, or None when it is absent or not numeric."""
+    value = columns.get(name)
+    return value if isinstance(value, np.ndarray) else None
+
+
+def steady_limits(ax, values, axis="y"):
+    """Shows values that differ by less than 1 % as the flat line they are
+    (a periodic run, a collapsed front), instead of zooming into their last
+    digits with unreadable tick labels."""
+    finite = [float(v) for v in values if v is not None and math.isfinite(v)]
+    if not finite:
+        return
+    lo, hi = min(finite), max(finite)
+    middle = 0.5 * (lo + hi)
+    if hi - lo <= 0.01 * abs(middle):
+        half = 0.05 * abs(middle) or 1.0
+        (ax.set_ylim if axis == "y" else ax.set_xlim)(middle - half, middle + half)
+
+
+def varies(values):
+    return values is not None and len(values) > 0 and np.ptp(values) > 1e-12
+
+
+# ---------------------------------------------------------------- units
+
+# Metric name -> (label, unit shown, factor from SI to the unit shown).
+METRICS = {
+    "contact_time_hand": ("hand contact time", "ms", 1e3),
+    "contact_time_floor": ("floor contact time", "ms", 1e3),
+    "peak_power": ("peak hand power", "W", 1.0),
+    "min_power": ("minimum hand power", "W", 1.0),
+    "energy_per_cycle": ("energy injected per cycle", "J", 1.0),
+    "peak_finger_energy": ("peak finger energy", "J", 1.0),
+    "peak_hand_force": ("peak finger force", "N", 1.0),
+    "peak_floor_force": ("peak floor force", "N", 1.0),
+    "apex_height": ("apex height", "m", 1.0),
+    "peak_deflection": ("peak deflection", "mm", 1e3),
+    "deflection_ratio": ("deflection ratio d/a", "1", 1.0),
+    "max_stress": ("max. clamp stress", "MPa", 1e-6),
+    "stress_safety_factor": ("stress safety factor", "1", 1.0),
+    "spectral_radius": ("spectral radius", "1", 1.0),
+    "finger_mass": ("finger mass", "g", 1e3),
+    "first_natural_frequency": ("first natural frequency", "Hz", 1.0),
+    "stiffness_at_contact": ("stiffness at the contact", "N/m", 1.0),
+    "clamp_moment": ("clamp moment", "N m", 1.0),
+}
+
+
+def metric_label(name):
+    label, unit, _ = METRICS.get(name, (name, "SI", 1.0))
+    return "%s [%s]" % (label, unit)
+
+
+def metric_scale(name):
+    return METRICS.get(name, (name, "SI", 1.0))[2]
+
+
+# Sweepable parameter (path without "model.") -> unit (README, Sweepable parameters).
+PARAMETER_UNITS = {
+    "gravity": "m/s²", "lost_radius": "m", "ball.mass": "kg", "ball.radius": "m",
+    "ball.inertia": "kg m²", "floor.stiffness": "N/m", "floor.damping": "N s/m²",
+    "floor.exponent": "1", "friction.sigma0": "1/m", "friction.sigma1": "s/m",
+    "friction.sigma2": "s/m", "friction.mu_c": "1", "friction.mu_s": "1",
+    "friction.v_s": "m/s", "youngs_modulus": "Pa", "material.density": "kg/m³",
+    "material.yield_strength": "Pa", "finger.width": "m", "finger.thickness": "m",
+    "finger.length": "m", "finger.contact_position": "m", "finger.damping": "N s/m²",
+    "finger.ball_stiffness": "N/m", "mount[0]": "m", "mount[1]": "m",
+    "trajectory.center": "m", "trajectory.amplitude": "m", "trajectory.period": "s",
+    "trajectory.phase": "rad", "impedance.mass": "kg", "impedance.stiffness": "N/m",
+    "impedance.damping": "N s/m",
+}
+
+
+def parameter_label(path):
+    short = path[len("model."):] if path.startswith("model.") else path
+    unit = "SI"
+    for suffix, u in PARAMETER_UNITS.items():
+        if short == suffix or short.endswith("." + suffix):
+            unit = u
+            break
+    return "%s [%s]" % (short, unit)
+
+
+# ---------------------------------------------------------------- output
+
+class Figures:
+    """Saves each figure as PNG and SVG and remembers it for plots.json."""
+
+    def __init__(self, out_dir, source_root):
+        self.out_dir = out_dir
+        self.source_root = source_root  # "source" entries are relative to it
+        self.entries = []
+
+    def save(self, fig, name, title, study, source):
+        fig.suptitle("%s: %s" % (study, title))
+        files = []
+        for ext in ("png", "svg"):
+            path = os.path.join(self.out_dir, "%s.%s" % (name, ext))
+            metadata = {"Date": None} if ext == "svg" else {"Software": None}
+            fig.savefig(path, dpi=120, metadata=metadata)
+            files.append(os.path.basename(path))
+            print("wrote %s" % path)
+        plt.close(fig)
+        self.entries.append({"name": name, "title": title, "study": study,
+                             "source": source, "png": files[0], "svg": files[1]})
+
+    def write_index(self):
+        path = os.path.join(self.out_dir, "plots.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump({"figures": self.entries}, f, indent=2)
+            f.write("\n")
+        print("wrote %s" % path)
+
+
+def note(message):
+    sys.stderr.write("dribble plot: %s\n" % message)
+
+
+# ---------------------------------------------------------------- contact phases
+
+def mode_intervals(times, modes, contact):
+    """[t0, t1] intervals whose mode includes `contact` ("finger" or "floor").
+    A sample's mode holds until the next sample: the recorder writes the mode
+    after the event at an event row, so the edges are the event times."""
+    intervals = []
+    start = None
+    for i, mode in enumerate(modes):
+        inside = contact in mode.split("+")
+        if inside and start is None:
+            start = times[i]
+        elif not inside and start is not None:
+            intervals.append((start, times[i]))
+            start = None
+    if start is not None:
+        intervals.append((start, times[-1]))
+    return intervals
+
+
+def flag_intervals(times, flags):
+    return mode_intervals(times, ["on" if f > 0.5 else "off" for f in flags], "on")
+
+
+def shade(ax, intervals, color, alpha=0.18):
+    for t0, t1 in intervals:
+        ax.axvspan(t0, t1, color=color, alpha=alpha, linewidth=0)
+
+
+def contact_legend_handles(has_hand, has_floor):
+    handles = []
+    if has_hand:
+        handles.append(Patch(color=HAND_CONTACT_COLOR, alpha=0.3, label="hand contact"))
+    if has_floor:
+        handles.append(Patch(color=FLOOR_CONTACT_COLOR, alpha=0.3, label="floor contact"))
+    return handles
+
+
+def legend_with(ax, extra):
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + extra, loc="best", fontsize="small")
+
+
+# ---------------------------------------------------------------- simulate
+
+def simulation_study(directory):
+    path = os.path.join(directory, "summary.json")
+    if os.path.isfile(path):
+        summary = read_json(path)
+        return summary, summary.get("study") or "unnamed study"
+    return {}, "study of %s" % os.path.basename(os.path.abspath(directory))
+
+
+def plot_trajectory(directory, prefix, figures):
+    path = os.path.join(directory, "trajectory.csv")
+    _, study = simulation_study(directory)
+    data = read_csv(path)
+    t = numeric(data, "time_s")
+    if t is None:
+        raise BadInput("%s: no numeric time_s column" % path)
+    if len(t) < 2:
+        note("%s: fewer than two samples, nothing to plot" % path)
+        return
+    modes = data.get("mode") if isinstance(data.get("mode"), list) else ["flight"] * len(t)
+    hand = mode_intervals(t, modes, "finger")
+    floor = mode_intervals(t, modes, "floor")
+    phases = contact_legend_handles(bool(hand), bool(floor))
+    source = os.path.relpath(path, figures.source_root)
+
+    # Positions (the seed's Figs. 11-12): heights, and the lateral axes that move.
+    lateral = [axis for axis in ("x", "y")
+               if varies(numeric(data, "ball_%s_m" % axis))
+               or varies(numeric(data, "hand_%s_m" % axis))]
+    fig, axes = plt.subplots(1 + len(lateral), 1, sharex=True,
+                             figsize=(9, 3.2 + 2.4 * len(lateral)), squeeze=False)
+    rows = ["z"] + lateral
+    for ax, axis in zip(axes[:, 0], rows):
+        ball = numeric(data, "ball_%s_m" % axis)
+        hand_pos = numeric(data, "hand_%s_m" % axis)
+        if ball is not None:
+            ax.plot(t, ball, color="tab:red", label="ball centre %s" % axis)
+        shade(ax, hand, HAND_CONTACT_COLOR)
+        shade(ax, floor, FLOOR_CONTACT_COLOR)
+        if axis == "z":
+            if hand_pos is not None:
+                ax.plot(t, hand_pos, color="black", label="hand frame origin z")
+            ax.set_ylabel("height z [m]")
+            legend_with(ax, phases)
+            continue
+        # Sideways the hand origin sits at the clamp, a finger length away
+        # from the ball: on one scale the ball's millimetres would vanish.
+        ax.set_ylabel("ball centre %s [m]" % axis, color="tab:red")
+        if hand_pos is not None:
+            twin = ax.twinx()
+            twin.plot(t, hand_pos, color="black", label="hand frame origin %s" % axis)
+            twin.set_ylabel("hand frame origin %s [m]" % axis)
+            twin.grid(False)
+            steady_limits(twin, hand_pos)
+        steady_limits(ax, ball if ball is not None else [])
+    axes[-1, 0].set_xlabel("time t [s]")
+    figures.save(fig, prefix + "trajectory_positions",
+                 "ball and hand positions, contact phases shaded", study, source)
+
+    # Contact forces: normal forces, then the finger force's world components.
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(9, 6.4))
+    for name, label, color in (("floor_normal_force_N", "floor normal force", FLOOR_CONTACT_COLOR),
+                               ("finger_normal_force_N", "finger normal force",
+                                HAND_CONTACT_COLOR)):
+        values = numeric(data, name)
+        if values is not None:
+            top.plot(t, values, color=color, label=label)
+    for axis in ("x", "y"):
+        values = numeric(data, "floor_tangential_%s_N" % axis)
+        if varies(values):
+            top.plot(t, values, linestyle="--", label="floor friction %s" % axis)
+    shade(top, hand, HAND_CONTACT_COLOR, 0.1)
+    shade(top, floor, FLOOR_CONTACT_COLOR, 0.1)
+    top.set_ylabel("force [N]")
+    legend_with(top, phases)
+    plotted = 0
+    for axis, color in (("x", "tab:purple"), ("y", "tab:brown"), ("z", "tab:orange")):
+        values = numeric(data, "finger_force_%s_N" % axis)
+        if varies(values):
+            bottom.plot(t, values, color=color, label="finger force on ball, %s" % axis)
+            plotted += 1
+    if plotted == 0:
+        bottom.text(0.5, 0.5, "no finger force in this run", transform=bottom.transAxes,
+                    ha="center")
+    else:
+        bottom.legend(loc="best", fontsize="small")
+    shade(bottom, hand, HAND_CONTACT_COLOR, 0.1)
+    bottom.set_ylabel("world component [N]")
+    bottom.set_xlabel("time t [s]")
+    figures.save(fig, prefix + "trajectory_forces", "contact forces", study, source)
+
+
+def plot_cycle_metrics(directory, prefix, figures):
+    summary, study = simulation_study(directory)
+    cycles = summary.get("cycles") or []
+    if len(cycles) < 3:
+        return  # a trend needs a few cycles; one or two are read off the summary
+    index = [c.get("cycle", i) for i, c in enumerate(cycles)]
+    panels = [("contact_time_hand", "contact_time_floor"), ("peak_hand_force", "peak_floor_force"),
+              ("peak_power",), ("energy_per_cycle",), ("apex_height",), ("max_stress",)]
+    fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True)
+    for ax, names in zip(axes.flat, panels):
+        shown = []
+        for name in names:
+            values = [c.get(name) for c in cycles]
+            values = [math.nan if v is None else v * metric_scale(name) for v in values]
+            ax.plot(index, values, marker="o", label=METRICS[name][0])
+            shown += [v for v in values if math.isfinite(v)]
+        steady_limits(ax, shown)
+        ax.set_ylabel(metric_label(names[0]) if len(names) == 1
+                      else "[%s]" % METRICS[names[0]][1])
+        if len(names) > 1:
+            ax.legend(fontsize="small")
+    for ax in axes[-1]:
+        ax.set_xlabel("cycle [1]")
+    figures.save(fig, prefix + "cycle_metrics", "metrics per cycle", study,
+                 os.path.relpath(os.path.join(directory, "summary.json"), figures.source_root))
+
+
+def plot_controller(directory, prefix, figures):
+    path = os.path.join(directory, "controller.csv")
+    _, study = simulation_study(directory)
+    data = read_csv(path)
+    t = numeric(data, "time_s")
+    if t is None or len(t) < 2:
+        note("%s: no time_s column or fewer than two samples, nothing to plot" % path)
+        return
+    contact = numeric(data, "in_contact")  # 0 flight, 1 contact, 2 contact located (eq. 18)
+    phases = flag_intervals(t, contact) if contact is not None else []
+    handles = contact_legend_handles(bool(phases), False)
+    source = os.path.relpath(path, figures.source_root)
+
+    def panel_figure(series, name, title, ylabel_of):
+        """One row per axis that has any of its columns; skipped if none has."""
+        rows = [(axis, [(label, style, numeric(data, column % axis))
+                        for label, style, column in series])
+                for axis in ("x", "y", "z")]
+        rows = [(axis, [s for s in lines if s[2] is not None]) for axis, lines in rows]
+        rows = [(axis, lines) for axis, lines in rows if lines]
+        if not rows:
+            return
+        # An axis the model does not move along (x in 3 DoF) is a flat line:
+        # leave it out when another axis has something to show.
+        moving = [(axis, lines) for axis, lines in rows if any(varies(v) for _, _, v in lines)]
+        rows = moving or rows
+        fig, axes = plt.subplots(len(rows), 1, sharex=True, figsize=(9, 2.6 * len(rows) + 1),
+                                 squeeze=False)
+        for ax, (axis, lines) in zip(axes[:, 0], rows):
+            for label, style, values in lines:
+                style = dict(style)
+                if style.pop("located_only", False) and contact is not None:
+                    # The located position is held between locations: show
+                    # only the samples where eq. (18) located it (in_contact 2).
+                    values = np.where(contact > 1.5, values, np.nan)
+                ax.plot(t, values, label=label, **style)
+            shade(ax, phases, HAND_CONTACT_COLOR)
+            ax.set_ylabel(ylabel_of(axis))
+            legend_with(ax, handles)
+        axes[-1, 0].set_xlabel("time t [s]")
+        figures.save(fig, prefix + name, title, study, source)
+
+    # The seed's Fig. 13/15 pair: what the observer believes against the truth.
+    panel_figure([("true", {"color": "black"}, "true_ball_%s_m"),
+                  ("located from the wrench (eq. 18)",
+                   {"color": "tab:gray", "marker": ".", "linestyle": "none", "markersize": 2,
+                    "located_only": True},
+                   "meas_ball_%s_m"),
+                  ("estimated", {"color": "tab:red", "linestyle": "--"}, "est_ball_%s_m"),
+                  ("estimated, filtered (PT3)", {"color": "tab:blue", "linestyle": ":"},
+                   "est_filtered_ball_%s_m")],
+                 "controller_ball_estimate", "estimated and true ball position",
+                 lambda axis: "ball %s [m]" % axis)
+    panel_figure([("true contact force", {"color": "black"}, "true_force_%s_N"),
+                  ("measured", {"color": "tab:gray", "alpha": 0.7, "linewidth": 0.8},
+                   "meas_force_%s_N"),
+                  ("filtered", {"color": "tab:blue"}, "filt_force_%s_N"),
+                  ("filtered, inertia compensated", {"color": "tab:green", "linestyle": "--"},
+                   "comp_force_%s_N")],
+                 "controller_forces", "true, measured and filtered forces (hand frame)",
+                 lambda axis: "force %s [N]" % axis)
+    commands = [(c, unit) for c, unit in (("cmd_hand_x_m", "m"), ("cmd_hand_y_m", "m"),
+                                          ("cmd_phi_rad", "rad"), ("cmd_beta_rad", "rad"),
+                                          ("cmd_gamma_rad", "rad"))
+                if numeric(data, c) is not None]
+    if commands:
+        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5))
+        for column, unit in commands:
+            ax = axes[0] if unit == "m" else axes[1]
+            ax.plot(t, numeric(data, column), label=column[len("cmd_"):column.rfind("_")])
+        for ax, unit in zip(axes, ("m", "rad")):
+            ax.set_ylabel("command [%s]" % unit)
+            shade(ax, phases, HAND_CONTACT_COLOR)
+            if ax.lines:
+                legend_with(ax, handles)
+        axes[-1].set_xlabel("time t [s]")
+        figures.save(fig, prefix + "controller_commands", "hand position and angle commands",
+                     study, source)
+
+
+def plot_simulation(directory, prefix, figures):
+    if os.path.isfile(os.path.join(directory, "trajectory.csv")):
+        plot_trajectory(directory, prefix, figures)
+        plot_cycle_metrics(directory, prefix, figures)
+    if os.path.isfile(os.path.join(directory, "controller.csv")):
+        plot_controller(directory, prefix, figures)
+
+
+# ---------------------------------------------------------------- poincare
+
+def is_poincare(result):
+    return isinstance(result, dict) and all(k in result for k in ("status", "coordinates",
+                                                                  "fixed_point"))
+
+
+def envelope_constant(errors, ratio):
+    """C of the line C ratio^k that bounds the errors from above and touches
+    one: a complex pair rotates the error, so only its envelope decays at
+    the spectral radius."""
+    return max(e / ratio ** k for k, e in enumerate(errors) if e > 0)
+
+
+def plot_poincare(path, prefix, figures):
+    result = read_json(path)
+    study = result.get("study") or "unnamed study"
+    stem = os.path.splitext(os.path.basename(path))[0]
+    source = os.path.relpath(path, figures.source_root)
+    multipliers = result.get("multipliers")
+    if not multipliers:
+        note("%s: status %s, no multipliers to plot" % (path, result.get("status")))
+        return
+    rho = result.get("spectral_radius")
+    verdict = "stable" if result.get("stable") else "UNSTABLE"
+    neutral = [complex(*n["multiplier"]) for n in result.get("neutral", [])]
+    values = [complex(re, im) for re, im in multipliers]
+    is_neutral = [any(abs(m - n) < 1e-9 for n in neutral) for m in values]
+
+    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    phi = np.linspace(0.0, 2.0 * math.pi, 361)
+    ax.plot(np.cos(phi), np.sin(phi), color="gray", linewidth=1, label="unit circle")
+    if rho:
+        ax.plot(rho * np.cos(phi), rho * np.sin(phi), color="tab:blue", linewidth=0.8,
+                linestyle=":", label="spectral radius %.4g" % rho)
+    counted = [m for m, n in zip(values, is_neutral) if not n]
+    if counted:
+        ax.scatter([m.real for m in counted], [m.imag for m in counted], color="tab:red",
+                   zorder=3, label="multipliers")
+    free = [m for m, n in zip(values, is_neutral) if n]
+    if free:
+        ax.scatter([m.real for m in free], [m.imag for m in free], marker="s",
+                   facecolors="none", edgecolors="black", zorder=3,
+                   label="neutral (symmetry), not counted")
+    reach = max([1.0] + [abs(m) for m in values]) * 1.15
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+    ax.set_aspect("equal")
+    ax.axhline(0, color="black", linewidth=0.5)
+    ax.axvline(0, color="black", linewidth=0.5)
+    ax.set_xlabel("Re μ [1]")
+    ax.set_ylabel("Im μ [1]")
+    ax.legend(loc="upper right", fontsize="small")
+    figures.save(fig, prefix + stem + "_multipliers",
+                 "Floquet multipliers (%s, spectral radius %.4g)" % (verdict, rho or math.nan),
+                 study, source)
+
+    evolution = result.get("error_evolution") or {}
+    errors = [e for e in evolution.get("errors", []) if e is not None]
+    if len(errors) < 2 or not any(e > 0 for e in errors):
+        return
+    k = np.arange(len(errors))
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.semilogy(k, errors, marker="o", color="black", label="error ‖x_k − x*‖")
+    for key, label, style in (("predicted_ratio", "spectral radius predicts", "--"),
+                              ("observed_ratio", "observed envelope", ":")):
+        ratio = evolution.get(key)
+        if ratio and ratio > 0:
+            c = envelope_constant(errors, ratio)
+            ax.semilogy(k, c * ratio ** k, linestyle=style,
+                        label="%s: %.4g per period" % (label, ratio))
+    status = evolution.get("status", "")
+    if status and status != "completed":
+        ax.text(0.02, 0.02, "error evolution: %s" % status, transform=ax.transAxes)
+    ax.set_xlabel("period k [1]")
+    ax.set_ylabel("deviation from the fixed point [SI, map coordinates]")
+    ax.legend(fontsize="small")
+    figures.save(fig, prefix + stem + "_error_evolution",
+                 "error evolution against the spectral radius", study, source)
+
+
+# ---------------------------------------------------------------- sweep
+
+def log_spaced(values):
+    v = np.unique(values)
+    if len(v) < 3 or np.any(v <= 0):
+        return False
+    return np.allclose(np.diff(np.log(v)), np.log(v[1] / v[0]), rtol=1e-6) and not np.allclose(
+        np.diff(v), v[1] - v[0], rtol=1e-6)
+
+
+def mark_stability(ax, summary, converged_values):
+    for interval in summary.get("stable_intervals", []):
+        a, b = interval["from"], interval["to"]
+        if a == b:
+            ax.axvline(a, color=STABLE_COLOR, alpha=0.4, linewidth=4)
+        else:
+            ax.axvspan(min(a, b), max(a, b), color=STABLE_COLOR, alpha=0.15, linewidth=0)
+    for b in summary.get("bifurcations", []):
+        ax.axvline(b["value"], color="tab:purple", linestyle="--", linewidth=1)
+    if len(converged_values) and log_spaced(converged_values):
+        ax.set_xscale("log")
+
+
+def plot_sweep(directory, prefix, figures):
+    csv_path = os.path.join(directory, "sweep.csv")
+    summary_path = os.path.join(directory, "sweep_summary.json")
+    if not os.path.isfile(csv_path):
+        note("%s: no sweep.csv beside it, nothing to plot" % summary_path)
+        return
+    summary = read_json(summary_path) if os.path.isfile(summary_path) else {}
+    study = summary.get("study") or "unnamed study"
+    data = read_csv(csv_path)
+    header = list(data.keys())
+    if "status" not in data or "spectral_radius" not in data:
+        raise BadInput("%s: expected status and spectral_radius columns" % csv_path)
+    axes_names = header[:header.index("status")]
+    if len(axes_names) not in (1, 2):
+        raise BadInput("%s: expected one or two parameter columns before status" % csv_path)
+    for name in axes_names:
+        if numeric(data, name) is None:
+            raise BadInput("%s: parameter column %s is not numeric" % (csv_path, name))
+    ok = np.array([s == "converged" for s in data["status"]])
+    rho = np.where(ok, numeric(data, "spectral_radius"), np.nan)
+    source = os.path.relpath(csv_path, figures.source_root)
+    if len(axes_names) == 2:
+        plot_stability_map(data, axes_names, ok, rho, summary, study, prefix, figures, source)
+        return
+
+    p = numeric(data, axes_names[0])
+    fig, ax = plt.subplots(figsize=(9, 5))
+    ax.plot(p[ok], rho[ok], marker="o", color="black", label="spectral radius")
+    for k in (0, 1):
+        re = numeric(data, "multiplier%d_re" % k)
+        im = numeric(data, "multiplier%d_im" % k)
+        if re is not None and im is not None and np.any(ok):
+            ax.plot(p[ok], np.hypot(re, im)[ok], linestyle=":", linewidth=1,
+                    label="|multiplier %d|" % k)
+    if np.any(~ok):
+        ax.scatter(p[~ok], np.zeros(np.count_nonzero(~ok)), marker="x", color="tab:red",
+                   label="no period-1 orbit")
+    ax.axhline(1.0, color="tab:red", linewidth=1, label="ρ = 1")
+    mark_stability(ax, summary, p[ok])
+    for b in summary.get("bifurcations", []):
+        ax.annotate(b["kind"], (b["value"], 1.0), xytext=(4, 8), textcoords="offset points",
+                    rotation=90, fontsize="small", color="tab:purple")
+    handles = [Patch(color=STABLE_COLOR, alpha=0.3, label="stable")]
+    if summary.get("bifurcations"):
+        handles.append(plt.Line2D([], [], color="tab:purple", linestyle="--",
+                                  label="bifurcation"))
+    legend_with(ax, handles)
+    ax.set_xlabel(parameter_label(axes_names[0]))
+    ax.set_ylabel("spectral radius ρ [1]")
+    figures.save(fig, prefix + "sweep_spectral_radius",
+                 "stability over %s" % axes_names[0], study, source)
+
+    names = ["contact_time_hand", "contact_time_floor", "peak_power", "energy_per_cycle",
+             "apex_height", "max_stress"]
+    names = [n for n in names if numeric(data, n) is not None]
+    if not names or not np.any(ok):
+        return
+    cols = 3
+    rows = (len(names) + cols - 1) // cols
+    fig, axs = plt.subplots(rows, cols, figsize=(12, 3.6 * rows), sharex=True, squeeze=False)
+    for ax, name in zip(axs.flat, names):
+        values = numeric(data, name)[ok] * metric_scale(name)
+        ax.plot(p[ok], values, marker="o")
+        steady_limits(ax, values)
+        mark_stability(ax, summary, p[ok])
+        ax.set_ylabel(metric_label(name))
+    for ax in list(axs.flat)[len(names):]:
+        ax.set_visible(False)
+    for ax in axs[-1]:
+        ax.set_xlabel(parameter_label(axes_names[0]))
+    figures.save(fig, prefix + "sweep_metrics", "orbit metrics over %s" % axes_names[0],
+                 study, source)
+
+
+def plot_stability_map(data, names, ok, rho, summary, study, prefix, figures, source):
+    p1, p2 = numeric(data, names[0]), numeric(data, names[1])
+    u1, u2 = np.unique(p1), np.unique(p2)
+    grid = np.full((len(u2), len(u1)), np.nan)
+    for a, b, r in zip(p1, p2, rho):
+        grid[np.searchsorted(u2, b), np.searchsorted(u1, a)] = r
+    fig, ax = plt.subplots(figsize=(8, 6))
+    finite = grid[np.isfinite(grid)]
+    if finite.size:
+        lo, hi = float(finite.min()), float(finite.max())
+        if lo < 1.0 < hi:
+            norm = matplotlib.colors.TwoSlopeNorm(vmin=lo, vcenter=1.0, vmax=hi)
+        else:
+            norm = matplotlib.colors.Normalize(vmin=lo, vmax=hi if hi > lo else lo + 1e-9)
+        ax.grid(False)  # a grid over a colour map only hides cells
+        cmap = plt.get_cmap("RdYlGn_r").copy()
+        cmap.set_bad("lightgray")
+        mesh = ax.pcolormesh(u1, u2, np.ma.masked_invalid(grid), shading="nearest",
+                             cmap=cmap, norm=norm)
+        fig.colorbar(mesh, ax=ax, label="spectral radius ρ [1]")
+        if len(u1) > 1 and len(u2) > 1 and lo < 1.0 < hi:
+            ax.contour(u1, u2, grid, levels=[1.0], colors="black", linewidths=1.5)
+    stable = ok & (rho < 1.0)
+    ax.scatter(p1[stable], p2[stable], marker="o", s=12, color="black", label="stable")
+    ax.scatter(p1[ok & ~stable], p2[ok & ~stable], marker="^", s=14, color="black",
+               label="unstable")
+    if np.any(~ok):
+        ax.scatter(p1[~ok], p2[~ok], marker="x", color="tab:red", label="no period-1 orbit")
+    located = [b for b in summary.get("bifurcations", []) if "second" in b]
+    if located:
+        ax.scatter([b["value"] for b in located], [b["second"] for b in located], marker="*",
+                   s=80, color="tab:purple", label="bifurcation (bisected)")
+    if log_spaced(p1):
+        ax.set_xscale("log")
+    if log_spaced(p2):
+        ax.set_yscale("log")
+    ax.plot([], [], color="black", label="ρ = 1")
+    ax.legend(fontsize="small", loc="best")
+    ax.set_xlabel(parameter_label(names[0]))
+    ax.set_ylabel(parameter_label(names[1]))
+    figures.save(fig, prefix + "sweep_stability_map",
+                 "stability map over %s and %s" % (names[0], names[1]), study, source)
+
+
+# ---------------------------------------------------------------- optimize
+
+def is_optimization(result):
+    return isinstance(result, dict) and "design" in result and "constraints" in result
+
+
+def constraint_margin(c):
+    """Distance to the bound relative to it, positive on the allowed side:
+    value / bound alone reads the wrong way for a lower bound."""
+    value, bound = c["value"], c["bound"]
+    scale = abs(bound) if bound else 1.0
+    text = c.get("constraint", "")
+    return (value - bound) / scale if ">=" in text else (bound - value) / scale
+
+
+def plot_constraints(path, prefix, figures):
+    result = read_json(path)
+    study = result.get("study") or "unnamed study"
+    constraints = [c for c in result.get("constraints", [])
+                   if c.get("value") is not None and c.get("bound") is not None]
+    if not constraints:
+        return
+    fig, ax = plt.subplots(figsize=(9, 1.6 + 0.6 * len(constraints)))
+    margins = [constraint_margin(c) for c in constraints]
+    colors = ["tab:red" if not c.get("satisfied", True) else
+              HAND_CONTACT_COLOR if c.get("active") else STABLE_COLOR for c in constraints]
+    y = np.arange(len(constraints))
+    ax.barh(y, margins, color=colors)
+    # An active constraint has a bar of zero length: the dot still shows it.
+    ax.scatter(margins, y, color=colors, edgecolors="black", zorder=3)
+    ax.axvline(0.0, color="black", linewidth=1)
+    ax.set_yticks(y, ["%s (value %.4g)" % (c.get("constraint", c.get("metric", "")), c["value"])
+                      for c in constraints])
+    ax.invert_yaxis()
+    ax.set_xlabel("margin to the bound, (allowed side) / |bound| [1]")
+    ax.legend(handles=[Patch(color=STABLE_COLOR, label="ok"),
+                       Patch(color=HAND_CONTACT_COLOR, label="active"),
+                       Patch(color="tab:red", label="violated")],
+              loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, fontsize="small")
+    figures.save(fig, prefix + "optimization_constraints",
+                 "constraints at the optimum (%s, %s)" % (result.get("material", "?"),
+                                                          result.get("termination", "?")),
+                 study, os.path.relpath(path, figures.source_root))
+
+
+def plot_pareto(directory, prefix, figures):
+    json_path = os.path.join(directory, "pareto.json")
+    csv_path = os.path.join(directory, "pareto.csv")
+    front = read_json(json_path) if os.path.isfile(json_path) else {}
+    study = front.get("study") or "unnamed study"
+    points = front.get("pareto", [])
+    table = read_csv(csv_path) if os.path.isfile(csv_path) else {}
+    design = set(points[0].get("design", {})) if points else set()
+    if table:
+        # pareto.csv keeps the study's metric order (the JSON's keys are
+        # sorted): design columns, then the metrics, then "dominated".
+        metrics = [n for n in table if n != "dominated" and n not in design
+                   and (design or n in METRICS)]
+    else:
+        metrics = list(points[0]["metrics"].keys()) if points else []
+    if len(metrics) < 2:
+        note("%s: fewer than two Pareto metrics, nothing to plot" % directory)
+        return
+    x_name, y_name = metrics[0], metrics[1]
+    fig, ax = plt.subplots(figsize=(8, 6))
+    dominated = numeric(table, "dominated")
+    if dominated is not None and numeric(table, x_name) is not None:
+        d = dominated > 0.5
+        if np.any(d):
+            ax.scatter(numeric(table, x_name)[d] * metric_scale(x_name),
+                       numeric(table, y_name)[d] * metric_scale(y_name), color="lightgray",
+                       edgecolors="gray", label="dominated")
+    if not points and dominated is not None:
+        # pareto.csv alone: its non-dominated rows are the front.
+        keep = dominated < 0.5
+        points = [{"metrics": {m: float(numeric(table, m)[i]) for m in metrics}}
+                  for i in np.flatnonzero(keep)]
+    xs = np.array([pt["metrics"][x_name] for pt in points]) * metric_scale(x_name)
+    ys = np.array([pt["metrics"][y_name] for pt in points]) * metric_scale(y_name)
+    every_x, every_y = list(xs), list(ys)
+    if dominated is not None and numeric(table, x_name) is not None:
+        every_x += list(numeric(table, x_name) * metric_scale(x_name))
+        every_y += list(numeric(table, y_name) * metric_scale(y_name))
+    steady_limits(ax, every_x, "x")
+    steady_limits(ax, every_y, "y")
+    if len(metrics) > 2:
+        zs = np.array([pt["metrics"][metrics[2]] for pt in points]) * metric_scale(metrics[2])
+        sc = ax.scatter(xs, ys, c=zs, cmap="viridis", zorder=3, label="non-dominated")
+        fig.colorbar(sc, ax=ax, label=metric_label(metrics[2]))
+    else:
+        order = np.argsort(xs)
+        ax.plot(xs[order], ys[order], marker="o", color="tab:blue", zorder=3,
+                label="non-dominated")
+    if len(points) == 1:
+        ax.text(0.02, 0.02, "the front collapses to one design", transform=ax.transAxes)
+    optimum_path = os.path.join(directory, "optimization_result.json")
+    if os.path.isfile(optimum_path):
+        optimum = read_json(optimum_path).get("metrics", {})
+        if x_name in optimum and y_name in optimum:
+            ax.scatter([optimum[x_name] * metric_scale(x_name)],
+                       [optimum[y_name] * metric_scale(y_name)], marker="*", s=160,
+                       color="tab:red", zorder=4, label="optimize result")
+    ax.set_xlabel(metric_label(x_name))
+    ax.set_ylabel(metric_label(y_name))
+    ax.legend(fontsize="small")
+    figures.save(fig, prefix + "pareto_front", "Pareto front, %s against %s" % (y_name, x_name),
+                 study, os.path.relpath(json_path if front else csv_path, figures.source_root))
+
+
+def cantilever_centreline(x, force, contact, ei):
+    """Euler-Bernoulli cantilever under a point load at `contact`: cubic up
+    to the load, straight beyond it (docs/model.md, finger)."""
+    inside = force * x ** 2 * (3 * contact - x) / (6 * ei)
+    tip = force * contact ** 2 * (2 * contact) / (6 * ei)
+    slope = force * contact ** 2 / (2 * ei)
+    return np.where(x <= contact, inside, tip + slope * (x - contact))
+
+
+def plot_finger(path, prefix, figures):
+    part_file = read_json(path)
+    study = part_file.get("study") or "unnamed study"
+    part = part_file.get("rounded") or part_file.get("designed")
+    if not isinstance(part, dict):
+        raise BadInput("%s: no 'rounded' or 'designed' part" % path)
+    try:
+        b, h = part["width"] * 1e3, part["thickness"] * 1e3
+        length, clamp = part["free_length"] * 1e3, part.get("clamp_length", 0.0) * 1e3
+        a = part["contact_position"] * 1e3
+    except (KeyError, TypeError) as e:
+        raise BadInput("%s: part without %s" % (path, e))
+    fig, (top, side) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True,
+                                    gridspec_kw={"height_ratios": [1.3, 1]})
+    # Top view: the strip across its width, the clamp hatched, the contact point.
+    top.add_patch(Rectangle((-clamp, -b / 2), clamp, b, facecolor="lightgray",
+                            edgecolor="black", hatch="//", label="clamp"))
+    top.add_patch(Rectangle((0, -b / 2), length, b, facecolor="lightsteelblue",
+                            edgecolor="black", label="free strip"))
+    top.plot([a], [0], marker="o", color="tab:red", label="contact point a = %.4g mm" % a)
+    top.annotate("", (0, b / 2 + 0.12 * b), (length, b / 2 + 0.12 * b),
+                 arrowprops={"arrowstyle": "<->"})
+    top.text(length / 2, b / 2 + 0.16 * b, "L = %.4g mm" % length, ha="center")
+    top.annotate("", (length + 0.04 * length, -b / 2), (length + 0.04 * length, b / 2),
+                 arrowprops={"arrowstyle": "<->"})
+    top.text(length + 0.06 * length, 0, "b = %.4g mm" % b, va="center")
+    top.set_ylim(-b, b)
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_ylabel("across the strip y [mm]")
+    top.set_title("top view", fontsize="medium")
+    top.legend(loc="lower left", fontsize="small")
+
+    # Side view at true scale, with the deflected centreline at the peak force.
+    side.add_patch(Rectangle((-clamp, h / 2), clamp, 2.5 * h + 2, facecolor="lightgray",
+                             edgecolor="black", hatch="//"))
+    side.add_patch(Rectangle((-clamp, -h / 2 - 2.5 * h - 2), clamp, 2.5 * h + 2,
+                             facecolor="lightgray", edgecolor="black", hatch="//"))
+    side.add_patch(Rectangle((-clamp, -h / 2), clamp + length, h, facecolor="lightsteelblue",
+                             edgecolor="black", label="strip, h = %.4g mm" % h))
+    force = part.get("peak_force", 0.0)
+    ei = part.get("youngs_modulus", 0.0) * part.get("area_moment", 0.0)
+    if force > 0 and ei > 0:
+        x = np.linspace(0.0, length, 200)
+        w = cantilever_centreline(x * 1e-3, force, a * 1e-3, ei) * 1e3
+        side.plot(x, w, linestyle="--", color="tab:red",
+                  label="deflected at the peak force %.4g N" % force)
+        side.annotate("", (a, w[np.searchsorted(x, a)]), (a, w[np.searchsorted(x, a)] - 15),
+                      arrowprops={"arrowstyle": "->", "color": "tab:red"})
+    side.plot([a], [0], marker="o", color="tab:red")
+    side.set_aspect("equal", adjustable="datalim")
+    side.set_xlabel("along the strip from the clamp edge x [mm]")
+    side.set_ylabel("z [mm]")
+    side.set_title("side view", fontsize="medium")
+    side.legend(loc="upper left", fontsize="small")
+    title = "finger %s, %.4g × %.4g mm, a = %.4g mm" % (part.get("material", ""), b, h, a)
+    figures.save(fig, prefix + "finger_views", title, study,
+                 os.path.relpath(path, figures.source_root))
+
+
+# ---------------------------------------------------------------- discovery
+
+def results_in(directory):
+    """(plot function, argument) for each result found in `directory`."""
+    found = []
+    names = set(os.listdir(directory))
+    if "trajectory.csv" in names or "controller.csv" in names:
+        found.append((plot_simulation, directory))
+    if "sweep.csv" in names:
+        found.append((plot_sweep, directory))
+    if "optimization_result.json" in names:
+        found.append((plot_constraints, os.path.join(directory, "optimization_result.json")))
+    if "pareto.json" in names or "pareto.csv" in names:
+        found.append((plot_pareto, directory))
+    if "finger.json" in names:
+        found.append((plot_finger, os.path.join(directory, "finger.json")))
+    for name in sorted(names):
+        path = os.path.join(directory, name)
+        if name.endswith(".json") and name not in KNOWN_JSON and os.path.isfile(path):
+            try:
+                with open(path, encoding="utf-8") as f:
+                    content = json.load(f)
+            except (OSError, ValueError):
+                continue  # not ours: a folder may hold other JSON files
+            if is_poincare(content):
+                found.append((plot_poincare, path))
+    return found
+
+
+def results_of_file(path):
+    name = os.path.basename(path)
+    directory = os.path.dirname(path) or "."
+    if name in ("trajectory.csv", "events.csv", "summary.json", "controller.csv"):
+        return [(plot_simulation, directory)]
+    if name in ("sweep.csv", "sweep_summary.json"):
+        return [(plot_sweep, directory)]
+    if name in ("pareto.json", "pareto.csv"):
+        return [(plot_pareto, directory)]
+    if name.endswith(".json"):
+        content = read_json(path)
+        if is_optimization(content):
+            # An optimize output comes with its Pareto front and export, if any.
+            found = [(plot_constraints, path)]
+            if any(os.path.isfile(os.path.join(directory, n)) for n in ("pareto.json",
+                                                                         "pareto.csv")):
+                found.append((plot_pareto, directory))
+            if os.path.isfile(os.path.join(directory, "finger.json")):
+                found.append((plot_finger, os.path.join(directory, "finger.json")))
+            return found
+        if isinstance(content, dict) and "rounded" in content:
+            return [(plot_finger, path)]
+        if is_poincare(content):
+            return [(plot_poincare, path)]
+    raise BadInput("%s: not a dribble result (expected a simulate, poincare --json, sweep, "
+                   "optimize or export output)" % path)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("input", help="result file or folder")
+    parser.add_argument("--out", required=True, help="folder for the figures")
+    args = parser.parse_args()
+    source = os.path.normpath(args.input)
+    out_dir = os.path.normpath(args.out)
+    try:
+        if os.path.isdir(source):
+            jobs = [(fn, arg, "") for fn, arg in results_in(source)]
+            for name in sorted(os.listdir(source)):
+                sub = os.path.join(source, name)
+                if (os.path.isdir(sub) and os.path.abspath(sub) != os.path.abspath(out_dir)
+                        and name != "plots"):
+                    jobs += [(fn, arg, name + "_") for fn, arg in results_in(sub)]
+            root = source
+        elif os.path.isfile(source):
+            jobs = [(fn, arg, "") for fn, arg in results_of_file(source)]
+            root = os.path.dirname(source) or "."
+        else:
+            raise BadInput("%s: no such file or folder" % source)
+        if not jobs:
+            raise BadInput("%s: no dribble result found (expected trajectory.csv, "
+                           "controller.csv, sweep.csv, a poincare --json output, "
+                           "optimization_result.json, pareto.json or finger.json, "
+                           "there or one folder down)" % source)
+        os.makedirs(out_dir, exist_ok=True)
+        figures = Figures(out_dir, root)
+        for fn, arg, prefix in jobs:
+            fn(arg, prefix, figures)
+        if not figures.entries:
+            raise BadInput("%s: the results found hold nothing to plot" % source)
+        figures.write_index()
+    except BadInput as e:
+        sys.stderr.write("dribble plot: %s\n" % e)
+        return EXIT_BAD_INPUT
+    except Exception as e:  # a figure failed: report it, exit 1 as any computation
+        import traceback
+        traceback.print_exc()
+        sys.stderr.write("dribble plot: failed: %s\n" % e)
+        return EXIT_FAILED
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,102 @@
+#include "cli/plot_command.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include "cli/exit_codes.h"
+#include "cli/python_runner.h"
+
+#ifndef DRIBBLE_PLOT_SCRIPT
+#error "DRIBBLE_PLOT_SCRIPT (path of cli/plot/dribble_plot.py) must be defined by the build"
+#endif
+
+namespace dribble {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The script's exit codes (cli/plot/dribble_plot.py): 0, 1 and 2 mean what
+// ours mean; 3 is its own, "matplotlib or numpy cannot be imported".
+constexpr int kScriptMissingMatplotlib = 3;
+
+constexpr const char* kInstallHint =
+    "install Debian's package: apt-get install python3-matplotlib "
+    "(or point DRIBBLE_PYTHON at a Python 3 that has matplotlib and numpy)";
+
+std::string CurrentExecutable() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : self.string();
+}
+
+}  // namespace
+
+std::string DefaultPlotDir(const std::string& input) {
+  std::error_code ec;
+  const fs::path p(input);
+  if (fs::is_directory(p, ec)) return (p / "plots").string();
+  const fs::path parent = p.parent_path();
+  return ((parent.empty() ? fs::path(".") : parent) / "plots").string();
+}
+
+std::string LocatePlotScript(const std::string& executable, const std::string& build_tree_script) {
+  std::error_code ec;
+  if (!executable.empty()) {
+    const fs::path installed =
+        fs::path(executable).parent_path() / ".." / "share" / "dribble" / "dribble_plot.py";
+    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+  }
+  if (!build_tree_script.empty() && fs::is_regular_file(build_tree_script, ec)) {
+    return build_tree_script;
+  }
+  return "";
+}
+
+int RunPlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {
+  std::error_code ec;
+  if (options.input.empty() || !fs::exists(options.input, ec)) {
+    err << options.input << ": no such file or folder\n";
+    return kExitBadInput;
+  }
+  const std::string out_dir =
+      options.out_dir.empty() ? DefaultPlotDir(options.input) : options.out_dir;
+  const std::string executable = CurrentExecutable();
+  const std::string script = LocatePlotScript(executable, DRIBBLE_PLOT_SCRIPT);
+  if (script.empty()) {
+    err << "dribble plot: the plotting script dribble_plot.py is missing (looked in "
+        << fs::path(executable).parent_path().string() << "/../share/dribble/ and "
+        << DRIBBLE_PLOT_SCRIPT << ")\n";
+    return kExitComputationFailed;
+  }
+  const std::string python = PythonInterpreter();
+  // Checked before the spawn so the message can say which interpreter and
+  // what to install, rather than a bare errno.
+  if (::access(python.c_str(), X_OK) != 0) {
+    err << "dribble plot: no Python 3 interpreter at " << python << "; " << kInstallHint << "\n";
+    return kExitComputationFailed;
+  }
+  const ProcessResult run =
+      RunProcess({python, script, options.input, "--out", out_dir}, out, err);
+  if (!run.started) {
+    const std::string why = std::error_code(run.spawn_error, std::generic_category()).message();
+    err << "dribble plot: cannot run " << python << " (" << why << "); " << kInstallHint << "\n";
+    return kExitComputationFailed;
+  }
+  if (!run.exited()) {
+    err << "dribble plot: " << python << " " << script << " ended by signal " << run.signal
+        << "\n";
+    return kExitComputationFailed;
+  }
+  if (run.exit_code == kScriptMissingMatplotlib) {
+    err << "dribble plot: " << python << " cannot import matplotlib; " << kInstallHint << "\n";
+    return kExitComputationFailed;
+  }
+  if (run.exit_code == kExitSuccess || run.exit_code == kExitBadInput) return run.exit_code;
+  return kExitComputationFailed;
+}
+
+}  // namespace dribble

@@ -1,0 +1,656 @@
+#include "cli/report_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/output_writers.h"
+#include "cli/plot_command.h"
+#include "cli/report_document.h"
+#include "cli/study.h"
+
+namespace dribble {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A result file that cannot be read: bad input, the message names the path.
+class BadResult : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Found {
+  fs::path path;
+  json content;
+};
+
+// What the result folder and its immediate subfolders hold.
+struct Results {
+  std::optional<Found> optimization;  // optimization_result.json (the first found)
+  std::optional<Found> finger;        // finger.json of `dribble export`
+  std::vector<Found> poincare;        // poincare --json outputs, any name
+  std::vector<Found> simulations;     // summary.json of `dribble simulate --out`
+  std::vector<Found> sweeps;          // sweep_summary.json
+  std::vector<Found> paretos;         // pareto.json
+  std::vector<fs::path> stores;       // store*.sqlite journals
+  bool empty() const {
+    return !optimization && !finger && poincare.empty() && simulations.empty() &&
+           sweeps.empty() && paretos.empty();
+  }
+};
+
+json ReadJson(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) throw BadResult(path.string() + ": cannot read");
+  try {
+    return json::parse(file);
+  } catch (const json::parse_error& e) {
+    throw BadResult(path.string() + ": not JSON (" + e.what() + ")");
+  }
+}
+
+bool IsPoincare(const json& j) {
+  return j.is_object() && j.contains("status") && j.contains("coordinates") &&
+         j.contains("fixed_point");
+}
+
+std::vector<fs::path> SortedEntries(const fs::path& dir) {
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir)) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  return entries;
+}
+
+void Scan(const fs::path& dir, Results* r) {
+  for (const fs::path& p : SortedEntries(dir)) {
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) continue;
+    const std::string name = p.filename().string();
+    if (name == "optimization_result.json") {
+      if (!r->optimization) r->optimization = Found{p, ReadJson(p)};
+    } else if (name == "finger.json") {
+      if (!r->finger) r->finger = Found{p, ReadJson(p)};
+    } else if (name == "summary.json") {
+      r->simulations.push_back({p, ReadJson(p)});
+    } else if (name == "sweep_summary.json") {
+      r->sweeps.push_back({p, ReadJson(p)});
+    } else if (name == "pareto.json") {
+      r->paretos.push_back({p, ReadJson(p)});
+    } else if (p.extension() == ".sqlite") {
+      r->stores.push_back(p);
+    } else if (p.extension() == ".json" && name != "plots.json") {
+      // Any other JSON may be a poincare --json output (its name is the
+      // user's); one that does not parse is not ours and is left alone.
+      std::ifstream file(p);
+      const json content = json::parse(file, nullptr, false);
+      if (!content.is_discarded() && IsPoincare(content)) r->poincare.push_back({p, content});
+    }
+  }
+}
+
+std::string Num(const json& v, int digits = 4) {
+  if (v.is_number()) return FormatShort(v.get<double>(), digits);
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  return "n/a";
+}
+
+std::string Str(const json& object, const char* key, const std::string& fallback = "") {
+  return object.is_object() && object.contains(key) && object[key].is_string()
+             ? object[key].get<std::string>()
+             : fallback;
+}
+
+// Display unit of a metric (the JSON files hold SI): milliseconds, MPa and
+// millimetres read better in a table than 0.0275 s or 6.6e+08 Pa.
+struct Unit {
+  const char* name;
+  double factor;
+};
+
+Unit MetricUnit(const std::string& metric) {
+  static const std::vector<std::pair<std::string, Unit>> units = {
+      {"contact_time_hand", {"ms", 1e3}},     {"contact_time_floor", {"ms", 1e3}},
+      {"peak_power", {"W", 1.0}},             {"min_power", {"W", 1.0}},
+      {"energy_per_cycle", {"J", 1.0}},       {"peak_finger_energy", {"J", 1.0}},
+      {"floor_damping_loss", {"J", 1.0}},     {"finger_damping_loss", {"J", 1.0}},
+      {"friction_work", {"J", 1.0}},          {"peak_hand_force", {"N", 1.0}},
+      {"peak_floor_force", {"N", 1.0}},       {"apex_height", {"m", 1.0}},
+      {"peak_deflection", {"mm", 1e3}},       {"deflection_ratio", {"1", 1.0}},
+      {"max_stress", {"MPa", 1e-6}},          {"stress_safety_factor", {"1", 1.0}},
+      {"spectral_radius", {"1", 1.0}},        {"finger_mass", {"g", 1e3}},
+      {"first_natural_frequency", {"Hz", 1.0}}, {"stiffness_at_contact", {"N/m", 1.0}},
+      {"clamp_moment", {"N m", 1.0}},         {"hand_contacts", {"1", 1.0}},
+      {"floor_contacts", {"1", 1.0}},
+  };
+  for (const auto& [name, unit] : units) {
+    if (name == metric) return unit;
+  }
+  return {"SI", 1.0};
+}
+
+// "0.15", not "0.15 1", for a ratio.
+std::string WithUnit(double value, const std::string& unit) {
+  const std::string number = FormatShort(value, 4);
+  return unit.empty() || unit == "1" ? number : number + " " + unit;
+}
+
+std::string Quantity(const std::string& metric, const json& value) {
+  const Unit u = MetricUnit(metric);
+  if (!value.is_number()) return Num(value);
+  return WithUnit(value.get<double>() * u.factor, u.name);
+}
+
+class ReportBuilder {
+ public:
+  ReportBuilder(const fs::path& root, const fs::path& report_dir, const Results& results)
+      : root_(root), report_dir_(report_dir), r_(results) {}
+
+  std::string StudyName() const {
+    if (r_.optimization) return Str(r_.optimization->content, "study", "unnamed study");
+    for (const auto* list : {&r_.simulations, &r_.poincare, &r_.sweeps, &r_.paretos}) {
+      if (!list->empty()) return Str(list->front().content, "study", "unnamed study");
+    }
+    if (r_.finger) return Str(r_.finger->content, "study", "unnamed study");
+    return "unnamed study";
+  }
+
+  ReportDocument Build() {
+    doc_.Heading(1, "dribble report: " + StudyName());
+    doc_.Paragraph({Text("Result folder "), Code(root_.string()),
+                    Text(". Every number below is read from the result files listed at the end; "
+                         "units are SI unless stated.")});
+    AddStudy();
+    AddOptimization();
+    AddExport();
+    for (const Found& f : r_.poincare) AddStability(f);
+    for (const Found& f : r_.simulations) AddSimulation(f);
+    for (const Found& f : r_.sweeps) AddSweep(f);
+    for (const Found& f : r_.paretos) AddPareto(f);
+    AddFigures();
+    AddFiles();
+    return doc_;
+  }
+
+ private:
+  // Links are relative to the page, wherever --out puts it.
+  std::string Rel(const fs::path& p) const {
+    return fs::absolute(p).lexically_normal().lexically_relative(report_dir_).generic_string();
+  }
+
+  Inline FileLink(const fs::path& p) const { return Link(Rel(p), Rel(p)); }
+
+  void Listed(const fs::path& p, const std::string& what) { files_.push_back({p, what}); }
+
+  // The data files beside a summary are listed when the run wrote them.
+  void ListedIfExists(const fs::path& p, const std::string& what) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) Listed(p, what);
+  }
+
+  void AddStudy() {
+    doc_.Heading(2, "Study");
+    std::vector<std::vector<Line>> rows = {{{Text("name")}, {Code(StudyName())}}};
+    std::string hash, path;
+    if (r_.optimization) {
+      hash = Str(r_.optimization->content, "study_hash");
+      path = Str(r_.optimization->content, "study_path");
+    }
+    for (const Found& s : r_.simulations) {
+      if (hash.empty()) hash = Str(s.content, "study_hash");
+    }
+    if (!hash.empty()) rows.push_back({{Text("content hash")}, {Code(hash)}});
+    if (!path.empty()) rows.push_back({{Text("file")}, {Code(path)}});
+    std::error_code ec;
+    if (!path.empty() && fs::is_regular_file(path, ec)) {
+      const StudyParseResult parsed = LoadStudy(path);
+      if (parsed.ok()) {
+        study_ = parsed.study;
+        AddStudyParameters(parsed.study, &rows);
+        if (!hash.empty() && parsed.study.content_hash != hash) {
+          note_ = "The study file has changed since these results were computed (its hash is "
+                  "now " + parsed.study.content_hash + "): the parameters above are today's.";
+        }
+      } else {
+        note_ = "The study file no longer parses; its parameters are not shown.";
+      }
+    } else if (!path.empty()) {
+      note_ = "The study file is not at that path any more; its parameters are not shown.";
+    } else {
+      note_ = "No optimization_result.json names the study file; only its name is known.";
+    }
+    doc_.Table({"", "value"}, rows);
+    if (!note_.empty()) doc_.Paragraph({Text(note_)});
+  }
+
+  static void AddStudyParameters(const Study& s, std::vector<std::vector<Line>>* rows) {
+    const ModelParams& m = s.model;
+    auto row = [rows](const std::string& what, const std::string& value) {
+      rows->push_back({{Text(what)}, {Text(value)}});
+    };
+    row("model", std::to_string(m.dof) + " DoF, g = " + FormatShort(m.gravity) + " m/s²");
+    row("ball", "m = " + FormatShort(m.ball.mass) + " kg, r = " + FormatShort(m.ball.radius) +
+                    " m");
+    row("floor", "K = " + FormatShort(m.floor.contact.stiffness) + " N/m, D = " +
+                     FormatShort(m.floor.contact.damping) + " (Hunt–Crossley exponent " +
+                     FormatShort(m.floor.contact.exponent) + ")");
+    const Material& mat = m.finger.material;
+    row("finger material", mat.name + ": E = " + FormatShort(mat.youngs_modulus * 1e-9) +
+                               " GPa, yield " + FormatShort(mat.yield_strength * 1e-6) + " MPa");
+    row("finger (study's design)",
+        "b = " + FormatShort(m.finger.width * 1e3) + " mm, h = " +
+            FormatShort(m.finger.thickness * 1e3) + " mm, L = " +
+            FormatShort(m.finger.length * 1e3) + " mm, a = " +
+            FormatShort(m.finger.contact_position * 1e3) + " mm");
+    const TrajectoryParams& t = m.hand.trajectory;
+    if (t.type == TrajectoryType::kSine) {
+      row("hand (" + ToString(m.hand.model) + ")",
+          "z = " + FormatShort(t.sine.center) + " + " + FormatShort(t.sine.amplitude) +
+              " sin(2πt/" + FormatShort(t.sine.period) + " + " + FormatShort(t.sine.phase) +
+              ") m");
+    } else {
+      row("hand (" + ToString(m.hand.model) + ")", "measured trajectory " + t.csv.path);
+    }
+  }
+
+  void AddOptimization() {
+    if (!r_.optimization) return;
+    const json& o = r_.optimization->content;
+    Listed(r_.optimization->path, "optimisation result (dribble optimize --out)");
+    doc_.Heading(2, "Optimal design");
+    doc_.Paragraph({Text("Material "), Code(Str(o, "material", "?")), Text(", back-end "),
+                    Code(Str(o, "backend", "?")), Text(", termination "),
+                    Code(Str(o, "termination", "?") + " (" + Str(o, "message") + ")"),
+                    Text(", " + Num(o.value("evaluations", json())) + " evaluations (" +
+                         Num(o.value("replayed", json())) + " replayed, " +
+                         Num(o.value("failed_evaluations", json())) + " failed). Feasible: "),
+                    Strong(o.value("feasible", false) ? "yes" : "NO"),
+                    Text("; objective " + Num(o.value("objective", json()), 6) + ".")});
+    std::vector<std::vector<Line>> design;
+    if (o.contains("design") && o["design"].is_object()) {
+      for (const auto& [name, value] : o["design"].items()) {
+        design.push_back({{Code(name)}, {Text(Num(value, 6))}, {Text("")}, {Text("")}});
+        if (!study_) continue;
+        // The study's bounds show which variables the optimum pushed to a limit.
+        for (const DesignVariable& v : study_->optimize_settings.variables) {
+          if (v.name != name || !value.is_number()) continue;
+          const double x = value.get<double>(), tol = 1e-9 * (std::abs(v.upper - v.lower) + 1.0);
+          design.back()[1] = {Code(v.path), Text(" = " + Num(value, 6))};
+          design.back()[2] = {Text(Num(v.lower, 6) + " .. " + Num(v.upper, 6))};
+          if (std::abs(x - v.lower) <= tol) design.back()[3] = {Strong("at lower bound")};
+          if (std::abs(x - v.upper) <= tol) design.back()[3] = {Strong("at upper bound")};
+        }
+      }
+    }
+    doc_.Table({"design variable", "value [SI]", "bounds", "note"}, design);
+    std::vector<std::vector<Line>> constraints;
+    for (const json& c : o.value("constraints", json::array())) {
+      const bool satisfied = c.value("satisfied", true), active = c.value("active", false);
+      constraints.push_back({{Code(Str(c, "constraint"))},
+                             {Text(Num(c.value("value", json()), 6))},
+                             {Text(Num(c.value("bound", json()), 6))},
+                             {!satisfied ? Strong("VIOLATED") : active ? Strong("ACTIVE")
+                                                                       : Text("ok")}});
+    }
+    doc_.Table({"constraint", "value", "bound", "status"}, constraints);
+    std::vector<std::vector<Line>> metrics;
+    if (o.contains("metrics") && o["metrics"].is_object()) {
+      for (const auto& [name, value] : o["metrics"].items()) {
+        metrics.push_back({{Code(name)}, {Text(Quantity(name, value))}});
+      }
+    }
+    doc_.Table({"metric at the optimum", "value"}, metrics);
+    std::vector<std::vector<Line>> candidates;
+    for (const json& c : o.value("candidates", json::array())) {
+      candidates.push_back({{Code(Str(c, "material"))},
+                            {Text(Num(c.value("objective", json()), 6))},
+                            {Text(Num(c.value("feasible", json())))},
+                            {Text(Str(c, "termination"))}});
+    }
+    doc_.Table({"material candidate", "objective", "feasible", "termination"}, candidates);
+    if (!Str(o, "note").empty()) doc_.Paragraph({Text("Note: " + Str(o, "note"))});
+  }
+
+  void AddExport() {
+    if (!r_.finger) return;
+    const json& f = r_.finger->content;
+    Listed(r_.finger->path, "both fingers, designed and at the stock gauge (dribble export)");
+    doc_.Heading(2, "Exported part");
+    const json designed = f.value("designed", json::object());
+    const json rounded = f.value("rounded", json::object());
+    struct Field {
+      const char* key;
+      const char* label;
+      const char* unit;
+      double factor;
+    };
+    const Field fields[] = {
+        {"material", "material", "", 1.0},
+        {"width", "width b", "mm", 1e3},
+        {"thickness", "thickness h", "mm", 1e3},
+        {"free_length", "free length L", "mm", 1e3},
+        {"contact_position", "contact position a", "mm", 1e3},
+        {"stiffness_at_contact", "stiffness at the contact K", "N/m", 1.0},
+        {"peak_force", "peak force", "N", 1.0},
+        {"max_stress", "max. clamp stress", "MPa", 1e-6},
+        {"stress_safety_factor", "stress safety factor", "1", 1.0},
+        {"first_natural_frequency", "first natural frequency", "Hz", 1.0},
+        {"mass", "mass", "g", 1e3},
+    };
+    auto cell = [](const json& part, const Field& field) {
+      if (!part.contains(field.key)) return std::string("n/a");
+      const json& v = part[field.key];
+      if (!v.is_number()) return Num(v);
+      return WithUnit(v.get<double>() * field.factor, field.unit);
+    };
+    std::vector<std::vector<Line>> rows;
+    for (const Field& field : fields) {
+      rows.push_back({{Text(field.label)}, {Text(cell(designed, field))},
+                      {Text(cell(rounded, field))}});
+    }
+    rows.push_back({{Text("spectral radius of the orbit")},
+                    {Text(Num(f.value("spectral_radius_designed", json())))},
+                    {Text(Num(f.value("spectral_radius_rounded", json())))}});
+    doc_.Table({"", "designed", "stock gauge (the part to make)"}, rows);
+    const fs::path dir = r_.finger->path.parent_path();
+    const std::pair<const char*, const char*> formats[] = {
+        {"finger.json", "both designs with units"},
+        {"finger.csv", "the part as key/value rows"},
+        {"finger.svg", "dimensioned drawing"},
+        {"finger.dxf", "R12 top view in mm, for cutting"},
+        {"finger.stl", "solid, for CAD or printing a gauge"},
+    };
+    std::vector<Line> items;
+    for (const auto& [name, what] : formats) {
+      std::error_code ec;
+      if (!fs::is_regular_file(dir / name, ec)) continue;
+      items.push_back({FileLink(dir / name), Text(": " + std::string(what))});
+      if (std::string(name) != "finger.json") Listed(dir / name, what);
+    }
+    doc_.Bullets(items);
+    std::error_code ec;
+    if (fs::is_regular_file(dir / "finger.svg", ec)) {
+      doc_.Figure(Rel(dir / "finger.svg"), {Text("The part to make (finger.svg).")});
+    }
+  }
+
+  void AddStability(const Found& f) {
+    const json& p = f.content;
+    Listed(f.path, "periodic orbit and multipliers (dribble poincare --json)");
+    doc_.Heading(2, "Stability: " + f.path.filename().string());
+    const bool has = p.contains("multipliers");
+    Line verdict = {Text("Study "), Code(Str(p, "study", "?")), Text(": "),
+                    Code(Str(p, "status", "?")),
+                    Text(" after " + Num(p.value("newton_iterations", json())) +
+                         " Newton iteration(s), residual " + Num(p.value("residual", json()), 3) +
+                         ", monodromy by " + Str(p, "jacobian", "?") + ".")};
+    if (has) {
+      verdict.push_back(Text(" Verdict: "));
+      verdict.push_back(Strong(p.value("stable", false) ? "stable" : "UNSTABLE"));
+      verdict.push_back(Text(", spectral radius " + Num(p.value("spectral_radius", json()), 6) +
+                             "."));
+    } else if (!Str(p, "message").empty()) {
+      verdict.push_back(Text(" " + Str(p, "message")));
+    }
+    doc_.Paragraph(verdict);
+    if (r_.optimization && p.value("study", "") == Str(r_.optimization->content, "study")) {
+      // The main job analyses the study file's finger, not the optimum: say so.
+      doc_.Paragraph({Text("This is the orbit of the finger written in the study file; the "
+                           "optimum's spectral radius is " +
+                           Num(r_.optimization->content.value("metrics", json::object())
+                                   .value("spectral_radius", json()),
+                               6) +
+                           " (above).")});
+    }
+    if (!has) return;
+    std::vector<std::vector<Line>> rows;
+    const json neutral = p.value("neutral", json::array());
+    int k = 0;
+    for (const json& m : p["multipliers"]) {
+      const double re = m[0].get<double>(), im = m[1].get<double>();
+      std::string meaning;
+      for (const json& n : neutral) {
+        const json& nm = n["multiplier"];
+        if (std::abs(nm[0].get<double>() - re) < 1e-9 && std::abs(nm[1].get<double>() - im) < 1e-9) {
+          meaning = "neutral: " + Str(n, "meaning");
+        }
+      }
+      rows.push_back({{Text(std::to_string(k++))}, {Text(FormatShort(re, 6))},
+                      {Text(FormatShort(im, 6))}, {Text(FormatShort(std::hypot(re, im), 6))},
+                      {Text(meaning)}});
+    }
+    doc_.Table({"multiplier", "Re", "Im", "|μ|", "note"}, rows);
+    const json ev = p.value("error_evolution", json::object());
+    if (ev.contains("errors")) {
+      doc_.Paragraph({Text("Error evolution over " + std::to_string(ev["errors"].size() - 1) +
+                           " periods: the observed envelope contracts by " +
+                           Num(ev.value("observed_ratio", json()), 4) +
+                           " per period, the spectral radius predicts " +
+                           Num(ev.value("predicted_ratio", json()), 4) + " (status " +
+                           Str(ev, "status", "?") + ").")});
+    }
+  }
+
+  void AddSimulation(const Found& f) {
+    const json& s = f.content;
+    const fs::path dir = f.path.parent_path();
+    Listed(f.path, "simulation summary with per-cycle metrics (dribble simulate --out)");
+    for (const char* name : {"trajectory.csv", "events.csv", "controller.csv"}) {
+      ListedIfExists(dir / name, "simulation time series");
+    }
+    doc_.Heading(2, "Simulation (" + Rel(dir) + "/)");
+    const json cycles = s.value("cycles", json::array());
+    doc_.Paragraph({Text("Outcome "), Code(Str(s, "outcome", "?")),
+                    Text(", " + Num(s.value("periods_completed", json())) +
+                         " period(s) of T = " + Num(s.value("period", json())) + " s." +
+                         (Str(s, "message").empty() ? "" : " " + Str(s, "message")))});
+    if (cycles.empty()) return;
+    const json& last = cycles.back();
+    std::vector<std::vector<Line>> rows;
+    for (const char* name :
+         {"contact_time_hand", "contact_time_floor", "peak_hand_force", "peak_floor_force",
+          "peak_power", "energy_per_cycle", "apex_height", "peak_deflection",
+          "deflection_ratio", "max_stress", "stress_safety_factor"}) {
+      if (last.contains(name)) rows.push_back({{Code(name)}, {Text(Quantity(name, last[name]))}});
+    }
+    doc_.Table({"metric, cycle " + Num(last.value("cycle", json())), "value"}, rows);
+  }
+
+  void AddSweep(const Found& f) {
+    const json& s = f.content;
+    Listed(f.path, "sweep summary (dribble sweep --out)");
+    ListedIfExists(f.path.parent_path() / "sweep.csv", "one row per sweep point");
+    doc_.Heading(2, "Parameter sweep: " + Str(s, "param", "?"));
+    auto axis = [](const json& a) {
+      return Str(a, "param", "?") + " from " + Num(a.value("from", json())) + " to " +
+             Num(a.value("to", json())) + " in " + Num(a.value("steps", json())) + " steps";
+    };
+    std::string axes = axis(s);
+    if (s.contains("second")) axes += ", by " + axis(s["second"]);
+    doc_.Paragraph({Text(axes + ": " + Num(s.value("converged", json())) + " of " +
+                         Num(s.value("points", json())) + " points have a period-1 orbit.")});
+    std::vector<Line> intervals;
+    for (const json& i : s.value("stable_intervals", json::array())) {
+      std::string text = "stable for " + Num(i.value("from", json())) + " .. " +
+                         Num(i.value("to", json()));
+      if (i.contains("second")) text += " at " + Num(i["second"]);
+      intervals.push_back({Text(text)});
+    }
+    if (intervals.empty()) intervals.push_back({Text("no stable interval")});
+    doc_.Bullets(intervals);
+    std::vector<std::vector<Line>> rows;
+    for (const json& b : s.value("bifurcations", json::array())) {
+      const json m = b.value("multiplier", json::array({0.0, 0.0}));
+      rows.push_back({{Code(Str(b, "kind"))}, {Text(Num(b.value("value", json()), 6))},
+                      {Text(Num(m[0], 6) + (m[1].get<double>() < 0 ? " " : " +") +
+                            Num(m[1], 6) + "i")},
+                      {Text(b.value("stable_below", false) ? "below" : "above")}});
+    }
+    doc_.Table({"bifurcation", "at", "critical multiplier", "stable side"}, rows);
+  }
+
+  void AddPareto(const Found& f) {
+    const json& p = f.content;
+    Listed(f.path, "non-dominated designs (dribble optimize --pareto)");
+    ListedIfExists(f.path.parent_path() / "pareto.csv", "every feasible design of the front's runs");
+    const json points = p.value("pareto", json::array());
+    doc_.Heading(2, "Pareto front");
+    doc_.Paragraph({Text(std::to_string(points.size()) + " non-dominated design(s) from " +
+                         Num(p.value("evaluations", json())) + " evaluations.")});
+    if (points.empty()) return;
+    // value() returns a copy: keep it named, items() only refers to it.
+    const json first_design = points[0].value("design", json::object());
+    const json first_metrics = points[0].value("metrics", json::object());
+    std::vector<std::string> header;
+    for (const auto& item : first_design.items()) header.push_back(item.key() + " [SI]");
+    for (const auto& item : first_metrics.items()) {
+      header.push_back(item.key() + " [" + MetricUnit(item.key()).name + "]");
+    }
+    std::vector<std::vector<Line>> rows;
+    for (const json& pt : points) {
+      const json design = pt.value("design", json::object());
+      const json metrics = pt.value("metrics", json::object());
+      std::vector<Line> row;
+      for (const auto& item : design.items()) row.push_back({Text(Num(item.value(), 5))});
+      for (const auto& item : metrics.items()) {
+        const json& v = item.value();
+        row.push_back({Text(v.is_number()
+                                ? FormatShort(v.get<double>() * MetricUnit(item.key()).factor, 5)
+                                : Num(v))});
+      }
+      if (row.size() == header.size()) rows.push_back(row);
+    }
+    doc_.Table(header, rows);
+  }
+
+  void AddFigures() {
+    const fs::path plots = root_ / "plots";
+    std::error_code ec;
+    if (!fs::is_directory(plots, ec)) return;
+    doc_.Heading(2, "Figures");
+    doc_.Paragraph({Text("Drawn by "), Code("dribble plot"), Text(" into "), FileLink(plots),
+                    Text("; each figure is also there as SVG.")});
+    int shown = 0;
+    const fs::path index = plots / "plots.json";
+    if (fs::is_regular_file(index, ec)) {
+      const json figures = ReadJson(index).value("figures", json::array());
+      for (const json& fig : figures) {
+        const fs::path png = plots / Str(fig, "png");
+        const fs::path svg = plots / Str(fig, "svg");
+        if (Str(fig, "png").empty() || !fs::is_regular_file(png, ec)) continue;
+        Line caption = {Text(Str(fig, "title") + " (from "), Code(Str(fig, "source")),
+                        Text(")")};
+        if (!Str(fig, "svg").empty() && fs::is_regular_file(svg, ec)) {
+          caption.push_back(Text(", "));
+          caption.push_back(Link("SVG", Rel(svg)));
+        }
+        doc_.Figure(Rel(png), caption);
+        ++shown;
+      }
+    }
+    if (shown > 0) return;
+    // plots/ without its index (e.g. figures copied by hand): show what is there.
+    for (const fs::path& p : SortedEntries(plots)) {
+      if (p.extension() == ".png") doc_.Figure(Rel(p), {Text(p.stem().string())});
+    }
+  }
+
+  void AddFiles() {
+    for (const fs::path& s : r_.stores) Listed(s, "evaluation journal (SQLite, --store)");
+    doc_.Heading(2, "Files");
+    std::vector<Line> items;
+    for (const auto& [path, what] : files_) items.push_back({FileLink(path), Text(": " + what)});
+    doc_.Bullets(items);
+  }
+
+  fs::path root_, report_dir_;
+  const Results& r_;
+  ReportDocument doc_;
+  std::string note_;
+  std::optional<Study> study_;  // the study file, when it is still there and parses
+  std::vector<std::pair<fs::path, std::string>> files_;
+};
+
+}  // namespace
+
+int RunReport(const ReportOptions& options, std::ostream& out, std::ostream& err) {
+  std::error_code ec;
+  const fs::path root(options.result_dir);
+  if (options.result_dir.empty() || !fs::is_directory(root, ec)) {
+    err << options.result_dir << ": not a folder (give the folder of the results)\n";
+    return kExitBadInput;
+  }
+  fs::path md = options.out_file.empty() ? root / "report.md" : fs::path(options.out_file);
+  if (md.extension() == ".html") md.replace_extension(".md");
+  fs::path html = md;
+  html.replace_extension(".html");
+  Results results;
+  try {
+    Scan(root, &results);
+    for (const fs::path& sub : SortedEntries(root)) {
+      if (fs::is_directory(sub, ec) && sub.filename() != "plots") Scan(sub, &results);
+    }
+  } catch (const BadResult& e) {
+    err << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (results.empty()) {
+    err << options.result_dir << ": no dribble result found (expected optimization_result.json, "
+        << "finger.json, a poincare --json output, summary.json, sweep_summary.json or "
+        << "pareto.json, there or one folder down)\n";
+    return kExitBadInput;
+  }
+  if (!fs::exists(root / "plots", ec)) {
+    // The figures are part of the report: draw them first, in-process.
+    PlotOptions plot;
+    plot.input = root.string();
+    plot.out_dir = (root / "plots").string();
+    const int code = RunPlot(plot, out, err);
+    if (code == kExitBadInput) {
+      // Results without anything to draw (e.g. only an orbit that did not
+      // converge) still make a report, just without figures.
+      err << "dribble report: no figures for " << root.string() << "\n";
+    } else if (code != kExitSuccess) {
+      err << "dribble report: the figures could not be drawn, no report written\n";
+      return code;
+    }
+  }
+  const fs::path report_dir = fs::absolute(md).lexically_normal().parent_path();
+  ReportDocument doc;
+  try {
+    ReportBuilder builder(root, report_dir, results);
+    doc = builder.Build();
+    const std::string title = "dribble report: " + builder.StudyName();
+    WriteTextFile(md.string(), doc.ToMarkdown());
+    WriteTextFile(html.string(), doc.ToHtml(title));
+  } catch (const BadResult& e) {
+    err << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "dribble report: " << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  // Only existing files are linked; a dangling link here is a bug of ours.
+  for (const std::string& ref : doc.References()) {
+    if (!fs::exists(report_dir / ref, ec)) {
+      err << "dribble report: " << md.string() << " links to " << ref << ", which is missing\n";
+      return kExitComputationFailed;
+    }
+  }
+  out << "wrote " << md.string() << "\n"
+      << "wrote " << html.string() << "\n";
+  return kExitSuccess;
+}
+
+}  // namespace dribble

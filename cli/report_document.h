@@ -1,0 +1,59 @@
+#pragma once
+/// A small document model for `dribble report`: headings, paragraphs, lists,
+/// tables and figures built once and rendered both as Markdown and as a
+/// self-contained HTML page, so the two pages cannot drift apart.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dribble {
+
+/// A run of text inside a paragraph, list item or table cell.
+struct Inline {
+  enum class Kind { kText, kCode, kStrong, kLink };
+  Kind kind = Kind::kText;
+  std::string text;
+  std::string href;  ///< kLink only: a relative path or URL
+};
+
+using Line = std::vector<Inline>;
+
+inline Inline Text(std::string text) { return {Inline::Kind::kText, std::move(text), ""}; }
+inline Inline Code(std::string text) { return {Inline::Kind::kCode, std::move(text), ""}; }
+inline Inline Strong(std::string text) { return {Inline::Kind::kStrong, std::move(text), ""}; }
+inline Inline Link(std::string text, std::string href) {
+  return {Inline::Kind::kLink, std::move(text), std::move(href)};
+}
+
+class ReportDocument {
+ public:
+  /// level 1 (page title) to 3.
+  void Heading(int level, const std::string& text);
+  void Paragraph(const Line& line);
+  void Bullets(const std::vector<Line>& items);
+  /// Every row has as many cells as `header`.
+  void Table(const std::vector<std::string>& header, const std::vector<std::vector<Line>>& rows);
+  /// An image (`src` relative to the page) with its caption below.
+  void Figure(const std::string& src, const Line& caption);
+
+  std::string ToMarkdown() const;
+  /// A complete HTML5 page with `title` in <title>.
+  std::string ToHtml(const std::string& title) const;
+  /// Every link target and image source, in order: what must exist beside
+  /// the page.
+  std::vector<std::string> References() const;
+
+ private:
+  enum class Kind { kHeading, kParagraph, kBullets, kTable, kFigure };
+  struct Block {
+    Kind kind = Kind::kParagraph;
+    int level = 0;
+    std::string text;                     // heading text, figure src
+    std::vector<Line> lines;              // paragraph (1), bullets, figure caption (1)
+    std::vector<std::string> header;      // table
+    std::vector<std::vector<Line>> rows;  // table
+  };
+  std::vector<Block> blocks_;
+};
+
+}  // namespace dribble
