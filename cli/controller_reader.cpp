@@ -40,6 +40,7 @@ void ReadController(JsonObjectReader r, ControllerParams* c) {
   r.Read("observer_gain_position", &c->observer_gain_position);
   r.Read("observer_gain_velocity", &c->observer_gain_velocity);
   r.Read("observer_boundary_layer", &c->observer_boundary_layer);
+  r.Read("observer_lateral_factor", &c->observer_lateral_factor);
   r.ReadNumbers("initial_estimate_offset", 3, c->initial_estimate_offset.data());
   r.ReadNumbers("setpoint", 2, c->setpoint.data());
   r.Read("track_ball", &c->track_ball);

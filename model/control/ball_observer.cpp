@@ -22,9 +22,10 @@ void BallObserver::UpdateInContact(const Eigen::Vector3d& measured_position,
   Eigen::Vector3d position_rate, velocity_rate;
   for (int i = 0; i < 3; ++i) {
     const double e = measured_position[i] - position_[i];
+    const double factor = i < 2 ? gains_.lateral_factor : 1.0;
     // Smooth stand-ins for |e|^(1/2) sign(e) and sign(e) (boundary layer eps).
-    position_rate[i] = velocity_[i] + gains_.position * e / std::sqrt(std::abs(e) + eps);
-    velocity_rate[i] = acceleration[i] + gains_.velocity * e / (std::abs(e) + eps);
+    position_rate[i] = velocity_[i] + factor * gains_.position * e / std::sqrt(std::abs(e) + eps);
+    velocity_rate[i] = acceleration[i] + factor * gains_.velocity * e / (std::abs(e) + eps);
   }
   // The measured acceleration over the sample enters the position exactly
   // (a h^2 / 2): at 250 m/s^2 that term is 0.1 mm per sample, and without it
@@ -66,6 +67,14 @@ void BallObserver::Predict() {
   }
   // Floor contact in the sample: RK4 on (z, vz) with substeps much shorter
   // than the contact period pi sqrt(m/K) (about 12 ms for the default floor).
+  if (z > model_.radius && z + vz * h - 0.5 * g * h * h <= model_.radius) {
+    const double mr2 = model_.mass * model_.radius * model_.radius;
+    const double rolling = mr2 / (mr2 + model_.inertia);
+    position_.x() += h * velocity_.x() * (rolling - 1.0) * 0.5;
+    position_.y() += h * velocity_.y() * (rolling - 1.0) * 0.5;
+    velocity_.x() *= rolling;
+    velocity_.y() *= rolling;
+  }
   constexpr int kSubsteps = 16;
   const double dt = h / kSubsteps;
   for (int k = 0; k < kSubsteps; ++k) {

@@ -9,8 +9,11 @@
 ///    gravity and the floor's own normal contact law (the controller's copy,
 ///    possibly mismatched), integrated by RK4 through a floor contact, in
 ///    closed form (a parabola) when the floor cannot be reached in the sample.
-/// Lateral floor friction is not predicted (the spin it needs is not
-/// observable from the wrench); the next hand contact corrects it.
+/// Lateral floor friction: the ball is taken to arrive without spin and to
+/// leave the floor rolling (the high-friction limit of the LuGre floor), so
+/// each bounce scales the lateral velocity by m r^2 / (m r^2 + I) (0.61 for
+/// the default ball); the real spin left by the finger is not observed, and
+/// the next hand contact corrects what this misses.
 #include <Eigen/Core>
 
 #include "model/normal_contact.h"
@@ -21,6 +24,7 @@ struct BallObserverModel {
   double mass = 0.6;      ///< the controller's ball mass [kg]
   double radius = 0.1194;  ///< [m]
   double gravity = 9.81;  ///< [m/s^2]
+  double inertia = 5.5e-3;  ///< [kg m^2], for the floor's effect on the lateral velocity
   NormalContactParams floor;  ///< the controller's floor law
 };
 
@@ -28,6 +32,11 @@ struct SlidingModeGains {
   double position = 15.0;       ///< l1 [m^(1/2)/s]
   double velocity = 110.0;      ///< l2 [m/s^2]
   double boundary_layer = 1e-3;  ///< eps [m]
+  /// Factor on l1, l2 for the horizontal axes. The lateral position comes
+  /// from the ratio M/F (torque noise / F per sample) and the lateral
+  /// velocity hardly changes in a contact, so its gains are lower than the
+  /// vertical ones, where the deflection F_n/K is nearly noise-free.
+  double lateral_factor = 0.1;
 };
 
 class BallObserver {

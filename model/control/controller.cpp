@@ -12,7 +12,8 @@ namespace {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 SlidingModeGains GainsOf(const ControllerParams& p) {
-  return {p.observer_gain_position, p.observer_gain_velocity, p.observer_boundary_layer};
+  return {p.observer_gain_position, p.observer_gain_velocity, p.observer_boundary_layer,
+          p.observer_lateral_factor};
 }
 
 }  // namespace
@@ -69,7 +70,9 @@ double Controller::Pid(const PidGains& gains, double error, double error_rate,
   // Conditional integration: the integrator stops while the output is
   // saturated in the direction the error pushes (no wind-up).
   const bool saturated_same_way = std::abs(unclamped) >= limit && unclamped * error * gains.ki > 0.0;
-  if (!saturated_same_way) *integral += params_.sample_time * error;
+  // Without an integral gain the integrator is not part of the controller
+  // (left running it would be a neutral, multiplier-1 state of the loop).
+  if (gains.ki != 0.0 && !saturated_same_way) *integral += params_.sample_time * error;
   return std::clamp(unclamped, -limit, limit);
 }
 
@@ -97,8 +100,6 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   // which becomes a velocity error of the whole flight; its white noise only
   // random-walks the velocity by sigma T sqrt(n) / m (mm/s).
   const Eigen::Vector3d raw_contact_force = m.force - load_force;
-  const Eigen::Vector3d raw_contact_moment =
-      m.torque - params_.sensor.load_center.cross(load_force);
   // Hand contact when the finger is pressed harder than the threshold; the
   // wrench locates the ball only well above it.
   const bool was_locating = s.locating;
@@ -106,7 +107,7 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   s.in_contact = normal_force > params_.contact_force_threshold;
   s.locating = false;
   if (normal_force > params_.location_force_threshold) {
-    s.location = locator_.Locate(raw_contact_force, raw_contact_moment);
+    s.location = locator_.Locate(contact_force, s.compensated_wrench.tail<3>());
     s.locating = s.location.valid;
   }
   const Eigen::Vector3d force_on_ball =
@@ -197,8 +198,9 @@ void Controller::SetState(const double* in) {
   in += BallObserver::kStateSize;
   estimate_filter_.SetState(in);
   in += LagFilter<6, 3>::kStateSize;
-  radial_integral_ = in[0];
-  tangential_integral_ = in[1];
+  // An integrator without gain is not a state of the controller: it stays 0.
+  radial_integral_ = params_.radial.ki != 0.0 ? in[0] : 0.0;
+  tangential_integral_ = params_.tangential.ki != 0.0 ? in[1] : 0.0;
   command_ = Eigen::Map<const ControllerCommand>(in + 2);
 }
 

@@ -49,6 +49,7 @@ ControllerPlantModel MakeControllerPlantModel(const ModelParams& params) {
   m.ball.mass = params.ball.mass * mismatch.ball_mass_factor;
   m.ball.radius = params.ball.radius;
   m.ball.gravity = params.gravity;
+  m.ball.inertia = params.ball.inertia;
   m.ball.floor = MismatchedFloor(params.floor.contact, params.ball.mass,
                                  mismatch.restitution_factor, mismatch.reference_impact_speed);
   m.hand = params.hand;

@@ -42,6 +42,7 @@ ValidationReport Validate(const ControllerParams& c) {
   r.RequirePositive("observer_gain_position", c.observer_gain_position);
   r.RequirePositive("observer_gain_velocity", c.observer_gain_velocity);
   r.RequirePositive("observer_boundary_layer", c.observer_boundary_layer);
+  r.RequireInRange("observer_lateral_factor", c.observer_lateral_factor, 1e-6, 1.0);
   RequireFiniteVector(&r, "initial_estimate_offset", c.initial_estimate_offset);
   RequireFiniteVector(&r, "setpoint", c.setpoint);
   for (const auto& [name, g] : {std::pair<const char*, const PidGains&>{"radial", c.radial},

@@ -71,6 +71,9 @@ struct ControllerParams {
   double observer_gain_position = 15.0;   ///< l1 [m^(1/2)/s], > 0
   double observer_gain_velocity = 110.0;  ///< l2 [m/s^2], > 0
   double observer_boundary_layer = 1e-3;  ///< eps [m], > 0
+  /// Factor on l1 and l2 for the horizontal axes (0, 1]: the lateral
+  /// position from M/F is noisier and its velocity nearly constant in contact.
+  double observer_lateral_factor = 0.1;
   /// The observer starts this far from the true initial ball position [m]
   /// (a blind robot's guess; zero velocity error).
   Eigen::Vector3d initial_estimate_offset{0.0, 0.0, 0.0};

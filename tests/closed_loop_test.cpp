@@ -1,0 +1,343 @@
+// The closed loop of seed Section III: the wrench-based ball locator
+// (eqs. 17-18), the disturbance observer (eqs. 14-16), the sampled
+// controller on the 3- and 6-DoF paper studies, noise, model mismatch, the
+// closed-loop return map, and the allocation-free controller step.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "cli/study.h"
+#include "model/control/closed_loop.h"
+#include "model/control/closed_loop_metrics.h"
+#include "model/control/contact_locator.h"
+#include "model/control/disturbance_observer.h"
+#include "model/control/lag_filter.h"
+#include "model/dynamics.h"
+#include <Eigen/Eigenvalues>
+#include "model/return_map.h"
+#include "model/simulator.h"
+#include "test_support.h"
+
+// Counts heap allocations of the whole test binary (the controller step
+// must make none). The replacements forward to malloc/free, which GCC
+// flags as a mismatch it cannot see through.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace dribble {
+namespace {
+
+Study LoadShippedStudy(const std::string& name) {
+  const StudyParseResult r = LoadStudy(testing::SourceDir() + "/studies/" + name);
+  if (!r.ok()) throw std::runtime_error(r.report.ToString());
+  return r.study;
+}
+
+struct ClosedLoopRun {
+  SimulationResult result;
+  std::vector<ControllerSample> log;
+  std::vector<ClosedLoopPeriodMetrics> periods;
+  std::vector<PeriodMetrics> plant;
+};
+
+ClosedLoopRun RunClosedLoop(const Study& study, int cycles) {
+  const DribbleModel model(study.model, study.initial_state.position);
+  HybridSimulator simulator(model, study.solver);
+  ClosedLoopRun run;
+  const HybridState start = MakeHybridState(model, study.initial_state);
+  ClosedLoop loop(model);
+  loop.Reset(start.t, start.x, start.mode);
+  loop.set_log(&run.log);
+  SimulationOptions options = study.simulate;
+  options.periods = cycles;
+  options.sampled = &loop;
+  PeriodMetricsRecorder recorder(model);
+  run.result = simulator.Run(start, options, &recorder);
+  run.periods = SummariseClosedLoop(run.log, study.model.controller.setpoint, start.t, model.period());
+  run.plant = recorder.periods();
+  return run;
+}
+
+// ---------------------------------------------------------------- eqs. 17-18
+
+// A contact built by hand: ball centre b in the hand frame, deflection d,
+// K(a) from the cantilever formula, friction and slope force that tilt the
+// force away from x_H. The wrench on the finger acts at r_C = b - r x_H.
+TEST(ContactLocator, RecoversContactPointAndBallCentreFromAnExactWrench) {
+  FingerParams finger;
+  finger.mount_dx = 0.004;
+  finger.mount_dz = 0.02;
+  const double ei = FlexuralRigidity(finger);
+  const double r = 0.1194;
+  const ContactLocator locator(finger, ei, r);
+  for (const double a : {0.05, 0.12, 0.165}) {
+    for (const double y : {-0.015, 0.0, 0.01}) {
+      const double d = 0.012;
+      const double k = 3.0 * ei / (a * a * a);  // cantilever, independent of the model code
+      const Eigen::Vector3d centre(finger.mount_dx + r - d, y, finger.mount_dz + a);
+      const Eigen::Vector3d contact = centre - Eigen::Vector3d(r, 0.0, 0.0);
+      // Force on the ball: normal k d along +x_H, friction (y_H, z_H), slope force along z_H.
+      const Eigen::Vector3d on_ball(k * d, 7.5, -12.0 + 1.5 * k * d * d / a);
+      const Eigen::Vector3d force = -on_ball;  // on the finger
+      const Eigen::Vector3d moment = contact.cross(force);
+      const ContactLocation loc = locator.Locate(force, moment);
+      ASSERT_TRUE(loc.valid);
+      EXPECT_NEAR((loc.contact_point - contact).norm(), 0.0, 1e-9) << "a " << a << " y " << y;
+      EXPECT_NEAR((loc.ball_center - centre).norm(), 0.0, 1e-9) << "a " << a << " y " << y;
+      EXPECT_NEAR(loc.arc_length, a, 1e-9);
+      EXPECT_NEAR(loc.deflection, d, 1e-12);
+    }
+  }
+}
+
+// For a frictionless normal contact the seed's own eq. (18), r_B = r_C0 +
+// F/|F| (-r + |F|/K) with r_C0 on the undeflected surface, gives the same.
+TEST(ContactLocator, AgreesWithSeedEquation18ForANormalContact) {
+  FingerParams finger;
+  const double ei = FlexuralRigidity(finger), r = 0.1194, a = 0.14, d = 0.01;
+  const double k = 3.0 * ei / (a * a * a);
+  const Eigen::Vector3d centre(r - d, 0.004, a);
+  const Eigen::Vector3d force(-k * d, 0.0, 0.0);
+  const Eigen::Vector3d moment = (centre - Eigen::Vector3d(r, 0, 0)).cross(force);
+  const Eigen::Vector3d undeflected_point(0.0, 0.004, a);  // eq. (17) on x_H = dx = 0
+  const Eigen::Vector3d seed =
+      undeflected_point + force / force.norm() * (-r + force.norm() / k);
+  const ContactLocation loc = ContactLocator(finger, ei, r).Locate(force, moment);
+  EXPECT_NEAR((loc.ball_center - seed).norm(), 0.0, 1e-12);
+}
+
+// The plant's sensor model produces exactly such a wrench (load, noise off).
+TEST(ContactLocator, LocatesTheSimulatedBallFromThePlantsSensorWrench) {
+  Study study = LoadShippedStudy("paper_6dof_closed_loop.json");
+  study.model.controller.sensor.load_mass = 0.0;
+  const DribbleModel model(study.model, study.initial_state.position);
+  std::vector<double> x = model.MakeState(study.initial_state);
+  const StateLayout& L = model.layout();
+  // Tilt the hand and press the ball into the finger, sliding.
+  x[L.servo_position[kHandBeta]] = 0.05;
+  x[L.servo_position[kHandGamma]] = -0.03;
+  x[L.servo_position[kHandPhi]] = 0.1;
+  const double t = 0.2;
+  const PhysicalState<double> s = Unpack(model, t, x.data());
+  const Eigen::Vector3d in_hand(study.model.ball.radius - 0.01, 0.005, 0.13);
+  const Eigen::Vector3d centre = s.hand.position + s.hand.rotation * in_hand;
+  for (int i = 0; i < 3; ++i) x[L.position[i]] = centre[i];
+  x[L.velocity[0]] = 0.3;
+  x[L.velocity[1]] = -0.2;
+  x[L.angular_velocity[2]] = 4.0;
+  ContactMode mode;
+  mode.finger = true;
+  WristSensor sensor(model);
+  const ControllerMeasurement m = sensor.Measure(t, mode, x.data());
+  const ContactLocator locator(study.model.finger, FlexuralRigidity(study.model.finger),
+                               study.model.ball.radius);
+  const ContactLocation loc = locator.Locate(m.force, m.torque);
+  ASSERT_TRUE(loc.valid);
+  EXPECT_GT(std::abs(m.force.z()), 1.0);  // friction does tilt the force
+  EXPECT_NEAR((loc.ball_center - in_hand).norm(), 0.0, 1e-9);
+  const Eigen::Vector3d world = m.hand_position + HandRotation(Vec3<double>(m.hand_angles)) * loc.ball_center;
+  EXPECT_NEAR((world - centre).norm(), 0.0, 1e-9);
+}
+
+// ------------------------------------------------------------ eqs. 14-16
+
+// A hand that starts a constant acceleration a0 the model does not know:
+// the estimate's error is exactly -a0 (1 - T/tau)^k, i.e. a first-order lag
+// of time constant -T / ln(1 - T/tau) ~ tau.
+TEST(DisturbanceObserver, ConvergesWithTheDesignedTimeConstant) {
+  const double dt = 1e-3, tau = 5e-3;
+  DisturbanceObserver dob(tau, dt);
+  const Eigen::Vector3d a0(0.0, 2.0, -15.0);
+  dob.Reset(Eigen::Vector3d::Zero());
+  double first_below_e = -1.0;
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::Vector3d v = a0 * (k * dt);  // measured velocity of the hand
+    const Eigen::Vector3d a_hat = dob.Update(v, Eigen::Vector3d::Zero());
+    const double expected_error = std::pow(1.0 - dt / tau, k);
+    EXPECT_NEAR((a_hat - a0).norm() / a0.norm(), expected_error, 1e-12) << k;
+    if (first_below_e < 0.0 && (a_hat - a0).norm() < a0.norm() / M_E) first_below_e = k * dt;
+  }
+  const double time_constant = -dt / std::log(1.0 - dt / tau);
+  EXPECT_NEAR(time_constant, tau, 0.11 * tau);
+  EXPECT_NEAR(first_below_e, tau, dt);
+}
+
+// With the model acceleration known, a sine profile is tracked with no lag
+// beyond the trapezoidal rule's O(T^2).
+TEST(DisturbanceObserver, KnownModelAccelerationIsReproduced) {
+  const double dt = 1e-3, w = 2.0 * M_PI / 0.45, amp = 0.1;
+  DisturbanceObserver dob(5e-3, dt);
+  dob.Reset(Eigen::Vector3d(0.0, 0.0, amp * w));
+  double worst = 0.0;
+  for (int k = 0; k < 900; ++k) {
+    const double t = k * dt;
+    const Eigen::Vector3d v(0.0, 0.0, amp * w * std::cos(w * t));
+    const Eigen::Vector3d a(0.0, 0.0, -amp * w * w * std::sin(w * t));
+    const Eigen::Vector3d a_next(0.0, 0.0, -amp * w * w * std::sin(w * (t + dt)));
+    const Eigen::Vector3d a_hat = dob.Update(v, a, a_next);
+    if (k > 50) worst = std::max(worst, (a_hat - a).norm());
+  }
+  // The trapezoid's local error (a'' T^3 / 12 per step) over tau/T steps.
+  EXPECT_LT(worst, amp * std::pow(w, 4) * dt * dt * 5.0);
+}
+
+TEST(LagFilter, FirstOrderStageIsTheExactSampledLag) {
+  const double dt = 1e-3, tau = 2.5e-3;
+  LagFilter<1, 1> pt1(tau, dt);
+  for (int k = 1; k <= 20; ++k) {
+    const double y = pt1.Update(Eigen::Matrix<double, 1, 1>(1.0))[0];
+    EXPECT_NEAR(y, 1.0 - std::exp(-k * dt / tau), 1e-14);
+  }
+  LagFilter<2, 3> pt3(tau, dt);
+  for (int k = 0; k < 400; ++k) pt3.Update(Eigen::Vector2d(2.0, -1.0));
+  EXPECT_NEAR(pt3.output()[0], 2.0, 1e-12);  // unit DC gain
+  EXPECT_NEAR(pt3.output()[1], -1.0, 1e-12);
+}
+
+// ---------------------------------------------------------------- the paper
+
+// Seed Fig. 11: from a 5 cm offset along the finger the 3-DoF ball goes to
+// the set-point, the vertical cycle is periodic, and the observer converges
+// within two cycles although it starts 5 cm off.
+TEST(ClosedLoop3Dof, BallConvergesToTheSetPointAndTheObserverInTwoCycles) {
+  const Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  const ClosedLoopRun run = RunClosedLoop(study, 16);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  ASSERT_EQ(run.periods.size(), 16u);
+  EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, 1e-9);
+  // Below 1 mm from cycle 10 on (measured: 1.0 mm at 8, then a steady
+  // 0.9 mm: the PT2's lag biases the located contact point slightly).
+  EXPECT_GT(run.periods[2].lateral_error_start, 5e-3);  // it does start far off
+  for (int c = 10; c < 16; ++c) EXPECT_LT(run.periods[c].lateral_error_start, 1e-3) << c;
+  // Observer: 50 mm wrong at the start; from cycle 2 on its largest error
+  // over a whole cycle (apex, floor bounce included) stays below 10 mm and
+  // its lateral error below 3 mm.
+  EXPECT_GT(run.periods[0].max_estimate_error, 0.049);
+  for (std::size_t c = 2; c < 16; ++c) EXPECT_LT(run.periods[c].max_estimate_error, 0.010) << c;
+  for (const ControllerSample& s : run.log) {
+    if (s.t < 2 * 0.45) continue;
+    ASSERT_LT(std::abs(s.signals.ball_estimate.y() - s.true_ball.y()), 3e-3) << s.t;
+  }
+  // Vertical cycle periodic: the last cycles' apex heights agree.
+  const std::size_t n = run.plant.size();
+  ASSERT_GE(n, 16u);
+  EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-4);
+  EXPECT_NEAR(run.plant[n - 1].contact_time_hand, run.plant[n - 2].contact_time_hand, 1e-4);
+}
+
+// Seed Figs. 12-13: all three axes stable from a perturbed start; the peak
+// contact force along the finger normal of this study is reported.
+TEST(ClosedLoop6Dof, StableInAllAxesWithThePeakNormalForceReported) {
+  const Study study = LoadShippedStudy("paper_6dof_closed_loop.json");
+  const ClosedLoopRun run = RunClosedLoop(study, 16);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, 1e-9);
+  for (int c = 11; c < 16; ++c) EXPECT_LT(run.periods[c].lateral_error_start, 1.5e-3) << c;
+  for (std::size_t c = 2; c < 16; ++c) EXPECT_LT(run.periods[c].max_estimate_error, 0.012) << c;
+  const std::size_t n = run.plant.size();
+  EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-3);
+  // The 8 kN/m finger of physics.md section 8 meets the ball at ~3 m/s
+  // relative speed: F ~ v sqrt(K m) = 3 sqrt(8e3 * 0.6) ~ 200 N; the seed's
+  // 20 N needs its 9x softer finger and a gentler cycle (docs/model.md).
+  const double peak = run.periods[n - 1].peak_normal_force;
+  EXPECT_GT(peak, 100.0);
+  EXPECT_LT(peak, 250.0);
+  // The raw sensor sees the load's weight and inertia on top; after the
+  // PT2 and the compensation the peak is within 5 % of the true one.
+  EXPECT_NEAR(run.periods[n - 1].peak_filtered_normal_force, peak, 0.05 * peak);
+}
+
+TEST(ClosedLoop3Dof, StaysStableFor200CyclesWithSensorNoise) {
+  Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  // White noise of a small 6-axis F/T sensor (ATI Mini45-class resolution
+  // 1/16 N, 1/750 N m): 0.1 N and 5 mN m per component and sample.
+  study.model.controller.sensor.force_noise = 0.1;
+  study.model.controller.sensor.torque_noise = 0.005;
+  study.model.controller.sensor.seed = 7;
+  const ClosedLoopRun run = RunClosedLoop(study, 200);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  double worst_late = 0.0;
+  for (std::size_t c = 50; c < run.periods.size(); ++c) {
+    worst_late = std::max(worst_late, run.periods[c].lateral_error_start);
+  }
+  // Noise-free the error settles at 0.9 mm; with noise it wanders by a few
+  // millimetres (measured up to 3.7 mm in 30 cycles), never near the 20 mm
+  // between the contact point and the finger tip.
+  EXPECT_LT(worst_late, 10e-3);
+}
+
+// The controller's finger 20 % too stiff (eq. 18 underestimates the
+// deflection) and the floor's restitution 5 % too low in its predictor: the
+// loop still converges, to a biased but bounded error.
+TEST(ClosedLoop3Dof, ToleratesModelMismatch) {
+  Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  study.model.controller.model.finger_stiffness_factor = 1.2;
+  study.model.controller.model.restitution_factor = 0.95;
+  const ClosedLoopRun run = RunClosedLoop(study, 20);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  EXPECT_LT(run.periods.back().lateral_error_start, 3e-3);
+}
+
+// The closed-loop return map: forward-simulated onto the orbit, then one
+// finite-difference monodromy (2 x 57 period simulations) whose multipliers
+// are all inside the unit circle.
+TEST(ClosedLoop3Dof, MultipliersOfTheClosedLoopOrbitAreInsideTheUnitCircle) {
+  const Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  const DribbleModel model(study.model, study.initial_state.position);
+  const std::vector<double> x0 = model.MakeState(study.initial_state);
+  ReturnMap map(model, study.solver, ReturnMapOptions(), x0);
+  EXPECT_TRUE(map.closed_loop());
+  EXPECT_EQ(map.monodromy_method(), MonodromyMethod::kFiniteDifference);
+  EXPECT_EQ(map.dimension(), 11 + Controller::kStateSize);
+  SimulationStatus status;
+  const std::vector<Eigen::VectorXd> transient = map.Iterate(map.Reduce(x0), 30, &status);
+  ASSERT_TRUE(status.ok()) << status.message;
+  const Eigen::VectorXd y = transient.back();
+  const MapEvaluation eval = map.Evaluate(y, true);
+  ASSERT_TRUE(eval.ok()) << eval.status.message;
+  // Close to the orbit: the lateral error is down to its bias, the rest of
+  // the state repeats to the transient's remaining decay.
+  EXPECT_LT((eval.image - y).norm(), 2e-3);
+  const Eigen::VectorXcd multipliers = eval.monodromy.eigenvalues();
+  const double radius = multipliers.cwiseAbs().maxCoeff();
+  EXPECT_LT(radius, 1.0);
+  EXPECT_GT(radius, 0.3);  // not a degenerate map (measured 0.63)
+}
+
+// ---------------------------------------------------------- real-time use
+
+TEST(Controller, StepAllocatesNoMemory) {
+  const Study study = LoadShippedStudy("paper_6dof_closed_loop.json");
+  const ControllerPlantModel plant = MakeControllerPlantModel(study.model);
+  Controller controller(study.model.controller, plant);
+  ControllerMeasurement m;
+  m.hand_position = Eigen::Vector3d(0.0, -0.15, 0.9);
+  controller.Reset(m, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Vector3d(0.0, 0.0, -3.0));
+  const long before = g_allocations.load();
+  double checksum = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    m.t = k * 1e-3;
+    // Alternate flight and a pressing contact so every branch runs.
+    const bool contact = (k / 25) % 2 == 1;
+    m.force = contact ? Eigen::Vector3d(-120.0, 2.0, -4.0) : Eigen::Vector3d(3.4, 0.0, 0.0);
+    m.torque = Eigen::Vector3d(0.0, -18.0, 0.3);
+    checksum += controller.Step(m).sum();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(checksum));
+}
+
+}  // namespace
+}  // namespace dribble
