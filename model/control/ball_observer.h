@@ -29,8 +29,8 @@ struct BallObserverModel {
 };
 
 struct SlidingModeGains {
-  double position = 15.0;       ///< l1 [m^(1/2)/s]
-  double velocity = 110.0;      ///< l2 [m/s^2]
+  double position = 25.0;       ///< l1 [m^(1/2)/s]
+  double velocity = 300.0;      ///< l2 [m/s^2]
   double boundary_layer = 1e-3;  ///< eps [m]
   /// Factor on l1, l2 for the horizontal axes. The lateral position comes
   /// from the ratio M/F (torque noise / F per sample) and the lateral

@@ -68,8 +68,8 @@ struct ControllerParams {
   /// Super-twisting sliding-mode observer in contact:
   ///   p' = v + l1 e/(|e|+eps)^(1/2),  v' = a + l2 e/(|e|+eps)
   /// (e = measured - estimated position; eps: boundary layer).
-  double observer_gain_position = 15.0;   ///< l1 [m^(1/2)/s], > 0
-  double observer_gain_velocity = 110.0;  ///< l2 [m/s^2], > 0
+  double observer_gain_position = 25.0;   ///< l1 [m^(1/2)/s], > 0
+  double observer_gain_velocity = 300.0;  ///< l2 [m/s^2], > 0
   double observer_boundary_layer = 1e-3;  ///< eps [m], > 0
   /// Factor on l1 and l2 for the horizontal axes (0, 1]: the lateral
   /// position from M/F is noisier and its velocity nearly constant in contact.
