@@ -11,6 +11,7 @@ endif()
 option(DRIBBLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRIBBLE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DRIBBLE_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(DRIBBLE_FUZZ "Build the libFuzzer targets (clang only; scripts/fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(DribbleTargets)
@@ -30,9 +31,22 @@ if(DRIBBLE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The libFuzzer build (scripts/fuzz.sh, docs/fuzzing.md): every target gets
+# coverage instrumentation, so the fuzzer sees the parser's branches, and
+# ASan + UBSan, so a bad read or undefined behaviour is a crash it keeps.
+if(DRIBBLE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DRIBBLE_FUZZ needs clang (CXX=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(model)
 add_subdirectory(optim)
 add_subdirectory(cli)
+include(DribblePackage)
 
 if(DRIBBLE_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -47,4 +61,8 @@ if(DRIBBLE_BUILD_BENCH)
   else()
     message(STATUS "Google Benchmark not found: bench/ is not built")
   endif()
+endif()
+
+if(DRIBBLE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

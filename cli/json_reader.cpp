@@ -17,6 +17,54 @@ constexpr std::size_t kMaxDescribedLength = 60;
 // Integers beyond 2^53 are not exact as JSON numbers (doubles).
 constexpr double kMaxExactInteger = 9007199254740992.0;
 
+// Problem messages are printed as JSON by `dribble validate --json`, whose
+// dump() throws on text that is not UTF-8. They can quote raw bytes: the
+// parser's error text shows the bytes it read ("last read: '\"\xC3('"), and
+// a CSV error shows the field it could not read. Each byte that does not
+// belong to a well-formed UTF-8 sequence (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF) becomes the four characters "\xNN";
+// valid text is unchanged.
+std::string ValidUtf8(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char c = byte(i);
+    std::size_t length = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // range of the second byte
+    if (c < 0x80) {
+      length = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      length = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      length = 3;
+      if (c == 0xE0) lo = 0xA0;  // overlong
+      if (c == 0xED) hi = 0x9F;  // surrogates
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      length = 4;
+      if (c == 0xF0) lo = 0x90;  // overlong
+      if (c == 0xF4) hi = 0x8F;  // above U+10FFFF
+    }
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k) {
+      const unsigned char low = k == 1 ? lo : 0x80, high = k == 1 ? hi : 0xBF;
+      valid = byte(i + k) >= low && byte(i + k) <= high;
+    }
+    if (valid) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      static const char kHex[] = "0123456789ABCDEF";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xF];
+      ++i;
+    }
+  }
+  return out;
+}
+
 // Strips nlohmann's "[json.exception.parse_error.101] " prefix.
 std::string WithoutExceptionId(const std::string& what) {
   const std::size_t end = what.find("] ");
@@ -43,7 +91,13 @@ std::string ChildPath(const ParseFrame& parent) {
 std::string DescribeJson(const json& value) {
   if (value.is_number()) return value.dump();
   std::string text = value.dump();
-  if (text.size() > kMaxDescribedLength) text = text.substr(0, kMaxDescribedLength) + "...";
+  if (text.size() > kMaxDescribedLength) {
+    // Cut at a character boundary: never between the bytes of one UTF-8
+    // character (continuation bytes are 10xxxxxx).
+    std::size_t cut = kMaxDescribedLength;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+    text = text.substr(0, cut) + "...";
+  }
   if (value.is_null()) return text;
   return std::string(value.type_name()) + " " + text;
 }
@@ -86,9 +140,9 @@ bool ParseJsonText(const std::string& text, const std::string& source, json* out
     return true;
   } catch (const json::parse_error& e) {
     report->Add(source, "invalid JSON (byte " + std::to_string(e.byte) +
-                            "): " + WithoutExceptionId(e.what()));
+                            "): " + ValidUtf8(WithoutExceptionId(e.what())));
   } catch (const json::exception& e) {  // e.g. a number too large for a double
-    report->Add(source, "invalid JSON: " + WithoutExceptionId(e.what()));
+    report->Add(source, "invalid JSON: " + ValidUtf8(WithoutExceptionId(e.what())));
   }
   return false;
 }
@@ -113,7 +167,7 @@ const json* JsonObjectReader::Get(const std::string& key) {
 }
 
 void JsonObjectReader::Problem(const std::string& key, const std::string& message) {
-  report_->Add(PathOf(key), message);
+  report_->Add(PathOf(key), ValidUtf8(message));
 }
 
 void JsonObjectReader::TypeProblem(const std::string& path, const std::string& expected,

@@ -5,7 +5,9 @@
 /// required, reports wrong types, missing required values and unknown keys,
 /// and collects every problem in a ValidationReport instead of stopping at
 /// the first. Messages read "path: rule, got value", e.g.
-/// `model.ball.mass: must be a number, got string "heavy"`.
+/// `model.ball.mass: must be a number, got string "heavy"`. Messages are
+/// valid UTF-8 (`validate --json` prints them): a byte of the input that is
+/// not is shown as `\xNN`.
 #include <cstddef>
 #include <string>
 #include <utility>
