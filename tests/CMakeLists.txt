@@ -35,3 +35,31 @@ dribble_add_test(report_test SOURCES report_test.cpp LIBS ${cli_libs})
 # report_test also runs the executable, to check the subcommands' wiring.
 target_compile_definitions(report_test PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
 add_dependencies(report_test dribble)
+# The study fuzzer's entry point over its kept crash inputs (docs/fuzzing.md).
+dribble_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cpp fuzz/study_fuzz_target.cpp
+  LIBS ${cli_libs})
+
+# The installed package from outside: installs this build into a temporary
+# prefix and builds tests/package_consumer/ against it (ctest -L package).
+# Not dribble_add_test: it links no dribble library and needs the label.
+if(DRIBBLE_SANITIZE)
+  set(package_consumer_flags "-fsanitize=address,undefined")
+else()
+  set(package_consumer_flags "")
+endif()
+add_executable(package_consumer_test package_consumer_test.cpp)
+dribble_warnings(package_consumer_test)
+target_link_libraries(package_consumer_test PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(package_consumer_test PRIVATE
+  DRIBBLE_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/package_consumer_work"
+  DRIBBLE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  DRIBBLE_CMAKE_COMMAND="${CMAKE_COMMAND}"
+  DRIBBLE_CMAKE_GENERATOR="${CMAKE_GENERATOR}"
+  DRIBBLE_CXX_COMPILER="${CMAKE_CXX_COMPILER}"
+  DRIBBLE_BUILD_TYPE="$<CONFIG>"
+  DRIBBLE_CONSUMER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/package_consumer"
+  DRIBBLE_CONSUMER_FLAGS="${package_consumer_flags}")
+# Everything that `cmake --install` copies must be built first.
+add_dependencies(package_consumer_test dribble dribble_model dribble_optim dribble_cli_lib)
+gtest_discover_tests(package_consumer_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS package TIMEOUT 600)
