@@ -11,6 +11,7 @@ add_library(dribble_cli_lib
   validate_command.cpp
   poincare_command.cpp
   sweep_command.cpp
+  progress_reporter.cpp
   optimize_command.cpp
   export_command.cpp
   python_runner.cpp

@@ -11,6 +11,7 @@
 
 #include "cli/exit_codes.h"
 #include "cli/output_writers.h"
+#include "cli/progress_reporter.h"
 #include "cli/study.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
@@ -79,6 +80,7 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   evaluation.map = study.poincare_settings.map;
   evaluation.orbit = study.poincare_settings.orbit;
 
+  const InterruptScope interrupt_scope;  // Ctrl-C stops between evaluations
   if (options.pareto) {
     if (settings.pareto.metrics.empty()) {
       err << options.study_path << ": optimize.pareto: --pareto needs a pareto section\n";
@@ -86,11 +88,19 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     }
     const ParetoFront front = ComputeParetoFront(
         [&](const ObjectiveSpec& spec, int run) {
-          return DesignProblem(study.model, study.initial_state, evaluation,
-                               DesignSpace(settings.variables, study.model), spec, store.get(),
-                               run);
+          DesignProblem problem(study.model, study.initial_state, evaluation,
+                                DesignSpace(settings.variables, study.model), spec, store.get(),
+                                run);
+          problem.stop_requested = [] { return InterruptRequested(); };
+          return problem;
         },
         settings.objective, settings.pareto, settings.optimizer, study.solver.rtol);
+    if (InterruptRequested()) {
+      err << "interrupted after " << front.evaluations << " evaluations; "
+          << (store ? "rerun with the same --store to resume\n"
+                    : "nothing kept (no --store to resume from)\n");
+      return kExitInterrupted;
+    }
     std::string csv;
     for (const auto& n : front.names) csv += n + ",";
     for (const auto& m : settings.pareto.metrics) csv += m.metric + ",";
@@ -130,6 +140,14 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<OptimizationResult> runs(materials.size());
   std::mutex progress_mutex;
+  long evaluations_done = 0;
+  // The budget is an upper bound (a solver may converge earlier), so is the ETA.
+  std::unique_ptr<ProgressReporter> progress;
+  if (options.progress) {
+    const long budget = static_cast<long>(settings.optimizer.max_evaluations) *
+                        (settings.optimizer.multistart + 1) * static_cast<long>(materials.size());
+    progress = std::make_unique<ProgressReporter>(err, "optimize", budget, StderrIsTerminal());
+  }
   // One optimisation per material candidate; threads take whole candidates,
   // each with its own problem and solver memory (the store serialises).
   auto optimise = [&](std::size_t run) {
@@ -146,26 +164,20 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     };
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
                           settings.objective, store.get(), static_cast<int>(run));
-    if (options.progress) {
-      problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation& e) {
-        const long n = static_cast<long>(p.history().size());
-        if (n % 20 != 0 && e.replayed) return;
-        if (n % 20 != 0) return;
+    problem.stop_requested = [] { return InterruptRequested(); };
+    problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation&) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      ++evaluations_done;
+      if (progress) {
         const ProblemEvaluation* best = p.best();
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double eta = elapsed / n * std::max(0L, settings.optimizer.max_evaluations *
-                                                         (settings.optimizer.multistart + 1) - n);
-        char line[200];
-        std::snprintf(line, sizeof line,
-                      "optimize [%s] %ld evaluations (%ld replayed), best %s%.6g, %.1f s, ETA <= %.0f s\n",
-                      materials[run].c_str(), n, p.replayed_count(),
-                      best && best->feasible ? "" : "(infeasible) ",
-                      best ? best->objective : NAN, elapsed, eta);
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        err << line;
-      };
-    }
+        char note[160];
+        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", runs.size() > 1 ? "[" : "",
+                      runs.size() > 1 ? materials[run].c_str() : "", runs.size() > 1 ? "] " : "",
+                      best && best->feasible ? "" : "(infeasible) ", best ? best->objective : NAN);
+        progress->Update(evaluations_done, note);
+      }
+      if (options.on_evaluation) options.on_evaluation(evaluations_done);
+    };
     runs[run] = Optimize(problem, settings.optimizer, study.solver.rtol);
   };
   std::atomic<std::size_t> next{0};
@@ -177,6 +189,16 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& thread : pool) thread.join();
+  if (progress) progress->Finish("", !InterruptRequested());
+  if (InterruptRequested()) {
+    // Every finished evaluation is already one committed store transaction.
+    long done = 0;
+    for (const auto& r : runs) done += r.evaluations;
+    err << "interrupted after " << done << " evaluations; "
+        << (store ? "rerun with the same --store to resume\n"
+                  : "nothing kept (no --store to resume from)\n");
+    return kExitInterrupted;
+  }
   // The best feasible run (lowest objective).
   std::size_t best = 0;
   for (std::size_t i = 1; i < runs.size(); ++i) {

@@ -1,6 +1,10 @@
 #pragma once
 /// `dribble optimize STUDY [--store FILE] [--json] [--out DIR]`: the finger
 /// design that minimises the study's objective within its constraints.
+/// Progress on stderr (cli/progress_reporter.h). Ctrl-C stops between
+/// evaluations with exit code 130; every finished evaluation is already in
+/// the store, so a rerun with the same --store resumes.
+#include <functional>
 #include <ostream>
 #include <string>
 
@@ -16,6 +20,9 @@ struct OptimizeCommandOptions {
   bool progress = true;    ///< progress lines on stderr
   bool pareto = false;     ///< compute the study's optimize.pareto front instead
   int threads = 1;         ///< material candidates optimised in parallel (each its own solver)
+  /// Test hook: called after every evaluation (replayed ones too) with the
+  /// evaluations done so far, serialised; e.g. RequestInterrupt() to simulate Ctrl-C.
+  std::function<void(long)> on_evaluation;
 };
 
 int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err);

@@ -1,12 +1,15 @@
 #include "cli/sweep_command.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
 #include "cli/output_writers.h"
+#include "cli/progress_reporter.h"
 #include "cli/study.h"
 #include "model/parameter_sweep.h"
 
@@ -104,8 +107,29 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
     return kExitBadInput;
   }
   ReturnMapOptions map_options = study.poincare_settings.map;
+  const InterruptScope interrupt_scope;  // Ctrl-C stops between points
+  sweep.stop_requested = [] { return InterruptRequested(); };
+  std::unique_ptr<ProgressReporter> progress;
+  if (options.progress) {
+    const int total = std::max(1, sweep.first.steps) *
+                      (sweep.second ? std::max(1, sweep.second->steps) : 1);
+    progress = std::make_unique<ProgressReporter>(err, "sweep", total, StderrIsTerminal());
+    sweep.on_point = [&](int done, int) { progress->Update(done); };
+  }
+  if (options.on_point) {
+    auto show = sweep.on_point;
+    sweep.on_point = [show, hook = options.on_point](int done, int total) {
+      if (show) show(done, total);
+      hook(done);
+    };
+  }
   const SweepResult result = RunSweep(study.model, study.initial_state, study.solver, map_options,
                                       study.poincare_settings.orbit, sweep);
+  if (progress) progress->Finish("", !result.interrupted);
+  if (result.interrupted) {
+    err << "interrupted after " << result.points_done << " points; nothing written\n";
+    return kExitInterrupted;
+  }
   const nlohmann::json summary = Summary(result, sweep, study.name);
   if (!options.out_dir.empty()) {
     WriteTextFile(options.out_dir + "/sweep.csv", SweepCsv(result, sweep));

@@ -145,6 +145,13 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
   result.points.resize(static_cast<std::size_t>(n1) * n2);
 
   std::atomic<int> next_chunk{0};
+  std::atomic<int> points_done{0};
+  std::atomic<bool> stopped{false};
+  const int total_points = n1 * n2;
+  auto stop = [&]() {
+    if (!stopped && options.stop_requested && options.stop_requested()) stopped = true;
+    return stopped.load();
+  };
   auto worker = [&]() {
     for (int chunk = next_chunk++; chunk < total_chunks; chunk = next_chunk++) {
       const int row = chunk / chunks_per_row;
@@ -153,6 +160,7 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
       const double second = options.second ? options.second->Value(row) : 0.0;
       const Eigen::VectorXd* guess = nullptr;
       for (int i = begin; i < end; ++i) {
+        if (stop()) return;
         SweepPoint p = SolvePoint(base, initial, solver, map_options, orbit_options, options,
                                   options.first.Value(i), second, guess);
         p.first_index = i;
@@ -160,6 +168,8 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
         SweepPoint& slot = result.points[static_cast<std::size_t>(row) * n1 + i];
         slot = std::move(p);
         guess = slot.ok() ? &slot.fixed_point : nullptr;
+        const int done = ++points_done;
+        if (options.on_point) options.on_point(done, total_points);
       }
     }
   };
@@ -168,6 +178,9 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& thread : pool) thread.join();
+  result.points_done = points_done;
+  result.interrupted = stopped;
+  if (result.interrupted) return result;
 
   // Stable intervals and bifurcations along the first axis of every row.
   for (int row = 0; row < n2; ++row) {
@@ -185,6 +198,10 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
       const SweepPoint& a = rowp[i];
       const SweepPoint& b = rowp[i + 1];
       if (!a.ok() || !b.ok() || a.stable == b.stable) continue;
+      if (stop()) {
+        result.interrupted = true;
+        return result;
+      }
       // Bisection on rho - 1, each solve from the stable-side neighbour's
       // orbit (deterministic).
       // lo keeps a's stability, hi b's; a failed solve counts as b's side.

@@ -11,6 +11,7 @@
 /// own model and CVODES memory, so the result is bit-identical to the serial
 /// run whatever the thread count.
 #include <complex>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,12 @@ struct SweepOptions {
   int chunk_transient_periods = 30;
   bool locate_bifurcations = true;
   int bisection_steps = 24;
+  /// Called after every grid point with (points done, points in the grid),
+  /// from the worker threads (must be thread-safe). Empty = silent.
+  std::function<void(int, int)> on_point;
+  /// Polled before every point: once true, the remaining points are skipped
+  /// (left unsolved) and no bifurcation is located. Empty = never.
+  std::function<bool()> stop_requested;
 };
 
 ValidationReport Validate(const SweepOptions& options, const ModelParams& base);
@@ -77,6 +84,8 @@ struct SweepResult {
   std::vector<Bifurcation> bifurcations;
   std::vector<StableInterval> stable_intervals;
   std::vector<std::string> coordinates;
+  bool interrupted = false;  ///< stop_requested ended the sweep early
+  int points_done = 0;       ///< grid points solved (all of them unless interrupted)
 };
 
 /// Runs the sweep. Throws InvalidParameters for an invalid sweep definition.

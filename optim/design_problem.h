@@ -59,6 +59,10 @@ class DesignProblem {
 
   /// Called after every evaluation (progress reports).
   std::function<void(const DesignProblem&, const ProblemEvaluation&)> on_evaluation;
+  /// Polled by the back-ends before every evaluation (Ctrl-C): once it
+  /// returns true they evaluate nothing more and return. Empty = never.
+  std::function<bool()> stop_requested;
+  bool StopRequested() const { return stop_requested && stop_requested(); }
 
  private:
   ModelParams base_;

@@ -81,12 +81,20 @@ class DesignTnlp : public Ipopt::TNLP {
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     final_.assign(x, x + n);
   }
+  // Ctrl-C: Ipopt stops with User_Requested_Stop after the iteration.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !problem_.StopRequested();
+  }
   const std::vector<double>& final_point() const { return final_; }
 
  private:
   // f and g at x, evaluated once per point.
   bool Sample(Index n, const Number* x) {
     if (!has_centre_ || !std::equal(x, x + n, centre_u_.begin())) {
+      // Interrupted within an iteration: a failed evaluation, not a new one.
+      if (problem_.StopRequested()) return false;
       centre_u_.assign(x, x + n);
       centre_ = problem_.Evaluate(centre_u_);
       has_centre_ = true;
@@ -102,6 +110,7 @@ class DesignTnlp : public Ipopt::TNLP {
     grad_f_.assign(n, 0.0);
     jac_g_.assign(static_cast<std::size_t>(n) * m, 0.0);
     for (Index i = 0; i < n; ++i) {
+      if (problem_.StopRequested()) return false;
       std::vector<double> up = centre_u_, down = centre_u_;
       const double hi = std::min(h_, 1.0 - centre_u_[i]);
       const double lo = std::min(h_, centre_u_[i]);

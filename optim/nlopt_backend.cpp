@@ -34,6 +34,7 @@ const Algorithm* Find(const std::string& name) {
 // NLopt asks for f and g separately at the same point: evaluate once.
 struct Context {
   DesignProblem* problem = nullptr;
+  nlopt_opt opt = nullptr;
   double failure_penalty = 0.0;
   std::vector<double> last_u;
   ProblemEvaluation last;  // a copy: the problem's history may reallocate
@@ -43,6 +44,16 @@ struct Context {
   const ProblemEvaluation& At(const double* x) {
     const int n = problem->NumVariables();
     if (!has_last || !std::equal(x, x + n, last_u.begin())) {
+      if (problem->StopRequested()) {
+        // Interrupted: no further evaluation; NLopt returns NLOPT_FORCED_STOP
+        // as soon as this call returns (the value is a penalty either way).
+        nlopt_force_stop(opt);
+        if (!has_last) {
+          last.objective = std::numeric_limits<double>::quiet_NaN();
+          last.constraints.assign(problem->NumConstraints(), 1.0);
+        }
+        return last;
+      }
       last_u.assign(x, x + n);
       last = problem->Evaluate(last_u);
       has_last = true;
@@ -122,6 +133,7 @@ NloptRun RunNlopt(DesignProblem& problem, const std::string& algorithm,
   nlopt_set_upper_bounds(opt.get(), upper.data());
   Context context;
   context.problem = &problem;
+  context.opt = opt.get();
   context.failure_penalty = failure_penalty;
   nlopt_set_min_objective(opt.get(), &Objective, &context);
   if (m > 0) {

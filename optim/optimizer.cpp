@@ -82,7 +82,7 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
   bool any_ok = false;
   for (const auto& u0 : starts) {
     std::vector<double> u = u0;
-    for (std::size_t s = 0; s < stages.size(); ++s) {
+    for (std::size_t s = 0; s < stages.size() && !problem.StopRequested(); ++s) {
       const int budget = std::max(1, options.max_evaluations / static_cast<int>(stages.size()));
       problem.set_backend(stages[s]);
       if (s > 0 && problem.best() != nullptr) u = problem.space().ToScaled(problem.best()->design);
@@ -104,6 +104,7 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
     }
   }
 
+  result.interrupted = problem.StopRequested();
   result.evaluations = static_cast<long>(problem.history().size());
   result.replayed = problem.replayed_count();
   for (const auto& pe : problem.history()) result.failed += !pe.evaluation.ok();
@@ -142,6 +143,11 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
       result.termination = any_ok ? "converged" : last_status;
       result.message = last_status;
     }
+  }
+  if (result.interrupted) {
+    result.termination = "interrupted";
+    result.message = "stopped on request after " + std::to_string(result.evaluations) +
+                     " evaluations";
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

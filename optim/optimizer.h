@@ -41,7 +41,7 @@ struct ConstraintReport {
 };
 
 struct OptimizationResult {
-  std::string termination;  ///< "converged", "max_evaluations", "failed", "infeasible", ...
+  std::string termination;  ///< "converged", "max_evaluations", "failed", "infeasible", "interrupted", ...
   std::string message;
   bool feasible = false;
   std::vector<std::string> names;
@@ -50,6 +50,7 @@ struct OptimizationResult {
   double objective = 0.0;
   std::vector<ConstraintReport> constraints;
   long evaluations = 0, replayed = 0, failed = 0;
+  bool interrupted = false;  ///< the problem's stop_requested stopped the run
   double wall_time_s = 0.0;
   std::string backend;
 };
