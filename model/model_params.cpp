@@ -1,5 +1,7 @@
 #include "model/model_params.h"
 
+#include "model/control/controller_model.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -35,6 +37,19 @@ ValidationReport Validate(const ModelParams& m) {
   report.Merge(Validate(m.hand), "hand");
   if (m.controller.enabled) {
     report.Merge(Validate(m.controller), "controller");
+    const ControllerModelMismatch& mismatch = m.controller.model;
+    if (mismatch.restitution_factor > 0.0 && mismatch.reference_impact_speed > 0.0 &&
+        Validate(m.floor.contact).ok() && m.ball.mass > 0.0) {
+      try {
+        MismatchedFloor(m.floor.contact, m.ball.mass, mismatch.restitution_factor,
+                        mismatch.reference_impact_speed);
+      } catch (const std::invalid_argument& e) {
+        // The message starts with the field's path.
+        const std::string text = e.what();
+        const std::string field = "controller.model.restitution_factor";
+        report.Add(field, text.substr(text.find(':') + 2));
+      }
+    }
     if (m.hand.trajectory.type != TrajectoryType::kSine) {
       // The controller commands the lateral pose and the angles; z comes from
       // the sine of seed Fig. 6 (a measured CSV pose would fight it).

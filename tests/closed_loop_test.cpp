@@ -316,6 +316,18 @@ TEST(ClosedLoop3Dof, MultipliersOfTheClosedLoopOrbitAreInsideTheUnitCircle) {
   EXPECT_GT(radius, 0.3);  // not a degenerate map (measured 0.63)
 }
 
+// A restitution mismatch that would ask the predictor for e > 1 is a study
+// error (validate, exit 2), not a failure at run time.
+TEST(ControllerParams, RestitutionMismatchAboveOneIsReported) {
+  Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  study.model.controller.model.restitution_factor = 2.0;
+  const ValidationReport report = Validate(study.model);
+  ASSERT_FALSE(report.ok());
+  EXPECT_EQ(report.problems().front().path, "controller.model.restitution_factor");
+  study.model.controller.model.restitution_factor = 1.2;  // 0.76 * 1.2 = 0.91: fine
+  EXPECT_TRUE(Validate(study.model).ok()) << Validate(study.model).ToString();
+}
+
 // ---------------------------------------------------------- real-time use
 
 TEST(Controller, StepAllocatesNoMemory) {
