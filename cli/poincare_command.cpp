@@ -87,14 +87,18 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
     return kExitBadInput;
   }
 
-  const PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), settings.orbit);
+  // The closed loop contracts fast (spectral radius ~0.6) and its monodromy
+  // is 2n simulations: reach the orbit by simulation before Newton.
+  OrbitOptions orbit_options = settings.orbit;
+  if (map.closed_loop() && orbit_options.transient_periods == 0) orbit_options.transient_periods = 20;
+  const PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), orbit_options);
   nlohmann::json result = {
       {"study", study.name},
       {"status", ToString(orbit.status)},
       {"message", orbit.message},
       {"coordinates", map.coordinate_names()},
       {"section_time", settings.map.section_time},
-      {"jacobian", ToString(settings.map.method)},
+      {"jacobian", ToString(map.monodromy_method())},
       {"newton_iterations", orbit.newton_iterations},
       {"residual", orbit.residual},
   };

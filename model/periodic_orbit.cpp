@@ -118,12 +118,20 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
     for (int k = 0; k < nf; ++k) step[free[k]] = free_step[k];
     double alpha = 1.0;
     bool accepted = false;
+    // A finite-difference monodromy costs 2n maps: a trial is judged on its
+    // image alone and the monodromy is computed only once it is accepted
+    // (sensitivities come with the trial's own integration).
+    const bool monodromy_with_trial = map.monodromy_method() == MonodromyMethod::kSensitivity;
     for (int ls = 0; ls < 12; ++ls, alpha *= 0.5) {
       const Eigen::VectorXd trial = y + alpha * step;
-      MapEvaluation trial_eval = map.Evaluate(trial, true);
+      MapEvaluation trial_eval = map.Evaluate(trial, monodromy_with_trial);
       if (!trial_eval.ok()) continue;
       const Eigen::VectorXd trial_residual = free_residual(trial_eval.image - trial);
       if (trial_residual.norm() < (1.0 - 1e-4 * alpha) * out.residual) {
+        if (!monodromy_with_trial) {
+          trial_eval = map.Evaluate(trial, true);
+          if (!trial_eval.ok()) continue;
+        }
         y = trial;
         eval = std::move(trial_eval);
         residual = trial_residual;
