@@ -9,11 +9,10 @@ ContactLocator::ContactLocator(const FingerParams& finger, double flexural_rigid
                                double ball_radius)
     : finger_(finger), flexural_rigidity_(flexural_rigidity), ball_radius_(ball_radius) {}
 
-ContactLocation ContactLocator::Locate(const Eigen::Vector3d& force, const Eigen::Vector3d& moment,
-                                       double deflection_force) const {
+ContactLocation ContactLocator::Locate(const Eigen::Vector3d& force,
+                                       const Eigen::Vector3d& moment) const {
   ContactLocation out;
   const double normal_force = -force.x();  // the ball pushes the finger toward -x_H
-  const double pressing = deflection_force >= 0.0 ? deflection_force : normal_force;
   const double force_norm2 = force.squaredNorm();
   if (!(normal_force > 0.0) || force_norm2 <= 0.0) return out;
   // Point of the line of action closest to the origin (eq. 17 solved).
@@ -30,7 +29,7 @@ ContactLocation ContactLocator::Locate(const Eigen::Vector3d& force, const Eigen
     // The stiffness is evaluated on the strip (a clamped to its extent) so
     // a noisy wrench near the clamp cannot blow K up.
     const double a_on_strip = std::clamp(a, std::max(finger_.clamp_margin, 1e-6), finger_.length);
-    deflection = pressing / FingerContactStiffness(finger_, flexural_rigidity_, a_on_strip);
+    deflection = normal_force / FingerContactStiffness(finger_, flexural_rigidity_, a_on_strip);
     const double next = finger_.mount_dx - deflection;
     if (std::abs(next - surface) <= 1e-15 * std::max(1.0, std::abs(next))) {
       surface = next;

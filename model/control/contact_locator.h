@@ -35,12 +35,7 @@ class ContactLocator {
   /// `force`, `moment`: the contact wrench on the finger in the hand frame,
   /// moment about the hand origin. Invalid when the force does not press the
   /// finger (F_n <= 0) or is parallel to the surface.
-  /// `deflection_force`: the normal force whose F_n/K is the deflection
-  /// (default, < 0: -force.x). A filtered wrench's lag biases the deflection
-  /// by dF/dt * lag / K; the controller nevertheless uses the filtered one,
-  /// which measured better overall in the closed loop (docs/model.md).
-  ContactLocation Locate(const Eigen::Vector3d& force, const Eigen::Vector3d& moment,
-                         double deflection_force = -1.0) const;
+  ContactLocation Locate(const Eigen::Vector3d& force, const Eigen::Vector3d& moment) const;
 
  private:
   FingerParams finger_;
