@@ -26,6 +26,17 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
+# MPI (Debian's OpenMPI) spreads sweeps and optimisations over ranks
+# (docs/parallel.md). Only the dribble executable links it (cli/mpi_session.cpp),
+# so the libraries and the installed package do not depend on it. FindMPI's
+# C component needs the C language; the C API is all dribble calls.
+enable_language(C)
+find_package(MPI COMPONENTS C)
+option(DRIBBLE_MPI "Build dribble with MPI support (mpirun -np N dribble sweep ...)" ${MPI_C_FOUND})
+if(DRIBBLE_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "DRIBBLE_MPI=ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
+endif()
+
 if(DRIBBLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -11,6 +11,7 @@ add_library(dribble_cli_lib
   validate_command.cpp
   poincare_command.cpp
   sweep_command.cpp
+  rank_messages.cpp
   progress_reporter.cpp
   optimize_command.cpp
   export_command.cpp
@@ -26,7 +27,19 @@ dribble_warnings(dribble_cli_lib)
 target_compile_definitions(dribble_cli_lib PRIVATE
   DRIBBLE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_plot.py")
 
-add_executable(dribble main.cpp)
+# The MPI session is the executable's alone: the commands in dribble_cli_lib
+# see it as a ProcessGroup (cli/process_group.h) and need no MPI.
+add_executable(dribble main.cpp mpi_session.cpp)
+if(DRIBBLE_MPI)
+  # libmpi must come before Ipopt's libraries on the link line: Debian's
+  # Ipopt links the sequential MUMPS, whose libdmumps_seq exports dummy
+  # MPI_Init, MPI_Comm_rank and MPI_Finalize; listed first, it would win the
+  # symbol lookup and MPI_Init would silently do nothing.
+  target_link_libraries(dribble PRIVATE MPI::MPI_C)
+  # mpi.h read by a C++ compiler would pull in the deprecated C++ bindings,
+  # which MPI::MPI_C does not link; dribble calls the C API only.
+  target_compile_definitions(dribble PRIVATE DRIBBLE_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
 target_link_libraries(dribble PRIVATE dribble_cli_lib)
 dribble_warnings(dribble)
 

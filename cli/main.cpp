@@ -1,10 +1,12 @@
 /// dribble: design the elastic finger of a blind ball-dribbling robot.
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/exit_codes.h"
 #include "cli/export_command.h"
+#include "cli/mpi_session.h"
 #include "cli/optimize_command.h"
 #include "cli/plot_command.h"
 #include "cli/poincare_command.h"
@@ -16,6 +18,20 @@
 
 int main(int argc, char** argv) {
   using namespace dribble;
+  // Under mpirun every rank runs main(); without a launcher this is a group
+  // of one that never touches MPI.
+  std::unique_ptr<MpiSession> session;
+  try {
+    session = std::make_unique<MpiSession>(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dribble: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  // Rank 0 speaks for the group; the others keep their stdout (and the
+  // parser's messages) to themselves. A stream without a buffer drops output.
+  std::ostream silent(nullptr);
+  std::ostream& out = session->root() ? std::cout : silent;
+  std::ostream& parse_err = session->root() ? std::cerr : silent;
   CLI::App app{"dribble: design the elastic finger of a robot that dribbles a basketball blind"};
   app.require_subcommand(1);
 
@@ -101,24 +117,39 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = app.exit(e, out, parse_err);
     return code == 0 ? kExitSuccess : kExitBadInput;
   }
+  // An exception on one rank would leave the others waiting in a collective:
+  // it ends them all (MPI_Abort; nothing happens in a group of one).
+  auto fail = [&](int code) {
+    session->Abort(code);
+    return code;
+  };
   try {
-    if (*sim) return RunSimulate(simulate, std::cout, std::cerr);
-    if (*val) return RunValidate(validate_path, validate_json, std::cout, std::cerr);
-    if (*poi) return RunPoincare(poincare, std::cout, std::cerr);
-    if (*swp) return RunSweepCommand(sweep, std::cout, std::cerr);
-    if (*opt) return RunOptimize(optimize, std::cout, std::cerr);
-    if (*exp) return RunExport(export_options, std::cout, std::cerr);
-    if (*plt) return RunPlot(plot, std::cout, std::cerr);
-    if (*rep) return RunReport(report, std::cout, std::cerr);
+    // sweep and optimize spread their work over the ranks; every other
+    // command runs on rank 0 alone (the others would write the same files).
+    if (*swp) {
+      sweep.group = session.get();
+      return RunSweepCommand(sweep, out, std::cerr);
+    }
+    if (*opt) {
+      optimize.group = session.get();
+      return RunOptimize(optimize, out, std::cerr);
+    }
+    if (!session->root()) return kExitSuccess;
+    if (*sim) return RunSimulate(simulate, out, std::cerr);
+    if (*val) return RunValidate(validate_path, validate_json, out, std::cerr);
+    if (*poi) return RunPoincare(poincare, out, std::cerr);
+    if (*exp) return RunExport(export_options, out, std::cerr);
+    if (*plt) return RunPlot(plot, out, std::cerr);
+    if (*rep) return RunReport(report, out, std::cerr);
   } catch (const InvalidParameters& e) {
     std::cerr << e.what();
-    return kExitBadInput;
+    return fail(kExitBadInput);
   } catch (const std::exception& e) {
     std::cerr << "dribble: " << e.what() << "\n";
-    return kExitComputationFailed;
+    return fail(kExitComputationFailed);
   }
   return kExitBadInput;
 }

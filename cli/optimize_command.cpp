@@ -1,5 +1,6 @@
 #include "cli/optimize_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <atomic>
@@ -11,7 +12,9 @@
 
 #include "cli/exit_codes.h"
 #include "cli/output_writers.h"
+#include "cli/process_group.h"
 #include "cli/progress_reporter.h"
+#include "cli/rank_messages.h"
 #include "cli/study.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
@@ -52,153 +55,160 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material)
           {"backend", r.backend}};
 }
 
-}  // namespace
-
-int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err) {
-  StudyParseResult parsed;
-  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
-  const Study& study = parsed.study;
-  const OptimizeSettings& settings = study.optimize_settings;
-  if (!settings.present) {
-    err << options.study_path << ": optimize: the study has no optimize section\n";
+// Opens the study's store at `path`; an exit code and the reason on `err` if not.
+int OpenStore(const std::string& path, const Study& study, std::unique_ptr<StudyStore>* store,
+              std::ostream& err) {
+  const std::filesystem::path store_dir = std::filesystem::path(path).parent_path();
+  if (!store_dir.empty()) std::filesystem::create_directories(store_dir);
+  try {
+    *store = std::make_unique<StudyStore>(path, study.content_hash, study.optimize.dump(),
+                                          kProgramVersion);
+  } catch (const StoreMismatch& e) {
+    err << "--store " << path << ": " << e.what() << "\n";
     return kExitBadInput;
   }
-  std::unique_ptr<StudyStore> store;
-  if (!options.store_path.empty()) {
-    const std::filesystem::path store_dir = std::filesystem::path(options.store_path).parent_path();
-    if (!store_dir.empty()) std::filesystem::create_directories(store_dir);
-    try {
-      store = std::make_unique<StudyStore>(options.store_path, study.content_hash,
-                                           study.optimize.dump(), kProgramVersion);
-    } catch (const StoreMismatch& e) {
-      err << "--store " << options.store_path << ": " << e.what() << "\n";
-      return kExitBadInput;
-    }
-  }
-  EvaluationSettings evaluation;
-  evaluation.solver = study.solver;
-  evaluation.map = study.poincare_settings.map;
-  evaluation.orbit = study.poincare_settings.orbit;
+  return kExitSuccess;
+}
 
-  const InterruptScope interrupt_scope;  // Ctrl-C stops between evaluations
-  if (options.pareto) {
-    if (settings.pareto.metrics.empty()) {
-      err << options.study_path << ": optimize.pareto: --pareto needs a pareto section\n";
-      return kExitBadInput;
-    }
-    const ParetoFront front = ComputeParetoFront(
-        [&](const ObjectiveSpec& spec, int run) {
-          DesignProblem problem(study.model, study.initial_state, evaluation,
-                                DesignSpace(settings.variables, study.model), spec, store.get(),
-                                run);
-          problem.stop_requested = [] { return InterruptRequested(); };
-          return problem;
-        },
-        settings.objective, settings.pareto, settings.optimizer, study.solver.rtol);
-    if (InterruptRequested()) {
-      err << "interrupted after " << front.evaluations << " evaluations; "
-          << (store ? "rerun with the same --store to resume\n"
-                    : "nothing kept (no --store to resume from)\n");
-      return kExitInterrupted;
-    }
-    std::string csv;
-    for (const auto& n : front.names) csv += n + ",";
-    for (const auto& m : settings.pareto.metrics) csv += m.metric + ",";
-    csv += "dominated\n";
-    nlohmann::json points = nlohmann::json::array();
-    int kept = 0;
-    for (const ParetoPoint& p : front.points) {
-      for (double v : p.design) csv += FormatFull(v) + ",";
-      for (double v : p.values) csv += FormatFull(v) + ",";
-      csv += std::string(p.dominated ? "1" : "0") + "\n";
-      if (p.dominated) continue;
-      ++kept;
-      nlohmann::json design = nlohmann::json::object(), values = nlohmann::json::object();
-      for (std::size_t i = 0; i < front.names.size(); ++i) design[front.names[i]] = p.design[i];
-      for (std::size_t i = 0; i < p.values.size(); ++i) {
-        values[settings.pareto.metrics[i].metric] = p.values[i];
-      }
-      points.push_back({{"design", design}, {"metrics", values}});
-    }
-    const nlohmann::json summary = {{"study", study.name}, {"pareto", points},
-                                    {"evaluations", front.evaluations}};
-    if (!options.out_dir.empty()) {
-      WriteTextFile(options.out_dir + "/pareto.csv", csv);
-      WriteTextFile(options.out_dir + "/pareto.json", summary.dump(2) + "\n");
-    }
-    if (options.json) {
-      out << summary.dump(2) << "\n";
-    } else {
-      out << "Pareto front of '" << study.name << "': " << kept << " non-dominated of "
-          << front.points.size() << " feasible designs, " << front.evaluations << " evaluations\n"
-          << csv;
-    }
-    return kept > 0 ? kExitSuccess : kExitComputationFailed;
+// The optimize.pareto front (epsilon-constraint sweeps) and its files.
+int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
+                   const EvaluationSettings& evaluation, StudyStore* store, std::ostream& out,
+                   std::ostream& err) {
+  const OptimizeSettings& settings = study.optimize_settings;
+  if (settings.pareto.metrics.empty()) {
+    err << options.study_path << ": optimize.pareto: --pareto needs a pareto section\n";
+    return kExitBadInput;
   }
-  std::vector<std::string> materials = settings.materials;
-  if (materials.empty()) materials.push_back(study.model.finger.material.name);
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<OptimizationResult> runs(materials.size());
-  std::mutex progress_mutex;
-  long evaluations_done = 0;
-  // The budget is an upper bound (a solver may converge earlier), so is the ETA.
-  std::unique_ptr<ProgressReporter> progress;
-  if (options.progress) {
-    const long budget = static_cast<long>(settings.optimizer.max_evaluations) *
-                        (settings.optimizer.multistart + 1) * static_cast<long>(materials.size());
-    progress = std::make_unique<ProgressReporter>(err, "optimize", budget, StderrIsTerminal());
-  }
-  // One optimisation per material candidate; threads take whole candidates,
-  // each with its own problem and solver memory (the store serialises).
-  auto optimise = [&](std::size_t run) {
-    ModelParams base = study.model;
-    // Candidates come from the catalogue; without a list the study's own
-    // material is kept with its overrides.
-    if (!settings.materials.empty()) {
-      if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
-    }
-    // Nominal evaluation, or the robust aggregate over the seeded spread.
-    DesignEvaluator evaluator = [&](const ModelParams& p) {
-      if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);
-      return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness).aggregate;
-    };
-    DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
-                          settings.objective, store.get(), static_cast<int>(run));
-    problem.stop_requested = [] { return InterruptRequested(); };
-    problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation&) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      ++evaluations_done;
-      if (progress) {
-        const ProblemEvaluation* best = p.best();
-        char note[160];
-        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", runs.size() > 1 ? "[" : "",
-                      runs.size() > 1 ? materials[run].c_str() : "", runs.size() > 1 ? "] " : "",
-                      best && best->feasible ? "" : "(infeasible) ", best ? best->objective : NAN);
-        progress->Update(evaluations_done, note);
-      }
-      if (options.on_evaluation) options.on_evaluation(evaluations_done);
-    };
-    runs[run] = Optimize(problem, settings.optimizer, study.solver.rtol);
-  };
-  std::atomic<std::size_t> next{0};
-  auto worker = [&]() {
-    for (std::size_t run = next++; run < materials.size(); run = next++) optimise(run);
-  };
-  std::vector<std::thread> pool;
-  const int threads = std::max(1, std::min<int>(options.threads, materials.size()));
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& thread : pool) thread.join();
-  if (progress) progress->Finish("", !InterruptRequested());
+  const ParetoFront front = ComputeParetoFront(
+      [&](const ObjectiveSpec& spec, int run) {
+        DesignProblem problem(study.model, study.initial_state, evaluation,
+                              DesignSpace(settings.variables, study.model), spec, store,
+                              run);
+        problem.stop_requested = [] { return InterruptRequested(); };
+        return problem;
+      },
+      settings.objective, settings.pareto, settings.optimizer, study.solver.rtol);
   if (InterruptRequested()) {
-    // Every finished evaluation is already one committed store transaction.
-    long done = 0;
-    for (const auto& r : runs) done += r.evaluations;
-    err << "interrupted after " << done << " evaluations; "
+    err << "interrupted after " << front.evaluations << " evaluations; "
         << (store ? "rerun with the same --store to resume\n"
                   : "nothing kept (no --store to resume from)\n");
     return kExitInterrupted;
   }
+  std::string csv;
+  for (const auto& n : front.names) csv += n + ",";
+  for (const auto& m : settings.pareto.metrics) csv += m.metric + ",";
+  csv += "dominated\n";
+  nlohmann::json points = nlohmann::json::array();
+  int kept = 0;
+  for (const ParetoPoint& p : front.points) {
+    for (double v : p.design) csv += FormatFull(v) + ",";
+    for (double v : p.values) csv += FormatFull(v) + ",";
+    csv += std::string(p.dominated ? "1" : "0") + "\n";
+    if (p.dominated) continue;
+    ++kept;
+    nlohmann::json design = nlohmann::json::object(), values = nlohmann::json::object();
+    for (std::size_t i = 0; i < front.names.size(); ++i) design[front.names[i]] = p.design[i];
+    for (std::size_t i = 0; i < p.values.size(); ++i) {
+      values[settings.pareto.metrics[i].metric] = p.values[i];
+    }
+    points.push_back({{"design", design}, {"metrics", values}});
+  }
+  const nlohmann::json summary = {{"study", study.name}, {"pareto", points},
+                                  {"evaluations", front.evaluations}};
+  if (!options.out_dir.empty()) {
+    WriteTextFile(options.out_dir + "/pareto.csv", csv);
+    WriteTextFile(options.out_dir + "/pareto.json", summary.dump(2) + "\n");
+  }
+  if (options.json) {
+    out << summary.dump(2) << "\n";
+  } else {
+    out << "Pareto front of '" << study.name << "': " << kept << " non-dominated of "
+        << front.points.size() << " feasible designs, " << front.evaluations << " evaluations\n"
+        << csv;
+  }
+  return kept > 0 ? kExitSuccess : kExitComputationFailed;
+}
+
+std::string RankStorePath(const std::string& store_path, int rank) {
+  return store_path + ".rank" + std::to_string(rank);
+}
+
+// Rank `rank`'s own journal, seeded with what the one store already holds
+// of its runs, so a resumed spread run replays them as a single process does.
+// `main` is rank 0's open store; the other ranks open it themselves.
+std::unique_ptr<StudyStore> OpenRankStore(const std::string& store_path, int rank,
+                                          const Study& study,
+                                          const std::vector<std::size_t>& runs,
+                                          StudyStore* main) {
+  auto own = std::make_unique<StudyStore>(RankStorePath(store_path, rank), study.content_hash,
+                                          study.optimize.dump(), kProgramVersion);
+  std::unique_ptr<StudyStore> opened;
+  if (main == nullptr) {
+    opened = std::make_unique<StudyStore>(store_path, study.content_hash, study.optimize.dump(),
+                                          kProgramVersion);
+    main = opened.get();
+  }
+  std::vector<EvaluationRecord> done;
+  for (std::size_t run : runs) {
+    for (EvaluationRecord& r : main->Evaluations(static_cast<int>(run))) done.push_back(std::move(r));
+  }
+  own->Import(done);
+  return own;
+}
+
+// The rank journals `FILE.rank<k>` beside the store `FILE`, whatever k.
+std::vector<std::string> RankStoresOf(const std::string& store_path) {
+  const std::filesystem::path store(store_path);
+  const std::filesystem::path dir = store.has_parent_path() ? store.parent_path() : ".";
+  const std::string prefix = store.filename().string() + ".rank";
+  std::vector<std::string> parts;
+  std::error_code error;  // no folder yet: no journals
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rank = name.substr(prefix.size());
+    if (rank.find_first_not_of("0123456789") != std::string::npos) continue;  // -wal, -shm
+    parts.push_back((dir / name).string());
+  }
+  std::sort(parts.begin(), parts.end());
+  return parts;
+}
+
+// Every rank journal of the store into the store, in one transaction (run
+// and sequence kept), then the journals go. Rank 0 calls it at the end of a
+// spread run, after every rank closed its journal, and any run (a single
+// process too) calls it first, for journals a killed job left behind
+// (mpirun's Ctrl-C ends the ranks before they can merge).
+void MergeRankStores(const std::string& store_path, const Study& study, StudyStore* store) {
+  const std::vector<std::string> parts = RankStoresOf(store_path);
+  if (parts.empty()) return;
+  std::vector<EvaluationRecord> records;
+  for (const std::string& path : parts) {
+    const StudyStore part(path, study.content_hash, study.optimize.dump(), kProgramVersion);
+    for (EvaluationRecord& r : part.Evaluations()) records.push_back(std::move(r));
+  }
+  store->Import(records);
+  for (const std::string& path : parts) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  }
+}
+
+// Ctrl-C: every finished evaluation is already one committed store transaction.
+int ReportInterruption(const std::vector<OptimizationResult>& runs, bool stored,
+                       std::ostream& err) {
+  long done = 0;
+  for (const auto& r : runs) done += r.evaluations;
+  err << "interrupted after " << done << " evaluations; "
+      << (stored ? "rerun with the same --store to resume\n"
+                 : "nothing kept (no --store to resume from)\n");
+  return kExitInterrupted;
+}
+
+// The best run, its files and its summary; the exit code.
+int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
+               const std::vector<std::string>& materials,
+               const std::vector<OptimizationResult>& runs,
+               std::chrono::steady_clock::time_point t0, std::ostream& out) {
   // The best feasible run (lowest objective).
   std::size_t best = 0;
   for (std::size_t i = 1; i < runs.size(); ++i) {
@@ -248,6 +258,137 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/optimization_result.json\n";
   }
   return r.feasible ? kExitSuccess : kExitComputationFailed;
+}
+
+}  // namespace
+
+int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err) {
+  const SingleProcess single{};
+  const ProcessGroup& group = options.group ? *options.group : single;
+  const bool spread = group.size() > 1;
+  // Every rank reads the same study and leaves alike on bad input (before
+  // any collective); rank 0 alone says why.
+  std::ostream silent(nullptr);  // no stream buffer: output is dropped
+  std::ostream& report_err = group.root() ? err : silent;
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, report_err, &parsed)) return kExitBadInput;
+  const Study& study = parsed.study;
+  const OptimizeSettings& settings = study.optimize_settings;
+  if (!settings.present) {
+    report_err << options.study_path << ": optimize: the study has no optimize section\n";
+    return kExitBadInput;
+  }
+  // Rank 0 opens (or creates) the one store and checks it belongs to the
+  // study; the other ranks learn the outcome and stop with it.
+  std::unique_ptr<StudyStore> store;
+  int store_code = kExitSuccess;
+  if (!options.store_path.empty() && group.root()) {
+    store_code = OpenStore(options.store_path, study, &store, err);
+    if (store) MergeRankStores(options.store_path, study, store.get());
+  }
+  if (spread) store_code = std::stoi(group.Broadcast(std::to_string(store_code)));
+  if (store_code != kExitSuccess) return store_code;
+  EvaluationSettings evaluation;
+  evaluation.solver = study.solver;
+  evaluation.map = study.poincare_settings.map;
+  evaluation.orbit = study.poincare_settings.orbit;
+
+  const InterruptScope interrupt_scope;  // Ctrl-C stops between evaluations
+  if (options.pareto) {
+    // The front's sweeps chain their starts: rank 0 computes it alone.
+    if (!group.root()) return std::stoi(group.Broadcast(""));
+    const int code = RunParetoFront(options, study, evaluation, store.get(), out, err);
+    if (spread) group.Broadcast(std::to_string(code));
+    return code;
+  }
+  std::vector<std::string> materials = settings.materials;
+  if (materials.empty()) materials.push_back(study.model.finger.material.name);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<OptimizationResult> runs(materials.size());
+  // Spread over ranks, rank k optimises the candidates run % size == k.
+  std::vector<std::size_t> mine;
+  for (std::size_t run = 0; run < materials.size(); ++run) {
+    if (static_cast<int>(run % group.size()) == group.rank()) mine.push_back(run);
+  }
+  // SQLite has one writer at a time: a spread run journals each rank's
+  // evaluations in its own file, merged into the one store at the end.
+  std::unique_ptr<StudyStore> rank_store;
+  if (spread && !options.store_path.empty()) {
+    rank_store = OpenRankStore(options.store_path, group.rank(), study, mine, store.get());
+  }
+  StudyStore* journal = spread ? rank_store.get() : store.get();
+  std::mutex progress_mutex;
+  long evaluations_done = 0;
+  // The budget is an upper bound (a solver may converge earlier), so is the
+  // ETA. Rank 0 reports its own share: the others are heard at the end.
+  std::unique_ptr<ProgressReporter> progress;
+  if (options.progress && group.root()) {
+    const long budget = static_cast<long>(settings.optimizer.max_evaluations) *
+                        (settings.optimizer.multistart + 1) * static_cast<long>(mine.size());
+    progress = std::make_unique<ProgressReporter>(err, "optimize", std::max(1L, budget),
+                                                  StderrIsTerminal());
+  }
+  // One optimisation per material candidate; threads take whole candidates,
+  // each with its own problem and solver memory (the store serialises).
+  auto optimise = [&](std::size_t run) {
+    ModelParams base = study.model;
+    // Candidates come from the catalogue; without a list the study's own
+    // material is kept with its overrides.
+    if (!settings.materials.empty()) {
+      if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
+    }
+    // Nominal evaluation, or the robust aggregate over the seeded spread.
+    DesignEvaluator evaluator = [&](const ModelParams& p) {
+      if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);
+      return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness).aggregate;
+    };
+    DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
+                          settings.objective, journal, static_cast<int>(run));
+    problem.stop_requested = [] { return InterruptRequested(); };
+    problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation&) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      ++evaluations_done;
+      if (progress) {
+        const ProblemEvaluation* best = p.best();
+        char note[160];
+        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", runs.size() > 1 ? "[" : "",
+                      runs.size() > 1 ? materials[run].c_str() : "", runs.size() > 1 ? "] " : "",
+                      best && best->feasible ? "" : "(infeasible) ", best ? best->objective : NAN);
+        progress->Update(evaluations_done, note);
+      }
+      if (options.on_evaluation) options.on_evaluation(evaluations_done);
+    };
+    runs[run] = Optimize(problem, settings.optimizer, study.solver.rtol);
+  };
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < mine.size(); k = next++) optimise(mine[k]);
+  };
+  std::vector<std::thread> pool;
+  const int threads = std::max(1, std::min<int>(options.threads, mine.size()));
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  if (spread) {
+    rank_store.reset();  // closed before rank 0 reads it
+    IndexedRuns own;
+    for (std::size_t run : mine) own.emplace_back(static_cast<int>(run), runs[run]);
+    const std::vector<std::string> shares = group.GatherToRoot(EncodeOptimizationRuns(own));
+    if (!group.root()) return std::stoi(group.Broadcast(""));
+    for (std::size_t r = 1; r < shares.size(); ++r) {
+      for (auto& [run, result] : DecodeOptimizationRuns(shares[r])) {
+        runs.at(static_cast<std::size_t>(run)) = std::move(result);
+      }
+    }
+    if (store) MergeRankStores(options.store_path, study, store.get());
+  }
+  bool interrupted = InterruptRequested();
+  for (const auto& r : runs) interrupted = interrupted || r.interrupted;
+  if (progress) progress->Finish("", !interrupted);
+  const int code = interrupted ? ReportInterruption(runs, store != nullptr, err)
+                               : ReportRuns(options, study, materials, runs, t0, out);
+  if (spread) group.Broadcast(std::to_string(code));
+  return code;
 }
 
 }  // namespace dribble

@@ -12,6 +12,8 @@
 
 namespace dribble {
 
+class ProcessGroup;
+
 struct OptimizeCommandOptions {
   std::string study_path;
   std::string store_path;  ///< "" = no journal
@@ -23,6 +25,9 @@ struct OptimizeCommandOptions {
   /// Test hook: called after every evaluation (replayed ones too) with the
   /// evaluations done so far, serialised; e.g. RequestInterrupt() to simulate Ctrl-C.
   std::function<void(long)> on_evaluation;
+  /// The processes sharing the optimisation (every rank calls RunOptimize
+  /// with the same options); nullptr = this process alone.
+  const ProcessGroup* group = nullptr;
 };
 
 int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err);

@@ -9,7 +9,9 @@
 
 #include "cli/exit_codes.h"
 #include "cli/output_writers.h"
+#include "cli/process_group.h"
 #include "cli/progress_reporter.h"
+#include "cli/rank_messages.h"
 #include "cli/study.h"
 #include "model/parameter_sweep.h"
 
@@ -85,47 +87,17 @@ nlohmann::json Summary(const SweepResult& r, const SweepOptions& o, const std::s
   return summary;
 }
 
-}  // namespace
-
-int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::ostream& err) {
-  StudyParseResult parsed;
-  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
-  const Study& study = parsed.study;
-  SweepOptions sweep = study.sweep_settings.options;
-  if (!options.param.empty()) {
-    sweep.first = {options.param, options.from, options.to,
-                   options.steps > 0 ? options.steps : 11, options.log_scale};
-    sweep.second.reset();
-  } else if (!study.sweep_settings.present) {
-    err << options.study_path << ": no sweep section; give --param PATH --from A --to B --steps N\n";
-    return kExitBadInput;
+// Bifurcations, outputs and the exit code, from every point of the grid.
+int FinishSweepOnRoot(const SweepCommandOptions& options, const SweepOptions& sweep,
+                      const Study& study, const ReturnMapOptions& map_options,
+                      SweepResult* merged, ProgressReporter* progress, std::ostream& out,
+                      std::ostream& err) {
+  SweepResult& result = *merged;
+  if (!result.interrupted) {
+    FinishSweep(study.model, study.initial_state, study.solver, map_options,
+                study.poincare_settings.orbit, sweep, &result);
   }
-  if (options.threads > 0) sweep.threads = options.threads;
-  const ValidationReport report = Validate(sweep, study.model);
-  if (!report.ok()) {
-    err << report.ToString();
-    return kExitBadInput;
-  }
-  ReturnMapOptions map_options = study.poincare_settings.map;
-  const InterruptScope interrupt_scope;  // Ctrl-C stops between points
-  sweep.stop_requested = [] { return InterruptRequested(); };
-  std::unique_ptr<ProgressReporter> progress;
-  if (options.progress) {
-    const int total = std::max(1, sweep.first.steps) *
-                      (sweep.second ? std::max(1, sweep.second->steps) : 1);
-    progress = std::make_unique<ProgressReporter>(err, "sweep", total, StderrIsTerminal());
-    sweep.on_point = [&](int done, int) { progress->Update(done); };
-  }
-  if (options.on_point) {
-    auto show = sweep.on_point;
-    sweep.on_point = [show, hook = options.on_point](int done, int total) {
-      if (show) show(done, total);
-      hook(done);
-    };
-  }
-  const SweepResult result = RunSweep(study.model, study.initial_state, study.solver, map_options,
-                                      study.poincare_settings.orbit, sweep);
-  if (progress) progress->Finish("", !result.interrupted);
+  if (progress != nullptr) progress->Finish("", !result.interrupted);
   if (result.interrupted) {
     err << "interrupted after " << result.points_done << " points; nothing written\n";
     return kExitInterrupted;
@@ -154,6 +126,68 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
     if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/sweep.csv, sweep_summary.json\n";
   }
   return summary["converged"].get<int>() > 0 ? kExitSuccess : kExitComputationFailed;
+}
+
+}  // namespace
+
+int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::ostream& err) {
+  const SingleProcess single{};
+  const ProcessGroup& group = options.group ? *options.group : single;
+  // Every rank reads and checks the same study, so they all leave here alike
+  // (before any collective) on bad input; only rank 0 says why.
+  std::ostream silent(nullptr);  // no stream buffer: output is dropped
+  std::ostream& report_err = group.root() ? err : silent;
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, report_err, &parsed)) return kExitBadInput;
+  const Study& study = parsed.study;
+  SweepOptions sweep = study.sweep_settings.options;
+  if (!options.param.empty()) {
+    sweep.first = {options.param, options.from, options.to,
+                   options.steps > 0 ? options.steps : 11, options.log_scale};
+    sweep.second.reset();
+  } else if (!study.sweep_settings.present) {
+    report_err << options.study_path
+               << ": no sweep section; give --param PATH --from A --to B --steps N\n";
+    return kExitBadInput;
+  }
+  if (options.threads > 0) sweep.threads = options.threads;
+  sweep.rank = group.rank();
+  sweep.ranks = group.size();
+  const ValidationReport report = Validate(sweep, study.model);
+  if (!report.ok()) {
+    report_err << report.ToString();
+    return kExitBadInput;
+  }
+  ReturnMapOptions map_options = study.poincare_settings.map;
+  const InterruptScope interrupt_scope;  // Ctrl-C stops between points
+  sweep.stop_requested = [] { return InterruptRequested(); };
+  std::unique_ptr<ProgressReporter> progress;
+  if (options.progress && group.root()) {
+    int share = 0;  // rank 0 reports its own points: the others are not heard until the end
+    for (int i = 0; i < SweepPointCount(sweep); ++i) share += SweepPointOwned(sweep, i);
+    progress = std::make_unique<ProgressReporter>(err, "sweep", std::max(1, share),
+                                                  StderrIsTerminal());
+    sweep.on_point = [&](int done, int) { progress->Update(done); };
+  }
+  if (options.on_point) {
+    auto show = sweep.on_point;
+    sweep.on_point = [show, hook = options.on_point](int done, int total) {
+      if (show) show(done, total);
+      hook(done);
+    };
+  }
+  SweepResult result = SolveSweepPoints(study.model, study.initial_state, study.solver,
+                                        map_options, study.poincare_settings.orbit, sweep);
+  if (group.size() > 1) {
+    const std::vector<std::string> shares = group.GatherToRoot(EncodeSweepShare(result, sweep));
+    if (!group.root()) return std::stoi(group.Broadcast(""));
+    for (std::size_t r = 1; r < shares.size(); ++r) MergeSweepShare(shares[r], &result);
+  }
+  // Rank 0 alone from here: it tells the others its exit code at the end.
+  const int code = FinishSweepOnRoot(options, sweep, study, map_options, &result, progress.get(),
+                                     out, err);
+  if (group.size() > 1) group.Broadcast(std::to_string(code));
+  return code;
 }
 
 }  // namespace dribble

@@ -129,12 +129,43 @@ ValidationReport Validate(const SweepOptions& options, const ModelParams& base) 
   if (options.chunk_size < 1) {
     report.Add("sweep.chunk_size", "must be >= 1, got " + std::to_string(options.chunk_size));
   }
+  if (options.ranks < 1 || options.rank < 0 || options.rank >= options.ranks) {
+    report.Add("ranks", "rank " + std::to_string(options.rank) + " of " +
+                            std::to_string(options.ranks) + " processes is not in [0, ranks)");
+  }
   return report;
+}
+
+bool SweepPointOwned(const SweepOptions& options, std::size_t index) {
+  if (options.ranks <= 1) return true;
+  const int n1 = std::max(1, options.first.steps);
+  const int row = static_cast<int>(index / n1);
+  const int i = static_cast<int>(index % n1);
+  const int chunks_per_row = (n1 + options.chunk_size - 1) / options.chunk_size;
+  const int chunk = row * chunks_per_row + i / options.chunk_size;
+  return chunk % options.ranks == options.rank;
+}
+
+int SweepPointCount(const SweepOptions& options) {
+  return std::max(1, options.first.steps) * (options.second ? std::max(1, options.second->steps) : 1);
 }
 
 SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
                      const SolverParams& solver, const ReturnMapOptions& map_options,
                      const OrbitOptions& orbit_options, const SweepOptions& options) {
+  SweepOptions all = options;  // every chunk, whatever rank the caller set
+  all.rank = 0;
+  all.ranks = 1;
+  SweepResult result = SolveSweepPoints(base, initial, solver, map_options, orbit_options, all);
+  if (!result.interrupted) {
+    FinishSweep(base, initial, solver, map_options, orbit_options, all, &result);
+  }
+  return result;
+}
+
+SweepResult SolveSweepPoints(const ModelParams& base, const InitialState& initial,
+                             const SolverParams& solver, const ReturnMapOptions& map_options,
+                             const OrbitOptions& orbit_options, const SweepOptions& options) {
   const ValidationReport report = Validate(options, base);
   if (!report.ok()) throw InvalidParameters(report);
   const int n1 = std::max(1, options.first.steps);
@@ -143,17 +174,24 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
   const int total_chunks = chunks_per_row * n2;
   SweepResult result;
   result.points.resize(static_cast<std::size_t>(n1) * n2);
+  std::vector<int> owned_chunks;
+  int owned_points = 0;
+  for (int chunk = options.rank; chunk < total_chunks; chunk += options.ranks) {
+    owned_chunks.push_back(chunk);
+    const int begin = (chunk % chunks_per_row) * options.chunk_size;
+    owned_points += std::min(n1, begin + options.chunk_size) - begin;
+  }
 
-  std::atomic<int> next_chunk{0};
+  std::atomic<std::size_t> next_chunk{0};
   std::atomic<int> points_done{0};
   std::atomic<bool> stopped{false};
-  const int total_points = n1 * n2;
   auto stop = [&]() {
     if (!stopped && options.stop_requested && options.stop_requested()) stopped = true;
     return stopped.load();
   };
   auto worker = [&]() {
-    for (int chunk = next_chunk++; chunk < total_chunks; chunk = next_chunk++) {
+    for (std::size_t k = next_chunk++; k < owned_chunks.size(); k = next_chunk++) {
+      const int chunk = owned_chunks[k];
       const int row = chunk / chunks_per_row;
       const int begin = (chunk % chunks_per_row) * options.chunk_size;
       const int end = std::min(n1, begin + options.chunk_size);
@@ -169,19 +207,28 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
         slot = std::move(p);
         guess = slot.ok() ? &slot.fixed_point : nullptr;
         const int done = ++points_done;
-        if (options.on_point) options.on_point(done, total_points);
+        if (options.on_point) options.on_point(done, owned_points);
       }
     }
   };
-  const int threads = std::min(options.threads, std::max(1, total_chunks));
+  const int threads =
+      std::min(options.threads, std::max(1, static_cast<int>(owned_chunks.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& thread : pool) thread.join();
   result.points_done = points_done;
   result.interrupted = stopped;
-  if (result.interrupted) return result;
+  return result;
+}
 
+void FinishSweep(const ModelParams& base, const InitialState& initial, const SolverParams& solver,
+                 const ReturnMapOptions& map_options, const OrbitOptions& orbit_options,
+                 const SweepOptions& options, SweepResult* result_out) {
+  SweepResult& result = *result_out;
+  const int n1 = std::max(1, options.first.steps);
+  const int n2 = options.second ? std::max(1, options.second->steps) : 1;
+  auto stop = [&]() { return options.stop_requested && options.stop_requested(); };
   // Stable intervals and bifurcations along the first axis of every row.
   for (int row = 0; row < n2; ++row) {
     const double second = options.second ? options.second->Value(row) : 0.0;
@@ -200,7 +247,7 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
       if (!a.ok() || !b.ok() || a.stable == b.stable) continue;
       if (stop()) {
         result.interrupted = true;
-        return result;
+        return;
       }
       // Bisection on rho - 1, each solve from the stable-side neighbour's
       // orbit (deterministic).
@@ -242,7 +289,6 @@ SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
     result.coordinates = map.coordinate_names();
     break;
   }
-  return result;
 }
 
 }  // namespace dribble

@@ -10,6 +10,12 @@
 /// initial state after a transient. Threads take whole chunks, each with its
 /// own model and CVODES memory, so the result is bit-identical to the serial
 /// run whatever the thread count.
+///
+/// Several processes (cli/ spreads a sweep over MPI ranks) split the same
+/// chunks: each runs SolveSweepPoints for its share (SweepOptions::rank and
+/// ranks), one merges the points and runs FinishSweep on them. Nothing here
+/// knows about MPI: a chunk's points depend only on the chunk, so the merged
+/// points, and what FinishSweep computes from them, are those of RunSweep.
 #include <complex>
 #include <functional>
 #include <optional>
@@ -36,12 +42,16 @@ struct SweepOptions {
   SweepAxis first;
   std::optional<SweepAxis> second;
   int threads = 1;
+  /// This process's share of the chunks: chunk c (row-major over rows of
+  /// chunk_size first-axis points) is solved when c % ranks == rank.
+  int rank = 0, ranks = 1;
   int chunk_size = 8;            ///< consecutive first-axis points per continuation chunk
   int chunk_transient_periods = 30;
   bool locate_bifurcations = true;
   int bisection_steps = 24;
-  /// Called after every grid point with (points done, points in the grid),
-  /// from the worker threads (must be thread-safe). Empty = silent.
+  /// Called after every grid point with (points done, points of this
+  /// process's share: the whole grid when ranks == 1), from the worker
+  /// threads (must be thread-safe). Empty = silent.
   std::function<void(int, int)> on_point;
   /// Polled before every point: once true, the remaining points are skipped
   /// (left unsolved) and no bifurcation is located. Empty = never.
@@ -80,7 +90,10 @@ struct StableInterval {
 };
 
 struct SweepResult {
-  std::vector<SweepPoint> points;  ///< row-major: second index outer, first index inner
+  /// Row-major: second index outer, first index inner. After
+  /// SolveSweepPoints with ranks > 1 only this rank's points are solved; the
+  /// others keep their default value (SweepPointOwned tells which).
+  std::vector<SweepPoint> points;
   std::vector<Bifurcation> bifurcations;
   std::vector<StableInterval> stable_intervals;
   std::vector<std::string> coordinates;
@@ -88,9 +101,31 @@ struct SweepResult {
   int points_done = 0;       ///< grid points solved (all of them unless interrupted)
 };
 
-/// Runs the sweep. Throws InvalidParameters for an invalid sweep definition.
+/// Whether point `index` of SweepResult::points belongs to options.rank's
+/// chunks (always true when options.ranks == 1).
+bool SweepPointOwned(const SweepOptions& options, std::size_t index);
+/// The number of grid points (both axes).
+int SweepPointCount(const SweepOptions& options);
+
+/// Runs the sweep: SolveSweepPoints, then (unless interrupted) FinishSweep.
+/// Throws InvalidParameters for an invalid sweep definition.
 SweepResult RunSweep(const ModelParams& base, const InitialState& initial,
                      const SolverParams& solver, const ReturnMapOptions& map_options,
                      const OrbitOptions& orbit_options, const SweepOptions& options);
+
+/// Solves the grid points of this process's chunks (all of them when
+/// options.ranks == 1); no intervals, bifurcations or coordinate names.
+/// Throws InvalidParameters for an invalid sweep definition.
+SweepResult SolveSweepPoints(const ModelParams& base, const InitialState& initial,
+                             const SolverParams& solver, const ReturnMapOptions& map_options,
+                             const OrbitOptions& orbit_options, const SweepOptions& options);
+
+/// On a result whose every point is solved: the stable intervals, the
+/// bifurcations (bisection: more orbit solves, in this process, serially) and
+/// the coordinate names. Sets result->interrupted when stop_requested ends
+/// the bisections early.
+void FinishSweep(const ModelParams& base, const InitialState& initial, const SolverParams& solver,
+                 const ReturnMapOptions& map_options, const OrbitOptions& orbit_options,
+                 const SweepOptions& options, SweepResult* result);
 
 }  // namespace dribble

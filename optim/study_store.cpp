@@ -108,6 +108,8 @@ class Statement {
     if (rc == SQLITE_DONE) return false;
     Fail(db_, "statement failed");
   }
+  /// Rewinds a statement that was stepped, for new bindings.
+  void Reset() { sqlite3_reset(stmt_); }
   /// Runs a statement that returns no row, then resets it for new bindings.
   void Run() {
     Step();
@@ -353,42 +355,10 @@ StudyStore::~StudyStore() = default;
 void StudyStore::Append(const EvaluationRecord& record) {
   const std::lock_guard<std::mutex> lock(mutex_);
   CheckRecord(record);
-  const NamedValues design = DesignValues(record);
   sqlite3* db = db_.get();
   try {
     Transaction transaction(db, /*write=*/true);
-    Statement insert(db, std::string("INSERT INTO evaluations (run, sequence, outcome, message, "
-                                     "objective, wall_time_s, backend, program_version, "
-                                     "created_utc, design_json, metrics_json) VALUES "
-                                     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ") +
-                             kNowUtc + ", ?9, ?10)");
-    insert.Bind(1, static_cast<long long>(record.run));
-    insert.Bind(2, static_cast<long long>(record.sequence));
-    insert.Bind(3, record.outcome);
-    insert.Bind(4, record.message);
-    insert.BindNullable(5, record.objective);
-    insert.Bind(6, record.wall_time_s);
-    insert.Bind(7, record.backend);
-    insert.Bind(8, program_version_);
-    insert.Bind(9, JsonObject(design));
-    insert.Bind(10, JsonObject(record.metrics));
-    insert.Run();
-    const long long id = sqlite3_last_insert_rowid(db);
-
-    bool new_column = false;
-    for (const ValueTable& t : kValueTables) {
-      const NamedValues& values = &t == &kValueTables[0] ? design : record.metrics;
-      Statement value(db, std::string("INSERT INTO ") + t.table +
-                              " (evaluation_id, name, value, position) VALUES (?1, ?2, ?3, ?4)");
-      for (std::size_t i = 0; i < values.size(); ++i) {
-        value.Bind(1, id);
-        value.Bind(2, values[i].first);
-        value.Bind(3, values[i].second);
-        value.Bind(4, static_cast<long long>(i));
-        value.Run();
-        new_column = new_column || wide_columns_.count(t.prefix + values[i].first) == 0;
-      }
-    }
+    const bool new_column = Insert(record, /*keep_origin=*/false);
     std::vector<std::string> columns;
     if (new_column) {
       columns = WideColumns(db);  // includes names other processes have added
@@ -399,6 +369,82 @@ void StudyStore::Append(const EvaluationRecord& record) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("cannot append evaluation (" + Where(record) + ") to " + e.what());
   }
+}
+
+long StudyStore::Import(const std::vector<EvaluationRecord>& records) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const EvaluationRecord& record : records) CheckRecord(record);
+  sqlite3* db = db_.get();
+  long imported = 0;
+  try {
+    Transaction transaction(db, /*write=*/true);
+    Statement exists(db, "SELECT COUNT(*) FROM evaluations WHERE run = ?1 AND sequence = ?2");
+    bool new_column = false;
+    for (const EvaluationRecord& record : records) {
+      exists.Bind(1, static_cast<long long>(record.run));
+      exists.Bind(2, static_cast<long long>(record.sequence));
+      exists.Step();
+      const bool stored = exists.Int(0) != 0;
+      exists.Reset();
+      if (stored) continue;
+      new_column = Insert(record, /*keep_origin=*/true) || new_column;
+      ++imported;
+    }
+    std::vector<std::string> columns;
+    if (new_column) {
+      columns = WideColumns(db);
+      RebuildWideView(db, columns);
+    }
+    transaction.Commit();
+    for (std::string& column : columns) wide_columns_.insert(std::move(column));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("cannot import " + std::to_string(records.size()) +
+                             " evaluations into " + e.what());
+  }
+  return imported;
+}
+
+bool StudyStore::Insert(const EvaluationRecord& record, bool keep_origin) {
+  sqlite3* db = db_.get();
+  const NamedValues design = DesignValues(record);
+  // An imported record keeps who wrote it and when; a new one is this
+  // program's, now.
+  const bool keep_version = keep_origin && !record.program_version.empty();
+  const bool keep_time = keep_origin && !record.created_utc.empty();
+  Statement insert(db, std::string("INSERT INTO evaluations (run, sequence, outcome, message, "
+                                   "objective, wall_time_s, backend, program_version, "
+                                   "created_utc, design_json, metrics_json) VALUES "
+                                   "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ") +
+                           (keep_time ? "?11" : kNowUtc) + ", ?9, ?10)");
+  insert.Bind(1, static_cast<long long>(record.run));
+  insert.Bind(2, static_cast<long long>(record.sequence));
+  insert.Bind(3, record.outcome);
+  insert.Bind(4, record.message);
+  insert.BindNullable(5, record.objective);
+  insert.Bind(6, record.wall_time_s);
+  insert.Bind(7, record.backend);
+  insert.Bind(8, keep_version ? record.program_version : program_version_);
+  insert.Bind(9, JsonObject(design));
+  insert.Bind(10, JsonObject(record.metrics));
+  if (keep_time) insert.Bind(11, record.created_utc);
+  insert.Run();
+  const long long id = sqlite3_last_insert_rowid(db);
+
+  bool new_column = false;
+  for (const ValueTable& t : kValueTables) {
+    const NamedValues& values = &t == &kValueTables[0] ? design : record.metrics;
+    Statement value(db, std::string("INSERT INTO ") + t.table +
+                            " (evaluation_id, name, value, position) VALUES (?1, ?2, ?3, ?4)");
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      value.Bind(1, id);
+      value.Bind(2, values[i].first);
+      value.Bind(3, values[i].second);
+      value.Bind(4, static_cast<long long>(i));
+      value.Run();
+      new_column = new_column || wide_columns_.count(t.prefix + values[i].first) == 0;
+    }
+  }
+  return new_column;
 }
 
 std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_sequences,

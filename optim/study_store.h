@@ -78,6 +78,15 @@ class StudyStore {
   /// then unchanged.
   void Append(const EvaluationRecord& record);
 
+  /// Copies evaluations of another store of the same study into this one, in
+  /// one transaction: the records that rank k of an MPI run wrote to its own
+  /// file, merged into the one store. A record whose (run, sequence) is
+  /// already stored is skipped (a deterministic study gives it the same
+  /// value); the others keep their program version and creation time.
+  /// Returns how many were added. Throws as Append does; the store is then
+  /// unchanged.
+  long Import(const std::vector<EvaluationRecord>& records);
+
   /// All evaluations of `run` (all runs when run < 0), ordered by run, sequence.
   std::vector<EvaluationRecord> Evaluations(int run = -1) const;
 
@@ -98,6 +107,10 @@ class StudyStore {
 
   std::vector<EvaluationRecord> Read(bool all_runs, int run, bool all_sequences,
                                      long sequence) const;
+  /// Inserts one checked record inside the caller's transaction; with
+  /// keep_origin its program version and creation time are kept. Returns
+  /// whether it brought a value name the wide view lacks.
+  bool Insert(const EvaluationRecord& record, bool keep_origin);
 
   std::unique_ptr<sqlite3, DbCloser> db_;
   std::string path_;

@@ -16,6 +16,7 @@ packages=(
   libbenchmark-dev
   libsqlite3-dev sqlite3   # the study store (issue 4)
   python3-matplotlib       # dribble plot / report figures (Debian's /usr/bin/python3)
+  libopenmpi-dev openmpi-bin  # mpirun -np N dribble sweep|optimize (docs/parallel.md)
 )
 
 missing=()

@@ -26,6 +26,7 @@ dribble_add_test(closed_loop_test SOURCES closed_loop_test.cpp LIBS ${cli_libs})
 dribble_add_test(study_store_test SOURCES study_store_test.cpp LIBS dribble_optim dribble_test_support SQLite::SQLite3)
 dribble_add_test(study_test SOURCES study_test.cpp LIBS ${cli_libs})
 dribble_add_test(cli_test SOURCES cli_test.cpp LIBS ${cli_libs})
+dribble_add_test(rank_messages_test SOURCES rank_messages_test.cpp LIBS ${cli_libs})
 dribble_add_test(progress_test SOURCES progress_test.cpp LIBS ${cli_libs} SQLite::SQLite3)
 dribble_add_test(finger_part_test SOURCES finger_part_test.cpp LIBS ${cli_libs})
 dribble_add_test(optimization_test SOURCES optimization_test.cpp LIBS dribble_optim dribble_test_support)
@@ -64,3 +65,18 @@ target_compile_definitions(package_consumer_test PRIVATE
 add_dependencies(package_consumer_test dribble dribble_model dribble_optim dribble_cli_lib)
 gtest_discover_tests(package_consumer_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS package TIMEOUT 600)
+
+# Two MPI ranks of the dribble executable against one process (ctest -L mpi;
+# docs/parallel.md). Not dribble_add_test: it needs the label and the launcher.
+if(DRIBBLE_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(mpi_test mpi_test.cpp)
+  dribble_warnings(mpi_test)
+  target_link_libraries(mpi_test PRIVATE ${cli_libs} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(mpi_test PRIVATE
+    DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>"
+    DRIBBLE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    DRIBBLE_MPIEXEC_NUMPROC_FLAG="${MPIEXEC_NUMPROC_FLAG}")
+  add_dependencies(mpi_test dribble)
+  gtest_discover_tests(mpi_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT "DRIBBLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

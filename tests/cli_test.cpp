@@ -190,6 +190,36 @@ TEST(Cli, MaterialCandidatesOptimisedInParallelGiveTheSerialResult) {
   EXPECT_EQ(serial, parallel);
 }
 
+// A killed MPI job leaves its ranks' journals FILE.rank<k> beside the store
+// (docs/parallel.md): the next run on FILE, a single process too, merges
+// them first and replays their evaluations.
+TEST(Cli, OptimizeMergesRankJournalsLeftBesideTheStoreAndReplaysThem) {
+  const std::string dir = TempDir("rank_journals");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["optimize"]["materials"] = {"C75S", "Ti6Al4V"};
+  study["optimize"]["max_evaluations"] = 12;
+  std::ofstream(dir + "/study.json") << study.dump();
+  OptimizeCommandOptions options;
+  options.study_path = dir + "/study.json";
+  options.json = true;
+  options.progress = false;
+  options.store_path = dir + "/journal.sqlite";
+  std::ostringstream out, err;
+  ASSERT_EQ(RunOptimize(options, out, err), kExitSuccess) << err.str();
+  const long evaluations = nlohmann::json::parse(out.str())["evaluations"].get<long>();
+  // The whole journal stands in for what rank 1 of a killed job had written.
+  std::filesystem::rename(dir + "/journal.sqlite", dir + "/store.sqlite.rank1");
+  options.store_path = dir + "/store.sqlite";
+  std::ostringstream again, again_err;
+  ASSERT_EQ(RunOptimize(options, again, again_err), kExitSuccess) << again_err.str();
+  const nlohmann::json r = nlohmann::json::parse(again.str());
+  for (const auto& c : r["candidates"]) EXPECT_EQ(c["replayed"], c["evaluations"]);
+  EXPECT_EQ(r["evaluations"].get<long>(), evaluations);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/store.sqlite.rank1"));
+}
+
 TEST(Cli, OptimizeThenExportWritesTheRoundedPartInEveryFormat) {
   OptimizeCommandOptions optimize;
   optimize.study_path = Study("default.json");

@@ -23,14 +23,15 @@ const char kOtherHash[] = "sha256:2222bbbb";
 const char kStudyJson[] = R"({"schema_version": 1, "name": "store_test"})";
 const char kVersion[] = "0.1.0-test";
 
-// A fresh store path under the temp directory; removes the store (and its
-// WAL and shared-memory files) when it goes out of scope.
+// A fresh store path under the temp directory (`tag` tells several of one
+// test apart); removes the store (and its WAL and shared-memory files) when
+// it goes out of scope.
 class TempStore {
  public:
-  TempStore() {
+  explicit TempStore(const std::string& tag = "") {
     const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
     path_ = (std::filesystem::temp_directory_path() /
-             ("dribble_store_" + std::string(info->name()) + "_" + std::to_string(getpid()) +
+             ("dribble_store_" + std::string(info->name()) + tag + "_" + std::to_string(getpid()) +
               ".sqlite"))
                 .string();
     Remove();
@@ -145,6 +146,32 @@ TEST(StudyStore, AppendedRecordIsFoundWithExactDoubles) {
       << design_json;
   EXPECT_NE(sql.Text("SELECT metrics_json FROM evaluations").find("0.33333333333333331"),
             std::string::npos);
+}
+
+// What the ranks of an MPI run journalled apart goes into the one store:
+// new records keep their origin, ones already stored are skipped.
+TEST(StudyStore, ImportAddsNewRecordsKeepingTheirOriginAndSkipsStoredOnes) {
+  TempStore part_file("_part"), main_file("_main");
+  StudyStore part(part_file.path(), kHash, kStudyJson, "0.0.9-rank");
+  part.Append(Record(1, 0));
+  part.Append(Record(1, 1));
+  StudyStore main(main_file.path(), kHash, kStudyJson, kVersion);
+  main.Append(Record(0, 0));
+  main.Append(Record(1, 0));
+  const std::vector<EvaluationRecord> records = part.Evaluations();
+  EXPECT_EQ(main.Import(records), 1);  // (1, 0) is already there
+  EXPECT_EQ(main.Count(), 3);
+  const std::optional<EvaluationRecord> imported = main.Find(1, 1);
+  ASSERT_TRUE(imported.has_value());
+  ExpectSameRecord(Record(1, 1), *imported);
+  EXPECT_EQ(imported->program_version, "0.0.9-rank");
+  EXPECT_EQ(imported->created_utc, records[1].created_utc);
+  EXPECT_EQ(main.Find(1, 0)->program_version, kVersion);
+  EXPECT_EQ(main.Import(records), 0);  // idempotent
+  EXPECT_EQ(main.Count(), 3);
+  // The wide view covers the imported values.
+  Sql sql(main_file.path());
+  EXPECT_EQ(sql.Text("SELECT COUNT(*) FROM evaluations_wide WHERE run = 1"), "2");
 }
 
 TEST(StudyStore, NanObjectiveIsStoredAsNullAndReadBackAsNan) {

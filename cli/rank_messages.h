@@ -1,0 +1,26 @@
+#pragma once
+/// What a rank sends rank 0 at the end of a spread command, encoded exactly
+/// (cli/byte_codec.h), so rank 0 writes the bytes a single process writes.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/parameter_sweep.h"
+#include "optim/optimizer.h"
+
+namespace dribble {
+
+/// The points of `share` that `options` (its rank) owns, with their grid
+/// indices, and the share's progress (points done, interrupted).
+std::string EncodeSweepShare(const SweepResult& share, const SweepOptions& options);
+/// Puts a share's points into their slots of `merged` (sized for the whole
+/// grid), adds its points done and carries its interruption over. Throws
+/// std::runtime_error on a malformed message or an index outside the grid.
+void MergeSweepShare(const std::string& bytes, SweepResult* merged);
+
+/// Optimisation runs, each with its run index (material candidate).
+using IndexedRuns = std::vector<std::pair<int, OptimizationResult>>;
+std::string EncodeOptimizationRuns(const IndexedRuns& runs);
+IndexedRuns DecodeOptimizationRuns(const std::string& bytes);
+
+}  // namespace dribble

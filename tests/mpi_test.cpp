@@ -1,0 +1,164 @@
+// Spread over two MPI ranks (mpirun on this machine), sweep and optimize
+// give what one process gives (docs/parallel.md): the sweep's files and
+// summary byte for byte; the optimisation's result but for wall times, a
+// merged store with the same evaluations, which a single-process rerun
+// replays without computing any.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.h"
+#include "cli/python_runner.h"
+#include "optim/study_store.h"
+#include "test_support.h"
+
+namespace dribble {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("dribble_mpi_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json DefaultStudy() {
+  std::ifstream in(testing::SourceDir() + "/studies/default.json");
+  return nlohmann::json::parse(in);
+}
+
+// `dribble args...`, alone (ranks 0) or under mpirun with `ranks` ranks.
+// CI runs as root, which mpirun refuses unless told; --oversubscribe lets
+// two ranks start whatever number of cores the runner has.
+ProcessResult Dribble(int ranks, const std::vector<std::string>& args, std::string* out,
+                      std::string* err) {
+  std::vector<std::string> argv;
+  if (ranks > 0) {
+    argv = {DRIBBLE_MPIEXEC, DRIBBLE_MPIEXEC_NUMPROC_FLAG, std::to_string(ranks),
+            "--oversubscribe", "--allow-run-as-root"};
+  }
+  argv.push_back(DRIBBLE_EXECUTABLE);
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::ostringstream o, e;
+  const ProcessResult r = RunProcess(argv, o, e);
+  *out = o.str();
+  *err = e.str();
+  return r;
+}
+
+// The result without what differs between any two runs (wall times) or
+// names the run's own files.
+nlohmann::json Comparable(nlohmann::json j) {
+  if (j.is_object()) {
+    nlohmann::json kept = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() != "wall_time_s") kept[it.key()] = Comparable(it.value());
+    }
+    return kept;
+  }
+  if (j.is_array()) {
+    for (auto& v : j) v = Comparable(v);
+  }
+  return j;
+}
+
+TEST(Mpi, TwoRankSweepWritesTheSingleProcessFilesByteForByte) {
+  const std::string dir = FreshDir("sweep");
+  nlohmann::json study = DefaultStudy();
+  // 8 points in chunks of 2: rank 0 solves chunks 0 and 2, rank 1 chunks 1
+  // and 3; the period doubling near 0.133 lies between two ranks' chunks,
+  // so its bisection needs points from both.
+  study["sweep"] = {{"param", "model.hand.trajectory.amplitude"}, {"from", 0.10},
+                    {"to", 0.16}, {"steps", 8}, {"chunk_size", 2}};
+  std::ofstream(dir + "/sweep.json") << study.dump(2);
+  std::string out1, err1, out2, err2;
+  ProcessResult one = Dribble(0, {"sweep", dir + "/sweep.json", "--out", dir + "/one", "--json"},
+                              &out1, &err1);
+  ASSERT_TRUE(one.exited()) << err1;
+  ASSERT_EQ(one.exit_code, kExitSuccess) << err1;
+  ProcessResult two = Dribble(2, {"sweep", dir + "/sweep.json", "--out", dir + "/two", "--json"},
+                              &out2, &err2);
+  ASSERT_TRUE(two.exited()) << err2;
+  ASSERT_EQ(two.exit_code, kExitSuccess) << err2;
+  const nlohmann::json summary = nlohmann::json::parse(out1);
+  ASSERT_EQ(summary["bifurcations"].size(), 1u) << out1;
+  EXPECT_EQ(summary["converged"], 8);
+  EXPECT_EQ(out2, out1);  // the summary once, from rank 0
+  for (const char* file : {"/sweep.csv", "/sweep_summary.json"}) {
+    const std::string a = Slurp(dir + "/one" + file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_EQ(Slurp(dir + "/two" + file), a) << file;
+  }
+}
+
+TEST(Mpi, TwoRankOptimizeMatchesTheSingleProcessRunAndItsMergedStoreResumes) {
+  const std::string dir = FreshDir("optimize");
+  nlohmann::json study = DefaultStudy();
+  // Three candidates: rank 0 optimises runs 0 and 2, rank 1 run 1.
+  study["optimize"]["materials"] = {"C75S", "Ti6Al4V", "301_full_hard"};
+  study["optimize"]["max_evaluations"] = 15;
+  std::ofstream(dir + "/optimize.json") << study.dump(2);
+  const std::string single_store = dir + "/single.sqlite", spread_store = dir + "/spread.sqlite";
+  std::string out1, err1, out2, err2;
+  ProcessResult one = Dribble(0, {"optimize", dir + "/optimize.json", "--store", single_store,
+                                  "--json"},
+                              &out1, &err1);
+  ASSERT_TRUE(one.exited()) << err1;
+  ProcessResult two = Dribble(2, {"optimize", dir + "/optimize.json", "--store", spread_store,
+                                  "--json"},
+                              &out2, &err2);
+  ASSERT_TRUE(two.exited()) << err2;
+  EXPECT_EQ(two.exit_code, one.exit_code) << err2;
+  const nlohmann::json a = nlohmann::json::parse(out1), b = nlohmann::json::parse(out2);
+  ASSERT_EQ(a["candidates"].size(), 3u);
+  EXPECT_EQ(Comparable(b), Comparable(a));  // every run's design, metrics and the best
+
+  // The ranks' own journals are merged into the one store and removed.
+  for (int rank = 0; rank < 2; ++rank) {
+    EXPECT_FALSE(fs::exists(spread_store + ".rank" + std::to_string(rank))) << rank;
+  }
+  auto records = [&](const std::string& path) {
+    const StudyStore store(path, a["study_hash"].get<std::string>(), "", "test");
+    return store.Evaluations();
+  };
+  const std::vector<EvaluationRecord> r1 = records(single_store), r2 = records(spread_store);
+  ASSERT_EQ(r2.size(), r1.size());
+  for (std::size_t i = 0; i < r1.size(); ++i) {
+    EXPECT_EQ(r2[i].run, r1[i].run);
+    EXPECT_EQ(r2[i].sequence, r1[i].sequence);
+    EXPECT_EQ(r2[i].design, r1[i].design);
+    EXPECT_EQ(r2[i].metrics, r1[i].metrics);
+  }
+
+  // A single process on the merged store replays every evaluation.
+  std::string out3, err3;
+  ProcessResult resumed = Dribble(0, {"optimize", dir + "/optimize.json", "--store", spread_store,
+                                      "--json"},
+                                  &out3, &err3);
+  ASSERT_TRUE(resumed.exited()) << err3;
+  const nlohmann::json c = nlohmann::json::parse(out3);
+  long evaluations = 0, replayed = 0;
+  for (const auto& run : c["candidates"]) {
+    evaluations += run["evaluations"].get<long>();
+    replayed += run["replayed"].get<long>();
+  }
+  EXPECT_EQ(replayed, evaluations);
+  EXPECT_EQ(static_cast<long>(records(spread_store).size()), static_cast<long>(r1.size()));
+  EXPECT_EQ(Comparable(c)["design"], Comparable(a)["design"]);
+}
+
+}  // namespace
+}  // namespace dribble
