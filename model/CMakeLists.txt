@@ -15,6 +15,8 @@ add_library(dribble_model
   dynamics.cpp
   guards.cpp
   cvodes_integrator.cpp
+  dense_lu_solver.cpp
+  integrator_profile.cpp
   hybrid_ode.cpp
   saltation.cpp
   return_map.cpp
@@ -39,5 +41,5 @@ target_include_directories(dribble_model PUBLIC
   $<INSTALL_INTERFACE:include/dribble>)
 target_link_libraries(dribble_model
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared)
 dribble_warnings(dribble_model)

@@ -3,11 +3,12 @@
 #include <cvodes/cvodes.h>
 #include <cvodes/cvodes_proj.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
 #include <cstring>
+
+#include "model/dense_lu_solver.h"
 
 namespace dribble {
 
@@ -25,6 +26,11 @@ struct CvodesIntegrator::Impl {
   SUNLinearSolver solver = nullptr;
   void* memory = nullptr;
   std::string last_error;
+  bool profiling = false;
+  IntegratorProfile profile;
+  double clock_overhead_s = 0.0;
+  // The category to time a callback into, or nullptr when not profiling.
+  TimedCategory* Timed(TimedCategory* category) { return profiling ? category : nullptr; }
   IntegratorStats before_reinit;  // CVodeReInit zeroes the counters; keep the totals
 
   IntegratorStats Current() const {
@@ -59,17 +65,20 @@ struct CvodesIntegrator::Impl {
 
   static int RhsCallback(realtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<Impl*>(data);
+    ScopedTimer timer(self->Timed(&self->profile.rhs), self->clock_overhead_s);
     return self->system->Rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   }
   static int JacobianCallback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* data,
                               N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(data);
+    ScopedTimer timer(self->Timed(&self->profile.jacobian), self->clock_overhead_s);
     // The dense matrix is column-major with leading dimension n.
     return self->system->Jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac));
   }
   static int SensitivityCallback(int ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS,
                                  N_Vector* ySdot, void* data, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(data);
+    ScopedTimer timer(self->Timed(&self->profile.sensitivity_rhs), self->clock_overhead_s);
     const int n = self->system->StateSize();
     double* jac = self->jacobian.data();
     const double* x = N_VGetArrayPointer(y);
@@ -97,10 +106,12 @@ struct CvodesIntegrator::Impl {
   }
   static int RootCallback(realtype t, N_Vector y, realtype* g, void* data) {
     auto* self = static_cast<Impl*>(data);
+    ScopedTimer timer(self->Timed(&self->profile.guards), self->clock_overhead_s);
     return self->system->Roots(t, N_VGetArrayPointer(y), g);
   }
   static int QuadratureCallback(realtype t, N_Vector y, N_Vector qdot, void* data) {
     auto* self = static_cast<Impl*>(data);
+    ScopedTimer timer(self->Timed(&self->profile.quadratures), self->clock_overhead_s);
     return self->system->Quadratures(t, N_VGetArrayPointer(y), N_VGetArrayPointer(qdot));
   }
   static int ProjectionCallback(realtype t, N_Vector y, N_Vector corr, realtype /*eps*/,
@@ -136,8 +147,12 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
   m.Check(CVodeInit(m.memory, &Impl::RhsCallback, t0, m.y), "CVodeInit");
   m.Check(CVodeSetUserData(m.memory, &m), "CVodeSetUserData");
   m.Check(CVodeSVtolerances(m.memory, options.rtol, m.atol), "CVodeSVtolerances");
+  m.profiling = options.profile;
+  if (m.profiling) m.clock_overhead_s = CalibrateClockOverhead();
   m.matrix = SUNDenseMatrix(n, n, m.context);
-  m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  m.solver = MakeDenseLuSolver(static_cast<int>(n), m.context,
+                               m.profiling ? &m.profile : nullptr, m.clock_overhead_s);
+  if (!m.matrix || !m.solver) throw IntegratorError("dense linear solver: out of memory");
   m.Check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
   m.Check(CVodeSetJacFn(m.memory, &Impl::JacobianCallback), "CVodeSetJacFn");
   m.Check(CVodeSetMaxNumSteps(m.memory, options.max_num_steps), "CVodeSetMaxNumSteps");
@@ -240,7 +255,11 @@ CvodesIntegrator::StepResult CvodesIntegrator::Step(double t_out) {
   Impl& m = *impl_;
   m.last_error.clear();
   realtype t_reached = t_;
-  const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_ONE_STEP);
+  int flag = 0;
+  {
+    ScopedTimer timer(m.Timed(&m.profile.cvode), m.clock_overhead_s);
+    flag = CVode(m.memory, t_out, m.y, &t_reached, CV_ONE_STEP);
+  }
   m.Check(flag, "CVode");
   t_ = t_reached;
   if (flag == CV_ROOT_RETURN) return StepResult::kRoot;
@@ -274,6 +293,10 @@ double CvodesIntegrator::last_step_size() const {
   realtype h = 0.0;
   CVodeGetLastStep(impl_->memory, &h);
   return h;
+}
+
+const IntegratorProfile* CvodesIntegrator::profile() const {
+  return impl_->profiling ? &impl_->profile : nullptr;
 }
 
 IntegratorStats CvodesIntegrator::stats() const {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "model/integrator_profile.h"
+
 namespace dribble {
 
 /// The problem an integrator solves: dx/dt = f(t, x), its Jacobian, root
@@ -35,7 +37,7 @@ class IntegratorError : public std::runtime_error {
 };
 
 struct IntegratorOptions {
-  bool bdf = true;                 ///< BDF (stiff) or Adams-Moulton, both with Newton + dense LU
+  bool bdf = true;                 ///< BDF (stiff) or Adams-Moulton, both with Newton + dense LU (DenseLuSolver)
   double rtol = 1e-8;
   std::vector<double> atol;        ///< one per state entry
   double quadrature_rtol = 1e-8;
@@ -43,6 +45,9 @@ struct IntegratorOptions {
   bool quadrature_error_control = false;  ///< include quadratures in the step-size control
   double max_step = 0.0;           ///< 0: unlimited
   long max_num_steps = 100000;     ///< per call to Step
+  /// Time every callback and CVode call (IntegratorProfile); off for
+  /// production runs (two clock reads per callback).
+  bool profile = false;
 };
 
 struct IntegratorStats {
@@ -90,6 +95,8 @@ class CvodesIntegrator {
   std::vector<int> RootsFound() const;
   double last_step_size() const;
   IntegratorStats stats() const;
+  /// The callbacks' times, or nullptr unless IntegratorOptions::profile.
+  const IntegratorProfile* profile() const;
 
  private:
   struct Impl;

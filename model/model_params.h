@@ -37,14 +37,14 @@ struct InitialState {
   double time = 0.0;                               ///< [s]
 };
 
-/// kAuto: Adams-Moulton when the state has no stiff part (no LuGre bristle
-/// state: the 1-DoF model), BDF otherwise. Chosen by measurement: on the
-/// 1-DoF paper orbit Adams needs about half the steps of BDF at equal rtol.
 /// Field names as in the study's "initial_state" section; `model` gives the
 /// ball radius (the centre may not start deeper than r/2 into the floor,
 /// outside the contact law's range).
 ValidationReport Validate(const InitialState& initial, const ModelParams& model);
 
+/// kAuto: Adams-Moulton, for every model. Chosen by measurement
+/// (docs/model.md, Integrator): the steps are limited by accuracy, not by the
+/// LuGre bristles' stiffness, up to sigma0 = 1e5 1/m; BDF stays selectable.
 enum class IntegrationMethod { kAuto, kBdf, kAdams };
 std::string ToString(IntegrationMethod method);
 /// Throws std::invalid_argument for an unknown name ("auto", "bdf", "adams").

@@ -64,9 +64,10 @@ namespace {
 IntegratorOptions MakeIntegratorOptions(const DribbleModel& model, const SolverParams& solver) {
   const StateLayout& L = model.layout();
   IntegratorOptions o;
-  const bool stiff = L.HasFloorBristle() || L.HasFingerBristle();
-  o.bdf = solver.method == IntegrationMethod::kBdf ||
-          (solver.method == IntegrationMethod::kAuto && stiff);
+  // auto = Adams: at the accuracies the tool runs (rtol <= 1e-6) the steps
+  // are limited by accuracy, not by the LuGre bristles' stiffness; measured
+  // in docs/model.md section 3 (Integrator).
+  o.bdf = solver.method == IntegrationMethod::kBdf;
   o.quadrature_error_control = solver.energy_error_control;
   o.rtol = solver.rtol;
   o.atol.assign(L.size, solver.atol);
