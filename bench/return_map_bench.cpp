@@ -23,11 +23,38 @@ Study Load(const std::string& name) {
   return s;
 }
 
-void FixedPointAndMonodromy(benchmark::State& state, const std::string& name) {
+// Writes where the time went: every CVODES callback timed (IntegratorProfile),
+// shares of the whole simulation time in percent.
+void ReportProfile(benchmark::State& state, const SimulationProfile& p) {
+  const IntegratorProfile& q = p.integrator;
+  const double total = p.run.seconds;
+  auto share = [&](double seconds) { return 100.0 * seconds / total; };
+  state.counters["rhs_pct"] = share(q.rhs.seconds);
+  state.counters["jacobian_pct"] = share(q.jacobian.seconds);
+  state.counters["sens_rhs_pct"] = share(q.sensitivity_rhs.seconds);
+  state.counters["lu_setup_pct"] = share(q.linear_setup.seconds);
+  state.counters["lu_solve_pct"] = share(q.linear_solve.seconds);
+  state.counters["guards_pct"] = share(q.guards.seconds);
+  state.counters["quadratures_pct"] = share(q.quadratures.seconds);
+  state.counters["cvodes_internal_pct"] = share(q.cvodes_internal_seconds());
+  state.counters["events_pct"] = share(p.events.seconds);
+  state.counters["loop_pct"] = share(p.loop_seconds());
+  state.counters["timers_pct"] = share(q.timer_seconds());
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["steps_per_solve"] = static_cast<double>(p.steps) / runs;
+  state.counters["maps_per_solve"] = static_cast<double>(p.run.calls) / runs;
+  state.counters["us_per_step"] = 1e6 * total / static_cast<double>(p.steps);
+}
+
+// `profiled`: the same solve with every callback timed (the timers make it
+// slower; the shares are the result).
+void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled) {
   const Study study = Load(name);
   const DribbleModel model(study.model, study.initial_state.position);
   const std::vector<double> x0 = model.MakeState(study.initial_state);
-  ReturnMap map(model, study.solver, ReturnMapOptions{}, x0);
+  ReturnMapOptions map_options;
+  map_options.profile = profiled;
+  ReturnMap map(model, study.solver, map_options, x0);
   OrbitOptions options;
   // The converged orbit, then a guess 1 mm / 1 cm/s off it.
   const PeriodicOrbit reference = FindPeriodicOrbit(map, map.Reduce(x0), options);
@@ -37,6 +64,7 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name) {
   }
   Eigen::VectorXd guess = reference.fixed_point;
   for (int i = 0; i < guess.size(); ++i) guess[i] += (i % 2 == 0 ? 1e-3 : -1e-2);
+  map.ResetProfile();
   int iterations = 0;
   for (auto _ : state) {
     const PeriodicOrbit orbit = FindPeriodicOrbit(map, guess, options);
@@ -44,13 +72,14 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name) {
     benchmark::DoNotOptimize(orbit.floquet.spectral_radius);
   }
   state.counters["newton_iterations"] = iterations;
+  if (profiled) ReportProfile(state, map.profile());
 }
 
 void BM_FixedPointAndMonodromy1Dof(benchmark::State& s) {
-  FixedPointAndMonodromy(s, "paper_1dof.json");
+  FixedPointAndMonodromy(s, "paper_1dof.json", false);
 }
 void BM_FixedPointAndMonodromy6Dof(benchmark::State& s) {
-  FixedPointAndMonodromy(s, "paper_6dof.json");
+  FixedPointAndMonodromy(s, "paper_6dof.json", false);
 }
 
 // Finger stiffness (E) x hand period, n x n points; the 100 x 100 target is
@@ -71,7 +100,16 @@ void BM_StiffnessPeriodSweep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n * n);  // items/s = points per second
 }
 
+void BM_ProfiledFixedPoint1Dof(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json", true);
+}
+void BM_ProfiledFixedPoint6Dof(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json", true);
+}
+
 BENCHMARK(BM_FixedPointAndMonodromy1Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProfiledFixedPoint1Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProfiledFixedPoint6Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StiffnessPeriodSweep)->Args({20, 1})->Args({20, 2})->Unit(benchmark::kSecond)
     ->UseRealTime();

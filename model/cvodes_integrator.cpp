@@ -148,7 +148,10 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
   m.Check(CVodeSetUserData(m.memory, &m), "CVodeSetUserData");
   m.Check(CVodeSVtolerances(m.memory, options.rtol, m.atol), "CVodeSVtolerances");
   m.profiling = options.profile;
-  if (m.profiling) m.clock_overhead_s = CalibrateClockOverhead();
+  if (m.profiling) {
+    m.clock_overhead_s = CalibrateClockOverhead();
+    m.profile.clock_overhead_s = m.clock_overhead_s;
+  }
   m.matrix = SUNDenseMatrix(n, n, m.context);
   m.solver = MakeDenseLuSolver(static_cast<int>(n), m.context,
                                m.profiling ? &m.profile : nullptr, m.clock_overhead_s);

@@ -5,32 +5,24 @@
 
 namespace dribble {
 
-namespace {
-void Add(TimedCategory* a, const TimedCategory& b) {
-  a->seconds += b.seconds;
-  a->calls += b.calls;
-}
-}  // namespace
-
 IntegratorProfile& IntegratorProfile::operator+=(const IntegratorProfile& o) {
-  Add(&rhs, o.rhs);
-  Add(&jacobian, o.jacobian);
-  Add(&sensitivity_rhs, o.sensitivity_rhs);
-  Add(&linear_setup, o.linear_setup);
-  Add(&linear_solve, o.linear_solve);
-  Add(&guards, o.guards);
-  Add(&quadratures, o.quadratures);
-  Add(&cvode, o.cvode);
+  for (auto member : {&IntegratorProfile::rhs, &IntegratorProfile::jacobian,
+                      &IntegratorProfile::sensitivity_rhs, &IntegratorProfile::linear_setup,
+                      &IntegratorProfile::linear_solve, &IntegratorProfile::guards,
+                      &IntegratorProfile::quadratures, &IntegratorProfile::cvode}) {
+    this->*member += o.*member;
+  }
+  clock_overhead_s = o.clock_overhead_s;  // the same clock for every run
   return *this;
 }
 
 double CalibrateClockOverhead() {
-  // 15 batches of 64 empty timings; the median batch mean is robust to a
-  // preemption in one batch.
-  std::array<double, 15> means{};
+  // 7 batches of 16 empty timings (about 2 us in all, once per integrator);
+  // the median batch mean is robust to a preemption in one batch.
+  std::array<double, 7> means{};
   for (double& mean : means) {
     TimedCategory probe;
-    for (int i = 0; i < 64; ++i) ScopedTimer timer(&probe, 0.0);
+    for (int i = 0; i < 16; ++i) ScopedTimer timer(&probe, 0.0);
     mean = probe.seconds / probe.calls;
   }
   std::nth_element(means.begin(), means.begin() + means.size() / 2, means.end());

@@ -14,6 +14,11 @@ namespace dribble {
 struct TimedCategory {
   double seconds = 0.0;
   long calls = 0;
+  TimedCategory& operator+=(const TimedCategory& o) {
+    seconds += o.seconds;
+    calls += o.calls;
+    return *this;
+  }
 };
 
 struct IntegratorProfile {
@@ -25,11 +30,22 @@ struct IntegratorProfile {
   TimedCategory guards;           ///< root functions
   TimedCategory quadratures;      ///< energy rates
   TimedCategory cvode;            ///< everything inside CVode(), the above included
+  double clock_overhead_s = 0.0;  ///< one timer's clock cost, subtracted per call
 
-  /// CVODES's own work: the time in CVode() outside the callbacks.
+  long callback_calls() const {
+    return rhs.calls + jacobian.calls + sensitivity_rhs.calls + linear_setup.calls +
+           linear_solve.calls + guards.calls + quadratures.calls;
+  }
+  /// CVODES's own work: the time in CVode() outside the callbacks and their
+  /// timers.
   double cvodes_internal_seconds() const {
     return cvode.seconds - rhs.seconds - jacobian.seconds - sensitivity_rhs.seconds -
-           linear_setup.seconds - linear_solve.seconds - guards.seconds - quadratures.seconds;
+           linear_setup.seconds - linear_solve.seconds - guards.seconds - quadratures.seconds -
+           clock_overhead_s * static_cast<double>(callback_calls());
+  }
+  /// The time the timers themselves cost (to subtract from an enclosing total).
+  double timer_seconds() const {
+    return clock_overhead_s * static_cast<double>(callback_calls() + cvode.calls);
   }
   IntegratorProfile& operator+=(const IntegratorProfile& o);
 };

@@ -126,6 +126,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     options.sampled = closed_loop_.get();
   }
   options.periods = periods;
+  options.profile = options_.profile;
   options.energy_quadratures = metrics;
   options.max_periods_without_hand_contact = std::max(periods + 1, 3);
   if (sensitivities) {
@@ -154,6 +155,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     out.status = {SimulationOutcome::kIntegratorFailure, start.t, e.what()};
     return out;
   }
+  profile_ += r.profile;
   out.status = r.status;
   if (!r.status.ok()) return out;
   if (r.final_state.mode != reference_mode_) {

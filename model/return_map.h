@@ -41,6 +41,8 @@ struct ReturnMapOptions {
   /// Central-difference step as a fraction of max(|y_i|, 1) (0: derived from
   /// rtol as rtol^(1/3), balancing truncation h^2 and integration error rtol/h).
   double fd_relative_step = 0.0;
+  /// Accumulate where the time goes (ReturnMap::profile); benchmarks only.
+  bool profile = false;
 };
 
 /// Result of one application of the map.
@@ -89,6 +91,10 @@ class ReturnMap {
   /// y after `periods` applications, each state recorded (front = y).
   std::vector<Eigen::VectorXd> Iterate(const Eigen::VectorXd& y, int periods,
                                        SimulationStatus* status);
+  /// Summed over every simulation since construction or the last reset
+  /// (ReturnMapOptions::profile; all zero otherwise).
+  const SimulationProfile& profile() const { return profile_; }
+  void ResetProfile() { profile_ = SimulationProfile{}; }
 
  private:
   MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
@@ -107,6 +113,7 @@ class ReturnMap {
   std::unique_ptr<ClosedLoop> closed_loop_;
   Eigen::VectorXd reference_controller_state_;
   std::pair<bool, bool> reference_controller_mode_{false, false};
+  SimulationProfile profile_;
 };
 
 }  // namespace dribble

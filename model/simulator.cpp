@@ -206,6 +206,15 @@ class WallClock {
 
 }  // namespace
 
+SimulationProfile& SimulationProfile::operator+=(const SimulationProfile& o) {
+  integrator += o.integrator;
+  events += o.events;
+  samples += o.samples;
+  run += o.run;
+  steps += o.steps;
+  return *this;
+}
+
 HybridSimulator::HybridSimulator(const DribbleModel& model, const SolverParams& solver)
     : model_(model), solver_(solver) {
   ValidationReport report = Validate(solver);
@@ -224,7 +233,8 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   NormaliseQuaternion(model_, s.x.data());
   if (recompute_mode) s.mode = model_.ModeAt(s.t, s.x);
 
-  const IntegratorOptions integrator_options = MakeIntegratorOptions(model_, solver_);
+  IntegratorOptions integrator_options = MakeIntegratorOptions(model_, solver_);
+  integrator_options.profile = options.profile;
   // CVODES projects onto |q| = 1 with BDF only; with Adams the quaternion is
   // normalised at events and in every reported state.
   const int ns = static_cast<int>(options.initial_sensitivities.cols());
@@ -346,6 +356,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
 
       bool terminated = false;
       if (step == CvodesIntegrator::StepResult::kRoot) {
+        ScopedTimer event_timer(options.profile ? &result.profile.events : nullptr, 0.0);
         const std::vector<int> found = integrator.RootsFound();
         bool changed = false;
         if (ns > 0) integrator.Sensitivities(sens.data());
@@ -416,6 +427,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
       if (sampled && at_stop) {
         // A sample instant (possibly the period end just passed): the
         // controller measures, then its new held set-points restart CVODES.
+        ScopedTimer sample_timer(options.profile ? &result.profile.samples : nullptr, 0.0);
         sampled->Sample(s.t, s.mode, &s.x);
         sample_in_period = sample_in_period >= samples_per_period ? 1 : sample_in_period + 1;
         restart();
@@ -432,6 +444,12 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     result.sensitivities = sens;
   }
   result.stats = integrator.stats();
+  if (options.profile) {
+    result.profile.integrator = *integrator.profile();
+    result.profile.steps = result.stats.steps;
+    result.profile.run.seconds = clock.Seconds();
+    result.profile.run.calls = 1;
+  }
   if (observer) observer->OnFinish(s, result.status, nq ? energy.data() : nullptr);
   return result;
 }

@@ -71,6 +71,9 @@ struct SimulationOptions {
   /// not owned). Not combined with sensitivities (the controller's step is
   /// not differentiated; closed-loop monodromies are finite differences).
   SampledSystem* sampled = nullptr;
+  /// Time the integrator's callbacks and the event handling
+  /// (SimulationResult::profile); costs two clock reads per callback.
+  bool profile = false;
 };
 
 /// Field names as in the study's "simulate" section ("cycles" = periods).
@@ -95,6 +98,22 @@ class SimulationObserver {
                         const double* /*energy*/) {}
 };
 
+/// Where a run's time went (SimulationOptions::profile).
+struct SimulationProfile {
+  IntegratorProfile integrator;  ///< inside CVODES, by callback
+  TimedCategory events;          ///< guard actions, saltation matrices, restarts
+  TimedCategory samples;         ///< closed loop: controller sample and restart
+  TimedCategory run;             ///< the whole Run: the rest is the simulator's loop
+  long steps = 0;                ///< CVODES steps
+  /// The simulator's own work: CVODES set-up and teardown, sensitivity
+  /// initialisation, step bookkeeping, observers (metrics), stop times.
+  double loop_seconds() const {
+    return run.seconds - integrator.cvode.seconds - events.seconds - samples.seconds -
+           integrator.clock_overhead_s * static_cast<double>(integrator.cvode.calls);
+  }
+  SimulationProfile& operator+=(const SimulationProfile& o);
+};
+
 struct SimulationResult {
   SimulationStatus status;
   HybridState final_state;
@@ -102,6 +121,7 @@ struct SimulationResult {
   IntegratorStats stats;
   std::vector<double> energy;  ///< cumulative energy quadratures (kNumEnergyQuadratures)
   Eigen::MatrixXd sensitivities;  ///< dx(t_end)/dy when requested (n x ns)
+  SimulationProfile profile;      ///< when SimulationOptions::profile
 };
 
 /// Owns one CVODES instance (its workspace); not shareable between threads.
