@@ -16,6 +16,12 @@
 #include "optim/study_store.h"
 #include "test_support.h"
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang's spelling of __SANITIZE_ADDRESS__
+#define DRIBBLE_TEST_ASAN 1
+#endif
+#endif
+
 namespace dribble {
 namespace {
 
@@ -49,6 +55,13 @@ ProcessResult Dribble(int ranks, const std::vector<std::string>& args, std::stri
   if (ranks > 0) {
     argv = {DRIBBLE_MPIEXEC, DRIBBLE_MPIEXEC_NUMPROC_FLAG, std::to_string(ranks),
             "--oversubscribe", "--allow-run-as-root"};
+#if defined(__SANITIZE_ADDRESS__) || defined(DRIBBLE_TEST_ASAN)
+    // OpenMPI's plugins leak at MPI_Finalize and are unloaded before
+    // LeakSanitizer reports ("unknown module"), so no suppression by library
+    // name catches them; the ranks run without leak detection (the same
+    // code is leak-checked in-process by the other tests).
+    argv.insert(argv.end(), {"-x", "ASAN_OPTIONS=detect_leaks=0"});
+#endif
   }
   argv.push_back(DRIBBLE_EXECUTABLE);
   argv.insert(argv.end(), args.begin(), args.end());
