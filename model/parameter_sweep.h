@@ -45,7 +45,11 @@ struct SweepOptions {
   /// This process's share of the chunks: chunk c (row-major over rows of
   /// chunk_size first-axis points) is solved when c % ranks == rank.
   int rank = 0, ranks = 1;
-  int chunk_size = 8;            ///< consecutive first-axis points per continuation chunk
+  /// Consecutive first-axis points per continuation chunk. Each chunk
+  /// starts with a 30-period transient, so small chunks cost: the 100 x 100
+  /// 1-DoF sweep at rtol 1e-10 took 22.2 s on 2 threads with chunks of 8,
+  /// 18.3 s with 25 (docs/performance.md), still 4 chunks per 100-point row.
+  int chunk_size = 25;
   int chunk_transient_periods = 30;
   bool locate_bifurcations = true;
   int bisection_steps = 24;
