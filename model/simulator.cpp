@@ -64,9 +64,9 @@ namespace {
 IntegratorOptions MakeIntegratorOptions(const DribbleModel& model, const SolverParams& solver) {
   const StateLayout& L = model.layout();
   IntegratorOptions o;
-  // auto = Adams: at the accuracies the tool runs (rtol <= 1e-6) the steps
+  // auto = Adams: at the accuracies measured (rtol 1e-8 and 1e-10) the steps
   // are limited by accuracy, not by the LuGre bristles' stiffness; measured
-  // in docs/model.md section 3 (Integrator).
+  // in docs/model.md section 5 (Integrator).
   o.bdf = solver.method == IntegrationMethod::kBdf;
   o.quadrature_error_control = solver.energy_error_control;
   o.rtol = solver.rtol;
