@@ -85,11 +85,15 @@ def main():
             ("quadratures_pct", "energy quadratures"), ("cvodes_internal_pct",
                                                         "CVODES internal (history, error test, roots)"),
             ("events_pct", "event handling (saltation, restart)"),
+            ("samples_pct", "controller samples and their restarts"),
             ("loop_pct", "simulator loop and set-up"), ("timers_pct", "the profiling timers")]
-    profiled = [(n, m.get(f"BM_ProfiledFixedPoint{n}")) for n in ("1Dof", "6Dof")]
+    profiled = [("1-DoF", m.get("BM_ProfiledFixedPoint1Dof")),
+                ("6-DoF", m.get("BM_ProfiledFixedPoint6Dof")),
+                ("6-DoF CL", m.get("BM_ProfiledClosedLoop6Dof"))]
     profiled = [(n, b) for n, b in profiled if b]
     if profiled:
-        print("\nwhere a fixed point + monodromy solve's time goes (percent of simulation time)")
+        print("\nwhere the time goes (percent of simulation time): fixed point + monodromy "
+              "solves, and 5 periods of the 6-DoF closed loop (CL)")
         header = "".join(f" | {n:>8}" for n, _ in profiled)
         kw = max(len(label) for _, label in keys)
         print(f"{'part'.ljust(kw)}{header}")
@@ -97,8 +101,8 @@ def main():
         for key, label in keys:
             print(f"{label.ljust(kw)}" + "".join(f" | {b.get(key, float('nan')):8.1f}"
                                                  for _, b in profiled))
-        for key, label in (("steps_per_solve", "CVODES steps per solve"),
-                           ("maps_per_solve", "map evaluations per solve"),
+        for key, label in (("steps_per_run", "CVODES steps per solve / run"),
+                           ("simulations_per_run", "simulations per solve / run"),
                            ("us_per_step", "us per step (profiled)")):
             print(f"{label.ljust(kw)}" + "".join(f" | {b.get(key, float('nan')):8.1f}"
                                                  for _, b in profiled))

@@ -12,12 +12,16 @@ namespace {
 
 using bench::LoadShippedStudy;
 
-// Simulated seconds per wall second is reported as "real_time_factor".
-void SimulateClosedLoop(benchmark::State& state, const std::string& study_name) {
+// Simulated seconds per wall second is reported as "real_time_factor";
+// `profiled`: every callback timed, the shares reported (bench_support.h).
+void SimulateClosedLoop(benchmark::State& state, const std::string& study_name,
+                        bool profiled = false) {
   const Study study = LoadShippedStudy(study_name);
   const DribbleModel model(study.model, study.initial_state.position);
   SimulationOptions options = study.simulate;
   options.periods = 5;
+  options.profile = profiled;
+  SimulationProfile profile;
   long steps = 0;
   for (auto _ : state) {
     HybridSimulator simulator(model, study.solver);
@@ -28,18 +32,24 @@ void SimulateClosedLoop(benchmark::State& state, const std::string& study_name) 
     const SimulationResult r = simulator.Run(start, options);
     if (!r.status.ok()) state.SkipWithError(r.status.message.c_str());
     steps = r.stats.steps;
+    profile += r.profile;
     benchmark::DoNotOptimize(r.final_state.x.data());
   }
   const double simulated = options.periods * model.period();
   state.counters["real_time_factor"] =
       benchmark::Counter(simulated * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["steps_per_period"] = static_cast<double>(steps) / options.periods;
+  if (profiled) bench::ReportProfile(state, profile);
 }
 
 void BM_ClosedLoop3Dof(benchmark::State& s) { SimulateClosedLoop(s, "paper_3dof_closed_loop.json"); }
 void BM_ClosedLoop6Dof(benchmark::State& s) { SimulateClosedLoop(s, "paper_6dof_closed_loop.json"); }
 BENCHMARK(BM_ClosedLoop3Dof)->Unit(benchmark::kMillisecond);
+void BM_ProfiledClosedLoop6Dof(benchmark::State& s) {
+  SimulateClosedLoop(s, "paper_6dof_closed_loop.json", true);
+}
 BENCHMARK(BM_ClosedLoop6Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProfiledClosedLoop6Dof)->Unit(benchmark::kMillisecond);
 
 // One controller sample in contact (the expensive branch: locator and
 // sliding-mode update) and in flight.

@@ -23,29 +23,6 @@ Study Load(const std::string& name) {
   return s;
 }
 
-// Writes where the time went: every CVODES callback timed (IntegratorProfile),
-// shares of the whole simulation time in percent.
-void ReportProfile(benchmark::State& state, const SimulationProfile& p) {
-  const IntegratorProfile& q = p.integrator;
-  const double total = p.run.seconds;
-  auto share = [&](double seconds) { return 100.0 * seconds / total; };
-  state.counters["rhs_pct"] = share(q.rhs.seconds);
-  state.counters["jacobian_pct"] = share(q.jacobian.seconds);
-  state.counters["sens_rhs_pct"] = share(q.sensitivity_rhs.seconds);
-  state.counters["lu_setup_pct"] = share(q.linear_setup.seconds);
-  state.counters["lu_solve_pct"] = share(q.linear_solve.seconds);
-  state.counters["guards_pct"] = share(q.guards.seconds);
-  state.counters["quadratures_pct"] = share(q.quadratures.seconds);
-  state.counters["cvodes_internal_pct"] = share(q.cvodes_internal_seconds());
-  state.counters["events_pct"] = share(p.events.seconds);
-  state.counters["loop_pct"] = share(p.loop_seconds());
-  state.counters["timers_pct"] = share(q.timer_seconds());
-  const double runs = static_cast<double>(state.iterations());
-  state.counters["steps_per_solve"] = static_cast<double>(p.steps) / runs;
-  state.counters["maps_per_solve"] = static_cast<double>(p.run.calls) / runs;
-  state.counters["us_per_step"] = 1e6 * total / static_cast<double>(p.steps);
-}
-
 // `profiled`: the same solve with every callback timed (the timers make it
 // slower; the shares are the result).
 void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled) {
@@ -72,7 +49,7 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bo
     benchmark::DoNotOptimize(orbit.floquet.spectral_radius);
   }
   state.counters["newton_iterations"] = iterations;
-  if (profiled) ReportProfile(state, map.profile());
+  if (profiled) bench::ReportProfile(state, map.profile());
 }
 
 void BM_FixedPointAndMonodromy1Dof(benchmark::State& s) {
