@@ -19,6 +19,9 @@ struct CvodesIntegrator::Impl {
   N_Vector* sens = nullptr;
   int ns = 0;
   std::vector<double> jacobian;  // cached for the sensitivity right-hand side
+  std::vector<double> newton_jacobian;  // the last one given to the Newton matrix
+  bool newton_jacobian_valid = false;   // evaluated since the last Reinit that changed the RHS
+  bool reuse_newton_jacobian = false;   // once, after a Reinit that allows it
   std::vector<double> jacobian_state;
   double jacobian_time = 0.0;
   bool jacobian_valid = false;
@@ -73,7 +76,17 @@ struct CvodesIntegrator::Impl {
     auto* self = static_cast<Impl*>(data);
     ScopedTimer timer(self->Timed(&self->profile.jacobian), self->clock_overhead_s);
     // The dense matrix is column-major with leading dimension n.
-    return self->system->Jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac));
+    double* out = SUNDenseMatrix_Data(jac);
+    const std::size_t entries = self->newton_jacobian.size();
+    if (self->reuse_newton_jacobian) {
+      self->reuse_newton_jacobian = false;
+      std::copy(self->newton_jacobian.begin(), self->newton_jacobian.end(), out);
+      return 0;
+    }
+    const int flag = self->system->Jacobian(t, N_VGetArrayPointer(y), out);
+    if (flag == 0) std::copy(out, out + entries, self->newton_jacobian.begin());
+    self->newton_jacobian_valid = flag == 0;
+    return flag;
   }
   static int SensitivityCallback(int ns, realtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS,
                                  N_Vector* ySdot, void* data, N_Vector, N_Vector) {
@@ -153,6 +166,7 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
     m.profile.clock_overhead_s = m.clock_overhead_s;
   }
   m.matrix = SUNDenseMatrix(n, n, m.context);
+  m.newton_jacobian.assign(static_cast<std::size_t>(n) * n, 0.0);
   m.solver = MakeDenseLuSolver(static_cast<int>(n), m.context,
                                m.profiling ? &m.profile : nullptr, m.clock_overhead_s);
   if (!m.matrix || !m.solver) throw IntegratorError("dense linear solver: out of memory");
@@ -215,8 +229,13 @@ void CvodesIntegrator::Sensitivities(double* s) const {
   }
 }
 
-void CvodesIntegrator::Reinit(double t, const double* x, const double* sensitivities) {
+void CvodesIntegrator::Reinit(double t, const double* x, const double* sensitivities,
+                              bool reuse_jacobian) {
   Impl& m = *impl_;
+  // Only a Jacobian of the same right-hand side can be reused (an event
+  // restart in between, even with no step after it, invalidates it).
+  if (!reuse_jacobian) m.newton_jacobian_valid = false;
+  m.reuse_newton_jacobian = reuse_jacobian && m.newton_jacobian_valid;
   const IntegratorStats current = m.Current();
   m.before_reinit.steps += current.steps;
   m.before_reinit.rhs_evals += current.rhs_evals;

@@ -69,7 +69,12 @@ class CvodesIntegrator {
   /// Restarts from (t, x) with quadratures reset to zero (after an event).
   /// With sensitivities enabled, `sensitivities` (n x ns, column-major) must
   /// give their values at the restart.
-  void Reinit(double t, const double* x, const double* sensitivities = nullptr);
+  /// `reuse_jacobian`: the right-hand side is the same function as before
+  /// (a closed-loop sample changed held inputs only), so the first Newton
+  /// matrix after the restart may use the last evaluated Jacobian, as CVODES
+  /// itself reuses one for many steps; later evaluations are fresh.
+  void Reinit(double t, const double* x, const double* sensitivities = nullptr,
+              bool reuse_jacobian = false);
 
   /// Forward sensitivities of the state to its initial value along `ns`
   /// directions, initial values `s0` (n x ns column-major). Their right-hand

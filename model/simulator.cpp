@@ -308,12 +308,14 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     for (int i = 0; i < nq; ++i) energy[i] = energy_before_reinit[i] + quad[i];
     return energy.data();
   };
-  auto restart = [&]() {
+  // `same_rhs`: a controller sample changed held set-points only (same mode,
+  // same right-hand side), so the last Jacobian may seed the Newton matrix.
+  auto restart = [&](bool same_rhs) {
     cumulative_energy();
     energy_before_reinit = energy;
     NormaliseQuaternion(model_, s.x.data());
     ode.set_mode(s.mode);
-    integrator.Reinit(s.t, s.x.data(), ns > 0 ? sens.data() : nullptr);
+    integrator.Reinit(s.t, s.x.data(), ns > 0 ? sens.data() : nullptr, same_rhs);
     stepped_since_reinit = false;
     const auto directions = GuardDirections(model_, s.mode);
     integrator.SetRootDirections(directions.data());
@@ -397,7 +399,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
           break;
         }
         if (changed) {
-          restart();
+          restart(false);
           integrator.SetStopTime(stop_time());
         }
       }
@@ -430,7 +432,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         ScopedTimer sample_timer(options.profile ? &result.profile.samples : nullptr, 0.0);
         sampled->Sample(s.t, s.mode, &s.x);
         sample_in_period = sample_in_period >= samples_per_period ? 1 : sample_in_period + 1;
-        restart();
+        restart(true);
         integrator.SetStopTime(stop_time());
       }
     }
