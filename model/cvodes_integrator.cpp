@@ -35,9 +35,14 @@ struct CvodesIntegrator::Impl {
   // The category to time a callback into, or nullptr when not profiling.
   TimedCategory* Timed(TimedCategory* category) { return profiling ? category : nullptr; }
   IntegratorStats before_reinit;  // CVodeReInit zeroes the counters; keep the totals
+  bool stepped_since_reinit = false;
 
+  // The counters of the segment since the last Reinit. Before its first
+  // step the linear solver still reports the previous segment's Jacobian
+  // count (CVODES resets it at the first step), already in before_reinit.
   IntegratorStats Current() const {
     IntegratorStats s;
+    if (!stepped_since_reinit) return s;
     CVodeGetNumSteps(memory, &s.steps);
     CVodeGetNumRhsEvals(memory, &s.rhs_evals);
     CVodeGetNumJacEvals(memory, &s.jac_evals);
@@ -140,6 +145,18 @@ struct CvodesIntegrator::Impl {
   }
 };
 
+IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
+  steps += o.steps;
+  rhs_evals += o.rhs_evals;
+  jac_evals += o.jac_evals;
+  lin_setups += o.lin_setups;
+  error_test_fails += o.error_test_fails;
+  nonlin_conv_fails += o.nonlin_conv_fails;
+  root_evals += o.root_evals;
+  reinits += o.reinits;
+  return *this;
+}
+
 CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& options,
                                    double t0, const double* x0)
     : impl_(std::make_unique<Impl>()), t_(t0) {
@@ -236,15 +253,9 @@ void CvodesIntegrator::Reinit(double t, const double* x, const double* sensitivi
   // restart in between, even with no step after it, invalidates it).
   if (!reuse_jacobian) m.newton_jacobian_valid = false;
   m.reuse_newton_jacobian = reuse_jacobian && m.newton_jacobian_valid;
-  const IntegratorStats current = m.Current();
-  m.before_reinit.steps += current.steps;
-  m.before_reinit.rhs_evals += current.rhs_evals;
-  m.before_reinit.jac_evals += current.jac_evals;
-  m.before_reinit.lin_setups += current.lin_setups;
-  m.before_reinit.error_test_fails += current.error_test_fails;
-  m.before_reinit.nonlin_conv_fails += current.nonlin_conv_fails;
-  m.before_reinit.root_evals += current.root_evals;
+  m.before_reinit += m.Current();
   ++m.before_reinit.reinits;
+  m.stepped_since_reinit = false;
   std::memcpy(N_VGetArrayPointer(m.y), x, sizeof(double) * m.system->StateSize());
   m.Check(CVodeReInit(m.memory, t, m.y), "CVodeReInit");
   if (m.q) {
@@ -282,6 +293,7 @@ CvodesIntegrator::StepResult CvodesIntegrator::Step(double t_out) {
     ScopedTimer timer(m.Timed(&m.profile.cvode), m.clock_overhead_s);
     flag = CVode(m.memory, t_out, m.y, &t_reached, CV_ONE_STEP);
   }
+  m.stepped_since_reinit = true;
   m.Check(flag, "CVode");
   t_ = t_reached;
   if (flag == CV_ROOT_RETURN) return StepResult::kRoot;
@@ -324,14 +336,7 @@ const IntegratorProfile* CvodesIntegrator::profile() const {
 IntegratorStats CvodesIntegrator::stats() const {
   const Impl& m = *impl_;
   IntegratorStats s = m.Current();
-  s.steps += m.before_reinit.steps;
-  s.rhs_evals += m.before_reinit.rhs_evals;
-  s.jac_evals += m.before_reinit.jac_evals;
-  s.lin_setups += m.before_reinit.lin_setups;
-  s.error_test_fails += m.before_reinit.error_test_fails;
-  s.nonlin_conv_fails += m.before_reinit.nonlin_conv_fails;
-  s.root_evals += m.before_reinit.root_evals;
-  s.reinits = m.before_reinit.reinits;
+  s += m.before_reinit;
   return s;
 }
 

@@ -53,6 +53,7 @@ struct IntegratorOptions {
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, lin_setups = 0, error_test_fails = 0,
        nonlin_conv_fails = 0, root_evals = 0, reinits = 0;
+  IntegratorStats& operator+=(const IntegratorStats& o);
 };
 
 class CvodesIntegrator {

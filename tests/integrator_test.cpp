@@ -98,8 +98,10 @@ class Oscillator final : public OdeSystem {
   }
   int Jacobian(double, const double*, double* j) override {
     j[0] = 0.0, j[1] = -kOmega * kOmega, j[2] = 1.0, j[3] = 0.0;  // column-major
+    ++jacobian_evaluations;
     return 0;
   }
+  long jacobian_evaluations = 0;
   int Roots(double, const double*, double*) override { return 0; }
   int Quadratures(double, const double*, double*) override { return 0; }
   static constexpr double kOmega = 2.0 * M_PI;
@@ -126,6 +128,41 @@ TEST(CvodesIntegrator, BdfAndAdamsReturnAnOscillatorToItsStartAfterOnePeriod) {
     EXPECT_EQ(p.linear_setup.calls, stats.lin_setups);
     EXPECT_GT(p.linear_solve.calls, 0);
   }
+}
+
+TEST(CvodesIntegrator, ASampleRestartReusesTheLastJacobianAndAnEventRestartDoesNot) {
+  // Restarts every 0.01 s as a 100 Hz controller's samples would make them:
+  // with reuse, the first Newton matrix after each takes the stored
+  // Jacobian, so the system evaluates fewer than CVODES asks for; the
+  // accuracy is that of the plain run (Newton converges either way).
+  auto run = [](bool reuse, long* evaluations, long* requested) {
+    Oscillator ode;
+    IntegratorOptions o;
+    o.bdf = false;
+    o.rtol = 1e-10;
+    o.atol = {1e-12, 1e-12};
+    const double x0[2] = {1.0, 0.0};
+    CvodesIntegrator integrator(ode, o, 0.0, x0);
+    for (int sample = 1; sample <= 100; ++sample) {
+      const double t_stop = 0.01 * sample;
+      integrator.SetStopTime(t_stop);
+      while (integrator.Step(t_stop) != CvodesIntegrator::StepResult::kStopTime) {
+      }
+      const double x[2] = {integrator.state()[0], integrator.state()[1]};
+      integrator.Reinit(t_stop, x, nullptr, reuse);
+    }
+    *evaluations = ode.jacobian_evaluations;
+    *requested = integrator.stats().jac_evals;
+    return std::hypot(integrator.state()[0] - 1.0, integrator.state()[1]);
+  };
+  long fresh_evaluations = 0, fresh_requested = 0, reused_evaluations = 0, reused_requested = 0;
+  const double error_fresh = run(false, &fresh_evaluations, &fresh_requested);
+  const double error_reused = run(true, &reused_evaluations, &reused_requested);
+  EXPECT_EQ(fresh_evaluations, fresh_requested);  // every request evaluated
+  EXPECT_GE(fresh_requested, 100);                // at least one per restart
+  EXPECT_LE(reused_evaluations, reused_requested - 99);  // 99 restarts reused one
+  EXPECT_LT(error_fresh, 1e-6);
+  EXPECT_LT(error_reused, 1e-6);
 }
 
 TEST(IntegratorProfile, CountsEveryCallbackCvodesReportsOnThePaperOrbit) {
