@@ -79,8 +79,13 @@ SUNLinearSolver MakeDenseLuSolver(int n, SUNContext context, IntegratorProfile* 
                                   double clock_overhead_s) {
   SUNLinearSolver s = SUNLinSolNewEmpty(context);
   if (s == nullptr) return nullptr;
-  auto* content = new (std::nothrow) DenseLu(n);
-  if (content == nullptr) {
+  // Plain new (not nothrow): Free deletes with the matching operator delete
+  // even where a program replaces only the plain forms (closed_loop_test's
+  // allocation counter does).
+  DenseLu* content = nullptr;
+  try {
+    content = new DenseLu(n);
+  } catch (const std::bad_alloc&) {
     SUNLinSolFreeEmpty(s);
     return nullptr;
   }
