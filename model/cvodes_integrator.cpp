@@ -19,6 +19,7 @@ struct CvodesIntegrator::Impl {
   N_Vector* sens = nullptr;
   int ns = 0;
   std::vector<double> jacobian;  // cached for the sensitivity right-hand side
+  std::vector<double> parameter_derivatives;  // df/dp, n x NumParameters(), cached with it
   std::vector<double> newton_jacobian;  // the last one given to the Newton matrix
   bool newton_jacobian_valid = false;   // evaluated since the last Reinit that changed the RHS
   bool reuse_newton_jacobian = false;   // once, after a Reinit that allows it
@@ -105,14 +106,27 @@ struct CvodesIntegrator::Impl {
         !std::equal(x, x + n, self->jacobian_state.begin())) {
       const int flag = self->system->Jacobian(t, x, jac);
       if (flag != 0) return flag;
+      const int np = self->system->NumParameters();
+      self->parameter_derivatives.resize(static_cast<std::size_t>(n) * np);
+      for (int k = 0; k < np; ++k) {
+        const int pflag =
+            self->system->ParameterDerivative(t, x, k, self->parameter_derivatives.data() + k * n);
+        if (pflag != 0) return pflag;
+      }
       self->jacobian_time = t;
       self->jacobian_state.assign(x, x + n);
       self->jacobian_valid = true;
     }
+    const int first_parameter = ns - self->system->NumParameters();
     for (int k = 0; k < ns; ++k) {
       const double* s = N_VGetArrayPointer(yS[k]);
       double* out = N_VGetArrayPointer(ySdot[k]);
-      for (int i = 0; i < n; ++i) out[i] = 0.0;
+      if (k >= first_parameter) {
+        const double* dfdp = self->parameter_derivatives.data() + (k - first_parameter) * n;
+        for (int i = 0; i < n; ++i) out[i] = dfdp[i];
+      } else {
+        for (int i = 0; i < n; ++i) out[i] = 0.0;
+      }
       for (int j = 0; j < n; ++j) {
         const double sj = s[j];
         if (sj == 0.0) continue;

@@ -27,6 +27,13 @@ class OdeSystem {
   virtual int Quadratures(double t, const double* x, double* qdot) = 0;
   /// Projects x onto the invariant manifold in place (x + corr); false if none.
   virtual bool HasProjection() const { return false; }
+  /// The last NumParameters() sensitivity columns are parameter directions:
+  /// their equation is s' = J s + df/dp_k, with df/dp_k from this call.
+  virtual int NumParameters() const { return 0; }
+  virtual int ParameterDerivative(double /*t*/, const double* /*x*/, int /*k*/,
+                                  double* /*dfdp*/) {
+    return -1;
+  }
   virtual void Project(double /*t*/, const double* /*x*/, double* /*corr*/) {}
 };
 

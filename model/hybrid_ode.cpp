@@ -69,6 +69,16 @@ int HybridOde::Jacobian(double t, const double* x, double* jacobian) {
   return 0;
 }
 
+int HybridOde::NumParameters() const { return parameters_ ? parameters_->size() : 0; }
+
+int HybridOde::ParameterDerivative(double t, const double* x, int k, double* dfdp) {
+  parameters_->RhsDerivative(k, mode_, t, x, dfdp);
+  for (int i = 0; i < StateSize(); ++i) {
+    if (!std::isfinite(dfdp[i])) return 1;
+  }
+  return 0;
+}
+
 int HybridOde::Roots(double t, const double* x, double* g) {
   EvaluateGuards(model_, mode_, t, x, g);
   return 0;

@@ -5,6 +5,7 @@
 #include "model/contact_mode.h"
 #include "model/cvodes_integrator.h"
 #include "model/dribble_model.h"
+#include "model/parameter_family.h"
 
 namespace dribble {
 
@@ -15,6 +16,8 @@ class HybridOde final : public OdeSystem {
 
   void set_mode(const ContactMode& mode) { mode_ = mode; }
   const ContactMode& mode() const { return mode_; }
+  /// Parameter directions of the trailing sensitivity columns (nullable, not owned).
+  void set_parameters(const ParameterFamily* parameters) { parameters_ = parameters; }
 
   int StateSize() const override;
   int NumRoots() const override;
@@ -25,10 +28,13 @@ class HybridOde final : public OdeSystem {
   int Quadratures(double t, const double* x, double* qdot) override;
   bool HasProjection() const override;
   void Project(double t, const double* x, double* corr) override;
+  int NumParameters() const override;
+  int ParameterDerivative(double t, const double* x, int k, double* dfdp) override;
 
  private:
   const DribbleModel& model_;
   ContactMode mode_;
+  const ParameterFamily* parameters_ = nullptr;
   bool energy_quadratures_;
   bool project_quaternion_;
 };

@@ -59,6 +59,34 @@ void CheckPeriodK(ReturnMap& map, const Eigen::VectorXd& start, const OrbitOptio
                  std::to_string(options.period_check_transient) + " periods";
 }
 
+// Coordinates Newton solves for. In closed loop the lateral position is set
+// by the controller's set-point, not neutral: nothing is pinned.
+std::vector<int> FreeCoordinates(const ReturnMap& map, const OrbitOptions& options) {
+  std::vector<int> free;
+  const std::vector<std::string> names = map.coordinate_names();
+  for (int i = 0; i < map.dimension(); ++i) {
+    if (map.closed_loop() ||
+        std::find(options.pinned.begin(), options.pinned.end(), names[i]) == options.pinned.end()) {
+      free.push_back(i);
+    }
+  }
+  return free;
+}
+
+// SVD of M - I on the free coordinates, for least-squares solves in which
+// singular values below 1e-9 of the largest (neutral directions) are dropped.
+Eigen::JacobiSVD<Eigen::MatrixXd> NewtonMatrixSvd(const Eigen::MatrixXd& monodromy,
+                                                  const std::vector<int>& free) {
+  const int nf = static_cast<int>(free.size());
+  Eigen::MatrixXd a(nf, nf);
+  for (int r = 0; r < nf; ++r) {
+    for (int c = 0; c < nf; ++c) a(r, c) = monodromy(free[r], free[c]) - (r == c ? 1.0 : 0.0);
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(1e-9);
+  return svd;
+}
+
 }  // namespace
 
 PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
@@ -84,16 +112,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
     return out;
   }
   // Newton runs on the free coordinates only.
-  std::vector<int> free;
-  const std::vector<std::string> names = map.coordinate_names();
-  // In closed loop the lateral position is set by the controller's
-  // set-point, not neutral: nothing is pinned.
-  for (int i = 0; i < n; ++i) {
-    if (map.closed_loop() ||
-        std::find(options.pinned.begin(), options.pinned.end(), names[i]) == options.pinned.end()) {
-      free.push_back(i);
-    }
-  }
+  const std::vector<int> free = FreeCoordinates(map, options);
   const int nf = static_cast<int>(free.size());
   auto free_residual = [&](const Eigen::VectorXd& r) {
     Eigen::VectorXd out_r(nf);
@@ -107,12 +126,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
     // Least-squares Newton step: (M - I) dy = -r on the free coordinates;
     // singular values below 1e-9 of the largest (neutral directions) are
     // dropped.
-    Eigen::MatrixXd a(nf, nf);
-    for (int r = 0; r < nf; ++r) {
-      for (int c = 0; c < nf; ++c) a(r, c) = eval.monodromy(free[r], free[c]) - (r == c ? 1.0 : 0.0);
-    }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(1e-9);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd = NewtonMatrixSvd(eval.monodromy, free);
     const Eigen::VectorXd free_step = -svd.solve(residual);
     Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < nf; ++k) step[free[k]] = free_step[k];
@@ -169,6 +183,20 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
                   std::to_string(out.newton_iterations) + " Newton iterations";
   }
   return out;
+}
+
+Eigen::MatrixXd OrbitParameterTangent(const ReturnMap& map, const Eigen::MatrixXd& monodromy,
+                                      const Eigen::MatrixXd& parameter_jacobian,
+                                      const OrbitOptions& options) {
+  const std::vector<int> free = FreeCoordinates(map, options);
+  const int nf = static_cast<int>(free.size());
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd = NewtonMatrixSvd(monodromy, free);
+  Eigen::MatrixXd rhs(nf, parameter_jacobian.cols());
+  for (int r = 0; r < nf; ++r) rhs.row(r) = parameter_jacobian.row(free[r]);
+  const Eigen::MatrixXd free_tangent = -svd.solve(rhs);
+  Eigen::MatrixXd tangent = Eigen::MatrixXd::Zero(map.dimension(), parameter_jacobian.cols());
+  for (int r = 0; r < nf; ++r) tangent.row(free[r]) = free_tangent.row(r);
+  return tangent;
 }
 
 }  // namespace dribble

@@ -51,4 +51,14 @@ struct PeriodicOrbit {
 PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
                                 const OrbitOptions& options);
 
+/// How the orbit y*(p) = P(y*(p), p) moves with parameter directions p_k
+/// (implicit function theorem): (M - I) dy*/dp = -dP/dp, solved on the
+/// coordinates Newton solves for (pinned ones held, as FindPeriodicOrbit
+/// holds them) by the same SVD least squares, so neutral directions do not
+/// move. `monodromy` and `parameter_jacobian` at y*
+/// (ReturnMap::EvaluateWithParameters). Returns dimension x directions.
+Eigen::MatrixXd OrbitParameterTangent(const ReturnMap& map, const Eigen::MatrixXd& monodromy,
+                                      const Eigen::MatrixXd& parameter_jacobian,
+                                      const OrbitOptions& options);
+
 }  // namespace dribble

@@ -104,7 +104,8 @@ std::vector<double> ReturnMap::Expand(const Eigen::VectorXd& y) const {
 }
 
 MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
-                                  bool metrics, std::vector<Eigen::VectorXd>* trajectory) {
+                                  bool metrics, std::vector<Eigen::VectorXd>* trajectory,
+                                  const ParameterFamily* parameters) {
   MapEvaluation out;
   HybridState start;
   start.t = options_.section_time;
@@ -131,8 +132,11 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
   options.max_periods_without_hand_contact = std::max(periods + 1, 3);
   if (sensitivities) {
     const int n = model_.layout().size;
-    options.initial_sensitivities = Eigen::MatrixXd::Zero(n, dimension());
+    // Parameter columns start at zero: y(t0) does not depend on p.
+    const int np = parameters ? parameters->size() : 0;
+    options.initial_sensitivities = Eigen::MatrixXd::Zero(n, dimension() + np);
     for (int k = 0; k < dimension(); ++k) options.initial_sensitivities(coordinates_[k], k) = 1.0;
+    options.parameters = parameters;
   }
   // Records the reduced state at every period boundary.
   struct Boundaries : public SimulationObserver {
@@ -170,7 +174,15 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
   if (!recorder.periods().empty()) out.metrics = recorder.periods().back();
   if (sensitivities) {
     out.monodromy.resize(dimension(), dimension());
-    for (int i = 0; i < dimension(); ++i) out.monodromy.row(i) = r.sensitivities.row(coordinates_[i]);
+    for (int i = 0; i < dimension(); ++i) {
+      out.monodromy.row(i) = r.sensitivities.row(coordinates_[i]).head(dimension());
+    }
+    if (parameters) {
+      out.parameter_jacobian.resize(dimension(), parameters->size());
+      for (int i = 0; i < dimension(); ++i) {
+        out.parameter_jacobian.row(i) = r.sensitivities.row(coordinates_[i]).tail(parameters->size());
+      }
+    }
   }
   return out;
 }
@@ -201,6 +213,15 @@ MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
     out.monodromy.col(j) = (up.image - down.image) / (2.0 * h);
   }
   return out;
+}
+
+MapEvaluation ReturnMap::EvaluateWithParameters(const Eigen::VectorXd& y,
+                                                const ParameterFamily& parameters) {
+  if (closed_loop_ || monodromy_method() != MonodromyMethod::kSensitivity) {
+    throw std::invalid_argument(
+        "parameter sensitivities need the open-loop map with the sensitivity monodromy");
+  }
+  return Simulate(y, 1, true, false, nullptr, &parameters);
 }
 
 std::vector<Eigen::VectorXd> ReturnMap::Iterate(const Eigen::VectorXd& y, int periods,

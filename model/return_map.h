@@ -50,6 +50,7 @@ struct MapEvaluation {
   SimulationStatus status;
   Eigen::VectorXd image;       ///< P(y)
   Eigen::MatrixXd monodromy;   ///< dP/dy (when requested)
+  Eigen::MatrixXd parameter_jacobian;  ///< dP/dp_k, one column per direction (EvaluateWithParameters)
   PeriodMetrics metrics;       ///< of the period simulated
   ContactMode mode_at_section;
   bool ok() const { return status.ok(); }
@@ -88,6 +89,11 @@ class ReturnMap {
   /// says why).
   MapEvaluation Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
                          bool with_metrics = false);
+  /// P(y), its monodromy and dP/dp for the parameter directions (built on
+  /// this map's model), all by forward sensitivities in one integration.
+  /// Throws std::invalid_argument in closed loop or with the fd method.
+  MapEvaluation EvaluateWithParameters(const Eigen::VectorXd& y,
+                                       const ParameterFamily& parameters);
   /// y after `periods` applications, each state recorded (front = y).
   std::vector<Eigen::VectorXd> Iterate(const Eigen::VectorXd& y, int periods,
                                        SimulationStatus* status);
@@ -98,7 +104,8 @@ class ReturnMap {
 
  private:
   MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
-                         bool metrics, std::vector<Eigen::VectorXd>* trajectory);
+                         bool metrics, std::vector<Eigen::VectorXd>* trajectory,
+                         const ParameterFamily* parameters = nullptr);
   // Plant coordinates of x and, in closed loop, the given controller state.
   Eigen::VectorXd Compose(const std::vector<double>& x, const Eigen::VectorXd& controller) const;
   Eigen::VectorXd CurrentControllerState() const;

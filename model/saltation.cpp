@@ -61,18 +61,29 @@ void GuardGradient(const DribbleModel& model, const ContactMode& mode, Guard gua
   }
 }
 
+Eigen::MatrixXd SaltationTerms::Matrix() const {
+  return reset_jacobian + jump * guard_gradient.transpose() / rate;
+}
+
+SaltationTerms ComputeSaltation(const DribbleModel& model, Guard guard, double t,
+                                const std::vector<double>& x_minus, const ContactMode& before,
+                                const std::vector<double>& x_plus, const ContactMode& after) {
+  SaltationTerms terms;
+  terms.reset_jacobian = ResetJacobian(model, before, after);
+  double dg_dt = 0.0;
+  GuardGradient(model, before, guard, t, x_minus.data(), &terms.guard_gradient, &dg_dt);
+  const Eigen::VectorXd f_minus = VectorField(model, before, t, x_minus);
+  const Eigen::VectorXd f_plus = VectorField(model, after, t, x_plus);
+  terms.rate = dg_dt + terms.guard_gradient.dot(f_minus);
+  if (terms.rate == 0.0) throw std::runtime_error("guard " + ToString(guard) + " grazes (dg/dt = 0)");
+  terms.jump = f_plus - terms.reset_jacobian * f_minus;
+  return terms;
+}
+
 Eigen::MatrixXd SaltationMatrix(const DribbleModel& model, Guard guard, double t,
                                 const std::vector<double>& x_minus, const ContactMode& before,
                                 const std::vector<double>& x_plus, const ContactMode& after) {
-  const Eigen::MatrixXd dr = ResetJacobian(model, before, after);
-  Eigen::VectorXd grad;
-  double dg_dt = 0.0;
-  GuardGradient(model, before, guard, t, x_minus.data(), &grad, &dg_dt);
-  const Eigen::VectorXd f_minus = VectorField(model, before, t, x_minus);
-  const Eigen::VectorXd f_plus = VectorField(model, after, t, x_plus);
-  const double rate = dg_dt + grad.dot(f_minus);  // dg/dt along the flow: the crossing speed
-  if (rate == 0.0) throw std::runtime_error("guard " + ToString(guard) + " grazes (dg/dt = 0)");
-  return dr + (f_plus - dr * f_minus) * grad.transpose() / rate;
+  return ComputeSaltation(model, guard, t, x_minus, before, x_plus, after).Matrix();
 }
 
 }  // namespace dribble

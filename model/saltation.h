@@ -23,6 +23,23 @@ Eigen::MatrixXd ResetJacobian(const DribbleModel& model, const ContactMode& befo
 void GuardGradient(const DribbleModel& model, const ContactMode& mode, Guard guard, double t,
                    const double* x, Eigen::VectorXd* grad_x, double* dg_dt);
 
+/// The pieces of a saltation matrix, S = DR + jump grad^T / rate:
+/// jump = f+ - DR f-, grad = grad_x g, rate = dg/dt + grad . f- (the
+/// crossing speed). A parameter direction p whose guard value moves by
+/// dg/dp adds jump (dg/dp) / rate to its sensitivity column (the event
+/// time moves by -(grad . s + dg/dp) / rate).
+struct SaltationTerms {
+  Eigen::MatrixXd reset_jacobian;
+  Eigen::VectorXd jump, guard_gradient;
+  double rate = 0.0;
+  Eigen::MatrixXd Matrix() const;
+};
+
+/// Throws std::runtime_error if the guard grazes (rate = 0).
+SaltationTerms ComputeSaltation(const DribbleModel& model, Guard guard, double t,
+                                const std::vector<double>& x_minus, const ContactMode& before,
+                                const std::vector<double>& x_plus, const ContactMode& after);
+
 /// Saltation matrix of the transition through `guard` at time t from state
 /// x_minus in mode `before` to x_plus in mode `after`.
 Eigen::MatrixXd SaltationMatrix(const DribbleModel& model, Guard guard, double t,

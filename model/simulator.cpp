@@ -245,6 +245,13 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   // return-map coordinate; it is normalised at events instead).
   HybridOde ode(model_, options.energy_quadratures, integrator_options.bdf && ns == 0);
   ode.set_mode(s.mode);
+  const ParameterFamily* const parameters = options.parameters;
+  const int np = parameters ? parameters->size() : 0;
+  if (parameters && (&parameters->base() != &model_ || np > ns)) {
+    throw std::invalid_argument(
+        "parameter directions must be built on the simulator's model, one sensitivity column each");
+  }
+  ode.set_parameters(parameters);
   {
     // A ball that starts pressed into the finger at the clamp is outside the
     // beam model from the outset.
@@ -371,9 +378,14 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
           if (!out.applies) continue;
           const bool mode_changed = s.mode != before;
           if (ns > 0 && mode_changed) {
-            sens = SaltationMatrix(model_, static_cast<Guard>(g), s.t, x_minus, before, s.x,
-                                   s.mode) *
-                   sens;
+            const SaltationTerms salt =
+                ComputeSaltation(model_, static_cast<Guard>(g), s.t, x_minus, before, s.x, s.mode);
+            sens = salt.Matrix() * sens;
+            for (int k = 0; k < np; ++k) {
+              const double dg_dp =
+                  parameters->GuardDerivative(k, before, static_cast<Guard>(g), s.t, x_minus.data());
+              sens.col(ns - np + k) += salt.jump * (dg_dp / salt.rate);
+            }
           }
           changed = changed || mode_changed;
           if (mode_changed) {

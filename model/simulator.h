@@ -12,6 +12,7 @@
 #include "model/dribble_model.h"
 #include "model/guards.h"
 #include "model/model_params.h"
+#include "model/parameter_family.h"
 #include "model/sampled_system.h"
 
 namespace dribble {
@@ -67,6 +68,11 @@ struct SimulationOptions {
   /// Forward sensitivities: initial values dx(t0)/dy (n x ns); empty = none.
   /// Propagated through every event by its saltation matrix.
   Eigen::MatrixXd initial_sensitivities;
+  /// Parameter directions (nullable, not owned, built on this simulator's
+  /// model): the last parameters->size() columns of initial_sensitivities
+  /// are dx/dp_k (usually zero at t0), integrated with the df/dp_k forcing
+  /// and the guards' dg/dp_k at events.
+  const ParameterFamily* parameters = nullptr;
   /// Closed loop: called at t0 and every sample instant after it (nullable,
   /// not owned). Not combined with sensitivities (the controller's step is
   /// not differentiated; closed-loop monodromies are finite differences).

@@ -67,34 +67,12 @@ TEST(ReturnMap, SensitivityMonodromyEqualsFiniteDifferencesWithAKelvinVoigtFloor
   ExpectMonodromiesAgree(c);
 }
 
-// 1-DoF ball under a hand that also slides the finger sideways, so that the
-// strip's tip passes under the ball in mid-contact: the contact ends at
-// a = L with the strip bent (force jump), on a guard L - a(t) that moves with
-// the hand, where the dg/dt term of the saltation matrix is essential.
-ModelParams TipExitModel() {
-  ModelParams p = testing::PaperModel(1);
-  TrajectoryParams& tr = p.hand.trajectory;
-  tr.type = TrajectoryType::kCsv;
-  const double period = 0.45, w = 2 * M_PI / period;
-  const int n = 360;
-  for (int k = 0; k <= n; ++k) {
-    const double t = period * k / n;
-    tr.csv.time.push_back(t);
-    // a(t) = 0.15 + 0.025 sin(w t + 1.5): crosses L = 0.17 near the end of
-    // the hand contact (t = 0.40 s of the default orbit).
-    tr.csv.position.emplace_back(0.0, -0.15 - 0.025 * std::sin(w * t + 1.5),
-                                 0.85 + 0.10 * std::sin(w * t + M_PI));
-  }
-  tr.csv.position.back() = tr.csv.position.front();
-  return p;
-}
-
 TEST(ReturnMap, SensitivityMonodromyEqualsFiniteDifferencesWhenTheBallRunsOffTheTip) {
   // Forward simulation does not settle here from the default start (the
   // first tip exits cost energy and the returns meet the strip further
   // out); Newton shooting finds the orbit directly.
   OrbitCase c;
-  c.params = TipExitModel();
+  c.params = testing::TipExitModel();
   const DribbleModel model(c.params, c.initial.position);
   const PeriodicOrbit orbit = SolveOrbit(model, testing::TightSolver(1e-10), c);
   ASSERT_TRUE(orbit.ok()) << ToString(orbit.status) << ": " << orbit.message;

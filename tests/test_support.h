@@ -1,5 +1,6 @@
 #pragma once
 /// Shared sample models and helpers for the tests.
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -25,6 +26,28 @@ inline InitialState PaperInitialState() {
   s.position = {0.0, 0.0, 0.6214};
   s.velocity = {0.0, 0.0, -3.8673};
   return s;
+}
+
+// 1-DoF ball under a hand that also slides the finger sideways, so that the
+// strip's tip passes under the ball in mid-contact: the contact ends at
+// a = L with the strip bent (force jump), on a guard L - a(t) that moves with
+// the hand, where the dg/dt term of the saltation matrix is essential.
+inline ModelParams TipExitModel() {
+  ModelParams p = PaperModel(1);
+  TrajectoryParams& tr = p.hand.trajectory;
+  tr.type = TrajectoryType::kCsv;
+  const double period = 0.45, w = 2 * M_PI / period;
+  const int n = 360;
+  for (int k = 0; k <= n; ++k) {
+    const double t = period * k / n;
+    tr.csv.time.push_back(t);
+    // a(t) = 0.15 + 0.025 sin(w t + 1.5): crosses L = 0.17 near the end of
+    // the hand contact (t = 0.40 s of the default orbit).
+    tr.csv.position.emplace_back(0.0, -0.15 - 0.025 * std::sin(w * t + 1.5),
+                                 0.85 + 0.10 * std::sin(w * t + M_PI));
+  }
+  tr.csv.position.back() = tr.csv.position.front();
+  return p;
 }
 
 /// Moves the hand out of reach, for floor-only experiments.
