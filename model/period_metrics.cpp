@@ -10,10 +10,7 @@ namespace dribble {
 
 namespace {
 
-// Quantities whose peaks are tracked, in contact.
-struct ContactSample {
-  double power, hand_force, floor_force, finger_energy, deflection, deflection_ratio, stress;
-};
+using ContactSample = PeriodMetricsRecorder::ContactSample;
 
 ContactSample Sample(const DribbleModel& model, const ContactMode& mode, double t,
                      const double* x) {
@@ -32,8 +29,52 @@ ContactSample Sample(const DribbleModel& model, const ContactMode& mode, double 
   return s;
 }
 
-// Peak of a quantity sampled at the ends (y0, y2) and midpoint (y1) of an
-// interval: the parabola's vertex when the midpoint is the largest sample.
+// Largest value on [t[0], t[4]] of the quartic through five samples
+// (t ascending, distinct): Newton on p'(t) = 0 from the largest sample.
+// Its error is O(dt^5 q^(5)) against the O(dt^3) of a parabola through one
+// step's three samples; at the steps of rtol 1e-8 ... 1e-11 that moves a
+// peak by < 1e-9 relative instead of ~1e-5, which keeps the peak metrics
+// smooth in the design (their gradients, optim/sensitivity_gradient.h).
+double PeakOfFive(const std::array<double, 5>& t, const std::array<double, 5>& y) {
+  int best = 0;
+  for (int i = 1; i < 5; ++i) {
+    if (y[i] > y[best]) best = i;
+  }
+  if (best == 0 || best == 4) return y[best];  // monotonic at that end: the sample is the peak
+  // Newton form: p(x) = c0 + c1 (x - t0) + c2 (x - t0)(x - t1) + ...
+  std::array<double, 5> c = y;
+  for (int k = 1; k < 5; ++k) {
+    for (int i = 4; i >= k; --i) c[i] = (c[i] - c[i - 1]) / (t[i] - t[i - k]);
+  }
+  // Value and first two derivatives at x by Horner on the Newton form.
+  auto evaluate = [&](double x, double* d1, double* d2) {
+    double p = c[4], dp = 0.0, ddp = 0.0;
+    for (int i = 3; i >= 0; --i) {
+      ddp = ddp * (x - t[i]) + 2.0 * dp;
+      dp = dp * (x - t[i]) + p;
+      p = p * (x - t[i]) + c[i];
+    }
+    *d1 = dp;
+    *d2 = ddp;
+    return p;
+  };
+  double x = t[best];
+  for (int it = 0; it < 20; ++it) {
+    double d1 = 0.0, d2 = 0.0;
+    evaluate(x, &d1, &d2);
+    if (!(d2 < 0.0)) return y[best];  // not a maximum of the interpolant
+    const double next = std::min(t[4], std::max(t[0], x - d1 / d2));
+    const bool converged = std::abs(next - x) <= 1e-14 * std::max(1.0, std::abs(x));
+    x = next;
+    if (converged) break;
+  }
+  double d1 = 0.0, d2 = 0.0;
+  return std::max(y[best], evaluate(x, &d1, &d2));
+}
+
+// Peak of a quantity sampled at the ends (y0, y2) and midpoint (y1) of one
+// interval: the parabola's vertex when the midpoint is the largest sample
+// (the first step of a contact phase, before five samples exist).
 double PeakOfThree(double y0, double y1, double y2) {
   const double best = std::max({y0, y1, y2});
   if (y1 < y0 || y1 < y2) return best;
@@ -43,8 +84,6 @@ double PeakOfThree(double y0, double y1, double y2) {
   if (std::abs(offset) > 1.0) return best;
   return std::max(best, y1 - 0.25 * (y0 - y2) * offset);
 }
-
-double MinOfThree(double y0, double y1, double y2) { return -PeakOfThree(-y0, -y1, -y2); }
 
 }  // namespace
 
@@ -75,7 +114,10 @@ void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMo
   const double dt = t_end - t_begin;
   if (mode.finger) current_.contact_time_hand += dt;
   if (mode.floor) current_.contact_time_floor += dt;
-  if (!mode.finger && !mode.floor) return;
+  if (!mode.finger && !mode.floor) {
+    previous_valid_ = false;
+    return;
+  }
   const int n = model_.layout().size;
   double* x0 = scratch_.data();
   double* x1 = x0 + n;
@@ -87,20 +129,36 @@ void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMo
   const ContactSample a = Sample(model_, mode, t_begin, x0);
   const ContactSample b = Sample(model_, mode, t_mid, x1);
   const ContactSample c = Sample(model_, mode, t_end, x2);
-  auto peak = [](double* acc, double y0, double y1, double y2) {
-    *acc = std::max(*acc, PeakOfThree(y0, y1, y2));
+  // With the previous step of the same contact phase (contiguous, same
+  // mode), five samples: the quartic's peak; otherwise this step's parabola.
+  const bool five = previous_valid_ && previous_mode_ == mode && previous_t_end_ == t_begin;
+  const std::array<double, 5> times = {previous_t_begin_, previous_t_mid_, t_begin, t_mid, t_end};
+  auto peak_of = [&](double ContactSample::*q, double sign) {
+    if (!five) return sign * PeakOfThree(sign * (a.*q), sign * (b.*q), sign * (c.*q));
+    const std::array<double, 5> values = {sign * (previous_begin_.*q), sign * (previous_mid_.*q),
+                                          sign * (a.*q), sign * (b.*q), sign * (c.*q)};
+    return sign * PeakOfFive(times, values);
   };
-  peak(&current_.peak_power, a.power, b.power, c.power);
-  current_.min_power = std::min(current_.min_power, MinOfThree(a.power, b.power, c.power));
-  peak(&current_.peak_hand_force, a.hand_force, b.hand_force, c.hand_force);
-  peak(&current_.peak_floor_force, a.floor_force, b.floor_force, c.floor_force);
-  peak(&current_.peak_finger_energy, a.finger_energy, b.finger_energy, c.finger_energy);
-  peak(&current_.peak_deflection, a.deflection, b.deflection, c.deflection);
-  peak(&current_.deflection_ratio, a.deflection_ratio, b.deflection_ratio, c.deflection_ratio);
-  peak(&current_.max_stress, a.stress, b.stress, c.stress);
+  auto peak = [&](double* acc, double ContactSample::*q) { *acc = std::max(*acc, peak_of(q, 1.0)); };
+  peak(&current_.peak_power, &ContactSample::power);
+  current_.min_power = std::min(current_.min_power, peak_of(&ContactSample::power, -1.0));
+  peak(&current_.peak_hand_force, &ContactSample::hand_force);
+  peak(&current_.peak_floor_force, &ContactSample::floor_force);
+  peak(&current_.peak_finger_energy, &ContactSample::finger_energy);
+  peak(&current_.peak_deflection, &ContactSample::deflection);
+  peak(&current_.deflection_ratio, &ContactSample::deflection_ratio);
+  peak(&current_.max_stress, &ContactSample::stress);
+  previous_valid_ = true;
+  previous_mode_ = mode;
+  previous_t_begin_ = t_begin;
+  previous_t_mid_ = t_mid;
+  previous_t_end_ = t_end;
+  previous_begin_ = a;
+  previous_mid_ = b;
 }
 
 void PeriodMetricsRecorder::OnEvent(const EventRecord& event) {
+  previous_valid_ = false;  // a quantity may jump at an event
   if (!open_) return;
   if (event.action == EventAction::kApex) {
     const double z = Unpack(model_, event.t, event.state.data()).position.z();

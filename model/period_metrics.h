@@ -42,6 +42,11 @@ class PeriodMetricsRecorder : public SimulationObserver {
  public:
   explicit PeriodMetricsRecorder(const DribbleModel& model);
 
+  /// Quantities whose peaks are tracked, in contact, at one instant.
+  struct ContactSample {
+    double power, hand_force, floor_force, finger_energy, deflection, deflection_ratio, stress;
+  };
+
   void OnStep(double t_begin, double t_end, const ContactMode& mode, const double* x_end,
               const CvodesIntegrator& integrator, const double* energy) override;
   void OnEvent(const EventRecord& event) override;
@@ -61,6 +66,11 @@ class PeriodMetricsRecorder : public SimulationObserver {
   bool open_ = false;
   std::vector<double> energy_start_;
   std::vector<double> scratch_;
+  // The previous contact step's first two samples (peaks over five samples).
+  bool previous_valid_ = false;
+  ContactMode previous_mode_;
+  double previous_t_begin_ = 0.0, previous_t_mid_ = 0.0, previous_t_end_ = 0.0;
+  ContactSample previous_begin_{}, previous_mid_{};
 };
 
 }  // namespace dribble
