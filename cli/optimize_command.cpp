@@ -344,6 +344,10 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     };
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
                           settings.objective, journal, static_cast<int>(run));
+    // The robust aggregate is a quantile over samples: not differentiated.
+    if (!settings.robust) {
+      problem.set_tangent_evaluator(MakeTangentEvaluator(study.initial_state, evaluation));
+    }
     problem.stop_requested = [] { return InterruptRequested(); };
     problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation&) {
       const std::lock_guard<std::mutex> lock(progress_mutex);

@@ -399,6 +399,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
   r.Read("failure_penalty", &o.failure_penalty);
   r.Read("fd_step", &o.fd_step);
   r.Read("ipopt_tolerance", &o.ipopt_tolerance);
+  r.Read("gradient", &o.gradient);
   JsonObjectReader robust = r.Object("robustness");
   if (robust.present()) {
     s->robust = true;

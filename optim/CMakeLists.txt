@@ -6,6 +6,7 @@ add_library(dribble_optim
   design_evaluation.cpp
   objective.cpp
   design_problem.cpp
+  sensitivity_gradient.cpp
   nlopt_backend.cpp
   ipopt_backend.cpp
   optimizer.cpp

@@ -41,6 +41,41 @@ PeriodicOrbit SolveDesignOrbit(const DribbleModel& model, const InitialState& in
   return orbit;
 }
 
+MetricValues FingerMetrics(const FingerParams& f) {
+  return {{"finger_mass", FingerMass(f)},
+          {"first_natural_frequency", FirstNaturalFrequency(f)},
+          {"stiffness_at_contact",
+           FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position)}};
+}
+
+void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, MetricValues* out) {
+  const PeriodMetrics& m = orbit.metrics;
+  const double fatigue_sf = (f.material.fatigue_strength > 0.0 && m.max_stress > 0.0)
+                                ? f.material.fatigue_strength / m.max_stress
+                                : std::numeric_limits<double>::quiet_NaN();
+  const MetricValues orbit_metrics = {
+      {"spectral_radius", orbit.floquet.spectral_radius},
+      {"contact_time_hand", m.contact_time_hand},
+      {"contact_time_floor", m.contact_time_floor},
+      {"peak_power", m.peak_power},
+      {"energy_per_cycle", m.energy_per_cycle},
+      {"peak_finger_energy", m.peak_finger_energy},
+      {"peak_hand_force", m.peak_hand_force},
+      {"peak_floor_force", m.peak_floor_force},
+      {"apex_height", m.apex_height},
+      {"peak_deflection", m.peak_deflection},
+      {"deflection_ratio", m.deflection_ratio},
+      {"max_stress", m.max_stress},
+      {"stress_safety_factor", m.stress_safety_factor},
+      {"fatigue_safety_factor", fatigue_sf},
+      // Moment the wrist must hold: peak force times the lever arm.
+      {"clamp_moment", m.peak_hand_force * f.contact_position},
+  };
+  for (const auto& entry : orbit_metrics) {
+    if (std::isfinite(entry.second)) out->push_back(entry);
+  }
+}
+
 DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& initial,
                                 const EvaluationSettings& settings) {
   DesignEvaluation out;
@@ -50,12 +85,7 @@ DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& i
     out.message = report.problems().front().ToString();
     return out;
   }
-  const FingerParams& f = params.finger;
-  // Static properties of the strip, known whatever the orbit does.
-  out.metrics.emplace_back("finger_mass", FingerMass(f));
-  out.metrics.emplace_back("first_natural_frequency", FirstNaturalFrequency(f));
-  out.metrics.emplace_back("stiffness_at_contact",
-                           FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position));
+  out.metrics = FingerMetrics(params.finger);
   try {
     const DribbleModel model(params, initial.position);
     const PeriodicOrbit orbit = SolveDesignOrbit(model, initial, settings);
@@ -64,31 +94,8 @@ DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& i
       out.message = orbit.message;
       return out;
     }
-    const PeriodMetrics& m = orbit.metrics;
-    const double fatigue_sf = (f.material.fatigue_strength > 0.0 && m.max_stress > 0.0)
-                                  ? f.material.fatigue_strength / m.max_stress
-                                  : std::numeric_limits<double>::quiet_NaN();
-    const MetricValues orbit_metrics = {
-        {"spectral_radius", orbit.floquet.spectral_radius},
-        {"contact_time_hand", m.contact_time_hand},
-        {"contact_time_floor", m.contact_time_floor},
-        {"peak_power", m.peak_power},
-        {"energy_per_cycle", m.energy_per_cycle},
-        {"peak_finger_energy", m.peak_finger_energy},
-        {"peak_hand_force", m.peak_hand_force},
-        {"peak_floor_force", m.peak_floor_force},
-        {"apex_height", m.apex_height},
-        {"peak_deflection", m.peak_deflection},
-        {"deflection_ratio", m.deflection_ratio},
-        {"max_stress", m.max_stress},
-        {"stress_safety_factor", m.stress_safety_factor},
-        {"fatigue_safety_factor", fatigue_sf},
-        // Moment the wrist must hold: peak force times the lever arm.
-        {"clamp_moment", m.peak_hand_force * f.contact_position},
-    };
-    for (const auto& entry : orbit_metrics) {
-      if (std::isfinite(entry.second)) out.metrics.push_back(entry);
-    }
+    AppendOrbitMetrics(params.finger, orbit, &out.metrics);
+    out.fixed_point = orbit.fixed_point;
   } catch (const std::exception& e) {
     out.outcome = "invalid_parameters";
     out.message = e.what();

@@ -28,6 +28,10 @@ struct DesignEvaluation {
   std::string outcome = "ok";  ///< "ok", "invalid_parameters" or an OrbitStatus name
   std::string message;
   MetricValues metrics;        ///< orbit metrics (when ok) and static finger metrics (always)
+  /// The orbit's point on the section (when ok; not journalled, so empty
+  /// for an evaluation replayed from a store): the sensitivity gradient
+  /// starts there instead of solving the orbit again.
+  Eigen::VectorXd fixed_point;
   bool ok() const { return outcome == "ok"; }
   /// The metric's value, or NaN when absent.
   double Metric(const std::string& name) const;
@@ -38,6 +42,15 @@ const std::vector<std::string>& DesignMetricNames();
 
 DesignEvaluation EvaluateDesign(const ModelParams& params, const InitialState& initial,
                                 const EvaluationSettings& settings);
+
+/// The finger's static metrics (mass, first natural frequency, stiffness at
+/// the contact point), known whatever the orbit does.
+MetricValues FingerMetrics(const FingerParams& finger);
+/// The metrics of `orbit` (spectral radius from its Floquet analysis, the
+/// period's metrics, the safety factors and clamp moment of `finger`),
+/// appended to `out`; non-finite values are left out.
+void AppendOrbitMetrics(const FingerParams& finger, const PeriodicOrbit& orbit,
+                        MetricValues* out);
 
 /// The periodic orbit of a design (Newton from the initial state, then after
 /// a transient if that fails), as EvaluateDesign computes it.

@@ -10,13 +10,25 @@
 
 namespace dribble {
 
+TangentEvaluator MakeTangentEvaluator(const InitialState& initial,
+                                      const EvaluationSettings& settings) {
+  return [initial, settings](const DesignParamsAt& params_at, const DesignEvaluation& centre,
+                             int variables, const std::vector<double>& step_plus,
+                             const std::vector<double>& step_minus) {
+    return EvaluateAlongOrbitTangent(params_at, centre, variables, step_plus, step_minus, initial,
+                                     settings);
+  };
+}
+
 DesignProblem::DesignProblem(ModelParams base, InitialState initial, EvaluationSettings settings,
                              DesignSpace space, ObjectiveSpec spec, StudyStore* store, int run,
                              double feasibility_tolerance)
     : DesignProblem(
           std::move(base),
           [initial, settings](const ModelParams& p) { return EvaluateDesign(p, initial, settings); },
-          std::move(space), std::move(spec), store, run, feasibility_tolerance) {}
+          std::move(space), std::move(spec), store, run, feasibility_tolerance) {
+  tangent_evaluator_ = MakeTangentEvaluator(initial, settings);
+}
 
 DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, DesignSpace space,
                              ObjectiveSpec spec, StudyStore* store, int run,
@@ -88,6 +100,51 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
   history_.push_back(std::move(pe));
   if (on_evaluation) on_evaluation(*this, history_.back());
   return history_.back();
+}
+
+ProblemGradient DesignProblem::Gradient(const std::vector<double>& u,
+                                        const ProblemEvaluation& centre, double step) const {
+  ProblemGradient out;
+  if (!tangent_evaluator_) {
+    out.message = "no sensitivity gradient for this problem";
+    return out;
+  }
+  const int n = NumVariables();
+  const int m = NumConstraints();
+  std::vector<double> step_plus(n), step_minus(n);
+  for (int i = 0; i < n; ++i) {
+    step_plus[i] = std::min(step, 1.0 - u[i]);
+    step_minus[i] = std::min(step, u[i]);
+  }
+  const DesignParamsAt params_at = [&](int variable, double du) {
+    std::vector<double> moved = u;
+    moved[variable] += du;
+    return space_.Apply(base_, space_.ToPhysical(moved));
+  };
+  const TangentEvaluations along =
+      tangent_evaluator_(params_at, centre.evaluation, n, step_plus, step_minus);
+  if (!along.ok) {
+    out.message = along.message;
+    return out;
+  }
+  out.objective.assign(n, 0.0);
+  out.constraints.assign(static_cast<std::size_t>(n) * m, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double span = step_plus[i] + step_minus[i];
+    const std::vector<double> g_plus = ConstraintValues(spec_, along.plus[i]);
+    const std::vector<double> g_minus = ConstraintValues(spec_, along.minus[i]);
+    out.objective[i] =
+        (ObjectiveValue(spec_, along.plus[i]) - ObjectiveValue(spec_, along.minus[i])) / span;
+    for (int j = 0; j < m; ++j) out.constraints[j * n + i] = (g_plus[j] - g_minus[j]) / span;
+  }
+  for (double v : out.objective) {
+    if (!std::isfinite(v)) {
+      out.message = "non-finite objective gradient";
+      return out;
+    }
+  }
+  out.ok = true;
+  return out;
 }
 
 const ProblemEvaluation* DesignProblem::best() const {

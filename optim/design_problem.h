@@ -10,6 +10,7 @@
 #include "optim/design_evaluation.h"
 #include "optim/design_space.h"
 #include "optim/objective.h"
+#include "optim/sensitivity_gradient.h"
 
 namespace dribble {
 
@@ -30,6 +31,23 @@ struct ProblemEvaluation {
 /// Evaluates one design's model parameters (EvaluateDesign by default; tests
 /// substitute analytic functions to check the optimisation machinery).
 using DesignEvaluator = std::function<DesignEvaluation(const ModelParams&)>;
+/// The metrics along the orbit tangent (EvaluateAlongOrbitTangent with the
+/// problem's initial state and settings bound).
+using TangentEvaluator = std::function<TangentEvaluations(
+    const DesignParamsAt&, const DesignEvaluation& centre, int variables,
+    const std::vector<double>& step_plus, const std::vector<double>& step_minus)>;
+
+/// EvaluateAlongOrbitTangent with this initial state and these settings.
+TangentEvaluator MakeTangentEvaluator(const InitialState& initial,
+                                      const EvaluationSettings& settings);
+
+/// df/du and dg/du at one design (scaled units).
+struct ProblemGradient {
+  bool ok = false;
+  std::string message;
+  std::vector<double> objective;    ///< n
+  std::vector<double> constraints;  ///< m x n, row j = dg_j/du
+};
 
 class DesignProblem {
  public:
@@ -52,6 +70,19 @@ class DesignProblem {
   /// Evaluates the design at scaled coordinates u (clamped to [0, 1]).
   const ProblemEvaluation& Evaluate(const std::vector<double>& u);
 
+  /// Sensitivity gradient (sensitivity_gradient.h) at `centre`, an
+  /// evaluation of this problem at scaled u; `step` is the scaled step along
+  /// the orbit tangent, one-sided at a bound. Its stencil points are not
+  /// design evaluations: they are neither recorded nor journalled.
+  ProblemGradient Gradient(const std::vector<double>& u, const ProblemEvaluation& centre,
+                           double step) const;
+  /// Problems built from a study's initial state and settings have one;
+  /// one with a custom evaluator only if set_tangent_evaluator gave it.
+  bool has_sensitivity_gradient() const { return static_cast<bool>(tangent_evaluator_); }
+  void set_tangent_evaluator(TangentEvaluator evaluator) {
+    tangent_evaluator_ = std::move(evaluator);
+  }
+
   const std::vector<ProblemEvaluation>& history() const { return history_; }
   /// The best feasible evaluation, else the least violating one; nullptr if none succeeded.
   const ProblemEvaluation* best() const;
@@ -67,6 +98,7 @@ class DesignProblem {
  private:
   ModelParams base_;
   DesignEvaluator evaluator_;
+  TangentEvaluator tangent_evaluator_;
   DesignSpace space_;
   ObjectiveSpec spec_;
   std::vector<ConstraintLabel> labels_;

@@ -15,8 +15,8 @@ using Ipopt::Number;
 
 class DesignTnlp : public Ipopt::TNLP {
  public:
-  DesignTnlp(DesignProblem& problem, std::vector<double> u0, double h)
-      : problem_(problem), u0_(std::move(u0)), h_(h) {}
+  DesignTnlp(DesignProblem& problem, std::vector<double> u0, double h, bool sensitivity_gradient)
+      : problem_(problem), u0_(std::move(u0)), h_(h), sensitivity_gradient_(sensitivity_gradient) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -106,6 +106,15 @@ class DesignTnlp : public Ipopt::TNLP {
   bool Derivatives(Index n, const Number* x) {
     if (!Sample(n, x)) return false;
     if (has_derivatives_) return true;
+    if (sensitivity_gradient_) {
+      if (problem_.StopRequested()) return false;
+      ProblemGradient g = problem_.Gradient(centre_u_, centre_, h_);
+      if (!g.ok) return false;  // Ipopt cuts the step, as for a failed evaluation
+      grad_f_ = std::move(g.objective);
+      jac_g_ = std::move(g.constraints);
+      has_derivatives_ = true;
+      return true;
+    }
     const int m = problem_.NumConstraints();
     grad_f_.assign(n, 0.0);
     jac_g_.assign(static_cast<std::size_t>(n) * m, 0.0);
@@ -130,6 +139,7 @@ class DesignTnlp : public Ipopt::TNLP {
   DesignProblem& problem_;
   std::vector<double> u0_;
   double h_;
+  bool sensitivity_gradient_;
   std::vector<double> centre_u_;
   ProblemEvaluation centre_;
   bool has_centre_ = false, has_derivatives_ = false;
@@ -160,9 +170,9 @@ std::string StatusName(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 IpoptRun RunIpopt(DesignProblem& problem, const std::vector<double>& u0, int max_iterations,
-                  double tolerance, double fd_step) {
+                  double tolerance, double fd_step, bool sensitivity_gradient) {
   IpoptRun run;
-  Ipopt::SmartPtr<DesignTnlp> tnlp = new DesignTnlp(problem, u0, fd_step);
+  Ipopt::SmartPtr<DesignTnlp> tnlp = new DesignTnlp(problem, u0, fd_step, sensitivity_gradient);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");

@@ -1,6 +1,8 @@
 #pragma once
 /// Ipopt adapter: gradients of f and g by central differences in the scaled
-/// design (one-sided at the bounds), limited-memory Hessian. A failed
+/// design (one-sided at the bounds) or from parameter sensitivities
+/// (DesignProblem::Gradient, the same step along the orbit tangent),
+/// limited-memory Hessian. A failed
 /// evaluation returns false to Ipopt, which then cuts the step.
 #include <string>
 #include <vector>
@@ -16,6 +18,6 @@ struct IpoptRun {
 };
 
 IpoptRun RunIpopt(DesignProblem& problem, const std::vector<double>& u0, int max_iterations,
-                  double tolerance, double fd_step);
+                  double tolerance, double fd_step, bool sensitivity_gradient = false);
 
 }  // namespace dribble

@@ -53,6 +53,9 @@ ValidationReport Validate(const OptimizerOptions& o) {
   report.RequirePositive("optimize.failure_penalty", o.failure_penalty);
   report.RequireNonNegative("optimize.fd_step", o.fd_step);
   report.RequirePositive("optimize.ipopt_tolerance", o.ipopt_tolerance);
+  if (o.gradient != "fd" && o.gradient != "sensitivity") {
+    report.Add("optimize.gradient", "must be 'fd' or 'sensitivity', got '" + o.gradient + "'");
+  }
   return report;
 }
 
@@ -65,6 +68,12 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
   result.backend = options.backend;
   result.names = problem.space().names();
   const int n = problem.NumVariables();
+  const bool sensitivity_gradient = options.gradient == "sensitivity";
+  if (sensitivity_gradient && !problem.has_sensitivity_gradient()) {
+    throw std::invalid_argument(
+        "optimize.gradient: 'sensitivity' needs the nominal model evaluation (not robustness "
+        "aggregates or custom evaluators); use 'fd'");
+  }
 
   std::vector<std::vector<double>> starts = {problem.space().ToScaled(problem.space().Initial())};
   std::mt19937 rng(options.seed);
@@ -87,10 +96,12 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
       problem.set_backend(stages[s]);
       if (s > 0 && problem.best() != nullptr) u = problem.space().ToScaled(problem.best()->design);
       if (stages[s] == "ipopt") {
-        // Each Ipopt iteration costs about 2n + 1 evaluations (central
-        // differences of f and g): the budget in evaluations sets max_iter.
-        const int iterations = std::max(1, budget / (2 * n + 1));
-        const IpoptRun run = RunIpopt(problem, u, iterations, options.ipopt_tolerance, fd_step);
+        // Each Ipopt iteration costs about 2n + 1 evaluations with central
+        // differences of f and g, one with sensitivity gradients: the budget
+        // in evaluations sets max_iter.
+        const int iterations = std::max(1, sensitivity_gradient ? budget : budget / (2 * n + 1));
+        const IpoptRun run = RunIpopt(problem, u, iterations, options.ipopt_tolerance, fd_step,
+                                      sensitivity_gradient);
         last_status = run.status;
         any_ok = any_ok || run.ok;
         u = run.u;

@@ -1,7 +1,8 @@
 #pragma once
 /// Runs a DesignProblem with a back-end: NLopt (local derivative-free,
-/// global, or a global+local chain) or Ipopt (finite-difference gradients in
-/// the scaled coordinates, limited-memory Hessian). Multistart from seeded
+/// global, or a global+local chain) or Ipopt (finite-difference or
+/// parameter-sensitivity gradients in the scaled coordinates, limited-memory
+/// Hessian). Multistart from seeded
 /// random points. A failed evaluation reaches NLopt as a penalty objective
 /// with every constraint violated, and Ipopt as a failed evaluation (false),
 /// so Ipopt cuts its step; it is recorded in the problem's history either way.
@@ -24,6 +25,10 @@ struct OptimizerOptions {
   double failure_penalty = 1e3;   ///< NLopt: f = worst finite f so far + this
   double fd_step = 0.0;           ///< Ipopt: scaled FD step; 0 = cbrt(solver rtol) clipped to [1e-4, 1e-2]
   double ipopt_tolerance = 1e-6;
+  /// Ipopt's gradients: "fd" (central differences of whole evaluations,
+  /// 2n per gradient, each journalled) or "sensitivity" (CVODES parameter
+  /// sensitivities and the orbit tangent, optim/sensitivity_gradient.h).
+  std::string gradient = "fd";
   double active_tolerance = 1e-3; ///< |g| below this (scaled) marks a constraint active
 };
 

@@ -33,6 +33,7 @@ dribble_add_test(rank_messages_test SOURCES rank_messages_test.cpp LIBS ${cli_li
 dribble_add_test(progress_test SOURCES progress_test.cpp LIBS ${cli_libs} SQLite::SQLite3)
 dribble_add_test(finger_part_test SOURCES finger_part_test.cpp LIBS ${cli_libs})
 dribble_add_test(optimization_test SOURCES optimization_test.cpp LIBS dribble_optim dribble_test_support)
+dribble_add_test(sensitivity_gradient_test SOURCES sensitivity_gradient_test.cpp LIBS dribble_optim dribble_test_support)
 dribble_add_test(python_runner_test SOURCES python_runner_test.cpp LIBS ${cli_libs})
 dribble_add_test(report_document_test SOURCES report_document_test.cpp LIBS ${cli_libs})
 dribble_add_test(plot_test SOURCES plot_test.cpp LIBS ${cli_libs})

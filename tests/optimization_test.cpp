@@ -12,6 +12,7 @@
 #include "optim/pareto_front.h"
 #include "optim/robustness.h"
 #include "optim/study_store.h"
+#include "paper_optimisation.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -60,39 +61,8 @@ TEST(Optimization, AnalyticOptimumIsFoundByEveryBackEndToOnePartPerMillion) {
   }
 }
 
-// The default study's optimisation (3 variables, 4 metric constraints).
-struct PaperOptimisation {
-  ModelParams base = testing::PaperModel(1);
-  EvaluationSettings settings;
-  std::vector<DesignVariable> variables = {
-      {"width", "model.finger.width", 0.010, 0.060, false, std::nan("")},
-      {"thickness", "model.finger.thickness", 1.0e-3, 3.0e-3, true, std::nan("")},
-      {"contact_position", "model.finger.contact_position", 0.08, 0.165, false, std::nan("")}};
-  ObjectiveSpec spec;
-  PaperOptimisation() {
-    spec.terms = {{"peak_power", 1.0, 100.0, false}, {"contact_time_hand", 1.0, 0.01, true}};
-    auto bound = [](const char* metric, double lower, double upper, double scale) {
-      MetricConstraint c;
-      c.metric = metric;
-      c.lower = lower;
-      c.upper = upper;
-      c.scale = scale;
-      return c;
-    };
-    const double inf = std::numeric_limits<double>::infinity();
-    spec.constraints = {bound("stress_safety_factor", 1.5, inf, 0.1),
-                        bound("deflection_ratio", -inf, 0.15, 0.01),
-                        bound("spectral_radius", -inf, 0.9, 0.05),
-                        bound("apex_height", 0.75, 0.95, 0.05)};
-  }
-  DesignProblem Problem(StudyStore* store = nullptr) const {
-    return DesignProblem(base, testing::PaperInitialState(), settings,
-                         DesignSpace(variables, base), spec, store);
-  }
-};
-
 TEST(Optimization, NloptAndIpoptReachTheSameOptimumOnThePaperStudy) {
-  const PaperOptimisation paper;
+  const testing::PaperOptimisation paper;
   OptimizerOptions cobyla;
   cobyla.xtol_rel = 1e-5;
   DesignProblem p1 = paper.Problem();
@@ -115,7 +85,7 @@ TEST(Optimization, NloptAndIpoptReachTheSameOptimumOnThePaperStudy) {
 }
 
 TEST(Optimization, PaperOptimumIsNotImprovedByFeasibleOnePercentPerturbations) {
-  const PaperOptimisation paper;
+  const testing::PaperOptimisation paper;
   DesignProblem problem = paper.Problem();
   OptimizerOptions options;
   options.xtol_rel = 1e-6;
@@ -143,7 +113,7 @@ std::string TempStore(const std::string& name) {
 }
 
 TEST(Optimization, ResumedRunRepeatsTheSequenceWithoutRecomputing) {
-  const PaperOptimisation paper;
+  const testing::PaperOptimisation paper;
   OptimizerOptions options;
   options.max_evaluations = 60;
   // Uninterrupted reference.
@@ -176,7 +146,7 @@ TEST(Optimization, ResumedRunRepeatsTheSequenceWithoutRecomputing) {
 }
 
 TEST(Optimization, InfeasibleBoundsEndWithTheViolatedConstraintsNamed) {
-  PaperOptimisation paper;
+  testing::PaperOptimisation paper;
   paper.spec.constraints.front().lower = 50.0;  // safety factor 50: no strip is that safe
   DesignProblem problem = paper.Problem();
   OptimizerOptions options;

@@ -1,0 +1,114 @@
+#include "optim/sensitivity_gradient.h"
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "model/floquet.h"
+#include "model/parameter_family.h"
+#include "model/periodic_orbit.h"
+
+namespace dribble {
+
+namespace {
+
+// One period of `params` from y with its monodromy and metrics, described
+// as EvaluateDesign describes an orbit.
+DesignEvaluation EvaluatePeriodFrom(const ModelParams& params, const Eigen::VectorXd& y,
+                                    const InitialState& initial,
+                                    const EvaluationSettings& settings) {
+  DesignEvaluation out;
+  out.metrics = FingerMetrics(params.finger);
+  const DribbleModel model(params, initial.position);
+  ReturnMapOptions map_options = settings.map;
+  map_options.section_time = initial.time;
+  ReturnMap map(model, settings.solver, map_options, model.MakeState(initial));
+  const MapEvaluation eval = map.Evaluate(y, true, true);
+  if (!eval.ok()) {
+    out.outcome = "ball_lost";
+    out.message = eval.status.message;
+    return out;
+  }
+  PeriodicOrbit orbit;
+  orbit.status = OrbitStatus::kConverged;
+  orbit.fixed_point = y;
+  orbit.monodromy = eval.monodromy;
+  orbit.metrics = eval.metrics;
+  orbit.floquet =
+      AnalyseMonodromy(eval.monodromy, map.coordinate_names(), settings.orbit.neutral_tolerance);
+  AppendOrbitMetrics(params.finger, orbit, &out.metrics);
+  out.fixed_point = y;
+  return out;
+}
+
+}  // namespace
+
+TangentEvaluations EvaluateAlongOrbitTangent(const DesignParamsAt& params_at,
+                                             const DesignEvaluation& centre, int variables,
+                                             const std::vector<double>& step_plus,
+                                             const std::vector<double>& step_minus,
+                                             const InitialState& initial,
+                                             const EvaluationSettings& settings) {
+  TangentEvaluations out;
+  if (!centre.ok()) {
+    out.message = "the design's own evaluation failed: " + centre.message;
+    return out;
+  }
+  const ModelParams params = params_at(0, 0.0);
+  std::vector<ModelParams> plus, minus;
+  std::vector<double> half_span(variables, kParameterDirectionHalfSpan);
+  for (int j = 0; j < variables; ++j) {
+    plus.push_back(params_at(j, kParameterDirectionHalfSpan));
+    minus.push_back(params_at(j, -kParameterDirectionHalfSpan));
+  }
+  try {
+    const DribbleModel model(params, initial.position);
+    const ParameterFamily family(model, plus, minus, half_span);
+    ReturnMapOptions map_options = settings.map;
+    map_options.section_time = initial.time;
+    map_options.method = MonodromyMethod::kSensitivity;
+    const std::vector<double> x0 = model.MakeState(initial);
+    ReturnMap map(model, settings.solver, map_options, x0);
+    Eigen::VectorXd y = centre.fixed_point;
+    if (y.size() != map.dimension()) {  // replayed from a store: solve the orbit again
+      const PeriodicOrbit orbit = SolveDesignOrbit(model, initial, settings);
+      if (!orbit.ok()) {
+        out.message = "the orbit could not be solved again: " + orbit.message;
+        return out;
+      }
+      y = orbit.fixed_point;
+    }
+    const MapEvaluation eval = map.EvaluateWithParameters(y, family);
+    if (!eval.ok()) {
+      out.message = "parameter sensitivities: " + eval.status.message;
+      return out;
+    }
+    const Eigen::MatrixXd tangent =
+        OrbitParameterTangent(map, eval.monodromy, eval.parameter_jacobian, settings.orbit);
+    for (int j = 0; j < variables; ++j) {
+      for (int side : {+1, -1}) {
+        const double step = side > 0 ? step_plus[j] : step_minus[j];
+        DesignEvaluation e =
+            step == 0.0 ? centre
+                        : EvaluatePeriodFrom(params_at(j, side * step),
+                                             y + side * step * tangent.col(j), initial, settings);
+        if (!e.ok()) {
+          out.message = "variable " + std::to_string(j) + ", step " +
+                        std::to_string(side * step) + ": " + e.message;
+          return out;
+        }
+        (side > 0 ? out.plus : out.minus).push_back(std::move(e));
+      }
+    }
+  } catch (const InvalidParameters& e) {
+    out.message = e.what();
+    return out;
+  } catch (const IntegratorError& e) {
+    out.message = e.what();
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace dribble
