@@ -62,6 +62,20 @@ def main():
         if b:
             us = ms(b) * 1e3
             add(label, f"{us:.2f} us", "<= 5 us", us <= 5.0)
+    opt = m.get("BM_DefaultOptimisation/iterations:1")
+    if opt:
+        add(f"default study optimisation ({opt.get('evaluations', 0):.0f} evaluations)",
+            f"{ms(opt) / 1e3:.2f} s", "<= 5 s", ms(opt) <= 5000.0)
+    for name, label in (("BM_DefaultStudyIpoptFd", "default study, Ipopt, fd gradients"),
+                        ("BM_DefaultStudyIpoptSensitivity",
+                         "default study, Ipopt, sensitivity gradients")):
+        b = m.get(name)
+        if b:
+            add(f"{label} ({b.get('evaluations', 0):.0f} evaluations)", f"{ms(b):.0f} ms", "-", None)
+    g_fd, g_sens = m.get("BM_DesignGradient/0"), m.get("BM_DesignGradient/1")
+    if g_fd and g_sens:
+        add("one design gradient, fd of whole evaluations", f"{ms(g_fd):.1f} ms", "-", None)
+        add("one design gradient, parameter sensitivities", f"{ms(g_sens):.1f} ms", "-", None)
     for name in ("BM_Paper1Dof", "BM_Paper1DofWithMetrics", "BM_Paper6Dof",
                  "BM_Paper6DofWithMetrics"):
         b = m.get(name)

@@ -52,7 +52,8 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material)
           {"replayed", r.replayed},
           {"failed_evaluations", r.failed},
           {"wall_time_s", r.wall_time_s},
-          {"backend", r.backend}};
+          {"backend", r.backend},
+          {"gradient", r.gradient.empty() ? nlohmann::json() : nlohmann::json(r.gradient)}};
 }
 
 // Opens the study's store at `path`; an exit code and the reason on `err` if not.
@@ -344,8 +345,9 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     };
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
                           settings.objective, journal, static_cast<int>(run));
-    // The robust aggregate is a quantile over samples: not differentiated.
-    if (!settings.robust) {
+    // The robust aggregate is a quantile over samples, and the closed loop's
+    // controller step is not differentiated: no sensitivity gradients.
+    if (!settings.robust && !base.controller.enabled) {
       problem.set_tangent_evaluator(MakeTangentEvaluator(study.initial_state, evaluation));
     }
     problem.stop_requested = [] { return InterruptRequested(); };

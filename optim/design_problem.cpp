@@ -27,7 +27,9 @@ DesignProblem::DesignProblem(ModelParams base, InitialState initial, EvaluationS
           std::move(base),
           [initial, settings](const ModelParams& p) { return EvaluateDesign(p, initial, settings); },
           std::move(space), std::move(spec), store, run, feasibility_tolerance) {
-  tangent_evaluator_ = MakeTangentEvaluator(initial, settings);
+  // The closed loop's map differentiates no controller step (its monodromy
+  // is by finite differences): no parameter sensitivities there.
+  if (!base_.controller.enabled) tangent_evaluator_ = MakeTangentEvaluator(initial, settings);
 }
 
 DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, DesignSpace space,

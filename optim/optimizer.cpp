@@ -53,8 +53,9 @@ ValidationReport Validate(const OptimizerOptions& o) {
   report.RequirePositive("optimize.failure_penalty", o.failure_penalty);
   report.RequireNonNegative("optimize.fd_step", o.fd_step);
   report.RequirePositive("optimize.ipopt_tolerance", o.ipopt_tolerance);
-  if (o.gradient != "fd" && o.gradient != "sensitivity") {
-    report.Add("optimize.gradient", "must be 'fd' or 'sensitivity', got '" + o.gradient + "'");
+  if (o.gradient != "auto" && o.gradient != "fd" && o.gradient != "sensitivity") {
+    report.Add("optimize.gradient",
+               "must be 'auto', 'fd' or 'sensitivity', got '" + o.gradient + "'");
   }
   return report;
 }
@@ -68,11 +69,16 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
   result.backend = options.backend;
   result.names = problem.space().names();
   const int n = problem.NumVariables();
-  const bool sensitivity_gradient = options.gradient == "sensitivity";
-  if (sensitivity_gradient && !problem.has_sensitivity_gradient()) {
+  if (options.gradient == "sensitivity" && !problem.has_sensitivity_gradient()) {
     throw std::invalid_argument(
-        "optimize.gradient: 'sensitivity' needs the nominal model evaluation (not robustness "
-        "aggregates or custom evaluators); use 'fd'");
+        "optimize.gradient: 'sensitivity' needs the nominal open-loop evaluation (not a "
+        "robustness aggregate, the closed loop or a custom evaluator); use 'fd' or 'auto'");
+  }
+  const bool sensitivity_gradient =
+      options.gradient == "sensitivity" ||
+      (options.gradient == "auto" && problem.has_sensitivity_gradient());
+  for (const std::string& stage : Stages(options.backend)) {
+    if (stage == "ipopt") result.gradient = sensitivity_gradient ? "sensitivity" : "fd";
   }
 
   std::vector<std::vector<double>> starts = {problem.space().ToScaled(problem.space().Initial())};

@@ -26,9 +26,11 @@ struct OptimizerOptions {
   double fd_step = 0.0;           ///< Ipopt: scaled FD step; 0 = cbrt(solver rtol) clipped to [1e-4, 1e-2]
   double ipopt_tolerance = 1e-6;
   /// Ipopt's gradients: "fd" (central differences of whole evaluations,
-  /// 2n per gradient, each journalled) or "sensitivity" (CVODES parameter
-  /// sensitivities and the orbit tangent, optim/sensitivity_gradient.h).
-  std::string gradient = "fd";
+  /// 2n per gradient, each journalled), "sensitivity" (CVODES parameter
+  /// sensitivities and the orbit tangent, optim/sensitivity_gradient.h), or
+  /// "auto": sensitivity where the problem has it (open loop, nominal
+  /// evaluation), else fd.
+  std::string gradient = "auto";
   double active_tolerance = 1e-3; ///< |g| below this (scaled) marks a constraint active
 };
 
@@ -58,6 +60,7 @@ struct OptimizationResult {
   bool interrupted = false;  ///< the problem's stop_requested stopped the run
   double wall_time_s = 0.0;
   std::string backend;
+  std::string gradient;  ///< Ipopt's gradients, "sensitivity" or "fd"; empty without Ipopt
 };
 
 OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& options,

@@ -190,6 +190,35 @@ TEST(Cli, MaterialCandidatesOptimisedInParallelGiveTheSerialResult) {
   EXPECT_EQ(serial, parallel);
 }
 
+TEST(Cli, OptimizeWithIpoptReportsItsGradientAndRejectsAnUnknownOne) {
+  const std::string dir = TempDir("gradient");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["optimize"]["backend"] = "ipopt";
+  study["optimize"].erase("pareto");
+  for (const char* gradient : {"sensitivity", "exact"}) {
+    study["optimize"]["gradient"] = gradient;
+    std::ofstream(dir + "/study.json") << study.dump();
+    OptimizeCommandOptions options;
+    options.study_path = dir + "/study.json";
+    options.json = true;
+    options.progress = false;
+    std::ostringstream out, err;
+    const int code = RunOptimize(options, out, err);
+    if (std::string(gradient) == "exact") {
+      EXPECT_NE(code, kExitSuccess);
+      EXPECT_NE(err.str().find("optimize.gradient"), std::string::npos) << err.str();
+      EXPECT_NE(err.str().find("exact"), std::string::npos) << err.str();
+    } else {
+      ASSERT_EQ(code, kExitSuccess) << err.str();
+      const nlohmann::json r = nlohmann::json::parse(out.str());
+      EXPECT_EQ(r["gradient"], "sensitivity");
+      EXPECT_TRUE(r["feasible"].get<bool>());
+    }
+  }
+}
+
 // A killed MPI job leaves its ranks' journals FILE.rank<k> beside the store
 // (docs/parallel.md): the next run on FILE, a single process too, merges
 // them first and replays their evaluations.

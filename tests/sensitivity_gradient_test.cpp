@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "optim/optimizer.h"
 #include "paper_optimisation.h"
@@ -68,6 +69,36 @@ TEST(SensitivityGradient, EqualsFiniteDifferencesOfWholeEvaluations) {
   }
   // The stencil points are not design evaluations.
   EXPECT_EQ(problem.history().size(), static_cast<std::size_t>(1 + 2 * n));
+}
+
+}  // namespace
+}  // namespace dribble
+
+namespace dribble {
+namespace {
+
+// Ipopt on the default study with either gradient: the same optimum within
+// the metrics' noise at rtol 1e-8 (the NLopt/Ipopt comparison's 1e-5 on f),
+// and the sensitivity run journals fewer evaluations (no stencil points).
+TEST(SensitivityGradient, IpoptReachesTheFiniteDifferenceOptimum) {
+  const testing::PaperOptimisation paper;
+  OptimizerOptions fd;
+  fd.backend = "ipopt";
+  fd.gradient = "fd";
+  OptimizerOptions sensitivity = fd;
+  sensitivity.gradient = "sensitivity";
+  DesignProblem p1 = paper.Problem();
+  const OptimizationResult a = Optimize(p1, fd, paper.settings.solver.rtol);
+  DesignProblem p2 = paper.Problem();
+  const OptimizationResult b = Optimize(p2, sensitivity, paper.settings.solver.rtol);
+  ASSERT_TRUE(a.feasible) << a.message;
+  ASSERT_TRUE(b.feasible) << b.message;
+  std::printf("fd: f %.10g, %ld evaluations, %.2f s; sensitivity: f %.10g, %ld evaluations, %.2f s\n",
+              a.objective, a.evaluations, a.wall_time_s, b.objective, b.evaluations,
+              b.wall_time_s);
+  EXPECT_NEAR(a.objective, b.objective, 1e-5 * std::abs(a.objective));
+  EXPECT_NEAR(a.design[2], b.design[2], 1e-4);
+  EXPECT_LT(b.evaluations, a.evaluations);
 }
 
 }  // namespace
