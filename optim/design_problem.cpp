@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "model/hand.h"
 #include "optim/study_store.h"
 
 namespace dribble {
@@ -45,6 +46,17 @@ DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, Design
       feasibility_tolerance_(feasibility_tolerance) {
   const ValidationReport report = Validate(spec_);
   if (!report.ok()) throw InvalidParameters(report);
+  // A variable moves the period if the hand period differs at its bounds.
+  const std::vector<double> initial = space_.Initial();
+  const double period = HandTrajectory(base_.hand.trajectory, Eigen::Vector2d::Zero()).period();
+  for (int i = 0; i < space_.size(); ++i) {
+    for (double u : {0.0, 1.0}) {
+      std::vector<double> scaled = space_.ToScaled(initial);
+      scaled[i] = u;
+      const ModelParams moved = space_.Apply(base_, space_.ToPhysical(scaled));
+      if (HandTrajectory(moved.hand.trajectory, Eigen::Vector2d::Zero()).period() != period) variables_keep_period_ = false;
+    }
+  }
 }
 
 const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in) {
@@ -123,8 +135,13 @@ ProblemGradient DesignProblem::Gradient(const std::vector<double>& u,
     moved[variable] += du;
     return space_.Apply(base_, space_.ToPhysical(moved));
   };
-  const TangentEvaluations along =
-      tangent_evaluator_(params_at, centre.evaluation, n, step_plus, step_minus);
+  TangentEvaluations along;
+  try {  // called from Ipopt's callbacks: report, never throw
+    along = tangent_evaluator_(params_at, centre.evaluation, n, step_plus, step_minus);
+  } catch (const std::exception& e) {
+    along.ok = false;
+    along.message = e.what();
+  }
   if (!along.ok) {
     out.message = along.message;
     return out;

@@ -76,9 +76,13 @@ class DesignProblem {
   /// design evaluations: they are neither recorded nor journalled.
   ProblemGradient Gradient(const std::vector<double>& u, const ProblemEvaluation& centre,
                            double step) const;
-  /// Problems built from a study's initial state and settings have one;
-  /// one with a custom evaluator only if set_tangent_evaluator gave it.
-  bool has_sensitivity_gradient() const { return static_cast<bool>(tangent_evaluator_); }
+  /// Open-loop problems built from a study's initial state and settings
+  /// have one, one with a custom evaluator only if set_tangent_evaluator gave
+  /// it; none if a variable moves the hand period (it would move the
+  /// stroboscopic section).
+  bool has_sensitivity_gradient() const {
+    return static_cast<bool>(tangent_evaluator_) && variables_keep_period_;
+  }
   void set_tangent_evaluator(TangentEvaluator evaluator) {
     tangent_evaluator_ = std::move(evaluator);
   }
@@ -99,6 +103,7 @@ class DesignProblem {
   ModelParams base_;
   DesignEvaluator evaluator_;
   TangentEvaluator tangent_evaluator_;
+  bool variables_keep_period_ = true;
   DesignSpace space_;
   ObjectiveSpec spec_;
   std::vector<ConstraintLabel> labels_;

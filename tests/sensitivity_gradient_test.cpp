@@ -77,6 +77,19 @@ TEST(SensitivityGradient, EqualsFiniteDifferencesOfWholeEvaluations) {
 namespace dribble {
 namespace {
 
+TEST(SensitivityGradient, NotOfferedForAVariableThatMovesTheHandPeriod) {
+  testing::PaperOptimisation paper;
+  EXPECT_TRUE(paper.Problem().has_sensitivity_gradient());
+  paper.variables.push_back(
+      {"period", "model.hand.trajectory.period", 0.40, 0.50, false, std::nan("")});
+  EXPECT_FALSE(paper.Problem().has_sensitivity_gradient());
+  OptimizerOptions options;
+  options.backend = "ipopt";
+  options.gradient = "sensitivity";
+  DesignProblem problem = paper.Problem();
+  EXPECT_THROW(Optimize(problem, options, paper.settings.solver.rtol), std::invalid_argument);
+}
+
 // Ipopt on the default study with either gradient: the same optimum within
 // the metrics' noise at rtol 1e-8 (the NLopt/Ipopt comparison's 1e-5 on f),
 // and the sensitivity run journals fewer evaluations (no stencil points).
