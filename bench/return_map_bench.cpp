@@ -34,7 +34,7 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bo
   ReturnMap map(model, study.solver, map_options, x0);
   OrbitOptions options;
   // The converged orbit, then a guess 1 mm / 1 cm/s off it.
-  const PeriodicOrbit reference = FindPeriodicOrbit(map, map.Reduce(x0), options);
+  const PeriodicOrbit reference = FindPeriodicOrbit(map, map.StartPoint(), options);
   if (!reference.ok()) {
     state.SkipWithError(reference.message.c_str());
     return;

@@ -19,6 +19,7 @@ add_library(dribble_model
   integrator_profile.cpp
   hybrid_ode.cpp
   saltation.cpp
+  event_section.cpp
   return_map.cpp
   floquet.cpp
   periodic_orbit.cpp

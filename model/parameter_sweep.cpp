@@ -66,13 +66,13 @@ SweepPoint SolvePoint(const ModelParams& base, const InitialState& initial,
           std::max(orbit_options.transient_periods, options.chunk_transient_periods);
     }
     const Eigen::VectorXd start = (guess && guess->size() == map.dimension()) ? *guess
-                                                                               : map.Reduce(x0);
+                                                                               : map.StartPoint();
     PeriodicOrbit orbit = FindPeriodicOrbit(map, start, orbit_options);
     if (!orbit.ok() && guess != nullptr) {
       // Continuation failed: retry as a chunk start (transient, then Newton).
       OrbitOptions retry = orbit_options;
       retry.transient_periods = std::max(retry.transient_periods, options.chunk_transient_periods);
-      PeriodicOrbit second_try = FindPeriodicOrbit(map, map.Reduce(x0), retry);
+      PeriodicOrbit second_try = FindPeriodicOrbit(map, map.StartPoint(), retry);
       if (second_try.ok()) orbit = std::move(second_try);
     }
     point.status = orbit.status;

@@ -1,7 +1,14 @@
 #pragma once
-/// The stroboscopic return map P: y(t0) -> y(t0 + T) of the hand-driven
-/// (T-periodic) system, its Jacobian (the monodromy matrix) by forward
-/// sensitivities through every event, or by central finite differences.
+/// The return map of the hand-driven (T-periodic) system and its Jacobian
+/// (the monodromy matrix) by forward sensitivities through every event, or
+/// by central finite differences. Two kinds of Poincare section
+/// (ReturnMapOptions::section):
+///  - time (default): the stroboscopic map P: y(t0) -> y(t0 + T);
+///  - an event section (ball apex, finger touch-down; event_section.h): from
+///    a point on Sigma = {g(t, x) = 0} to the next crossing of Sigma. The
+///    system is non-autonomous, so the map carries the hand phase (crossing
+///    time mod T, "hand_phase_time") as a coordinate, and drops the one state
+///    coordinate that Sigma fixes (v_z at the apex, z at the touch-down).
 ///
 /// The map's state y is the reduced state: the integrator state without
 ///  - the attitude (6-DoF quaternion, 3-DoF angle): a homogeneous sphere's
@@ -9,14 +16,17 @@
 ///    4-component quaternion would add a meaningless norm direction;
 ///  - the bristle states of contacts that are open at the section: they are
 ///    reset to zero at every touch-down and lift-off, so they are 0 there and
-///    would only add zero multipliers.
+///    would only add zero multipliers (at the touch-down section also the
+///    finger's, which that crossing has just reset);
+/// (event sections: followed by hand_phase_time).
 ///
 /// In closed loop (model.controller.enabled) the map's state is the plant's
 /// reduced state followed by the controller's continuous state (filters,
 /// observers, integrators, held command: Controller::kStateSize entries);
 /// the monodromy is then always by central differences (the controller's
 /// step is not differentiated), and the sensor noise restarts from its seed
-/// in every evaluation, so the map is a deterministic function.
+/// in every evaluation, so the map is a deterministic function. The closed
+/// loop has the time section only.
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +35,7 @@
 
 #include "model/control/closed_loop.h"
 #include "model/dribble_model.h"
+#include "model/event_section.h"
 #include "model/period_metrics.h"
 #include "model/simulator.h"
 
@@ -36,10 +47,17 @@ std::string ToString(MonodromyMethod method);
 MonodromyMethod MonodromyMethodFromString(const std::string& name);
 
 struct ReturnMapOptions {
-  double section_time = 0.0;  ///< t0 [s]: the section is t = t0 + k T
+  /// Time section: t0 [s], the section is t = t0 + k T. Event sections: the
+  /// time of the reference state, from which the first crossing is sought.
+  double section_time = 0.0;
+  PoincareSection section = PoincareSection::kTime;
+  /// Event sections: hand periods simulated in search of the next crossing
+  /// before the map fails with SimulationOutcome::kSectionNotReached, >= 1.
+  int max_periods_to_section = 3;
   MonodromyMethod method = MonodromyMethod::kSensitivity;
   /// Central-difference step as a fraction of max(|y_i|, 1) (0: derived from
-  /// rtol as rtol^(1/3), balancing truncation h^2 and integration error rtol/h).
+  /// rtol as rtol^(1/3), balancing truncation h^2 and integration error rtol/h;
+  /// event sections rtol^(1/3) / 100, their maps bend more: docs/model.md 8.9).
   double fd_relative_step = 0.0;
   /// Accumulate where the time goes (ReturnMap::profile); benchmarks only.
   bool profile = false;
@@ -58,8 +76,12 @@ struct MapEvaluation {
 /// Owns a simulator (its CVODES workspace): one ReturnMap per thread.
 class ReturnMap {
  public:
-  /// `reference` supplies the coordinates that are not map coordinates and,
-  /// through its mode at t0, which bristle states are removed.
+  /// `reference` (the state at options.section_time) supplies the
+  /// coordinates that are not map coordinates and, through its mode at t0,
+  /// which bristle states are removed. Event sections: the reference's first
+  /// crossing of the section is simulated here and plays that role (its mode
+  /// is the section's mode); throws std::runtime_error if there is none
+  /// within max_periods_to_section, std::invalid_argument in closed loop.
   ReturnMap(const DribbleModel& model, const SolverParams& solver, const ReturnMapOptions& options,
             const std::vector<double>& reference);
   ~ReturnMap();
@@ -67,7 +89,12 @@ class ReturnMap {
   const DribbleModel& model() const { return model_; }
   const ReturnMapOptions& options() const { return options_; }
   const SolverParams& solver() const { return solver_; }
-  int dimension() const { return static_cast<int>(coordinates_.size()) + controller_dimension(); }
+  int dimension() const {
+    return static_cast<int>(coordinates_.size()) + phase_dimension() + controller_dimension();
+  }
+  PoincareSection section() const { return options_.section; }
+  /// Event sections: 1 (the hand_phase_time coordinate after the plant's).
+  int phase_dimension() const { return event_section_ ? 1 : 0; }
   /// Closed loop: the controller's entries at the end of the map's state.
   bool closed_loop() const { return closed_loop_ != nullptr; }
   int controller_dimension() const { return closed_loop_ ? Controller::kStateSize : 0; }
@@ -78,10 +105,15 @@ class ReturnMap {
   std::vector<std::string> coordinate_names() const;
 
   /// Map state of plant state x (closed loop: with the controller's state as
-  /// it was started at the section from the reference).
+  /// it was started at the section from the reference). Time section only
+  /// (a point of an event section needs its time): std::logic_error otherwise.
   Eigen::VectorXd Reduce(const std::vector<double>& x) const;
-  /// Plant state of map state y (the controller's entries are not used).
+  /// Plant state of map state y (the controller's entries are not used; event
+  /// sections: placed on the section at the time hand_phase_time).
   std::vector<double> Expand(const Eigen::VectorXd& y) const;
+  /// The map state of the reference: Reduce(reference) for the time section,
+  /// the reference's first crossing for an event section. Newton's default guess.
+  Eigen::VectorXd StartPoint() const;
 
   /// P(y), optionally with the monodromy and the period's metrics (these cost
   /// extra work at every step); never throws for a failed run (the status
@@ -99,6 +131,20 @@ class ReturnMap {
  private:
   MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
                          bool metrics, std::vector<Eigen::VectorXd>* trajectory);
+  // Runs the simulator from `start` (its mode as given) into *r; false, with
+  // out->status saying why, for a failed run or one that ends in another
+  // contact mode than the section's.
+  bool RunAndCheck(const HybridState& start, const SimulationOptions& options,
+                   SimulationObserver* observer, SimulationResult* r, MapEvaluation* out);
+  // Event sections: from y on the section to the next crossing.
+  MapEvaluation SimulateToSection(const Eigen::VectorXd& y, bool sensitivities);
+  // Event sections: the metrics of one hand period from y on the section.
+  PeriodMetrics MetricsOfPeriodFrom(const Eigen::VectorXd& y, SimulationStatus* status);
+  // Event sections: the point of the section of map state y, and back.
+  HybridState ExpandOnSection(const Eigen::VectorXd& y) const;
+  Eigen::VectorXd ReduceOnSection(const HybridState& s) const;
+  // Event sections: the simulation's settings for the run to the next crossing.
+  SimulationOptions SectionRunOptions() const;
   // Plant coordinates of x and, in closed loop, the given controller state.
   Eigen::VectorXd Compose(const std::vector<double>& x, const Eigen::VectorXd& controller) const;
   Eigen::VectorXd CurrentControllerState() const;
@@ -110,6 +156,8 @@ class ReturnMap {
   ContactMode reference_mode_;
   std::vector<int> coordinates_;
   HybridSimulator simulator_;
+  std::unique_ptr<EventSection> event_section_;  // null: the time section
+  HybridState section_reference_;                // event sections: first crossing of the reference
   std::unique_ptr<ClosedLoop> closed_loop_;
   Eigen::VectorXd reference_controller_state_;
   std::pair<bool, bool> reference_controller_mode_{false, false};

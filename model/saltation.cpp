@@ -40,14 +40,14 @@ void GuardGradientWith(const DribbleModel& model, const ContactMode& mode, Guard
   *dg_dt = value.d[n];
 }
 
+}  // namespace
+
 Eigen::VectorXd VectorField(const DribbleModel& model, const ContactMode& mode, double t,
                             const std::vector<double>& x) {
   Eigen::VectorXd f(x.size());
   EvaluateDynamics(model, mode, t, x.data(), f.data());
   return f;
 }
-
-}  // namespace
 
 void GuardGradient(const DribbleModel& model, const ContactMode& mode, Guard guard, double t,
                    const double* x, Eigen::VectorXd* grad_x, double* dg_dt) {

@@ -19,6 +19,10 @@ namespace dribble {
 Eigen::MatrixXd ResetJacobian(const DribbleModel& model, const ContactMode& before,
                               const ContactMode& after);
 
+/// The vector field f(t, x) of `mode` (EvaluateDynamics) as a vector.
+Eigen::VectorXd VectorField(const DribbleModel& model, const ContactMode& mode, double t,
+                            const std::vector<double>& x);
+
 /// Gradient of guard `guard` (in mode `mode`) with respect to x, and dg/dt.
 void GuardGradient(const DribbleModel& model, const ContactMode& mode, Guard guard, double t,
                    const double* x, Eigen::VectorXd* grad_x, double* dg_dt);

@@ -19,6 +19,7 @@ std::string ToString(SimulationOutcome outcome) {
     case SimulationOutcome::kIntegratorFailure: return "integrator_failure";
     case SimulationOutcome::kEventChatter: return "event_chatter";
     case SimulationOutcome::kTimeLimit: return "time_limit";
+    case SimulationOutcome::kSectionNotReached: return "section_not_reached";
   }
   return "unknown";
 }
@@ -389,8 +390,18 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
             finish(SimulationOutcome::kBallLost, out.message);
             terminated = true;
           }
+          if (options.stop_at_section && options.stop_at_section->guard == static_cast<Guard>(g) &&
+              options.stop_at_section->action == out.action && s.t > t0) {
+            result.reached_section = true;
+          }
         }
         if (terminated) break;
+        if (result.reached_section) {
+          // The remaining guards of this root were applied above (table
+          // order); `sens` already holds their saltation matrices.
+          finish(SimulationOutcome::kCompleted, "");
+          break;
+        }
         if (events_this_period > solver_.max_events_per_period) {
           finish(SimulationOutcome::kEventChatter,
                  "more than " + std::to_string(solver_.max_events_per_period) +
@@ -409,7 +420,14 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         result.periods_completed = period_index;
         periods_without_hand_contact = hand_contact_this_period ? 0 : periods_without_hand_contact + 1;
         if (period_index >= options.periods) {
-          finish(SimulationOutcome::kCompleted, "");
+          if (options.stop_at_section) {
+            finish(SimulationOutcome::kSectionNotReached,
+                   "no crossing of the section (guard " + ToString(options.stop_at_section->guard) +
+                       ", " + ToString(options.stop_at_section->action) + ") within " +
+                       std::to_string(options.periods) + " periods");
+          } else {
+            finish(SimulationOutcome::kCompleted, "");
+          }
           break;
         }
         if (periods_without_hand_contact >= options.max_periods_without_hand_contact) {
@@ -442,7 +460,9 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   cumulative_energy();
   result.energy = energy;
   if (ns > 0) {
-    if (stepped_since_reinit) integrator.Sensitivities(sens.data());
+    // At a section stop `sens` is already the root's, mapped through that
+    // event's saltation; the integrator still holds the value before it.
+    if (stepped_since_reinit && !result.reached_section) integrator.Sensitivities(sens.data());
     result.sensitivities = sens;
   }
   result.stats = integrator.stats();

@@ -2,6 +2,7 @@
 /// Hybrid simulation: CVODES between events, root finding for the guards,
 /// mode switches and resets at events, per-period bookkeeping, typed outcome.
 #include <memory>
+#include <optional>
 
 #include <Eigen/Core>
 #include <string>
@@ -29,6 +30,7 @@ enum class SimulationOutcome {
   kIntegratorFailure,  ///< CVODES failed; message holds its report
   kEventChatter,       ///< too many events in one period (Zeno-like contact)
   kTimeLimit,          ///< wall-clock limit reached
+  kSectionNotReached,  ///< SimulationOptions::stop_at_section: no crossing within `periods`
 };
 std::string ToString(SimulationOutcome outcome);
 
@@ -56,6 +58,16 @@ struct EventRecord {
   std::vector<double> state;  ///< continuous state after the reset
 };
 
+/// A Poincaré event section for the run to end at (the return map's event
+/// sections, model/event_section.h): the first crossing of `guard` that is
+/// applied with `action` after the start. The start itself lies on the
+/// section (g = 0 there); CVODES does not report a root function that is
+/// exactly zero at the initial time, so the start is not found again.
+struct SectionStop {
+  Guard guard = Guard::kApex;
+  EventAction action = EventAction::kApex;
+};
+
 /// Options of one simulation run (the study's "simulate" section).
 struct SimulationOptions {
   int periods = 20;                    ///< hand periods to simulate, >= 1
@@ -74,6 +86,10 @@ struct SimulationOptions {
   /// Time the integrator's callbacks and the event handling
   /// (SimulationResult::profile); costs two clock reads per callback.
   bool profile = false;
+  /// End the run (kCompleted) at the first crossing of this section, after
+  /// that event's reset and saltation; kSectionNotReached when `periods`
+  /// periods pass without one.
+  std::optional<SectionStop> stop_at_section;
 };
 
 /// Field names as in the study's "simulate" section ("cycles" = periods).
@@ -121,6 +137,7 @@ struct SimulationResult {
   IntegratorStats stats;
   std::vector<double> energy;  ///< cumulative energy quadratures (kNumEnergyQuadratures)
   Eigen::MatrixXd sensitivities;  ///< dx(t_end)/dy when requested (n x ns)
+  bool reached_section = false;   ///< the run ended at SimulationOptions::stop_at_section
   SimulationProfile profile;      ///< when SimulationOptions::profile
 };
 

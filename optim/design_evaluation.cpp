@@ -31,11 +31,11 @@ PeriodicOrbit SolveDesignOrbit(const DribbleModel& model, const InitialState& in
   ReturnMapOptions map_options = settings.map;
   map_options.section_time = initial.time;
   ReturnMap map(model, settings.solver, map_options, x0);
-  PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), settings.orbit);
+  PeriodicOrbit orbit = FindPeriodicOrbit(map, map.StartPoint(), settings.orbit);
   if (!orbit.ok() && settings.fallback_transient_periods > 0) {
     OrbitOptions retry = settings.orbit;
     retry.transient_periods = settings.fallback_transient_periods;
-    PeriodicOrbit second = FindPeriodicOrbit(map, map.Reduce(x0), retry);
+    PeriodicOrbit second = FindPeriodicOrbit(map, map.StartPoint(), retry);
     if (second.ok() || orbit.status == OrbitStatus::kBallLost) orbit = std::move(second);
   }
   return orbit;
