@@ -1,6 +1,7 @@
 #include "cli/poincare_command.h"
 
 #include <cstdio>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -72,14 +73,32 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
       perturbation.emplace_back(text.substr(0, eq), value);
     }
   }
-  if (perturbation.empty()) perturbation.emplace_back("ball_z", 1e-3);
+  if (perturbation.empty()) {
+    // The touch-down section fixes ball_z (d_H = 0): perturb the velocity.
+    if (settings.map.section == PoincareSection::kTouchdown) {
+      perturbation.emplace_back("ball_vz", 1e-2);
+    } else {
+      perturbation.emplace_back("ball_z", 1e-3);
+    }
+  }
 
   const DribbleModel model(study.model, study.initial_state.position);
   // The initial state is given at initial_state.time; the section must be the
-  // same instant (mod T) for it to be a point of the map.
+  // same instant (mod T) for it to be a point of the map. An event section's
+  // first point is the initial state's first crossing.
   settings.map.section_time = study.initial_state.time;
   const std::vector<double> x0 = model.MakeState(study.initial_state);
-  ReturnMap map(model, study.solver, settings.map, x0);
+  std::unique_ptr<ReturnMap> map_memory;
+  try {
+    map_memory = std::make_unique<ReturnMap>(model, study.solver, settings.map, x0);
+  } catch (const std::invalid_argument& e) {
+    err << options.study_path << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    err << options.study_path << ": " << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  ReturnMap& map = *map_memory;
   Eigen::VectorXd delta;
   std::string problem;
   if (!BuildPerturbation(perturbation, map.coordinate_names(), &delta, &problem)) {
@@ -91,12 +110,13 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
   // is 2n simulations: reach the orbit by simulation before Newton.
   OrbitOptions orbit_options = settings.orbit;
   if (map.closed_loop() && orbit_options.transient_periods == 0) orbit_options.transient_periods = 20;
-  const PeriodicOrbit orbit = FindPeriodicOrbit(map, map.Reduce(x0), orbit_options);
+  const PeriodicOrbit orbit = FindPeriodicOrbit(map, map.StartPoint(), orbit_options);
   nlohmann::json result = {
       {"study", study.name},
       {"status", ToString(orbit.status)},
       {"message", orbit.message},
       {"coordinates", map.coordinate_names()},
+      {"section", ToString(map.section())},
       {"section_time", settings.map.section_time},
       {"jacobian", ToString(map.monodromy_method())},
       {"newton_iterations", orbit.newton_iterations},
@@ -143,7 +163,9 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
   if (options.json) {
     out << result.dump(2) << "\n";
   } else {
-    out << "study '" << study.name << "': " << ToString(orbit.status);
+    out << "study '" << study.name << "'";
+    if (map.section() != PoincareSection::kTime) out << " (" << ToString(map.section()) << " section)";
+    out << ": " << ToString(orbit.status);
     if (!orbit.message.empty()) out << " (" << orbit.message << ")";
     out << ", " << orbit.newton_iterations << " Newton iteration(s), residual "
         << FormatNumber(orbit.residual) << "\n";

@@ -261,6 +261,16 @@ void ReadSimulate(JsonObjectReader r, Study* study) {
 
 void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
   r.Read("section_time", &p->map.section_time);
+  r.ReadEnum<PoincareSection>("section",
+                              {{"time", PoincareSection::kTime},
+                               {"apex", PoincareSection::kApex},
+                               {"touchdown", PoincareSection::kTouchdown}},
+                              &p->map.section);
+  if (r.Read("max_periods_to_section", &p->map.max_periods_to_section) &&
+      p->map.max_periods_to_section < 1) {
+    r.Problem("max_periods_to_section",
+              "must be >= 1, got " + std::to_string(p->map.max_periods_to_section));
+  }
   r.ReadEnum<MonodromyMethod>("jacobian",
                               {{"sensitivity", MonodromyMethod::kSensitivity},
                                {"fd", MonodromyMethod::kFiniteDifference}},
@@ -532,6 +542,14 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   study.poincare = r.RawObject("poincare");
   // Parsed from the raw copy, so a non-object is reported once (above).
   ReadPoincare(JsonObjectReader(&study.poincare, "poincare", &report), &study.poincare_settings);
+  if (study.poincare_settings.map.section != PoincareSection::kTime &&
+      study.model.controller.enabled) {
+    // The sampled controller's grid and observer mode are not coordinates of
+    // an event section (model/return_map.h).
+    report.Add("poincare.section",
+               "'" + ToString(study.poincare_settings.map.section) +
+                   "' is for the open loop; with model.controller.enabled use \"time\"");
+  }
   {
     // The map's first point is the initial state, so the section is its time
     // (mod T); another section time would need a state there.

@@ -123,6 +123,40 @@ TEST(Cli, PoincarePrintsTheOrbitMultipliersAndMetricsAsJson) {
   EXPECT_NEAR(r["error_evolution"]["errors"][0].get<double>(), 0.002, 1e-15);
 }
 
+TEST(Cli, PoincareOnTheApexSectionSaysSoAndFindsTheStroboscopicMultipliers) {
+  const std::string dir = TempDir("apex");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("paper_1dof.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  auto run = [&](const std::string& section) {
+    study["poincare"] = {{"section", section}};
+    std::ofstream(dir + "/" + section + ".json") << study.dump();
+    PoincareCommandOptions options;
+    options.study_path = dir + "/" + section + ".json";
+    options.json = true;
+    std::ostringstream out, err;
+    EXPECT_EQ(RunPoincare(options, out, err), kExitSuccess) << err.str();
+    return nlohmann::json::parse(out.str());
+  };
+  const nlohmann::json time = run("time"), apex = run("apex");
+  EXPECT_EQ(time["section"], "time");
+  EXPECT_EQ(apex["section"], "apex");
+  EXPECT_EQ(apex["coordinates"], nlohmann::json({"ball_z", "hand_phase_time"}));
+  EXPECT_EQ(apex["status"], "converged");
+  // The same pair at the study's rtol 1e-8 (measured: 2e-7 apart), in
+  // either order of the conjugates.
+  ASSERT_EQ(apex["multipliers"].size(), 2u);
+  for (const auto& m : apex["multipliers"]) {
+    double nearest = 1e300;
+    for (const auto& n : time["multipliers"]) {
+      nearest = std::min(nearest, std::hypot(m[0].get<double>() - n[0].get<double>(),
+                                             m[1].get<double>() - n[1].get<double>()));
+    }
+    EXPECT_LT(nearest, 1e-5) << m;
+  }
+  EXPECT_NEAR(apex["fixed_point"]["ball_z"].get<double>(), time["apex_height"].get<double>(), 1e-7);
+}
+
 TEST(Cli, PoincareRejectsAnUnknownPerturbationCoordinate) {
   PoincareCommandOptions options;
   options.study_path = Study("default.json");

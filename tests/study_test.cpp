@@ -488,6 +488,30 @@ TEST(StudyParser, RejectsSectionsThatAreNotObjects) {
   EXPECT_TRUE(HasProblemAt(ParseWith("/model/controller", json::array()), "model.controller"));
 }
 
+TEST(StudyParser, ReadsThePoincareSectionAndRejectsAnUnknownOneByName) {
+  const StudyParseResult apex = ParseWith("/poincare", {{"section", "apex"}});
+  ASSERT_TRUE(apex.ok()) << apex.report.ToString();
+  EXPECT_EQ(apex.study.poincare_settings.map.section, PoincareSection::kApex);
+  EXPECT_EQ(ParseWith("/poincare", json::object()).study.poincare_settings.map.section,
+            PoincareSection::kTime);
+  const StudyParseResult bad = ParseWith("/poincare", {{"section", "peak"}});
+  ASSERT_TRUE(HasProblemAt(bad, "poincare.section"));
+  EXPECT_EQ(ProblemText(bad, "poincare.section"),
+            "poincare.section: must be one of time, apex, touchdown, got string \"peak\"");
+  EXPECT_TRUE(HasProblemAt(ParseWith("/poincare", {{"max_periods_to_section", 0}}),
+                           "poincare.max_periods_to_section"));
+}
+
+TEST(StudyParser, RejectsAnEventSectionInClosedLoop) {
+  const StudyParseResult result = ParseMutated([](json& root) {
+    root["poincare"] = {{"section", "touchdown"}};
+    root["model"]["dof"] = 3;
+    root["model"]["controller"] = {{"enabled", true}};
+  });
+  ASSERT_TRUE(HasProblemAt(result, "poincare.section"));
+  EXPECT_NE(ProblemText(result, "poincare.section").find("open loop"), std::string::npos);
+}
+
 TEST(StudyParser, RejectsNonIncreasingCsvTimes) {
   const std::string csv = WriteTempFile(
       "backwards.csv", "time,x,y,z\n0,0,0,0.85\n0.2,0,0,0.9\n0.1,0,0,0.8\n0.45,0,0,0.85\n");
