@@ -157,6 +157,27 @@ TEST(EventSection, TouchdownFixedPointIsTheStroboscopicOrbitsTouchdown) {
               x[L.position[2]] - event->state[L.position[2]]);
 }
 
+TEST(EventSection, SixDofApexSectionKeepsTheNeutralDirectionsAndTheStroboscopicMultipliers) {
+  // The apex lies inside the finger contact: the finger's bristles are map
+  // coordinates there (11 = 9 + 2 bristles - v_z + phase), and the lift-off
+  // resets them (zero multipliers). The rest is the stroboscopic spectrum.
+  const DribbleModel model(testing::PaperModel(6), Eigen::Vector3d(0, 0, 0));
+  const SolvedOrbit time = Solve(model, PoincareSection::kTime, 1e-10);
+  const SolvedOrbit apex = Solve(model, PoincareSection::kApex, 1e-10);
+  ASSERT_TRUE(time.orbit.ok() && apex.orbit.ok()) << apex.orbit.message;
+  EXPECT_EQ(apex.map->dimension(), 11);
+  EXPECT_EQ(apex.orbit.floquet.neutral.size(), 3u);
+  std::vector<std::complex<double>> nonzero;
+  for (const auto& m : apex.orbit.floquet.multipliers) {
+    if (std::abs(m) > 1e-3) nonzero.push_back(m);
+  }
+  ASSERT_EQ(nonzero.size(), 7u) << ::testing::PrintToString(apex.orbit.floquet.multipliers);
+  const double mismatch = MultiplierMismatch(nonzero, time.orbit.floquet.multipliers);
+  EXPECT_LT(mismatch, 1e-6);
+  EXPECT_NEAR(apex.orbit.floquet.spectral_radius, time.orbit.floquet.spectral_radius, 1e-6);
+  std::printf("[ measured ] 6-DoF apex: non-zero multipliers differ by %.3g\n", mismatch);
+}
+
 TEST(EventSection, ASectionThatIsNeverReachedIsATypedFailure) {
   // The hand out of reach: no finger touch-down ever.
   ModelParams params = testing::PaperModel(1);
