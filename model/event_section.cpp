@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/dynamics.h"
 #include "model/saltation.h"
 
 namespace dribble {
@@ -72,6 +73,20 @@ void EventSection::PlaceOnSection(double t, const ContactMode& mode,
   throw std::runtime_error("cannot place the state on the " + ToString(section_) +
                            " section: guard " + ToString(stop_.guard) +
                            " = 0 has no solution in " + model_.layout().names[k]);
+}
+
+ContactMode EventSection::GeometricMode(double t, const std::vector<double>& x) const {
+  ContactMode mode = model_.ModeAt(t, x);
+  if (section_ == PoincareSection::kTouchdown) {
+    const ContactState<double> c =
+        EvaluateContacts(model_, ContactMode{}, Unpack(model_, t, x.data()));
+    // The strip's rule without the deflection, which is 0 on this section:
+    // any d_H inside (0, r) stands for "just after the touch-down".
+    const double r = model_.params().ball.radius;
+    mode.finger = FingerContactAdmissible(model_.params().finger, r, c.arc_length,
+                                          c.ball_in_hand.y(), 0.5 * r);
+  }
+  return mode;
 }
 
 Eigen::MatrixXd EventSection::StartSensitivities(double t, const ContactMode& mode,

@@ -63,6 +63,13 @@ class EventSection {
   /// nearly linear in z). Throws std::runtime_error if that fails.
   void PlaceOnSection(double t, const ContactMode& mode, std::vector<double>* x) const;
 
+  /// The contact mode that the geometry of (t, x) on Sigma implies
+  /// (DribbleModel::ModeAt), with the finger closed at the touch-down when
+  /// the contact point lies on the strip (there d_H = 0, where ModeAt would
+  /// call it open). A start whose mode differs from the section's is not a
+  /// point of the section's branch (e.g. an apex state pulled off the strip).
+  ContactMode GeometricMode(double t, const std::vector<double>& x) const;
+
   /// Initial forward sensitivities dx(t)/dq (n x (free + 1)) for CVODES
   /// started at the FIXED time t from the point x on Sigma, q = (x[free],
   /// hand_phase_time). Column j < free: the chart of Sigma,

@@ -327,6 +327,14 @@ MapEvaluation ReturnMap::SimulateToSection(const Eigen::VectorXd& y, bool sensit
     return out;
   }
   out.mode_at_section = start.mode;
+  const ContactMode geometric = event_section_->GeometricMode(start.t, start.x);
+  if (geometric != reference_mode_) {
+    out.status = {SimulationOutcome::kIntegratorFailure, start.t,
+                  "the state on the " + ToString(options_.section) + " section is in contact mode '" +
+                      ToString(geometric) + "', the reference crossing in '" +
+                      ToString(reference_mode_) + "'"};
+    return out;
+  }
   SimulationOptions options = SectionRunOptions();
   if (sensitivities) {
     options.initial_sensitivities =

@@ -128,32 +128,45 @@ TEST(Cli, PoincareOnTheApexSectionSaysSoAndFindsTheStroboscopicMultipliers) {
   std::filesystem::create_directories(dir);
   std::ifstream in(Study("paper_1dof.json"));
   nlohmann::json study = nlohmann::json::parse(in);
-  auto run = [&](const std::string& section) {
+  auto run = [&](const std::string& section, const std::string& jacobian = "") {
     study["poincare"] = {{"section", section}};
     std::ofstream(dir + "/" + section + ".json") << study.dump();
     PoincareCommandOptions options;
     options.study_path = dir + "/" + section + ".json";
     options.json = true;
+    options.jacobian = jacobian;
     std::ostringstream out, err;
     EXPECT_EQ(RunPoincare(options, out, err), kExitSuccess) << err.str();
     return nlohmann::json::parse(out.str());
   };
-  const nlohmann::json time = run("time"), apex = run("apex");
+  const nlohmann::json time = run("time"), apex = run("apex"), apex_fd = run("apex", "fd");
   EXPECT_EQ(time["section"], "time");
   EXPECT_EQ(apex["section"], "apex");
   EXPECT_EQ(apex["coordinates"], nlohmann::json({"ball_z", "hand_phase_time"}));
   EXPECT_EQ(apex["status"], "converged");
-  // The same pair at the study's rtol 1e-8 (measured: 2e-7 apart), in
-  // either order of the conjugates.
-  ASSERT_EQ(apex["multipliers"].size(), 2u);
-  for (const auto& m : apex["multipliers"]) {
-    double nearest = 1e300;
-    for (const auto& n : time["multipliers"]) {
-      nearest = std::min(nearest, std::hypot(m[0].get<double>() - n[0].get<double>(),
-                                             m[1].get<double>() - n[1].get<double>()));
+  // Largest distance from a multiplier of `a` to the nearest of `b` (the
+  // conjugates may come in either order).
+  auto mismatch = [](const nlohmann::json& a, const nlohmann::json& b) {
+    double worst = 0.0;
+    for (const auto& m : a) {
+      double nearest = 1e300;
+      for (const auto& n : b) {
+        nearest = std::min(nearest, std::hypot(m[0].get<double>() - n[0].get<double>(),
+                                               m[1].get<double>() - n[1].get<double>()));
+      }
+      worst = std::max(worst, nearest);
     }
-    EXPECT_LT(nearest, 1e-5) << m;
-  }
+    return worst;
+  };
+  // The same pair at the study's rtol 1e-8 (measured: 2e-7 apart).
+  ASSERT_EQ(apex["multipliers"].size(), 2u);
+  EXPECT_LT(mismatch(apex["multipliers"], time["multipliers"]), 1e-5);
+  // Central differences with the event sections' derived step rtol^(1/3)/100
+  // (measured 3e-6 from the sensitivities; the stroboscopic step rtol^(1/3)
+  // would be 5e-2 off on this map).
+  EXPECT_EQ(apex_fd["jacobian"], "fd");
+  ASSERT_EQ(apex_fd["multipliers"].size(), 2u);
+  EXPECT_LT(mismatch(apex_fd["multipliers"], apex["multipliers"]), 2e-5);
   EXPECT_NEAR(apex["fixed_point"]["ball_z"].get<double>(), time["apex_height"].get<double>(), 1e-7);
 }
 
