@@ -12,6 +12,10 @@
 #include "test_support.h"
 
 namespace dribble {
+
+// gtest names the parameter in test listings and failures.
+void PrintTo(PoincareSection section, std::ostream* os) { *os << ToString(section); }
+
 namespace {
 
 struct SolvedOrbit {
