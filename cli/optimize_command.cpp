@@ -347,7 +347,8 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
                           settings.objective, journal, static_cast<int>(run));
     // The robust aggregate is a quantile over samples, and the closed loop's
     // controller step is not differentiated: no sensitivity gradients.
-    if (!settings.robust && !base.controller.enabled) {
+    if (!settings.robust && !base.controller.enabled &&
+        evaluation.map.section == PoincareSection::kTime) {
       problem.set_tangent_evaluator(MakeTangentEvaluator(study.initial_state, evaluation));
     }
     problem.stop_requested = [] { return InterruptRequested(); };

@@ -20,6 +20,7 @@ add_library(dribble_model
   hybrid_ode.cpp
   saltation.cpp
   parameter_family.cpp
+  event_section.cpp
   return_map.cpp
   floquet.cpp
   periodic_orbit.cpp

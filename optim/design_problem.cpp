@@ -29,8 +29,11 @@ DesignProblem::DesignProblem(ModelParams base, InitialState initial, EvaluationS
           [initial, settings](const ModelParams& p) { return EvaluateDesign(p, initial, settings); },
           std::move(space), std::move(spec), store, run, feasibility_tolerance) {
   // The closed loop's map differentiates no controller step (its monodromy
-  // is by finite differences): no parameter sensitivities there.
-  if (!base_.controller.enabled) tangent_evaluator_ = MakeTangentEvaluator(initial, settings);
+  // is by finite differences), and parameter columns exist for the
+  // stroboscopic section only: no parameter sensitivities otherwise.
+  if (!base_.controller.enabled && settings.map.section == PoincareSection::kTime) {
+    tangent_evaluator_ = MakeTangentEvaluator(initial, settings);
+  }
 }
 
 DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, DesignSpace space,
