@@ -16,8 +16,9 @@ namespace {
 // Tight integration (rtol 1e-11) and Newton (1e-12) make the full finite
 // differences' noise ~1e-11 / h = 1e-8 relative; both gradients then carry
 // only their O(h^2) = 1e-6 truncation, with different constants.
-testing::PaperOptimisation TightPaper() {
+testing::PaperOptimisation TightPaper(int dof = 1) {
   testing::PaperOptimisation paper;
+  paper.base = testing::PaperModel(dof);
   paper.settings.solver = testing::TightSolver(1e-11);
   paper.settings.orbit.tolerance = 1e-12;
   return paper;
@@ -32,8 +33,8 @@ double RelativeDifference(const std::vector<double>& a, const std::vector<double
   return std::sqrt(diff / norm);
 }
 
-TEST(SensitivityGradient, EqualsFiniteDifferencesOfWholeEvaluations) {
-  const testing::PaperOptimisation paper = TightPaper();
+void ExpectGradientEqualsFiniteDifferences(int dof) {
+  const testing::PaperOptimisation paper = TightPaper(dof);
   DesignProblem problem = paper.Problem();
   const int n = problem.NumVariables(), m = problem.NumConstraints();
   const std::vector<double> u = problem.space().ToScaled(problem.space().Initial());
@@ -69,6 +70,17 @@ TEST(SensitivityGradient, EqualsFiniteDifferencesOfWholeEvaluations) {
   }
   // The stencil points are not design evaluations.
   EXPECT_EQ(problem.history().size(), static_cast<std::size_t>(1 + 2 * n));
+}
+
+TEST(SensitivityGradient, EqualsFiniteDifferencesOfWholeEvaluations) {
+  ExpectGradientEqualsFiniteDifferences(1);
+}
+
+// 6-DoF: LuGre bristles in both contacts, and the orbit's tangent on
+// Newton's free coordinates (the lateral position pinned, the neutral
+// directions dropped).
+TEST(SensitivityGradient, EqualsFiniteDifferencesOfWholeEvaluationsInSixDof) {
+  ExpectGradientEqualsFiniteDifferences(6);
 }
 
 }  // namespace
