@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
   opt->add_option("--out", optimize.out_dir, "write optimization_result.json here");
   opt->add_flag("--json", optimize.json, "print the result as JSON on stdout");
   opt->add_option("--threads", optimize.threads,
-                  "optimise the material candidates in parallel (each its own solver)")
+                  "worker threads: material candidates and multistart starts in parallel, "
+                  "else robustness samples (each its own solver)")
       ->check(CLI::PositiveNumber);
   opt->add_flag("--pareto", optimize.pareto,
                 "compute the optimize.pareto front (epsilon-constraint sweeps)");

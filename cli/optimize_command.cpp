@@ -1,14 +1,14 @@
 #include "cli/optimize_command.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <atomic>
 #include <cstdio>
-#include <mutex>
-#include <thread>
 #include <filesystem>
 #include <memory>
+#include <mutex>
+#include <optional>
 
 #include "cli/exit_codes.h"
 #include "cli/output_writers.h"
@@ -18,6 +18,8 @@
 #include "cli/study.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "optim/parallel_for.h"
+#include "optim/robustness.h"
 #include "optim/study_store.h"
 
 namespace dribble {
@@ -87,7 +89,8 @@ int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
         problem.stop_requested = [] { return InterruptRequested(); };
         return problem;
       },
-      settings.objective, settings.pareto, settings.optimizer, study.solver.rtol);
+      settings.objective, settings.pareto, settings.optimizer, study.solver.rtol,
+      options.threads);
   if (InterruptRequested()) {
     err << "interrupted after " << front.evaluations << " evaluations; "
         << (store ? "rerun with the same --store to resume\n"
@@ -137,8 +140,7 @@ std::string RankStorePath(const std::string& store_path, int rank) {
 // of its runs, so a resumed spread run replays them as a single process does.
 // `main` is rank 0's open store; the other ranks open it themselves.
 std::unique_ptr<StudyStore> OpenRankStore(const std::string& store_path, int rank,
-                                          const Study& study,
-                                          const std::vector<std::size_t>& runs,
+                                          const Study& study, const std::vector<int>& runs,
                                           StudyStore* main) {
   auto own = std::make_unique<StudyStore>(RankStorePath(store_path, rank), study.content_hash,
                                           study.optimize.dump(), kProgramVersion);
@@ -149,8 +151,8 @@ std::unique_ptr<StudyStore> OpenRankStore(const std::string& store_path, int ran
     main = opened.get();
   }
   std::vector<EvaluationRecord> done;
-  for (std::size_t run : runs) {
-    for (EvaluationRecord& r : main->Evaluations(static_cast<int>(run))) done.push_back(std::move(r));
+  for (int run : runs) {
+    for (EvaluationRecord& r : main->Evaluations(run)) done.push_back(std::move(r));
   }
   own->Import(done);
   return own;
@@ -304,83 +306,119 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   std::vector<std::string> materials = settings.materials;
   if (materials.empty()) materials.push_back(study.model.finger.material.name);
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<OptimizationResult> runs(materials.size());
-  // Spread over ranks, rank k optimises the candidates run % size == k.
-  std::vector<std::size_t> mine;
-  for (std::size_t run = 0; run < materials.size(); ++run) {
-    if (static_cast<int>(run % group.size()) == group.rank()) mine.push_back(run);
+  const int candidates = static_cast<int>(materials.size());
+  const int starts = NumStarts(settings.optimizer);
+  // The work items are the starts of every candidate, each an independent
+  // run (optim/optimizer.h), numbered candidate * starts + start; rank k
+  // takes the items whose number % size == k. Start s of candidate c is
+  // journalled as store run c + s * candidates (StartRun).
+  struct WorkItem {
+    int candidate, start, store_run;
+  };
+  std::vector<WorkItem> mine;
+  std::vector<int> mine_runs;
+  for (int c = 0; c < candidates; ++c) {
+    for (int s = 0; s < starts; ++s) {
+      if ((c * starts + s) % group.size() != group.rank()) continue;
+      mine.push_back({c, s, StartRun(c, s, candidates)});
+      mine_runs.push_back(mine.back().store_run);
+    }
   }
+  const int item_count = static_cast<int>(mine.size());
+  // The threads go to the work items first; threads the items cannot use
+  // (a single start of a single candidate) solve each design's robustness
+  // samples in parallel instead.
+  const int item_threads = std::max(1, std::min(options.threads, item_count));
+  const int sample_threads = std::max(1, options.threads / item_threads);
   // SQLite has one writer at a time: a spread run journals each rank's
   // evaluations in its own file, merged into the one store at the end.
   std::unique_ptr<StudyStore> rank_store;
   if (spread && !options.store_path.empty()) {
-    rank_store = OpenRankStore(options.store_path, group.rank(), study, mine, store.get());
+    rank_store = OpenRankStore(options.store_path, group.rank(), study, mine_runs, store.get());
   }
   StudyStore* journal = spread ? rank_store.get() : store.get();
   std::mutex progress_mutex;
   long evaluations_done = 0;
+  // Each candidate's best so far over all its starts, for the progress note
+  // (a start's own problem knows only its own evaluations).
+  std::vector<std::optional<ProblemEvaluation>> best_so_far(materials.size());
   // The budget is an upper bound (a solver may converge earlier), so is the
   // ETA. Rank 0 reports its own share: the others are heard at the end.
   std::unique_ptr<ProgressReporter> progress;
   if (options.progress && group.root()) {
-    const long budget = static_cast<long>(settings.optimizer.max_evaluations) *
-                        (settings.optimizer.multistart + 1) * static_cast<long>(mine.size());
+    const long budget = static_cast<long>(settings.optimizer.max_evaluations) * item_count;
     progress = std::make_unique<ProgressReporter>(err, "optimize", std::max(1L, budget),
                                                   StderrIsTerminal());
   }
-  // One optimisation per material candidate; threads take whole candidates,
-  // each with its own problem and solver memory (the store serialises).
-  auto optimise = [&](std::size_t run) {
+  // A work item that throws (a store that does not match) stops the others
+  // at their next evaluation.
+  std::atomic<bool> item_failed{false};
+  // The problem of candidate `candidate`, journalled as store run `store_run`.
+  auto make_problem = [&](int candidate, int store_run) {
     ModelParams base = study.model;
     // Candidates come from the catalogue; without a list the study's own
     // material is kept with its overrides.
     if (!settings.materials.empty()) {
-      if (const Material* m = FindMaterial(materials[run])) base.finger.material = *m;
+      if (const Material* m = FindMaterial(materials[static_cast<std::size_t>(candidate)])) {
+        base.finger.material = *m;
+      }
     }
     // Nominal evaluation, or the robust aggregate over the seeded spread.
-    DesignEvaluator evaluator = [&](const ModelParams& p) {
+    DesignEvaluator evaluator = [&study, &settings, &evaluation,
+                                 sample_threads](const ModelParams& p) {
       if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);
-      return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness).aggregate;
+      return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness,
+                                sample_threads)
+          .aggregate;
     };
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
-                          settings.objective, journal, static_cast<int>(run));
-    problem.stop_requested = [] { return InterruptRequested(); };
-    problem.on_evaluation = [&, run](const DesignProblem& p, const ProblemEvaluation&) {
+                          settings.objective, journal, store_run);
+    problem.stop_requested = [&item_failed] { return item_failed || InterruptRequested(); };
+    problem.on_evaluation = [&, candidate](const DesignProblem&, const ProblemEvaluation& pe) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       ++evaluations_done;
+      std::optional<ProblemEvaluation>& best = best_so_far[static_cast<std::size_t>(candidate)];
+      if (pe.evaluation.ok() && std::isfinite(pe.objective) && (!best || IsBetter(pe, *best))) {
+        best = pe;
+      }
       if (progress) {
-        const ProblemEvaluation* best = p.best();
+        const char* material = materials[static_cast<std::size_t>(candidate)].c_str();
         char note[160];
-        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", runs.size() > 1 ? "[" : "",
-                      runs.size() > 1 ? materials[run].c_str() : "", runs.size() > 1 ? "] " : "",
+        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", candidates > 1 ? "[" : "",
+                      candidates > 1 ? material : "", candidates > 1 ? "] " : "",
                       best && best->feasible ? "" : "(infeasible) ", best ? best->objective : NAN);
         progress->Update(evaluations_done, note);
       }
       if (options.on_evaluation) options.on_evaluation(evaluations_done);
     };
-    runs[run] = Optimize(problem, settings.optimizer, study.solver.rtol);
+    return problem;
   };
-  std::atomic<std::size_t> next{0};
-  auto worker = [&]() {
-    for (std::size_t k = next++; k < mine.size(); k = next++) optimise(mine[k]);
-  };
-  std::vector<std::thread> pool;
-  const int threads = std::max(1, std::min<int>(options.threads, mine.size()));
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& thread : pool) thread.join();
+  // Each item its own problem and solver memory (the store serialises).
+  IndexedStarts done(mine.size());
+  ParallelFor(item_count, item_threads, [&](int k) {
+    const WorkItem& item = mine[static_cast<std::size_t>(k)];
+    DesignProblem problem = make_problem(item.candidate, item.store_run);
+    done[static_cast<std::size_t>(k)] = {
+        item.candidate, RunStart(problem, settings.optimizer, study.solver.rtol, item.start)};
+  }, &item_failed);
   if (spread) {
     rank_store.reset();  // closed before rank 0 reads it
-    IndexedRuns own;
-    for (std::size_t run : mine) own.emplace_back(static_cast<int>(run), runs[run]);
-    const std::vector<std::string> shares = group.GatherToRoot(EncodeOptimizationRuns(own));
+    const std::vector<std::string> shares = group.GatherToRoot(EncodeStartOutcomes(done));
     if (!group.root()) return std::stoi(group.Broadcast(""));
     for (std::size_t r = 1; r < shares.size(); ++r) {
-      for (auto& [run, result] : DecodeOptimizationRuns(shares[r])) {
-        runs.at(static_cast<std::size_t>(run)) = std::move(result);
-      }
+      for (auto& entry : DecodeStartOutcomes(shares[r])) done.push_back(std::move(entry));
     }
     if (store) MergeRankStores(options.store_path, study, store.get());
+  }
+  // Each candidate's starts combined: the same for any split of the items.
+  std::vector<std::vector<StartOutcome>> by_candidate(materials.size());
+  for (auto& [candidate, outcome] : done) {
+    by_candidate.at(static_cast<std::size_t>(candidate)).push_back(std::move(outcome));
+  }
+  std::vector<OptimizationResult> runs;
+  for (int c = 0; c < candidates; ++c) {
+    runs.push_back(CombineStarts(make_problem(c, c), settings.optimizer,
+                                 std::move(by_candidate[static_cast<std::size_t>(c)])));
   }
   bool interrupted = InterruptRequested();
   for (const auto& r : runs) interrupted = interrupted || r.interrupted;

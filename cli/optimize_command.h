@@ -21,7 +21,10 @@ struct OptimizeCommandOptions {
   bool json = false;
   bool progress = true;    ///< progress lines on stderr
   bool pareto = false;     ///< compute the study's optimize.pareto front instead
-  int threads = 1;         ///< material candidates optimised in parallel (each its own solver)
+  /// Threads for the work items (every multistart start of every material
+  /// candidate, each its own solver); threads left over solve a design's
+  /// robustness samples in parallel. The result is the same for any count.
+  int threads = 1;
   /// Test hook: called after every evaluation (replayed ones too) with the
   /// evaluations done so far, serialised; e.g. RequestInterrupt() to simulate Ctrl-C.
   std::function<void(long)> on_evaluation;

@@ -116,61 +116,59 @@ DesignEvaluation ReadEvaluation(ByteReader& r) {
   return e;
 }
 
-void Write(ByteWriter& w, const OptimizationResult& o) {
-  w.String(o.termination);
-  w.String(o.message);
-  w.Bool(o.feasible);
-  w.Int(static_cast<std::int64_t>(o.names.size()));
-  for (const auto& n : o.names) w.String(n);
-  w.Doubles(o.design);
-  Write(w, o.evaluation);
-  w.Double(o.objective);
-  w.Int(static_cast<std::int64_t>(o.constraints.size()));
-  for (const ConstraintReport& c : o.constraints) {
-    w.String(c.label);
-    w.String(c.metric);
-    w.Double(c.value);
-    w.Double(c.bound);
-    w.Double(c.g);
-    w.Bool(c.active);
-    w.Bool(c.satisfied);
-  }
+// Every field of ProblemEvaluation, in declaration order.
+void Write(ByteWriter& w, const ProblemEvaluation& e) {
+  w.Int(e.sequence);
+  w.Doubles(e.design);
+  Write(w, e.evaluation);
+  w.Double(e.objective);
+  w.Doubles(e.constraints);
+  w.Double(e.max_violation);
+  w.Bool(e.feasible);
+  w.Bool(e.replayed);
+  w.Double(e.wall_time_s);
+}
+
+ProblemEvaluation ReadProblemEvaluation(ByteReader& r) {
+  ProblemEvaluation e;
+  e.sequence = static_cast<long>(r.Int());
+  e.design = r.Doubles();
+  e.evaluation = ReadEvaluation(r);
+  e.objective = r.Double();
+  e.constraints = r.Doubles();
+  e.max_violation = r.Double();
+  e.feasible = r.Bool();
+  e.replayed = r.Bool();
+  e.wall_time_s = r.Double();
+  return e;
+}
+
+// Every field of StartOutcome, in declaration order.
+void Write(ByteWriter& w, const StartOutcome& o) {
+  w.Int(o.start);
+  w.Bool(o.has_best);
+  Write(w, o.best);
   w.Int(o.evaluations);
   w.Int(o.replayed);
   w.Int(o.failed);
   w.Bool(o.interrupted);
+  w.Bool(o.ok);
+  w.String(o.status);
   w.Double(o.wall_time_s);
-  w.String(o.backend);
 }
 
-OptimizationResult ReadOptimization(ByteReader& r) {
-  OptimizationResult o;
-  o.termination = r.String();
-  o.message = r.String();
-  o.feasible = r.Bool();
-  const std::int64_t names = r.Int();
-  for (std::int64_t k = 0; k < names; ++k) o.names.push_back(r.String());
-  o.design = r.Doubles();
-  o.evaluation = ReadEvaluation(r);
-  o.objective = r.Double();
-  const std::int64_t constraints = r.Int();
-  for (std::int64_t k = 0; k < constraints; ++k) {
-    ConstraintReport c;
-    c.label = r.String();
-    c.metric = r.String();
-    c.value = r.Double();
-    c.bound = r.Double();
-    c.g = r.Double();
-    c.active = r.Bool();
-    c.satisfied = r.Bool();
-    o.constraints.push_back(std::move(c));
-  }
+StartOutcome ReadStartOutcome(ByteReader& r) {
+  StartOutcome o;
+  o.start = static_cast<int>(r.Int());
+  o.has_best = r.Bool();
+  o.best = ReadProblemEvaluation(r);
   o.evaluations = static_cast<long>(r.Int());
   o.replayed = static_cast<long>(r.Int());
   o.failed = static_cast<long>(r.Int());
   o.interrupted = r.Bool();
+  o.ok = r.Bool();
+  o.status = r.String();
   o.wall_time_s = r.Double();
-  o.backend = r.String();
   return o;
 }
 
@@ -207,26 +205,26 @@ void MergeSweepShare(const std::string& bytes, SweepResult* merged) {
   if (!r.done()) throw std::runtime_error("trailing bytes in a rank's sweep share");
 }
 
-std::string EncodeOptimizationRuns(const IndexedRuns& runs) {
+std::string EncodeStartOutcomes(const IndexedStarts& starts) {
   ByteWriter w;
-  w.Int(static_cast<std::int64_t>(runs.size()));
-  for (const auto& [run, result] : runs) {
+  w.Int(static_cast<std::int64_t>(starts.size()));
+  for (const auto& [run, outcome] : starts) {
     w.Int(run);
-    Write(w, result);
+    Write(w, outcome);
   }
   return w.bytes();
 }
 
-IndexedRuns DecodeOptimizationRuns(const std::string& bytes) {
+IndexedStarts DecodeStartOutcomes(const std::string& bytes) {
   ByteReader r(bytes);
-  IndexedRuns runs;
+  IndexedStarts starts;
   const std::int64_t n = r.Int();
   for (std::int64_t k = 0; k < n; ++k) {
     const int run = static_cast<int>(r.Int());
-    runs.emplace_back(run, ReadOptimization(r));
+    starts.emplace_back(run, ReadStartOutcome(r));
   }
-  if (!r.done()) throw std::runtime_error("trailing bytes in a rank's optimisation runs");
-  return runs;
+  if (!r.done()) throw std::runtime_error("trailing bytes in a rank's multistart starts");
+  return starts;
 }
 
 }  // namespace dribble

@@ -18,9 +18,10 @@ std::string EncodeSweepShare(const SweepResult& share, const SweepOptions& optio
 /// std::runtime_error on a malformed message or an index outside the grid.
 void MergeSweepShare(const std::string& bytes, SweepResult* merged);
 
-/// Optimisation runs, each with its run index (material candidate).
-using IndexedRuns = std::vector<std::pair<int, OptimizationResult>>;
-std::string EncodeOptimizationRuns(const IndexedRuns& runs);
-IndexedRuns DecodeOptimizationRuns(const std::string& bytes);
+/// Multistart starts, each with its run index (material candidate); the
+/// start index is in the outcome. Rank 0 combines each candidate's starts.
+using IndexedStarts = std::vector<std::pair<int, StartOutcome>>;
+std::string EncodeStartOutcomes(const IndexedStarts& starts);
+IndexedStarts DecodeStartOutcomes(const std::string& bytes);
 
 }  // namespace dribble

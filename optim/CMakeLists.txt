@@ -12,6 +12,7 @@ add_library(dribble_optim
   finger_part.cpp
   pareto_front.cpp
   robustness.cpp
+  parallel_for.cpp
 )
 target_include_directories(dribble_optim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -90,21 +90,33 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
   return history_.back();
 }
 
+DesignProblem DesignProblem::WithRun(int run) const {
+  DesignProblem copy(base_, evaluator_, space_, spec_, store_, run, feasibility_tolerance_);
+  copy.backend_ = backend_;
+  copy.on_evaluation = on_evaluation;
+  copy.stop_requested = stop_requested;
+  return copy;
+}
+
+void DesignProblem::CheckNoStoredEvaluationBeyondHistory() const {
+  const long next = static_cast<long>(history_.size());
+  if (store_ == nullptr || !store_->Find(run_, next)) return;
+  throw std::runtime_error(
+      "the store holds more evaluations of run " + std::to_string(run_) + " than this " +
+      "optimisation makes (" + std::to_string(next) + "): it was written by another sequence, " +
+      "e.g. by an older dribble whose multistart starts shared one run; use a new --store");
+}
+
+bool IsBetter(const ProblemEvaluation& a, const ProblemEvaluation& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  return a.feasible ? a.objective < b.objective : a.max_violation < b.max_violation;
+}
+
 const ProblemEvaluation* DesignProblem::best() const {
   const ProblemEvaluation* best = nullptr;
   for (const ProblemEvaluation& pe : history_) {
     if (!pe.evaluation.ok() || !std::isfinite(pe.objective)) continue;
-    if (best == nullptr) {
-      best = &pe;
-      continue;
-    }
-    if (pe.feasible != best->feasible) {
-      if (pe.feasible) best = &pe;
-      continue;
-    }
-    if (pe.feasible ? pe.objective < best->objective : pe.max_violation < best->max_violation) {
-      best = &pe;
-    }
+    if (best == nullptr || IsBetter(pe, *best)) best = &pe;
   }
   return best;
 }

@@ -27,6 +27,12 @@ struct ProblemEvaluation {
   double wall_time_s = 0.0;
 };
 
+/// Whether `a` is a better design than `b`: feasible beats infeasible, then
+/// the lower objective (feasible) or the lower violation (infeasible). Equal
+/// ones are not better, so among equals the first found is kept. Both must
+/// have succeeded (evaluation ok, finite objective).
+bool IsBetter(const ProblemEvaluation& a, const ProblemEvaluation& b);
+
 /// Evaluates one design's model parameters (EvaluateDesign by default; tests
 /// substitute analytic functions to check the optimisation machinery).
 using DesignEvaluator = std::function<DesignEvaluation(const ModelParams&)>;
@@ -48,6 +54,17 @@ class DesignProblem {
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
   int run() const { return run_; }
   void set_backend(const std::string& name) { backend_ = name; }
+
+  /// The same problem (evaluator, store, callbacks) with no evaluations yet,
+  /// journalled as store run `run`: a multistart start of its own.
+  DesignProblem WithRun(int run) const;
+
+  /// Throws std::runtime_error when the store holds an evaluation of this
+  /// run past the ones this problem made. Called when a run ends of itself
+  /// (not stopped): the deterministic rerun of a journalled run asks for
+  /// exactly its evaluations, so more stored ones mean another sequence
+  /// wrote them (e.g. an older dribble, whose starts shared one run).
+  void CheckNoStoredEvaluationBeyondHistory() const;
 
   /// Evaluates the design at scaled coordinates u (clamped to [0, 1]).
   const ProblemEvaluation& Evaluate(const std::vector<double>& u);

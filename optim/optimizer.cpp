@@ -1,11 +1,15 @@
 #include "optim/optimizer.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "optim/ipopt_backend.h"
 #include "optim/nlopt_backend.h"
+#include "optim/parallel_for.h"
 
 namespace dribble {
 
@@ -56,80 +60,121 @@ ValidationReport Validate(const OptimizerOptions& o) {
   return report;
 }
 
-OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& options,
-                            double solver_rtol) {
+int NumStarts(const OptimizerOptions& options) { return options.multistart + 1; }
+
+int StartRun(int run, int start, int run_stride) { return run + start * run_stride; }
+
+namespace {
+
+// Start 0 is the initial design; start k >= 1 is the k-th block of n uniform
+// draws of one seeded generator, so a start's point depends on its index alone.
+std::vector<double> StartPoint(const DesignSpace& space, const OptimizerOptions& options,
+                               int start) {
+  if (start == 0) return space.ToScaled(space.Initial());
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double> u(space.size());
+  for (int k = 0; k < start; ++k) {
+    for (double& v : u) v = uniform(rng);
+  }
+  return u;
+}
+
+double FdStep(const OptimizerOptions& options, double solver_rtol) {
+  return options.fd_step > 0.0 ? options.fd_step
+                               : std::min(1e-2, std::max(1e-4, std::cbrt(solver_rtol)));
+}
+
+}  // namespace
+
+StartOutcome RunStart(DesignProblem& problem, const OptimizerOptions& options, double solver_rtol,
+                      int start) {
   const ValidationReport report = Validate(options);
   if (!report.ok()) throw InvalidParameters(report);
   const auto start_time = std::chrono::steady_clock::now();
+  StartOutcome outcome;
+  outcome.start = start;
+  const int n = problem.NumVariables();
+  const std::vector<std::string> stages = Stages(options.backend);
+  const int budget = std::max(1, options.max_evaluations / static_cast<int>(stages.size()));
+  std::vector<double> u = StartPoint(problem.space(), options, start);
+  for (std::size_t s = 0; s < stages.size() && !problem.StopRequested(); ++s) {
+    problem.set_backend(stages[s]);
+    // A chain's next stage starts from this start's own best design.
+    if (s > 0 && problem.best() != nullptr) u = problem.space().ToScaled(problem.best()->design);
+    if (stages[s] == "ipopt") {
+      // Each Ipopt iteration costs about 2n + 1 evaluations (central
+      // differences of f and g): the budget in evaluations sets max_iter.
+      const int iterations = std::max(1, budget / (2 * n + 1));
+      const IpoptRun run = RunIpopt(problem, u, iterations, options.ipopt_tolerance,
+                                    FdStep(options, solver_rtol));
+      outcome.status = run.status;
+      outcome.ok = outcome.ok || run.ok;
+      u = run.u;
+    } else {
+      const NloptRun run = RunNlopt(problem, stages[s], u, budget, options.xtol_rel,
+                                    options.ftol_rel, options.failure_penalty, options.seed);
+      outcome.status = run.result;
+      outcome.ok = outcome.ok || run.ok;
+      u = run.u;
+    }
+  }
+  outcome.interrupted = problem.StopRequested();
+  if (!outcome.interrupted) problem.CheckNoStoredEvaluationBeyondHistory();
+  outcome.evaluations = static_cast<long>(problem.history().size());
+  outcome.replayed = problem.replayed_count();
+  for (const auto& pe : problem.history()) outcome.failed += !pe.evaluation.ok();
+  if (const ProblemEvaluation* best = problem.best()) {
+    outcome.has_best = true;
+    outcome.best = *best;
+  }
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return outcome;
+}
+
+OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOptions& options,
+                                 std::vector<StartOutcome> outcomes) {
+  std::sort(outcomes.begin(), outcomes.end(),
+            [](const StartOutcome& a, const StartOutcome& b) { return a.start < b.start; });
   OptimizationResult result;
   result.backend = options.backend;
   result.names = problem.space().names();
-  const int n = problem.NumVariables();
-
-  std::vector<std::vector<double>> starts = {problem.space().ToScaled(problem.space().Initial())};
-  std::mt19937 rng(options.seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  for (int k = 0; k < options.multistart; ++k) {
-    std::vector<double> u(n);
-    for (double& v : u) v = uniform(rng);
-    starts.push_back(u);
-  }
-  const std::vector<std::string> stages = Stages(options.backend);
-  const double fd_step = options.fd_step > 0.0
-                             ? options.fd_step
-                             : std::min(1e-2, std::max(1e-4, std::cbrt(solver_rtol)));
   std::string last_status;
   bool any_ok = false;
-  for (const auto& u0 : starts) {
-    std::vector<double> u = u0;
-    for (std::size_t s = 0; s < stages.size() && !problem.StopRequested(); ++s) {
-      const int budget = std::max(1, options.max_evaluations / static_cast<int>(stages.size()));
-      problem.set_backend(stages[s]);
-      if (s > 0 && problem.best() != nullptr) u = problem.space().ToScaled(problem.best()->design);
-      if (stages[s] == "ipopt") {
-        // Each Ipopt iteration costs about 2n + 1 evaluations (central
-        // differences of f and g): the budget in evaluations sets max_iter.
-        const int iterations = std::max(1, budget / (2 * n + 1));
-        const IpoptRun run = RunIpopt(problem, u, iterations, options.ipopt_tolerance, fd_step);
-        last_status = run.status;
-        any_ok = any_ok || run.ok;
-        u = run.u;
-      } else {
-        const NloptRun run = RunNlopt(problem, stages[s], u, budget, options.xtol_rel,
-                                      options.ftol_rel, options.failure_penalty, options.seed);
-        last_status = run.result;
-        any_ok = any_ok || run.ok;
-        u = run.u;
-      }
-    }
+  const StartOutcome* best_start = nullptr;
+  for (const StartOutcome& o : outcomes) {
+    result.evaluations += o.evaluations;
+    result.replayed += o.replayed;
+    result.failed += o.failed;
+    result.interrupted = result.interrupted || o.interrupted;
+    result.wall_time_s += o.wall_time_s;
+    any_ok = any_ok || o.ok;
+    if (!o.status.empty()) last_status = o.status;
+    if (o.has_best && (best_start == nullptr || IsBetter(o.best, best_start->best))) best_start = &o;
   }
-
-  result.interrupted = problem.StopRequested();
-  result.evaluations = static_cast<long>(problem.history().size());
-  result.replayed = problem.replayed_count();
-  for (const auto& pe : problem.history()) result.failed += !pe.evaluation.ok();
-  const ProblemEvaluation* best = problem.best();
-  if (best == nullptr) {
+  if (best_start == nullptr) {
     result.termination = "failed";
     result.message = "no evaluation produced a periodic orbit (" + last_status + ")";
   } else {
-    result.design = best->design;
-    result.evaluation = best->evaluation;
-    result.objective = best->objective;
-    result.feasible = best->feasible;
+    const ProblemEvaluation& best = best_start->best;
+    result.design = best.design;
+    result.evaluation = best.evaluation;
+    result.objective = best.objective;
+    result.feasible = best.feasible;
     const auto& labels = problem.constraint_labels();
     for (std::size_t j = 0; j < labels.size(); ++j) {
       ConstraintReport c;
       c.label = labels[j].text;
       c.metric = labels[j].metric;
       c.bound = labels[j].bound;
-      c.value = best->evaluation.Metric(labels[j].metric);
-      c.g = best->constraints[j];
+      c.value = best.evaluation.Metric(labels[j].metric);
+      c.g = best.constraints[j];
       c.satisfied = c.g <= 1e-6;
       c.active = std::abs(c.g) <= options.active_tolerance;
       result.constraints.push_back(c);
     }
-    if (!best->feasible) {
+    if (!best.feasible) {
       result.termination = "infeasible";
       std::string violated;
       for (const auto& c : result.constraints) {
@@ -149,6 +194,41 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
     result.message = "stopped on request after " + std::to_string(result.evaluations) +
                      " evaluations";
   }
+  return result;
+}
+
+OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& options,
+                            double solver_rtol, int threads, int run_stride) {
+  const ValidationReport report = Validate(options);
+  if (!report.ok()) throw InvalidParameters(report);
+  const auto start_time = std::chrono::steady_clock::now();
+  const int starts = NumStarts(options);
+  // Start 0 on the problem itself; the others on copies with their own run.
+  std::vector<DesignProblem> copies;
+  copies.reserve(static_cast<std::size_t>(starts - 1));
+  for (int s = 1; s < starts; ++s) copies.push_back(problem.WithRun(StartRun(problem.run(), s, run_stride)));
+  // A start that throws (a store that does not match) stops the others at
+  // their next evaluation; ParallelFor rethrows it.
+  std::atomic<bool> failed{false};
+  auto stop_on_failure = [&failed](DesignProblem& p) {
+    std::function<bool()> outer = p.stop_requested;
+    p.stop_requested = [outer, &failed] { return failed.load() || (outer && outer()); };
+  };
+  const std::function<bool()> problem_stop = problem.stop_requested;
+  stop_on_failure(problem);
+  for (DesignProblem& p : copies) stop_on_failure(p);
+  std::vector<StartOutcome> outcomes(static_cast<std::size_t>(starts));
+  try {
+    ParallelFor(starts, threads, [&](int s) {
+      DesignProblem& p = s == 0 ? problem : copies[static_cast<std::size_t>(s - 1)];
+      outcomes[static_cast<std::size_t>(s)] = RunStart(p, options, solver_rtol, s);
+    }, &failed);
+  } catch (...) {
+    problem.stop_requested = problem_stop;
+    throw;
+  }
+  problem.stop_requested = problem_stop;
+  OptimizationResult result = CombineStarts(problem, options, std::move(outcomes));
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;

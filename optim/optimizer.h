@@ -2,7 +2,9 @@
 /// Runs a DesignProblem with a back-end: NLopt (local derivative-free,
 /// global, or a global+local chain) or Ipopt (finite-difference gradients in
 /// the scaled coordinates, limited-memory Hessian). Multistart from seeded
-/// random points. A failed evaluation reaches NLopt as a penalty objective
+/// random points; each start is an independent run (its own chain, history
+/// and store run), so starts can run on several threads or processes and the
+/// best is picked by start index on ties. A failed evaluation reaches NLopt as a penalty objective
 /// with every constraint violated, and Ipopt as a failed evaluation (false),
 /// so Ipopt cuts its step; it is recorded in the problem's history either way.
 #include <string>
@@ -55,7 +57,48 @@ struct OptimizationResult {
   std::string backend;
 };
 
+/// What one multistart start found: its best evaluation and its counts.
+/// A start depends on its index alone, never on the other starts, so the
+/// outcomes can be computed anywhere (thread, MPI rank) and combined.
+struct StartOutcome {
+  int start = 0;                 ///< 0 = the initial design, k = the k-th random start
+  bool has_best = false;         ///< some evaluation succeeded
+  ProblemEvaluation best;        ///< the start's DesignProblem::best()
+  long evaluations = 0, replayed = 0, failed = 0;
+  bool interrupted = false;
+  bool ok = false;               ///< a stage's back-end reported success
+  std::string status;            ///< the last stage's status (NLopt result, Ipopt status)
+  double wall_time_s = 0.0;
+};
+
+/// Number of starts: the initial design plus `multistart` random ones.
+int NumStarts(const OptimizerOptions& options);
+
+/// The store run of start `start` of the problem whose own run is `run`:
+/// run + start * run_stride. Start 0 keeps the problem's run, so a store of a
+/// single-start study keeps its keys; run_stride is the number of runs the
+/// caller numbers (material candidates, Pareto levels), so keys never collide.
+int StartRun(int run, int start, int run_stride);
+
+/// Runs start `start` on `problem`, which must be fresh (no evaluations yet)
+/// and carry the start's store run (StartRun). Throws std::runtime_error
+/// when a completed start leaves evaluations of its run in the store that it
+/// did not ask for: the store was written by another sequence (e.g. by a
+/// dribble whose multistart starts shared one run).
+StartOutcome RunStart(DesignProblem& problem, const OptimizerOptions& options, double solver_rtol,
+                      int start);
+
+/// The result of a problem's starts: the best over every start (feasible
+/// first, then the lowest objective or violation; ties go to the lower start
+/// index), counts and wall times summed. `outcomes` may come in any order. `problem` gives
+/// the variable names and constraint labels only.
+OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOptions& options,
+                                 std::vector<StartOutcome> outcomes);
+
+/// Every start of `problem`, on up to `threads` threads (each start its own
+/// DesignProblem copy and solver memory; start 0 runs on `problem` itself, so
+/// its history() is start 0's). The result is the same for any thread count.
 OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& options,
-                            double solver_rtol);
+                            double solver_rtol, int threads = 1, int run_stride = 1);
 
 }  // namespace dribble

@@ -41,9 +41,15 @@ bool Dominates(const ParetoPoint& a, const ParetoPoint& b, const std::vector<Par
 
 }  // namespace
 
+int ParetoRuns(const ParetoOptions& options) {
+  int grid = 1;
+  for (std::size_t i = 1; i < options.metrics.size(); ++i) grid *= std::max(1, options.levels - 1);
+  return static_cast<int>(options.metrics.size()) + grid;
+}
+
 ParetoFront ComputeParetoFront(const ProblemFactory& make_problem, const ObjectiveSpec& base,
                                const ParetoOptions& options, const OptimizerOptions& optimizer,
-                               double solver_rtol) {
+                               double solver_rtol, int threads) {
   const ValidationReport report = Validate(options);
   if (!report.ok()) throw InvalidParameters(report);
   ParetoFront front;
@@ -53,7 +59,8 @@ ParetoFront ComputeParetoFront(const ProblemFactory& make_problem, const Objecti
   auto solve = [&](const ObjectiveSpec& spec) {
     DesignProblem problem = make_problem(spec, run++);
     front.names = problem.space().names();
-    const OptimizationResult r = Optimize(problem, optimizer, solver_rtol);
+    const OptimizationResult r =
+        Optimize(problem, optimizer, solver_rtol, threads, ParetoRuns(options));
     front.evaluations += r.evaluations;
     if (r.feasible) {
       ParetoPoint p;

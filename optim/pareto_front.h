@@ -40,11 +40,17 @@ struct ParetoFront {
 
 /// `make_problem(objective)` builds a problem with the study's constraints
 /// plus `objective` (its terms and extra constraints replace/extend the
-/// study's). Each epsilon run is an independent problem (run index k).
+/// study's). Each epsilon run is an independent problem (run index k); the
+/// multistart starts of run k are store runs k + s * ParetoRuns(options).
 using ProblemFactory = std::function<DesignProblem(const ObjectiveSpec& objective, int run)>;
 
+/// An upper bound of the epsilon runs of a front: the anchors and the grid.
+int ParetoRuns(const ParetoOptions& options);
+
+/// The runs follow each other (levels derive from the anchors); `threads`
+/// run each one's multistart starts in parallel.
 ParetoFront ComputeParetoFront(const ProblemFactory& make_problem, const ObjectiveSpec& base,
                                const ParetoOptions& options, const OptimizerOptions& optimizer,
-                               double solver_rtol);
+                               double solver_rtol, int threads = 1);
 
 }  // namespace dribble

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "model/parameter_path.h"
+#include "optim/parallel_for.h"
 
 namespace dribble {
 
@@ -41,19 +42,27 @@ int AdverseDirection(const std::string& m) {
 
 RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialState& initial,
                                     const EvaluationSettings& settings,
-                                    const RobustnessOptions& options) {
+                                    const RobustnessOptions& options, int threads) {
   RobustnessReport report;
+  // Every sample's parameters first, in the generator's order, so that
+  // sample s is the same whichever thread solves it.
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int s = 0; s < options.samples; ++s) {
-    ModelParams sample = design;
+  std::vector<ModelParams> perturbed(static_cast<std::size_t>(std::max(0, options.samples)), design);
+  for (ModelParams& sample : perturbed) {
     for (const ParameterSpread& spread : options.spreads) {
       double* value = FindParameter(&sample, spread.path);
       *value *= 1.0 + spread.relative * unit(rng);
     }
-    report.samples.push_back(EvaluateDesign(sample, initial, settings));
-    report.failed += !report.samples.back().ok();
   }
+  // EvaluateDesign builds its own model, return map and CVODES memory, so
+  // the samples share nothing mutable; each writes only its own slot.
+  report.samples.resize(perturbed.size());
+  ParallelFor(static_cast<int>(perturbed.size()), threads, [&](int s) {
+    const std::size_t slot = static_cast<std::size_t>(s);
+    report.samples[slot] = EvaluateDesign(perturbed[slot], initial, settings);
+  });
+  for (const DesignEvaluation& e : report.samples) report.failed += !e.ok();
   // Too many failures for the quantile to be meaningful: the design fails.
   const int allowed = static_cast<int>(std::floor((1.0 - options.quantile) * options.samples));
   if (report.failed > allowed) {

@@ -36,8 +36,11 @@ struct RobustnessReport {
 /// (apex height: a band; its median is reported).
 int AdverseDirection(const std::string& metric);
 
+/// The samples are drawn in order from the seed, then solved on up to
+/// `threads` threads (each sample its own model and solver memory, its result
+/// in its own slot), so the report is bit-identical for any thread count.
 RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialState& initial,
                                     const EvaluationSettings& settings,
-                                    const RobustnessOptions& options);
+                                    const RobustnessOptions& options, int threads = 1);
 
 }  // namespace dribble

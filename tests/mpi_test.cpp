@@ -117,26 +117,31 @@ TEST(Mpi, TwoRankSweepWritesTheSingleProcessFilesByteForByte) {
   }
 }
 
-TEST(Mpi, TwoRankOptimizeMatchesTheSingleProcessRunAndItsMergedStoreResumes) {
-  const std::string dir = FreshDir("optimize");
-  nlohmann::json study = DefaultStudy();
-  // Three candidates: rank 0 optimises runs 0 and 2, rank 1 run 1.
-  study["optimize"]["materials"] = {"C75S", "Ti6Al4V", "301_full_hard"};
-  study["optimize"]["max_evaluations"] = 15;
+// Optimises `study` in one process and on two ranks, each with its own
+// store, and checks that the results (but for wall times) and the stores'
+// records agree, that the rank journals are gone, and that a single process
+// replays the merged store without computing anything. Returns the
+// single-process result and both runs' stderr (progress lines).
+struct OptimizeRuns {
+  nlohmann::json single;
+  std::string single_err, spread_err, single_store;
+};
+
+OptimizeRuns ExpectTwoRanksMatchOneProcess(const nlohmann::json& study, const std::string& name) {
+  const std::string dir = FreshDir(name);
   std::ofstream(dir + "/optimize.json") << study.dump(2);
   const std::string single_store = dir + "/single.sqlite", spread_store = dir + "/spread.sqlite";
   std::string out1, err1, out2, err2;
   ProcessResult one = Dribble(0, {"optimize", dir + "/optimize.json", "--store", single_store,
                                   "--json"},
                               &out1, &err1);
-  ASSERT_TRUE(one.exited()) << err1;
+  EXPECT_TRUE(one.exited()) << err1;
   ProcessResult two = Dribble(2, {"optimize", dir + "/optimize.json", "--store", spread_store,
                                   "--json"},
                               &out2, &err2);
-  ASSERT_TRUE(two.exited()) << err2;
+  EXPECT_TRUE(two.exited()) << err2;
   EXPECT_EQ(two.exit_code, one.exit_code) << err2;
   const nlohmann::json a = nlohmann::json::parse(out1), b = nlohmann::json::parse(out2);
-  ASSERT_EQ(a["candidates"].size(), 3u);
   EXPECT_EQ(Comparable(b), Comparable(a));  // every run's design, metrics and the best
 
   // The ranks' own journals are merged into the one store and removed.
@@ -148,8 +153,8 @@ TEST(Mpi, TwoRankOptimizeMatchesTheSingleProcessRunAndItsMergedStoreResumes) {
     return store.Evaluations();
   };
   const std::vector<EvaluationRecord> r1 = records(single_store), r2 = records(spread_store);
-  ASSERT_EQ(r2.size(), r1.size());
-  for (std::size_t i = 0; i < r1.size(); ++i) {
+  EXPECT_EQ(r2.size(), r1.size());
+  for (std::size_t i = 0; i < r1.size() && i < r2.size(); ++i) {
     EXPECT_EQ(r2[i].run, r1[i].run);
     EXPECT_EQ(r2[i].sequence, r1[i].sequence);
     EXPECT_EQ(r2[i].design, r1[i].design);
@@ -161,16 +166,63 @@ TEST(Mpi, TwoRankOptimizeMatchesTheSingleProcessRunAndItsMergedStoreResumes) {
   ProcessResult resumed = Dribble(0, {"optimize", dir + "/optimize.json", "--store", spread_store,
                                       "--json"},
                                   &out3, &err3);
-  ASSERT_TRUE(resumed.exited()) << err3;
+  EXPECT_TRUE(resumed.exited()) << err3;
   const nlohmann::json c = nlohmann::json::parse(out3);
   long evaluations = 0, replayed = 0;
-  for (const auto& run : c["candidates"]) {
+  for (const auto& run : c.contains("candidates") ? c["candidates"] : nlohmann::json::array({c})) {
     evaluations += run["evaluations"].get<long>();
     replayed += run["replayed"].get<long>();
   }
+  EXPECT_GT(evaluations, 0);
   EXPECT_EQ(replayed, evaluations);
   EXPECT_EQ(static_cast<long>(records(spread_store).size()), static_cast<long>(r1.size()));
   EXPECT_EQ(Comparable(c)["design"], Comparable(a)["design"]);
+  return {a, err1, err2, single_store};
+}
+
+TEST(Mpi, TwoRankOptimizeMatchesTheSingleProcessRunAndItsMergedStoreResumes) {
+  nlohmann::json study = DefaultStudy();
+  // Three candidates: rank 0 optimises runs 0 and 2, rank 1 run 1.
+  study["optimize"]["materials"] = {"C75S", "Ti6Al4V", "301_full_hard"};
+  study["optimize"]["max_evaluations"] = 15;
+  const nlohmann::json a = ExpectTwoRanksMatchOneProcess(study, "optimize").single;
+  EXPECT_EQ(a["candidates"].size(), 3u);
+}
+
+TEST(Mpi, TwoRankMultistartOfOneCandidateMatchesTheSingleProcessRun) {
+  nlohmann::json study = DefaultStudy();
+  // One candidate, four starts: rank 0 runs starts 0 and 2, rank 1 starts 1
+  // and 3, each start its own store run.
+  study["optimize"]["multistart"] = 3;
+  study["optimize"]["seed"] = 3;
+  study["optimize"]["max_evaluations"] = 12;
+  const OptimizeRuns runs = ExpectTwoRanksMatchOneProcess(study, "multistart");
+  const nlohmann::json& a = runs.single;
+  EXPECT_FALSE(a.contains("candidates"));
+  EXPECT_GT(a["evaluations"].get<long>(), 3 * 12);  // the four starts all ran
+  // Rank 0's progress counts its own share, two starts of 12 evaluations:
+  // the starts were split, not all run on rank 0.
+  EXPECT_NE(runs.single_err.find("/48 "), std::string::npos) << runs.single_err;
+  EXPECT_NE(runs.spread_err.find("/24 "), std::string::npos) << runs.spread_err;
+  // Each start is its own store run, its sequence from 0.
+  const StudyStore store(runs.single_store, a["study_hash"].get<std::string>(), "", "test");
+  for (int start = 0; start < 4; ++start) {
+    const std::vector<EvaluationRecord> records = store.Evaluations(start);
+    ASSERT_FALSE(records.empty()) << start;
+    EXPECT_EQ(records.front().sequence, 0) << start;
+    EXPECT_EQ(records.back().sequence, static_cast<long>(records.size()) - 1) << start;
+  }
+  // Two threads in one process: the same result too.
+  const std::string dir = FreshDir("multistart_threads");
+  std::ofstream(dir + "/optimize.json") << study.dump(2);
+  std::string out, err;
+  const ProcessResult threaded =
+      Dribble(0, {"optimize", dir + "/optimize.json", "--threads", "2", "--json"}, &out, &err);
+  ASSERT_TRUE(threaded.exited()) << err;
+  nlohmann::json b = nlohmann::json::parse(out), expected = a;
+  b.erase("study_path");  // the study file's own folder
+  expected.erase("study_path");
+  EXPECT_EQ(Comparable(b), Comparable(expected));
 }
 
 }  // namespace

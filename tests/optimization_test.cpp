@@ -3,6 +3,7 @@
 // study, local optimality, resume from the study store, and infeasibility.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 
@@ -20,7 +21,7 @@ namespace {
 // min (x - 0.3)^2 + (y - 0.5)^2  s.t.  x + y <= 0.6  on [0, 1]^2, with x and y
 // the strip's width and thickness: the optimum is the projection of
 // (0.3, 0.5) onto the line, (0.2, 0.4), with the constraint active.
-DesignProblem AnalyticProblem() {
+DesignProblem AnalyticProblem(StudyStore* store = nullptr) {
   DesignEvaluator evaluator = [](const ModelParams& p) {
     DesignEvaluation e;
     const double x = p.finger.width, y = p.finger.thickness;
@@ -37,7 +38,7 @@ DesignProblem AnalyticProblem() {
   c.metric = "max_stress";
   c.upper = 0.6;
   spec.constraints = {c};
-  return DesignProblem(ModelParams{}, evaluator, space, spec);
+  return DesignProblem(ModelParams{}, evaluator, space, spec, store);
 }
 
 TEST(Optimization, AnalyticOptimumIsFoundByEveryBackEndToOnePartPerMillion) {
@@ -175,6 +176,133 @@ TEST(Optimization, ResumedRunRepeatsTheSequenceWithoutRecomputing) {
   EXPECT_THROW(StudyStore(path, "another-study", "{}", "test"), StoreMismatch);
 }
 
+// Every start is its own run: a chain's second stage starts from the start's
+// own first stage, so the starts can run on any number of threads and the
+// result is the best of the starts run one by one.
+TEST(Optimization, MultistartChainOnThreeThreadsIsTheBestOfItsIndependentStarts) {
+  OptimizerOptions options;
+  // A small budget leaves the local chain short of the optimum, where each
+  // start has got to on its own.
+  options.backend = "LN_SBPLX+LN_COBYLA";
+  options.max_evaluations = 16;
+  options.multistart = 3;
+  options.seed = 5;
+  std::vector<StartOutcome> alone;
+  for (int s = 0; s < NumStarts(options); ++s) {
+    DesignProblem problem = AnalyticProblem();
+    alone.push_back(RunStart(problem, options, 1e-12, s));
+  }
+  DesignProblem serial_problem = AnalyticProblem(), parallel_problem = AnalyticProblem();
+  const OptimizationResult serial = Optimize(serial_problem, options, 1e-12, 1);
+  const OptimizationResult parallel = Optimize(parallel_problem, options, 1e-12, 3);
+  long evaluations = 0;
+  const StartOutcome* best = &alone[0];
+  for (const StartOutcome& o : alone) {
+    evaluations += o.evaluations;
+    ASSERT_TRUE(o.has_best);
+    const bool better = o.best.feasible != best->best.feasible
+                            ? o.best.feasible
+                            : (o.best.feasible ? o.best.objective < best->best.objective
+                                               : o.best.max_violation < best->best.max_violation);
+    if (better) best = &o;
+  }
+  // The random starts end at different points of the chain (else the test
+  // would not tell a shared chain from independent ones).
+  EXPECT_NE(alone[1].best.design, alone[2].best.design);
+  for (const OptimizationResult* r : {&serial, &parallel}) {
+    EXPECT_EQ(r->evaluations, evaluations);
+    EXPECT_EQ(r->design, best->best.design);
+    EXPECT_EQ(r->objective, best->best.objective);
+    EXPECT_EQ(r->termination, serial.termination);
+  }
+  // Start 0 ran on the problem itself, the same sequence as alone.
+  ASSERT_EQ(parallel_problem.history().size(), static_cast<std::size_t>(alone[0].evaluations));
+  EXPECT_EQ(parallel_problem.history().back().design, serial_problem.history().back().design);
+}
+
+// COBYLA from the initial design and two seeded random starts.
+OptimizerOptions ThreeStarts(int max_evaluations) {
+  OptimizerOptions options;
+  options.max_evaluations = max_evaluations;
+  options.multistart = 2;
+  options.seed = 3;
+  return options;
+}
+
+TEST(Optimization, MultistartOnTwoThreadsGivesTheOneThreadResultBitForBit) {
+  const PaperOptimisation paper;
+  const OptimizerOptions options = ThreeStarts(20);
+  DesignProblem p1 = paper.Problem(), p2 = paper.Problem();
+  const OptimizationResult one = Optimize(p1, options, paper.settings.solver.rtol, 1);
+  const OptimizationResult two = Optimize(p2, options, paper.settings.solver.rtol, 2);
+  ASSERT_GT(one.evaluations, 40);  // every start ran (3 starts of up to 20)
+  EXPECT_EQ(two.evaluations, one.evaluations);
+  EXPECT_EQ(two.failed, one.failed);
+  EXPECT_EQ(two.design, one.design);
+  EXPECT_EQ(two.objective, one.objective);
+  EXPECT_EQ(two.feasible, one.feasible);
+  EXPECT_EQ(two.termination, one.termination);
+  EXPECT_EQ(two.evaluation.metrics, one.evaluation.metrics);
+}
+
+TEST(Optimization, ResumedMultistartRunReplaysEachStoredEvaluationOnceAndEndsAlike) {
+  const PaperOptimisation paper;
+  const OptimizerOptions options = ThreeStarts(15);
+  DesignProblem reference = paper.Problem();
+  const OptimizationResult full = Optimize(reference, options, paper.settings.solver.rtol, 1);
+  const std::string path = TempStore("resume_multistart");
+  long stored = 0;
+  {
+    // Stopped (as by Ctrl-C) after 20 evaluations, two starts running at once.
+    StudyStore store(path, "hash-paper", "{}", "test");
+    DesignProblem first = paper.Problem(&store);
+    std::atomic<long> done{0};
+    first.on_evaluation = [&done](const DesignProblem&, const ProblemEvaluation&) { ++done; };
+    first.stop_requested = [&done] { return done >= 20; };
+    const OptimizationResult stopped = Optimize(first, options, paper.settings.solver.rtol, 2);
+    EXPECT_TRUE(stopped.interrupted);
+    stored = store.Count();
+    EXPECT_GE(stored, 20);
+    EXPECT_LT(stored, full.evaluations);
+  }
+  StudyStore store(path, "hash-paper", "{}", "test");
+  DesignProblem resumed = paper.Problem(&store);
+  const OptimizationResult second = Optimize(resumed, options, paper.settings.solver.rtol, 2);
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_EQ(second.replayed, stored);  // each stored evaluation replayed, none recomputed
+  EXPECT_EQ(second.evaluations, full.evaluations);
+  EXPECT_EQ(store.Count(), full.evaluations);  // and none stored twice
+  EXPECT_EQ(second.design, full.design);
+  EXPECT_EQ(second.objective, full.objective);
+  // Start s is store run s (StartRun with one candidate), sequences from 0.
+  std::vector<EvaluationRecord> start2 = store.Evaluations(2);
+  ASSERT_FALSE(start2.empty());
+  EXPECT_EQ(start2.front().sequence, 0);
+}
+
+TEST(Optimization, AStoreHoldingMoreEvaluationsOfARunThanTheRunMakesIsRefused) {
+  const std::string path = TempStore("longer_run");
+  StudyStore store(path, "hash-analytic", "{}", "test");
+  OptimizerOptions options;
+  options.max_evaluations = 30;
+  options.xtol_rel = 1e-14;
+  DesignProblem longer = AnalyticProblem(&store);
+  const long stored = Optimize(longer, options, 1e-12).evaluations;
+  ASSERT_GT(stored, 20);
+  // Such a store is what an older dribble wrote for a multistart study (its
+  // starts counted on in one run): the shorter run must not leave it mixed.
+  options.max_evaluations = 20;
+  DesignProblem shorter = AnalyticProblem(&store);
+  try {
+    Optimize(shorter, options, 1e-12);
+    ADD_FAILURE() << "the longer journal was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("more evaluations of run 0"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(store.Count(), stored);
+}
+
 TEST(Optimization, InfeasibleBoundsEndWithTheViolatedConstraintsNamed) {
   PaperOptimisation paper;
   paper.spec.constraints.front().lower = 50.0;  // safety factor 50: no strip is that safe
@@ -244,13 +372,41 @@ TEST(Robustness, ZeroSpreadReproducesTheNominalMetricsExactly) {
   }
 }
 
+// Finger stiffness +-20 %, ball mass +-5 %.
+RobustnessOptions StiffnessAndBallSpread(int samples, double quantile) {
+  RobustnessOptions options;
+  options.spreads = {{"model.finger.youngs_modulus", 0.2}, {"model.ball.mass", 0.05}};
+  options.samples = samples;
+  options.quantile = quantile;
+  return options;
+}
+
+TEST(Robustness, SamplesOnTwoAndThreeThreadsAreBitIdenticalToOneThread) {
+  const ModelParams p = testing::PaperModel(1);
+  const EvaluationSettings settings;
+  // Quantile 0.75: interpolated between two samples.
+  const RobustnessOptions options = StiffnessAndBallSpread(5, 0.75);
+  const RobustnessReport one =
+      EvaluateRobustness(p, testing::PaperInitialState(), settings, options, 1);
+  ASSERT_TRUE(one.aggregate.ok()) << one.aggregate.message;
+  EXPECT_NE(one.samples[0].Metric("peak_power"), one.samples[1].Metric("peak_power"));
+  for (int threads : {2, 3}) {
+    const RobustnessReport many =
+        EvaluateRobustness(p, testing::PaperInitialState(), settings, options, threads);
+    ASSERT_EQ(many.samples.size(), one.samples.size());
+    // Sample k in slot k, whichever thread solved it.
+    for (std::size_t k = 0; k < one.samples.size(); ++k) {
+      EXPECT_EQ(many.samples[k].metrics, one.samples[k].metrics) << threads << " threads, " << k;
+    }
+    EXPECT_EQ(many.aggregate.metrics, one.aggregate.metrics) << threads << " threads";
+    EXPECT_EQ(many.failed, one.failed);
+  }
+}
+
 TEST(Robustness, WorstCaseUnderAStiffnessSpreadBoundsEverySampleAndRepeatsWithTheSeed) {
   const ModelParams p = testing::PaperModel(1);
   const EvaluationSettings settings;
-  RobustnessOptions options;
-  options.spreads = {{"model.finger.youngs_modulus", 0.2}, {"model.ball.mass", 0.05}};
-  options.samples = 8;
-  options.quantile = 1.0;
+  const RobustnessOptions options = StiffnessAndBallSpread(8, 1.0);
   const RobustnessReport a = EvaluateRobustness(p, testing::PaperInitialState(), settings, options);
   const RobustnessReport b = EvaluateRobustness(p, testing::PaperInitialState(), settings, options);
   ASSERT_TRUE(a.aggregate.ok()) << a.aggregate.message;

@@ -61,62 +61,67 @@ TEST(RankMessages, TwoSweepSharesMergeIntoTheSingleProcessPoints) {
   EXPECT_EQ(merged.coordinates, whole.coordinates);
 }
 
-TEST(RankMessages, OptimizationRunsRoundTripBitForBit) {
-  OptimizationResult r;
-  r.termination = "converged";
-  r.message = "xtol reached";
-  r.feasible = true;
-  r.names = {"width", "thickness"};
-  r.design = {0.04, std::nextafter(0.00234, 1.0)};
-  r.evaluation.outcome = "ok";
-  r.evaluation.metrics = {{"apex_height", 0.827},
-                          {"stress_safety_factor", std::numeric_limits<double>::infinity()},
-                          {"odd", std::numeric_limits<double>::quiet_NaN()}};
-  r.objective = -2.0727900000000001;
-  ConstraintReport c;
-  c.label = "spectral_radius <= 0.9";
-  c.metric = "spectral_radius";
-  c.value = 0.72446291647056141;
-  c.bound = 0.9;
-  c.g = -3.5;
-  c.active = true;
-  r.constraints = {c};
-  r.evaluations = 42;
-  r.replayed = 7;
-  r.failed = 1;
-  r.wall_time_s = 1.25;
-  r.backend = "LN_COBYLA";
-  const IndexedRuns back = DecodeOptimizationRuns(EncodeOptimizationRuns({{2, r}, {5, {}}}));
+TEST(RankMessages, StartOutcomesRoundTripBitForBit) {
+  StartOutcome o;
+  o.start = 3;
+  o.has_best = true;
+  o.best.sequence = 17;
+  o.best.design = {0.04, std::nextafter(0.00234, 1.0)};
+  o.best.evaluation.outcome = "ok";
+  o.best.evaluation.message = "fine";
+  o.best.evaluation.metrics = {{"apex_height", 0.827},
+                               {"stress_safety_factor", std::numeric_limits<double>::infinity()},
+                               {"odd", std::numeric_limits<double>::quiet_NaN()}};
+  o.best.objective = -2.0727900000000001;
+  o.best.constraints = {-3.5, std::nextafter(0.0, -1.0)};
+  o.best.max_violation = 1e-300;
+  o.best.feasible = true;
+  o.best.replayed = true;
+  o.best.wall_time_s = 0.5;
+  o.evaluations = 42;
+  o.replayed = 7;
+  o.failed = 1;
+  o.interrupted = true;
+  o.ok = true;
+  o.status = "XTOL_REACHED";
+  o.wall_time_s = 1.25;
+  const IndexedStarts back = DecodeStartOutcomes(EncodeStartOutcomes({{2, o}, {5, {}}}));
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].first, 2);
   EXPECT_EQ(back[1].first, 5);
-  const OptimizationResult& b = back[0].second;
-  EXPECT_EQ(b.termination, r.termination);
-  EXPECT_EQ(b.message, r.message);
-  EXPECT_TRUE(b.feasible);
-  EXPECT_EQ(b.names, r.names);
-  EXPECT_EQ(b.design, r.design);
-  ASSERT_EQ(b.evaluation.metrics.size(), 3u);
+  EXPECT_FALSE(back[1].second.has_best);
+  const StartOutcome& b = back[0].second;
+  EXPECT_EQ(b.start, 3);
+  EXPECT_TRUE(b.has_best);
+  EXPECT_EQ(b.best.sequence, 17);
+  EXPECT_EQ(b.best.design, o.best.design);
+  EXPECT_EQ(b.best.evaluation.outcome, "ok");
+  EXPECT_EQ(b.best.evaluation.message, "fine");
+  ASSERT_EQ(b.best.evaluation.metrics.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(b.evaluation.metrics[i].first, r.evaluation.metrics[i].first);
-    EXPECT_TRUE(SameBits(b.evaluation.metrics[i].second, r.evaluation.metrics[i].second)) << i;
+    EXPECT_EQ(b.best.evaluation.metrics[i].first, o.best.evaluation.metrics[i].first);
+    EXPECT_TRUE(SameBits(b.best.evaluation.metrics[i].second, o.best.evaluation.metrics[i].second))
+        << i;
   }
-  EXPECT_EQ(b.objective, r.objective);
-  ASSERT_EQ(b.constraints.size(), 1u);
-  EXPECT_EQ(b.constraints[0].label, c.label);
-  EXPECT_EQ(b.constraints[0].value, c.value);
-  EXPECT_EQ(b.constraints[0].g, c.g);
-  EXPECT_TRUE(b.constraints[0].active);
+  EXPECT_EQ(b.best.objective, o.best.objective);
+  ASSERT_EQ(b.best.constraints.size(), 2u);
+  EXPECT_TRUE(SameBits(b.best.constraints[1], o.best.constraints[1]));
+  EXPECT_EQ(b.best.max_violation, 1e-300);
+  EXPECT_TRUE(b.best.feasible);
+  EXPECT_TRUE(b.best.replayed);
+  EXPECT_EQ(b.best.wall_time_s, 0.5);
   EXPECT_EQ(b.evaluations, 42);
   EXPECT_EQ(b.replayed, 7);
   EXPECT_EQ(b.failed, 1);
+  EXPECT_TRUE(b.interrupted);
+  EXPECT_TRUE(b.ok);
+  EXPECT_EQ(b.status, "XTOL_REACHED");
   EXPECT_EQ(b.wall_time_s, 1.25);
-  EXPECT_EQ(b.backend, r.backend);
 }
 
 TEST(RankMessages, ATruncatedMessageIsAnErrorNotACrash) {
-  const std::string bytes = EncodeOptimizationRuns({{0, OptimizationResult{}}});
-  EXPECT_THROW(DecodeOptimizationRuns(bytes.substr(0, bytes.size() - 3)), std::runtime_error);
+  const std::string bytes = EncodeStartOutcomes({{0, StartOutcome{}}});
+  EXPECT_THROW(DecodeStartOutcomes(bytes.substr(0, bytes.size() - 3)), std::runtime_error);
   SweepResult merged;
   merged.points.resize(2);
   EXPECT_THROW(MergeSweepShare(bytes.substr(0, 5), &merged), std::runtime_error);
