@@ -195,6 +195,49 @@ void MergeRankStores(const std::string& store_path, const Study& study, StudySto
   }
 }
 
+// The robust aggregate of `design` with its samples spread over `group`:
+// rank k solves the samples s with s % size == k (on `threads` threads),
+// rank 0 gathers them and sends all of them to every rank, and each rank
+// aggregates the same samples, so every rank's optimiser takes the same next
+// step. Collective: the ranks call it for the same designs in the same order
+// (they run one optimisation in lock-step, see RunOptimize).
+DesignEvaluation SpreadRobustEvaluation(const ModelParams& design, const Study& study,
+                                        const EvaluationSettings& evaluation,
+                                        const ProcessGroup& group, int threads) {
+  const RobustnessOptions& robustness = study.optimize_settings.robustness;
+  const std::vector<ModelParams> perturbed = RobustnessSamples(design, robustness);
+  std::vector<int> own;
+  for (int s = 0; s < static_cast<int>(perturbed.size()); ++s) {
+    if (s % group.size() == group.rank()) own.push_back(s);
+  }
+  IndexedSamples solved(own.size());
+  ParallelFor(static_cast<int>(own.size()), threads, [&](int k) {
+    const int s = own[static_cast<std::size_t>(k)];
+    solved[static_cast<std::size_t>(k)] = {
+        s, EvaluateDesign(perturbed[static_cast<std::size_t>(s)], study.initial_state, evaluation)};
+  });
+  const std::vector<std::string> shares = group.GatherToRoot(EncodeSamples(solved));
+  IndexedSamples all;
+  for (const std::string& share : shares) {
+    for (auto& sample : DecodeSamples(share)) all.push_back(std::move(sample));
+  }
+  all = DecodeSamples(group.Broadcast(EncodeSamples(all)));
+  std::vector<DesignEvaluation> samples(perturbed.size());
+  std::vector<bool> filled(perturbed.size(), false);
+  for (auto& [s, sample] : all) {
+    if (s < 0 || static_cast<std::size_t>(s) >= samples.size() || filled[s]) {
+      throw std::runtime_error("a rank sent robustness sample " + std::to_string(s) +
+                               " twice or outside the " + std::to_string(samples.size()));
+    }
+    samples[static_cast<std::size_t>(s)] = std::move(sample);
+    filled[static_cast<std::size_t>(s)] = true;
+  }
+  if (std::find(filled.begin(), filled.end(), false) != filled.end()) {
+    throw std::runtime_error("the ranks did not solve every robustness sample");
+  }
+  return AggregateRobustness(std::move(samples), robustness).aggregate;
+}
+
 // Ctrl-C: every finished evaluation is already one committed store transaction.
 int ReportInterruption(const std::vector<OptimizationResult>& runs, bool stored,
                        std::ostream& err) {
@@ -312,6 +355,14 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   // run (optim/optimizer.h), numbered candidate * starts + start; rank k
   // takes the items whose number % size == k. Start s of candidate c is
   // journalled as store run c + s * candidates (StartRun).
+  //
+  // A robust study with a single item (one candidate, one start) would leave
+  // every rank but 0 idle: there the ranks spread each design's robustness
+  // samples instead. Every rank then runs the one item in lock-step: the
+  // same optimiser, the same replays (every rank's journal is seeded with
+  // the item's stored evaluations), and a stop decided by rank 0 and
+  // broadcast at every poll, so that no rank leaves a collective alone.
+  const bool spread_samples = spread && settings.robust && candidates * starts == 1;
   struct WorkItem {
     int candidate, start, store_run;
   };
@@ -319,7 +370,7 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   std::vector<int> mine_runs;
   for (int c = 0; c < candidates; ++c) {
     for (int s = 0; s < starts; ++s) {
-      if ((c * starts + s) % group.size() != group.rank()) continue;
+      if (!spread_samples && (c * starts + s) % group.size() != group.rank()) continue;
       mine.push_back({c, s, StartRun(c, s, candidates)});
       mine_runs.push_back(mine.back().store_run);
     }
@@ -364,9 +415,10 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
       }
     }
     // Nominal evaluation, or the robust aggregate over the seeded spread.
-    DesignEvaluator evaluator = [&study, &settings, &evaluation,
+    DesignEvaluator evaluator = [&study, &settings, &evaluation, &group, spread_samples,
                                  sample_threads](const ModelParams& p) {
       if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);
+      if (spread_samples) return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
       return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness,
                                 sample_threads)
           .aggregate;
@@ -374,6 +426,12 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
                           settings.objective, journal, store_run);
     problem.stop_requested = [&item_failed] { return item_failed || InterruptRequested(); };
+    if (spread_samples) {
+      // Collective: rank 0's Ctrl-C, the same answer on every rank.
+      problem.stop_requested = [&group] {
+        return group.Broadcast(InterruptRequested() ? "1" : "0") == "1";
+      };
+    }
     problem.on_evaluation = [&, candidate](const DesignProblem&, const ProblemEvaluation& pe) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       ++evaluations_done;
@@ -401,6 +459,8 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     done[static_cast<std::size_t>(k)] = {
         item.candidate, RunStart(problem, settings.optimizer, study.solver.rtol, item.start)};
   }, &item_failed);
+  // In lock-step every rank found the same outcome: rank 0's is the one.
+  if (spread_samples && !group.root()) done.clear();
   if (spread) {
     rank_store.reset();  // closed before rank 0 reads it
     const std::vector<std::string> shares = group.GatherToRoot(EncodeStartOutcomes(done));

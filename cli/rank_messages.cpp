@@ -172,6 +172,32 @@ StartOutcome ReadStartOutcome(ByteReader& r) {
   return o;
 }
 
+// A list of (index, value) pairs: the count, then each index and value.
+template <class T>
+std::string EncodeIndexed(const std::vector<std::pair<int, T>>& entries) {
+  ByteWriter w;
+  w.Int(static_cast<std::int64_t>(entries.size()));
+  for (const auto& [index, value] : entries) {
+    w.Int(index);
+    Write(w, value);
+  }
+  return w.bytes();
+}
+
+template <class T>
+std::vector<std::pair<int, T>> DecodeIndexed(const std::string& bytes, T (*read)(ByteReader&),
+                                             const char* what) {
+  ByteReader r(bytes);
+  std::vector<std::pair<int, T>> entries;
+  const std::int64_t n = r.Int();
+  for (std::int64_t k = 0; k < n; ++k) {
+    const int index = static_cast<int>(r.Int());
+    entries.emplace_back(index, read(r));
+  }
+  if (!r.done()) throw std::runtime_error(std::string("trailing bytes in a rank's ") + what);
+  return entries;
+}
+
 }  // namespace
 
 std::string EncodeSweepShare(const SweepResult& share, const SweepOptions& options) {
@@ -205,26 +231,16 @@ void MergeSweepShare(const std::string& bytes, SweepResult* merged) {
   if (!r.done()) throw std::runtime_error("trailing bytes in a rank's sweep share");
 }
 
-std::string EncodeStartOutcomes(const IndexedStarts& starts) {
-  ByteWriter w;
-  w.Int(static_cast<std::int64_t>(starts.size()));
-  for (const auto& [run, outcome] : starts) {
-    w.Int(run);
-    Write(w, outcome);
-  }
-  return w.bytes();
-}
+std::string EncodeStartOutcomes(const IndexedStarts& starts) { return EncodeIndexed(starts); }
 
 IndexedStarts DecodeStartOutcomes(const std::string& bytes) {
-  ByteReader r(bytes);
-  IndexedStarts starts;
-  const std::int64_t n = r.Int();
-  for (std::int64_t k = 0; k < n; ++k) {
-    const int run = static_cast<int>(r.Int());
-    starts.emplace_back(run, ReadStartOutcome(r));
-  }
-  if (!r.done()) throw std::runtime_error("trailing bytes in a rank's multistart starts");
-  return starts;
+  return DecodeIndexed<StartOutcome>(bytes, ReadStartOutcome, "multistart starts");
+}
+
+std::string EncodeSamples(const IndexedSamples& samples) { return EncodeIndexed(samples); }
+
+IndexedSamples DecodeSamples(const std::string& bytes) {
+  return DecodeIndexed<DesignEvaluation>(bytes, ReadEvaluation, "robustness samples");
 }
 
 }  // namespace dribble

@@ -24,4 +24,9 @@ using IndexedStarts = std::vector<std::pair<int, StartOutcome>>;
 std::string EncodeStartOutcomes(const IndexedStarts& starts);
 IndexedStarts DecodeStartOutcomes(const std::string& bytes);
 
+/// Solved robustness samples, each with its sample index.
+using IndexedSamples = std::vector<std::pair<int, DesignEvaluation>>;
+std::string EncodeSamples(const IndexedSamples& samples);
+IndexedSamples DecodeSamples(const std::string& bytes);
+
 }  // namespace dribble

@@ -40,12 +40,8 @@ int AdverseDirection(const std::string& m) {
   return +1;  // spectral radius, power, energy, forces, deflection, stress, moment
 }
 
-RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialState& initial,
-                                    const EvaluationSettings& settings,
-                                    const RobustnessOptions& options, int threads) {
-  RobustnessReport report;
-  // Every sample's parameters first, in the generator's order, so that
-  // sample s is the same whichever thread solves it.
+std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
+                                           const RobustnessOptions& options) {
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::vector<ModelParams> perturbed(static_cast<std::size_t>(std::max(0, options.samples)), design);
@@ -55,13 +51,29 @@ RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialStat
       *value *= 1.0 + spread.relative * unit(rng);
     }
   }
-  // EvaluateDesign builds its own model, return map and CVODES memory, so
-  // the samples share nothing mutable; each writes only its own slot.
-  report.samples.resize(perturbed.size());
+  return perturbed;
+}
+
+RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialState& initial,
+                                    const EvaluationSettings& settings,
+                                    const RobustnessOptions& options, int threads) {
+  // Every sample's parameters first, so that sample s is the same whichever
+  // thread solves it. EvaluateDesign builds its own model, return map and
+  // CVODES memory, so the samples share nothing mutable; each writes only
+  // its own slot.
+  const std::vector<ModelParams> perturbed = RobustnessSamples(design, options);
+  std::vector<DesignEvaluation> samples(perturbed.size());
   ParallelFor(static_cast<int>(perturbed.size()), threads, [&](int s) {
     const std::size_t slot = static_cast<std::size_t>(s);
-    report.samples[slot] = EvaluateDesign(perturbed[slot], initial, settings);
+    samples[slot] = EvaluateDesign(perturbed[slot], initial, settings);
   });
+  return AggregateRobustness(std::move(samples), options);
+}
+
+RobustnessReport AggregateRobustness(std::vector<DesignEvaluation> samples,
+                                     const RobustnessOptions& options) {
+  RobustnessReport report;
+  report.samples = std::move(samples);
   for (const DesignEvaluation& e : report.samples) report.failed += !e.ok();
   // Too many failures for the quantile to be meaningful: the design fails.
   const int allowed = static_cast<int>(std::floor((1.0 - options.quantile) * options.samples));

@@ -36,6 +36,16 @@ struct RobustnessReport {
 /// (apex height: a band; its median is reported).
 int AdverseDirection(const std::string& metric);
 
+/// The perturbed copies of `design`, drawn in order from the seed: sample s
+/// is the same wherever it is solved.
+std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
+                                           const RobustnessOptions& options);
+
+/// The report of solved samples (in sample order): the failures and the
+/// aggregate, which depends on the samples' values alone.
+RobustnessReport AggregateRobustness(std::vector<DesignEvaluation> samples,
+                                     const RobustnessOptions& options);
+
 /// The samples are drawn in order from the seed, then solved on up to
 /// `threads` threads (each sample its own model and solver memory, its result
 /// in its own slot), so the report is bit-identical for any thread count.

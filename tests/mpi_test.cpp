@@ -225,5 +225,27 @@ TEST(Mpi, TwoRankMultistartOfOneCandidateMatchesTheSingleProcessRun) {
   EXPECT_EQ(Comparable(b), Comparable(expected));
 }
 
+TEST(Mpi, TwoRankRobustOptimizeOfOneStartSpreadsItsSamplesAndMatchesTheSingleProcessRun) {
+  nlohmann::json study = DefaultStudy();
+  // One candidate, one start: the two ranks run it in lock-step and split
+  // each design's five samples (rank 0 samples 0, 2, 4; rank 1 samples 1, 3).
+  // A sample lost or solved twice in the exchange would change the worst
+  // case or the failure count, and so the designs the optimiser visits.
+  study["optimize"]["max_evaluations"] = 8;
+  study["optimize"]["robustness"] = {
+      {"spreads", {{{"path", "model.finger.youngs_modulus"}, {"relative", 0.1}},
+                   {{"path", "model.floor.damping"}, {"relative", 0.2}}}},
+      {"samples", 5},
+      {"seed", 3},
+      {"quantile", 1.0}};
+  const OptimizeRuns runs = ExpectTwoRanksMatchOneProcess(study, "robust");
+  EXPECT_EQ(runs.single["evaluations"].get<long>(), 8);
+  EXPECT_TRUE(runs.single["feasible"].get<bool>()) << runs.single.dump();
+  // Every rank journalled the evaluations; the merged store holds each once
+  // (checked against the single-process store by the helper).
+  const StudyStore store(runs.single_store, runs.single["study_hash"].get<std::string>(), "", "test");
+  EXPECT_EQ(store.Count(), 8);
+}
+
 }  // namespace
 }  // namespace dribble

@@ -119,6 +119,26 @@ TEST(RankMessages, StartOutcomesRoundTripBitForBit) {
   EXPECT_EQ(b.wall_time_s, 1.25);
 }
 
+TEST(RankMessages, RobustnessSamplesRoundTripBitForBitWithTheirIndices) {
+  DesignEvaluation ok;
+  ok.metrics = {{"spectral_radius", std::nextafter(0.7, 1.0)},
+                {"odd", std::numeric_limits<double>::quiet_NaN()}};
+  DesignEvaluation lost;
+  lost.outcome = "ball_lost";
+  lost.message = "the ball fell off";
+  const IndexedSamples back = DecodeSamples(EncodeSamples({{3, ok}, {0, lost}}));
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].first, 3);
+  EXPECT_EQ(back[1].first, 0);
+  ASSERT_EQ(back[0].second.metrics.size(), 2u);
+  EXPECT_EQ(back[0].second.metrics[0], ok.metrics[0]);
+  EXPECT_TRUE(SameBits(back[0].second.metrics[1].second, ok.metrics[1].second));
+  EXPECT_EQ(back[1].second.outcome, "ball_lost");
+  EXPECT_EQ(back[1].second.message, lost.message);
+  const std::string bytes = EncodeSamples({{1, ok}});
+  EXPECT_THROW(DecodeSamples(bytes + "x"), std::runtime_error);
+}
+
 TEST(RankMessages, ATruncatedMessageIsAnErrorNotACrash) {
   const std::string bytes = EncodeStartOutcomes({{0, StartOutcome{}}});
   EXPECT_THROW(DecodeStartOutcomes(bytes.substr(0, bytes.size() - 3)), std::runtime_error);
