@@ -377,9 +377,11 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   }
   const int item_count = static_cast<int>(mine.size());
   // The threads go to the work items first; threads the items cannot use
-  // (a single start of a single candidate) solve each design's robustness
-  // samples in parallel instead.
-  const int item_threads = std::max(1, std::min(options.threads, item_count));
+  // (a single start of a single candidate, or Ipopt, which must run alone)
+  // solve each design's robustness samples in parallel instead.
+  const int item_threads = UsesIpopt(settings.optimizer)
+                               ? 1
+                               : std::max(1, std::min(options.threads, item_count));
   const int sample_threads = std::max(1, options.threads / item_threads);
   // SQLite has one writer at a time: a spread run journals each rank's
   // evaluations in its own file, merged into the one store at the end.

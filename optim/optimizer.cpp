@@ -62,6 +62,11 @@ ValidationReport Validate(const OptimizerOptions& o) {
 
 int NumStarts(const OptimizerOptions& options) { return options.multistart + 1; }
 
+bool UsesIpopt(const OptimizerOptions& options) {
+  const std::vector<std::string> stages = Stages(options.backend);
+  return std::find(stages.begin(), stages.end(), "ipopt") != stages.end();
+}
+
 int StartRun(int run, int start, int run_stride) { return run + start * run_stride; }
 
 namespace {
@@ -219,7 +224,7 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
   for (DesignProblem& p : copies) stop_on_failure(p);
   std::vector<StartOutcome> outcomes(static_cast<std::size_t>(starts));
   try {
-    ParallelFor(starts, threads, [&](int s) {
+    ParallelFor(starts, UsesIpopt(options) ? 1 : threads, [&](int s) {
       DesignProblem& p = s == 0 ? problem : copies[static_cast<std::size_t>(s - 1)];
       outcomes[static_cast<std::size_t>(s)] = RunStart(p, options, solver_rtol, s);
     }, &failed);

@@ -74,6 +74,12 @@ struct StartOutcome {
 /// Number of starts: the initial design plus `multistart` random ones.
 int NumStarts(const OptimizerOptions& options);
 
+/// Whether a stage of the back-end is Ipopt. Its linear solver, Debian's
+/// sequential MUMPS, is not thread-safe (two Ipopt runs at once crash in
+/// dmumps_gather_solution), so such starts run one at a time in a process;
+/// MPI ranks, separate processes, still share them out.
+bool UsesIpopt(const OptimizerOptions& options);
+
 /// The store run of start `start` of the problem whose own run is `run`:
 /// run + start * run_stride. Start 0 keeps the problem's run, so a store of a
 /// single-start study keeps its keys; run_stride is the number of runs the
@@ -98,6 +104,7 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
 /// Every start of `problem`, on up to `threads` threads (each start its own
 /// DesignProblem copy and solver memory; start 0 runs on `problem` itself, so
 /// its history() is start 0's). The result is the same for any thread count.
+/// With Ipopt (UsesIpopt) the starts run on one thread.
 OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& options,
                             double solver_rtol, int threads = 1, int run_stride = 1);
 
