@@ -420,7 +420,9 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     DesignEvaluator evaluator = [&study, &settings, &evaluation, &group, spread_samples,
                                  sample_threads](const ModelParams& p) {
       if (!settings.robust) return EvaluateDesign(p, study.initial_state, evaluation);
-      if (spread_samples) return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
+      if (spread_samples) {
+        return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
+      }
       return EvaluateRobustness(p, study.initial_state, evaluation, settings.robustness,
                                 sample_threads)
           .aggregate;

@@ -156,7 +156,9 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
     result.wall_time_s += o.wall_time_s;
     any_ok = any_ok || o.ok;
     if (!o.status.empty()) last_status = o.status;
-    if (o.has_best && (best_start == nullptr || IsBetter(o.best, best_start->best))) best_start = &o;
+    if (o.has_best && (best_start == nullptr || IsBetter(o.best, best_start->best))) {
+      best_start = &o;
+    }
   }
   if (best_start == nullptr) {
     result.termination = "failed";
@@ -211,7 +213,9 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
   // Start 0 on the problem itself; the others on copies with their own run.
   std::vector<DesignProblem> copies;
   copies.reserve(static_cast<std::size_t>(starts - 1));
-  for (int s = 1; s < starts; ++s) copies.push_back(problem.WithRun(StartRun(problem.run(), s, run_stride)));
+  for (int s = 1; s < starts; ++s) {
+    copies.push_back(problem.WithRun(StartRun(problem.run(), s, run_stride)));
+  }
   // A start that throws (a store that does not match) stops the others at
   // their next evaluation; ParallelFor rethrows it.
   std::atomic<bool> failed{false};
@@ -219,20 +223,19 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
     std::function<bool()> outer = p.stop_requested;
     p.stop_requested = [outer, &failed] { return failed.load() || (outer && outer()); };
   };
-  const std::function<bool()> problem_stop = problem.stop_requested;
+  // The caller's own stop_requested comes back however the starts end.
+  struct RestoreStop {
+    DesignProblem& problem;
+    std::function<bool()> saved;
+    ~RestoreStop() { problem.stop_requested = std::move(saved); }
+  } restore{problem, problem.stop_requested};
   stop_on_failure(problem);
   for (DesignProblem& p : copies) stop_on_failure(p);
   std::vector<StartOutcome> outcomes(static_cast<std::size_t>(starts));
-  try {
-    ParallelFor(starts, UsesIpopt(options) ? 1 : threads, [&](int s) {
-      DesignProblem& p = s == 0 ? problem : copies[static_cast<std::size_t>(s - 1)];
-      outcomes[static_cast<std::size_t>(s)] = RunStart(p, options, solver_rtol, s);
-    }, &failed);
-  } catch (...) {
-    problem.stop_requested = problem_stop;
-    throw;
-  }
-  problem.stop_requested = problem_stop;
+  ParallelFor(starts, UsesIpopt(options) ? 1 : threads, [&](int s) {
+    DesignProblem& p = s == 0 ? problem : copies[static_cast<std::size_t>(s - 1)];
+    outcomes[static_cast<std::size_t>(s)] = RunStart(p, options, solver_rtol, s);
+  }, &failed);
   OptimizationResult result = CombineStarts(problem, options, std::move(outcomes));
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

@@ -44,7 +44,8 @@ std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
                                            const RobustnessOptions& options) {
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  std::vector<ModelParams> perturbed(static_cast<std::size_t>(std::max(0, options.samples)), design);
+  const std::size_t count = static_cast<std::size_t>(std::max(0, options.samples));
+  std::vector<ModelParams> perturbed(count, design);
   for (ModelParams& sample : perturbed) {
     for (const ParameterSpread& spread : options.spreads) {
       double* value = FindParameter(&sample, spread.path);

@@ -243,7 +243,8 @@ TEST(Mpi, TwoRankRobustOptimizeOfOneStartSpreadsItsSamplesAndMatchesTheSinglePro
   EXPECT_TRUE(runs.single["feasible"].get<bool>()) << runs.single.dump();
   // Every rank journalled the evaluations; the merged store holds each once
   // (checked against the single-process store by the helper).
-  const StudyStore store(runs.single_store, runs.single["study_hash"].get<std::string>(), "", "test");
+  const StudyStore store(runs.single_store, runs.single["study_hash"].get<std::string>(), "",
+                         "test");
   EXPECT_EQ(store.Count(), 8);
 }
 
