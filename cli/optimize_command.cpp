@@ -225,9 +225,11 @@ DesignEvaluation SpreadRobustEvaluation(const ModelParams& design, const Study& 
   std::vector<DesignEvaluation> samples(perturbed.size());
   std::vector<bool> filled(perturbed.size(), false);
   for (auto& [s, sample] : all) {
-    if (s < 0 || static_cast<std::size_t>(s) >= samples.size() || filled[s]) {
+    if (s < 0 || static_cast<std::size_t>(s) >= samples.size() ||
+        filled[static_cast<std::size_t>(s)]) {
       throw std::runtime_error("a rank sent robustness sample " + std::to_string(s) +
-                               " twice or outside the " + std::to_string(samples.size()));
+                               " twice or outside the " + std::to_string(samples.size()) +
+                               " samples");
     }
     samples[static_cast<std::size_t>(s)] = std::move(sample);
     filled[static_cast<std::size_t>(s)] = true;

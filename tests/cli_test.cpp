@@ -1,10 +1,15 @@
 // The command layer: exit codes and the files `dribble simulate` writes.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+#include <stdexcept>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -12,9 +17,12 @@
 #include "cli/export_command.h"
 #include "cli/optimize_command.h"
 #include "cli/poincare_command.h"
+#include "cli/process_group.h"
+#include "cli/progress_reporter.h"
 #include "cli/simulate_command.h"
 #include "cli/sweep_command.h"
 #include "cli/validate_command.h"
+#include "optim/study_store.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -188,6 +196,112 @@ TEST(Cli, MaterialCandidatesOptimisedInParallelGiveTheSerialResult) {
     (threads == 1 ? serial : parallel) = r["candidates"].dump();
   }
   EXPECT_EQ(serial, parallel);
+}
+
+// Two "ranks" on two threads of this process: every collective waits for
+// both, as MPI's do, and one that waits 10 s fails instead of hanging.
+class TwoThreadRanks {
+ public:
+  class Rank final : public ProcessGroup {
+   public:
+    Rank(TwoThreadRanks& hub, int rank) : hub_(hub), rank_(rank) {}
+    int rank() const override { return rank_; }
+    int size() const override { return 2; }
+    std::vector<std::string> GatherToRoot(const std::string& bytes) const override {
+      std::vector<std::string> all = hub_.Meet(rank_, bytes);
+      return rank_ == 0 ? all : std::vector<std::string>{};
+    }
+    std::string Broadcast(const std::string& bytes) const override {
+      return hub_.Meet(rank_, bytes)[0];
+    }
+
+   private:
+    TwoThreadRanks& hub_;
+    int rank_;
+  };
+
+  // Both ranks' bytes, once both have arrived.
+  std::vector<std::string> Meet(int rank, const std::string& bytes) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const long generation = generation_;
+    arriving_[static_cast<std::size_t>(rank)] = bytes;
+    if (++arrived_ == 2) {
+      met_ = arriving_;
+      arrived_ = 0;
+      ++generation_;
+      changed_.notify_all();
+    } else if (!changed_.wait_for(lock, std::chrono::seconds(10),
+                                  [&] { return generation_ != generation; })) {
+      throw std::runtime_error("deadlock: rank " + std::to_string(rank) +
+                               " waited 10 s in a collective alone");
+    }
+    return met_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<std::string> arriving_ = {"", ""}, met_;
+  int arrived_ = 0;
+  long generation_ = 0;
+};
+
+// A robust study with one start: the ranks share each design's samples and
+// run the optimisation in lock-step (docs/parallel.md). Ctrl-C reaches rank
+// 0 right after an evaluation, while rank 1 races on to its next poll: the
+// stop is rank 0's, broadcast, so both stop at the same evaluation instead
+// of rank 1 waiting alone in the next sample exchange.
+TEST(Cli, LockStepRanksStopTogetherOnRankZerosInterruptAndTheirStoreResumes) {
+  const std::string dir = TempDir("lock_step");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["optimize"]["max_evaluations"] = 10;
+  study["optimize"]["robustness"] = {
+      {"spreads", {{{"path", "model.finger.youngs_modulus"}, {"relative", 0.1}}}},
+      {"samples", 3},
+      {"seed", 3}};
+  std::ofstream(dir + "/robust.json") << study.dump();
+  TwoThreadRanks hub;
+  const TwoThreadRanks::Rank rank0(hub, 0), rank1(hub, 1);
+  OptimizeCommandOptions options;
+  options.study_path = dir + "/robust.json";
+  options.json = true;
+  options.progress = false;
+  options.store_path = dir + "/store.sqlite";
+  OptimizeCommandOptions first = options, second = options;
+  first.group = &rank0;
+  first.on_evaluation = [](long done) {
+    if (done == 4) RequestInterrupt();
+  };
+  second.group = &rank1;
+  std::ostringstream out0, err0, out1, err1;
+  // An exception (a deadlock found, a garbled exchange) is a failed rank.
+  auto run = [](const OptimizeCommandOptions& o, std::ostream& out, std::ostream& err) {
+    try {
+      return RunOptimize(o, out, err);
+    } catch (const std::exception& e) {
+      err << e.what();
+      return -1;
+    }
+  };
+  int code1 = -1;
+  std::thread other([&] { code1 = run(second, out1, err1); });
+  const int code0 = run(first, out0, err0);
+  other.join();
+  EXPECT_EQ(code0, kExitInterrupted) << err0.str();
+  EXPECT_EQ(code1, kExitInterrupted) << err1.str();
+  EXPECT_NE(err0.str().find("interrupted after 4 evaluations"), std::string::npos) << err0.str();
+  ClearInterrupt();
+  std::ostringstream out, err;
+  ASSERT_EQ(RunOptimize(options, out, err), kExitSuccess) << err.str();
+  const nlohmann::json r = nlohmann::json::parse(out.str());
+  // Both ranks journalled the 4 evaluations, the merge kept each once, and
+  // a single process replays them and goes on.
+  EXPECT_EQ(r["replayed"].get<long>(), 4);
+  EXPECT_EQ(r["evaluations"].get<long>(), 10);
+  const StudyStore store(options.store_path, r["study_hash"].get<std::string>(), "", "test");
+  EXPECT_EQ(store.Count(), 10);
 }
 
 // A killed MPI job leaves its ranks' journals FILE.rank<k> beside the store
