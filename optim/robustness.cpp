@@ -5,6 +5,7 @@
 #include <random>
 
 #include "model/parameter_path.h"
+#include "optim/parallel_for.h"
 
 namespace dribble {
 
@@ -39,21 +40,42 @@ int AdverseDirection(const std::string& m) {
   return +1;  // spectral radius, power, energy, forces, deflection, stress, moment
 }
 
-RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialState& initial,
-                                    const EvaluationSettings& settings,
-                                    const RobustnessOptions& options) {
-  RobustnessReport report;
+std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
+                                           const RobustnessOptions& options) {
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int s = 0; s < options.samples; ++s) {
-    ModelParams sample = design;
+  const std::size_t count = static_cast<std::size_t>(std::max(0, options.samples));
+  std::vector<ModelParams> perturbed(count, design);
+  for (ModelParams& sample : perturbed) {
     for (const ParameterSpread& spread : options.spreads) {
       double* value = FindParameter(&sample, spread.path);
       *value *= 1.0 + spread.relative * unit(rng);
     }
-    report.samples.push_back(EvaluateDesign(sample, initial, settings));
-    report.failed += !report.samples.back().ok();
   }
+  return perturbed;
+}
+
+RobustnessReport EvaluateRobustness(const ModelParams& design, const InitialState& initial,
+                                    const EvaluationSettings& settings,
+                                    const RobustnessOptions& options, int threads) {
+  // Every sample's parameters first, so that sample s is the same whichever
+  // thread solves it. EvaluateDesign builds its own model, return map and
+  // CVODES memory, so the samples share nothing mutable; each writes only
+  // its own slot.
+  const std::vector<ModelParams> perturbed = RobustnessSamples(design, options);
+  std::vector<DesignEvaluation> samples(perturbed.size());
+  ParallelFor(static_cast<int>(perturbed.size()), threads, [&](int s) {
+    const std::size_t slot = static_cast<std::size_t>(s);
+    samples[slot] = EvaluateDesign(perturbed[slot], initial, settings);
+  });
+  return AggregateRobustness(std::move(samples), options);
+}
+
+RobustnessReport AggregateRobustness(std::vector<DesignEvaluation> samples,
+                                     const RobustnessOptions& options) {
+  RobustnessReport report;
+  report.samples = std::move(samples);
+  for (const DesignEvaluation& e : report.samples) report.failed += !e.ok();
   // Too many failures for the quantile to be meaningful: the design fails.
   const int allowed = static_cast<int>(std::floor((1.0 - options.quantile) * options.samples));
   if (report.failed > allowed) {
