@@ -19,6 +19,7 @@
 #include <Eigen/Eigenvalues>
 #include "model/return_map.h"
 #include "model/simulator.h"
+#include "closed_loop_support.h"
 #include "test_support.h"
 
 // Counts heap allocations of the whole test binary (the controller step
@@ -39,36 +40,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace dribble {
 namespace {
 
-Study LoadShippedStudy(const std::string& name) {
-  const StudyParseResult r = LoadStudy(testing::SourceDir() + "/studies/" + name);
-  if (!r.ok()) throw std::runtime_error(r.report.ToString());
-  return r.study;
-}
-
-struct ClosedLoopRun {
-  SimulationResult result;
-  std::vector<ControllerSample> log;
-  std::vector<ClosedLoopPeriodMetrics> periods;
-  std::vector<PeriodMetrics> plant;
-};
-
-ClosedLoopRun RunClosedLoop(const Study& study, int cycles) {
-  const DribbleModel model(study.model, study.initial_state.position);
-  HybridSimulator simulator(model, study.solver);
-  ClosedLoopRun run;
-  const HybridState start = MakeHybridState(model, study.initial_state);
-  ClosedLoop loop(model);
-  loop.Reset(start.t, start.x, start.mode);
-  loop.set_log(&run.log);
-  SimulationOptions options = study.simulate;
-  options.periods = cycles;
-  options.sampled = &loop;
-  PeriodMetricsRecorder recorder(model);
-  run.result = simulator.Run(start, options, &recorder);
-  run.periods = SummariseClosedLoop(run.log, study.model.controller.setpoint, start.t, model.period());
-  run.plant = recorder.periods();
-  return run;
-}
+using testing::ClosedLoopRun;
+using testing::LoadShippedStudy;
+using testing::RunClosedLoop;
 
 // ---------------------------------------------------------------- eqs. 17-18
 
@@ -250,7 +224,8 @@ TEST(ClosedLoop6Dof, StableInAllAxesWithThePeakNormalForceReported) {
   EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-3);
   // The 8 kN/m finger of physics.md section 8 meets the ball at ~3 m/s
   // relative speed: F ~ v sqrt(K m) = 3 sqrt(8e3 * 0.6) ~ 200 N; the seed's
-  // 20 N needs its 9x softer finger and a gentler cycle (docs/model.md).
+  // 20 N needs a softer finger and a gentler cycle
+  // (paper_6dof_closed_loop_gentle.json, tests/gentle_dribble_test.cpp).
   const double peak = run.periods[n - 1].peak_normal_force;
   EXPECT_GT(peak, 100.0);
   EXPECT_LT(peak, 250.0);
