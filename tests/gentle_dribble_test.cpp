@@ -1,0 +1,130 @@
+// Issue 5, the seed's 6-DoF result at its force level: "stable in all three
+// axes from a perturbed start; the peak contact force along the finger
+// normal ... about 20 N" (seed Section IV-C, Fig. 13), on
+// studies/paper_6dof_closed_loop_gentle.json (its notes give every value's
+// reason; docs/model.md 10.9 the measured figures).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstddef>
+
+#include "closed_loop_support.h"
+#include "model/finger.h"
+
+namespace dribble {
+namespace {
+
+using testing::ClosedLoopRun;
+using testing::LoadShippedStudy;
+using testing::RunClosedLoop;
+
+constexpr int kCycles = 20;
+
+// Relative speed of ball and finger at the last sample before the finger
+// touches in cycle `c` (ball up plus hand down, world z), or NaN.
+double TouchDownSpeed(const ClosedLoopRun& run, int c, double period) {
+  for (std::size_t k = 1; k < run.log.size(); ++k) {
+    const ControllerSample& s = run.log[k];
+    if (s.t < c * period || s.t >= (c + 1) * period) continue;
+    if (s.true_contact.force.norm() > 0.0 && run.log[k - 1].true_contact.force.norm() == 0.0) {
+      const ControllerSample& before = run.log[k - 1];
+      return before.true_ball_velocity.z() - before.measurement.hand_velocity.z();
+    }
+  }
+  return std::nan("");
+}
+
+class GentleDribble6Dof : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    study_ = new Study(LoadShippedStudy("paper_6dof_closed_loop_gentle.json"));
+    run_ = new ClosedLoopRun(RunClosedLoop(*study_, kCycles));
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    delete study_;
+    run_ = nullptr;
+    study_ = nullptr;
+  }
+  static Study* study_;
+  static ClosedLoopRun* run_;
+};
+Study* GentleDribble6Dof::study_ = nullptr;
+ClosedLoopRun* GentleDribble6Dof::run_ = nullptr;
+
+TEST_F(GentleDribble6Dof, RunCompletesFromThePerturbedStart) {
+  ASSERT_TRUE(run_->result.status.ok()) << run_->result.status.message;
+  ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
+  // The same perturbed start as paper_6dof_closed_loop.json: 5 cm off the
+  // set-point, the observer 5 cm off the ball.
+  EXPECT_NEAR(run_->periods[0].lateral_error_start, 0.05, 1e-9);
+  EXPECT_GT(run_->periods[0].max_estimate_error, 0.049);
+  // The finger of the study: K = 3 E I / a^3 = 1.215 kN/m, in the range
+  // where a 20 N peak needs a relative speed below 1 m/s, and linear beam
+  // theory holds at 20 N (d/a = 0.11, limit 0.15).
+  const FingerParams& f = study_->model.finger;
+  const double k = CantileverStiffness(FlexuralRigidity(f), f.contact_position);
+  EXPECT_NEAR(k, 1215.0, 5.0);
+  for (const PeriodMetrics& p : run_->plant) {
+    EXPECT_FALSE(p.linear_theory_exceeded) << "deflection ratio " << p.deflection_ratio;
+  }
+}
+
+// "About 20 N": the short elastic impact F ~ v_rel sqrt(K m) (physics.md
+// section 7), with v_rel = 0.74 m/s at touch-down, gives 20.0 N. Every
+// cycle stays in 20 N +- 25 % (measured 16.0-22.1 N: the first contacts
+// are tilted by up to 0.1 rad and the vertical orbit, multiplier 0.83,
+// takes a few cycles to settle). Once settled, the peak agrees with the
+// estimate of its own cycle to 10 % (measured: v_rel 0.71-0.76 m/s, the
+// peak 0.2-2.2 % above v_rel sqrt(K m); gravity pulls the ball off the
+// finger, the hand accelerates into it, and the two nearly cancel).
+TEST_F(GentleDribble6Dof, PeakNormalForceIsAboutTwentyNewtons) {
+  ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
+  for (int c = 0; c < kCycles; ++c) {
+    const double peak = run_->periods[c].peak_normal_force;
+    EXPECT_GT(peak, 15.0) << "cycle " << c;
+    EXPECT_LT(peak, 25.0) << "cycle " << c;
+  }
+  const FingerParams& f = study_->model.finger;
+  const double k = CantileverStiffness(FlexuralRigidity(f), f.contact_position);
+  const double m = study_->model.ball.mass;
+  const double period = study_->model.hand.trajectory.sine.period;
+  for (int c = 10; c < kCycles; ++c) {
+    const double v_rel = TouchDownSpeed(*run_, c, period);
+    ASSERT_TRUE(std::isfinite(v_rel)) << "no touch-down in cycle " << c;
+    EXPECT_NEAR(v_rel, 0.74, 0.05) << "cycle " << c;
+    const double estimate = v_rel * std::sqrt(k * m);
+    EXPECT_NEAR(run_->periods[c].peak_normal_force, estimate, 0.10 * estimate) << "cycle " << c;
+  }
+}
+
+// Stable in all three axes: the lateral error (x and y) falls below 1 mm
+// by cycle 8 (measured 0.63 mm at cycle 7, then down to a 0.06 mm bias),
+// and the vertical cycle repeats (apex and hand-contact time).
+TEST_F(GentleDribble6Dof, LateralErrorBelowOneMillimetreFromCycleEight) {
+  ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
+  EXPECT_GT(run_->periods[4].lateral_error_start, 5e-3);  // it does start far off
+  for (int c = 8; c < kCycles; ++c) EXPECT_LT(run_->periods[c].lateral_error_start, 1e-3) << c;
+  for (int c = 15; c < kCycles; ++c) EXPECT_LT(run_->periods[c].lateral_error_start, 0.2e-3) << c;
+  const std::size_t n = run_->plant.size();
+  ASSERT_GE(n, 3u);
+  EXPECT_NEAR(run_->plant[n - 1].apex_height, run_->plant[n - 2].apex_height, 1e-3);
+  EXPECT_NEAR(run_->plant[n - 1].contact_time_hand, run_->plant[n - 2].contact_time_hand, 1e-3);
+  for (const ClosedLoopPeriodMetrics& p : run_->periods) {
+    EXPECT_LT(p.max_abs_beta, study_->model.controller.max_tilt);
+    EXPECT_LT(p.max_abs_gamma, study_->model.controller.max_tilt);
+  }
+}
+
+// The observer, 50 mm off at the start: from cycle 2 on its largest error
+// over a whole cycle stays below 3 mm (measured <= 2.4 mm, <= 0.6 mm from
+// cycle 4), and at every cycle's end below 1 mm (measured <= 0.33 mm).
+TEST_F(GentleDribble6Dof, ObserverConverges) {
+  ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
+  for (int c = 2; c < kCycles; ++c) EXPECT_LT(run_->periods[c].max_estimate_error, 3e-3) << c;
+  for (int c = 4; c < kCycles; ++c) EXPECT_LT(run_->periods[c].max_estimate_error, 1e-3) << c;
+  for (int c = 0; c < kCycles; ++c) EXPECT_LT(run_->periods[c].estimate_error_end, 1e-3) << c;
+}
+
+}  // namespace
+}  // namespace dribble
