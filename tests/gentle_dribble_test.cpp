@@ -126,5 +126,35 @@ TEST_F(GentleDribble6Dof, ObserverConverges) {
   for (int c = 0; c < kCycles; ++c) EXPECT_LT(run_->periods[c].estimate_error_end, 1e-3) << c;
 }
 
+
+// With sensor noise (0.1 N and 5 mN m per component, the 3-DoF noise
+// test's values) the study's own settings lose the ball within a few
+// cycles: the located point's error is about lever x noise / force, 1 mm at
+// 15 N. A wider boundary layer (10 mm: lower linear observer gains, the
+// vertical F_n/K is 6.6x noisier than with the 8 kN/m finger), a 1 ms PT2
+// and location above 12 N trade the noise-free precision (lateral bias
+// 0.25 mm, a 4 mm vertical estimate error at the floor bounce) for
+// survival: measured 40 cycles, lateral error <= 4.7 mm from cycle 10,
+// peaks 12.7-24.8 N (100 cycles with this seed, 40 with seeds 1, 3, 11).
+TEST(GentleDribble6DofWithNoise, NoiseTolerantObserverSettingsKeepTheBall) {
+  Study study = LoadShippedStudy("paper_6dof_closed_loop_gentle.json");
+  ControllerParams& c = study.model.controller;
+  c.sensor.force_noise = 0.1;
+  c.sensor.torque_noise = 0.005;
+  c.sensor.seed = 7;
+  c.observer_boundary_layer = 0.01;
+  c.wrench_filter_time_constant = 1e-3;
+  c.location_force_threshold = 12.0;
+  const int cycles = 40;
+  const ClosedLoopRun run = RunClosedLoop(study, cycles);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  ASSERT_EQ(run.periods.size(), static_cast<std::size_t>(cycles));
+  for (int k = 10; k < cycles; ++k) EXPECT_LT(run.periods[k].lateral_error_start, 10e-3) << k;
+  for (int k = 0; k < cycles; ++k) {
+    EXPECT_GT(run.periods[k].peak_normal_force, 10.0) << k;
+    EXPECT_LT(run.periods[k].peak_normal_force, 30.0) << k;
+  }
+}
+
 }  // namespace
 }  // namespace dribble
