@@ -2,6 +2,13 @@
 # consumed as SYSTEM includes through their imported targets).
 function(dribble_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wshadow -Wnon-virtual-dtor)
+  # GCC 12 with ASan reports -Wmaybe-uninitialized inside libstdc++'s
+  # std::regex (std::function members of its NFA states, in report_test): a
+  # false positive on the instrumented library code that -Werror would turn
+  # into a failed sanitizer build. The plain build keeps the warning.
+  if(DRIBBLE_SANITIZE)
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 # One test executable per unit, registered with CTest through gtest_discover_tests.
