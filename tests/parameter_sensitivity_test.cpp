@@ -157,7 +157,10 @@ TEST(ParameterSensitivity, OrbitTangentEqualsFiniteDifferencesOfTheOrbit) {
     ModelParams copy = params;
     const double h = step * d.value(copy);
     const Eigen::VectorXd fd = (a.fixed_point - b.fixed_point) / (2.0 * h);
-    if (fd.norm() == 0.0) continue;
+    if (fd.norm() == 0.0) {  // the strip length, without a tip exit: no effect at all
+      EXPECT_EQ(tangent.col(k).norm(), 0.0) << d.name;
+      continue;
+    }
     EXPECT_LT(RelativeError(tangent.col(k), fd), 1e-5)
         << d.name << "\ntangent: " << tangent.col(k).transpose() << "\nfd:      " << fd.transpose();
   }
