@@ -94,6 +94,9 @@ SweepPoint ReadPoint(ByteReader& r) {
   return p;
 }
 
+// The fixed point is not sent: like the store, the message keeps what an
+// evaluation reports; the fixed point only seeds a sensitivity gradient in
+// the process that solved the orbit.
 void Write(ByteWriter& w, const DesignEvaluation& e) {
   w.String(e.outcome);
   w.String(e.message);
