@@ -25,8 +25,8 @@ class ObserverFan : public SimulationObserver {
  public:
   explicit ObserverFan(std::vector<SimulationObserver*> observers) : observers_(observers) {}
   void OnStep(double t0, double t1, const ContactMode& mode, const double* x_end,
-              const CvodesIntegrator& integrator, const double* energy) override {
-    for (auto* o : observers_) o->OnStep(t0, t1, mode, x_end, integrator, energy);
+              const StepInterpolant& interpolant, const double* energy) override {
+    for (auto* o : observers_) o->OnStep(t0, t1, mode, x_end, interpolant, energy);
   }
   void OnEvent(const EventRecord& e) override {
     for (auto* o : observers_) o->OnEvent(e);

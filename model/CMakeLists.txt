@@ -9,6 +9,7 @@ add_library(dribble_model
   finger.cpp
   periodic_spline.cpp
   hand.cpp
+  servo_track.cpp
   model_params.cpp
   state_layout.cpp
   dribble_model.cpp

@@ -331,6 +331,13 @@ void CvodesIntegrator::Quadratures(double* q) const {
   std::memcpy(q, N_VGetArrayPointer(m.q), sizeof(double) * m.system->NumQuadratures());
 }
 
+void CvodesIntegrator::QuadraturesAt(double t, double* q) const {
+  Impl& m = *impl_;
+  if (!m.q) return;
+  m.Check(CVodeGetQuadDky(m.memory, t, 0, m.q), "CVodeGetQuadDky");
+  std::memcpy(q, N_VGetArrayPointer(m.q), sizeof(double) * m.system->NumQuadratures());
+}
+
 std::vector<int> CvodesIntegrator::RootsFound() const {
   std::vector<int> found(impl_->system->NumRoots(), 0);
   impl_->Check(CVodeGetRootInfo(impl_->memory, found.data()), "CVodeGetRootInfo");

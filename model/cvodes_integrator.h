@@ -104,6 +104,8 @@ class CvodesIntegrator {
   void StateAt(double t, double* x) const;
   /// Quadratures integrated since the last Reinit.
   void Quadratures(double* q) const;
+  /// The same, interpolated at t within the last step (CVodeGetQuadDky).
+  void QuadraturesAt(double t, double* q) const;
   /// Which roots were found at the last kRoot: +1 rising, -1 falling, 0 none.
   std::vector<int> RootsFound() const;
   double last_step_size() const;

@@ -30,6 +30,12 @@ inline constexpr int kNumGuards = static_cast<int>(Guard::kCount);
 
 std::string ToString(Guard guard);
 
+/// The guards that depend on the hand's pose (the finger's contact geometry).
+inline bool IsFingerGuard(Guard guard) {
+  return guard == Guard::kFingerDeflection || guard == Guard::kFingerForce ||
+         guard == Guard::kFingerTip || guard == Guard::kFingerClamp || guard == Guard::kFingerSide;
+}
+
 /// Whether a ball with this contact geometry can be in contact with the
 /// strip: clamp_margin < a <= L, |y_H| <= b/2 and 0 < d_H < r (the ball's
 /// centre in front of the strip's plane).

@@ -2,10 +2,14 @@
 /// The model in one contact mode as an OdeSystem for CVODES: right-hand side,
 /// exact Jacobian by forward AutoDiff, the guard table, the energy
 /// quadratures and the quaternion projection.
+#include <array>
+#include <vector>
+
 #include "model/contact_mode.h"
 #include "model/cvodes_integrator.h"
 #include "model/dribble_model.h"
 #include "model/parameter_family.h"
+#include "model/servo_track.h"
 
 namespace dribble {
 
@@ -18,6 +22,13 @@ class HybridOde final : public OdeSystem {
   const ContactMode& mode() const { return mode_; }
   /// Parameter directions of the trailing sensitivity columns (nullable, not owned).
   void set_parameters(const ParameterFamily* parameters) { parameters_ = parameters; }
+  /// Closed loop: the servo entries of the state follow `track` (nullable,
+  /// not owned) wherever the model is evaluated, and their derivatives are
+  /// zero, so CVODES holds them (model/servo_track.h says why).
+  void set_servo_track(const ServoTrack* track);
+  /// false: the guards that watch the finger read +1 (never cross), for a
+  /// simulator that watches them itself on the controller's sample grid.
+  void set_finger_guards(bool enabled) { finger_guards_ = enabled; }
 
   int StateSize() const override;
   int NumRoots() const override;
@@ -34,7 +45,14 @@ class HybridOde final : public OdeSystem {
  private:
   const DribbleModel& model_;
   ContactMode mode_;
+  /// x with the servo entries from servo_track_ at t (or x itself).
+  const double* WithServo(double t, const double* x);
+
   const ParameterFamily* parameters_ = nullptr;
+  const ServoTrack* servo_track_ = nullptr;
+  bool finger_guards_ = true;
+  std::array<double, kMaxStateSize> servo_scratch_{};
+  std::vector<int> integrated_entries_;  ///< state entries CVODES integrates with a track
   bool energy_quadratures_;
   bool project_quaternion_;
 };

@@ -108,7 +108,7 @@ void PeriodMetricsRecorder::OnPeriodStart(int index, const HybridState& state,
 }
 
 void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMode& mode,
-                                   const double* x_end, const CvodesIntegrator& integrator,
+                                   const double* x_end, const StepInterpolant& interpolant,
                                    const double* /*energy*/) {
   if (!open_ || t_end <= t_begin) return;
   const double dt = t_end - t_begin;
@@ -123,8 +123,8 @@ void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMo
   double* x1 = x0 + n;
   double* x2 = x1 + n;
   const double t_mid = 0.5 * (t_begin + t_end);
-  integrator.StateAt(t_begin, x0);
-  integrator.StateAt(t_mid, x1);
+  interpolant.StateAt(t_begin, x0);
+  interpolant.StateAt(t_mid, x1);
   std::copy(x_end, x_end + n, x2);
   const ContactSample a = Sample(model_, mode, t_begin, x0);
   const ContactSample b = Sample(model_, mode, t_mid, x1);

@@ -1,14 +1,17 @@
 #include "model/simulator.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "model/dynamics.h"
 #include "model/hybrid_ode.h"
 #include "model/saltation.h"
+#include "model/servo_track.h"
 
 namespace dribble {
 
@@ -195,6 +198,121 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
   return EventOutcome{};
 }
 
+// CVODES's interpolant of the last step with the servo entries from their
+// exact solution (HybridOde holds them constant inside CVODES).
+class PlantInterpolant final : public StepInterpolant {
+ public:
+  PlantInterpolant(const CvodesIntegrator& integrator, const ServoTrack* track)
+      : integrator_(integrator), track_(track) {}
+  void StateAt(double t, double* x) const override {
+    integrator_.StateAt(t, x);
+    if (track_ != nullptr) track_->Fill(t, x);
+  }
+
+ private:
+  const CvodesIntegrator& integrator_;
+  const ServoTrack* track_;
+};
+
+// A guard crossing the simulator found itself.
+struct GuardCrossing {
+  double t = 0.0;
+  Guard guard = Guard::kApex;
+  int direction = 0;  // +1 rising, -1 falling
+};
+
+// The finger guards, watched by the simulator on the controller's sample
+// grid while CVODES steps over the samples (the ball away from the finger,
+// where it does not feel the hand, so its steps need not stop at them; the
+// finger guards depend on the hand's pose, which is exact only up to the
+// next sample, so CVODES does not watch them then: HybridOde::set_finger_guards).
+// Holds the guard values at the last instant checked.
+class FingerGuardWatch {
+ public:
+  explicit FingerGuardWatch(const DribbleModel& model)
+      : model_(model), x_(model.layout().size) {}
+
+  // Starts at (t, x) in `mode`; x holds the exact servo entries.
+  void Start(double t, const ContactMode& mode, const double* x) {
+    mode_ = mode;
+    directions_ = GuardDirections(model_, mode);
+    t_ = t;
+    EvaluateGuards(model_, mode_, t, x, g_.data());
+  }
+
+  // The first crossing of a finger guard, in the direction it acts in, in
+  // (t_, t1]; none: the watch moves on to t1. The state comes from
+  // `interpolant`, which must cover [t_, t1] with the hand of that interval.
+  std::optional<GuardCrossing> Advance(double t1, const StepInterpolant& interpolant) {
+    std::array<double, kNumGuards> g1{};
+    GuardsAt(t1, interpolant, g1.data());
+    std::optional<GuardCrossing> first;
+    for (int k = 0; k < kNumGuards; ++k) {
+      if (!IsFingerGuard(static_cast<Guard>(k))) continue;
+      const int direction = Crossing(k, g_[k], g1[k]);
+      if (direction == 0) continue;
+      const double t_root = Locate(k, direction, t1, g1[k], interpolant);
+      if (!first || t_root < first->t) first = GuardCrossing{t_root, static_cast<Guard>(k), direction};
+    }
+    if (!first) {
+      t_ = t1;
+      g_ = g1;
+    }
+    return first;
+  }
+
+ private:
+  void GuardsAt(double t, const StepInterpolant& interpolant, double* g) {
+    interpolant.StateAt(t, x_.data());
+    NormaliseQuaternion(model_, x_.data());
+    EvaluateGuards(model_, mode_, t, x_.data(), g);
+  }
+
+  // +1 / -1 if guard k crossed from g0 to g1 in a direction it acts in, else 0
+  // (a value reaching zero counts, as for CVODES).
+  int Crossing(int k, double g0, double g1) const {
+    if (directions_[k] >= 0 && g0 < 0.0 && g1 >= 0.0) return +1;
+    if (directions_[k] <= 0 && g0 > 0.0 && g1 <= 0.0) return -1;
+    return 0;
+  }
+
+  // Illinois (modified regula falsi) on (t_, t1] to CVODES's root tolerance,
+  // 100 eps (|t| + interval); returns the end where the guard has crossed,
+  // as CVODES does, so the event sees the new sign.
+  double Locate(int k, int direction, double t1, double g1, const StepInterpolant& interpolant) {
+    double ta = t_, ga = g_[k], tb = t1, gb = g1;
+    const double tolerance = 100.0 * DBL_EPSILON * (std::abs(t1) + (t1 - t_));
+    std::array<double, kNumGuards> g{};
+    int retained = 0;  // which end kept its value last time: -1 a, +1 b
+    for (int it = 0; it < 200 && tb - ta > tolerance; ++it) {
+      double tm = (ta * gb - tb * ga) / (gb - ga);
+      const double margin = 0.1 * tolerance;
+      if (!(tm > ta + margin && tm < tb - margin)) tm = 0.5 * (ta + tb);
+      GuardsAt(tm, interpolant, g.data());
+      const double gm = g[k];
+      if (Crossing(k, ga, gm) == direction) {
+        tb = tm;
+        gb = gm;
+        if (retained == -1) ga *= 0.5;
+        retained = -1;
+      } else {
+        ta = tm;
+        ga = gm;
+        if (retained == +1) gb *= 0.5;
+        retained = +1;
+      }
+    }
+    return tb;
+  }
+
+  const DribbleModel& model_;
+  std::vector<double> x_;
+  ContactMode mode_;
+  std::array<int, kNumGuards> directions_{};
+  double t_ = 0.0;
+  std::array<double, kNumGuards> g_{};
+};
+
 class WallClock {
  public:
   double Seconds() const {
@@ -286,9 +404,36 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
                ? period_end
                : period_start + sample_in_period * sampled->sample_time();
   };
+  const StateLayout& layout = model_.layout();
+  // Closed loop: the servo is solved exactly between samples and held
+  // inside CVODES (model/servo_track.h), so a sample changes the right-hand
+  // side only in the hand's acceleration and CVODES goes on without a
+  // restart. An impedance hand feeds that acceleration forward into its own
+  // integrated state, whose derivative then jumps: it restarts at samples.
+  const bool exact_servo = sampled && options.exact_servo;
+  std::optional<ServoTrack> track;
+  if (exact_servo && layout.HasCommandedHand()) track.emplace(model_.params().hand.servo, layout);
+  const bool restart_at_samples = sampled && (!exact_servo || layout.HasImpedanceHand());
+  // Away from the finger the ball does not feel the hand: CVODES steps over
+  // the samples and the simulator takes them, and watches the finger guards,
+  // on the sample grid (FingerGuardWatch). Not with an impedance hand, whose
+  // integrated state follows the commands.
+  const bool samples_in_flight_off_grid = exact_servo && !layout.HasImpedanceHand();
+  auto stops_at_samples = [&]() {
+    return sampled && !(samples_in_flight_off_grid && !s.mode.finger);
+  };
+  FingerGuardWatch finger_watch(model_);
   if (sampled) sampled->Sample(s.t, s.mode, &s.x);
+  if (track) {
+    track->Reset(s.t, s.x.data());
+    ode.set_servo_track(&*track);
+  }
+  ode.set_finger_guards(!sampled || stops_at_samples());
+  if (sampled && !stops_at_samples()) finger_watch.Start(s.t, s.mode, s.x.data());
   // Integrate to the next period end or sample instant, whichever is first.
-  auto stop_time = [&]() { return sampled ? std::min(period_end, next_sample_time()) : period_end; };
+  auto stop_time = [&]() {
+    return stops_at_samples() ? std::min(period_end, next_sample_time()) : period_end;
+  };
   std::unique_ptr<CvodesIntegrator> integrator_memory;
   Eigen::MatrixXd sens = options.initial_sensitivities;
   try {
@@ -303,15 +448,20 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     return result;
   }
   CvodesIntegrator& integrator = *integrator_memory;
+  const PlantInterpolant interpolant(integrator, track ? &*track : nullptr);
+  std::vector<double> sample_scratch(s.x.size());
   const int nq = ode.NumQuadratures();
   std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
   bool stepped_since_reinit = false;  // CVodeGetQuad needs a step after (re)init
-  auto cumulative_energy = [&]() -> const double* {
+  // Cumulative energy quadratures at t, within the last step.
+  auto energy_at = [&](double t) -> const double* {
     if (nq == 0) return nullptr;
-    if (stepped_since_reinit) {
+    if (!stepped_since_reinit) {
+      std::fill(quad.begin(), quad.end(), 0.0);
+    } else if (t == integrator.time()) {
       integrator.Quadratures(quad.data());
     } else {
-      std::fill(quad.begin(), quad.end(), 0.0);
+      integrator.QuadraturesAt(t, quad.data());
     }
     for (int i = 0; i < nq; ++i) energy[i] = energy_before_reinit[i] + quad[i];
     return energy.data();
@@ -319,10 +469,13 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   // `same_rhs`: a controller sample changed held set-points only (same mode,
   // same right-hand side), so the last Jacobian may seed the Newton matrix.
   auto restart = [&](bool same_rhs) {
-    cumulative_energy();
+    energy_at(s.t);
     energy_before_reinit = energy;
     NormaliseQuaternion(model_, s.x.data());
     ode.set_mode(s.mode);
+    const bool watch_fingers = sampled && !stops_at_samples();
+    ode.set_finger_guards(!watch_fingers);
+    if (watch_fingers) finger_watch.Start(s.t, s.mode, s.x.data());
     integrator.Reinit(s.t, s.x.data(), ns > 0 ? sens.data() : nullptr, same_rhs);
     stepped_since_reinit = false;
     const auto directions = GuardDirections(model_, s.mode);
@@ -336,7 +489,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   auto finish = [&](SimulationOutcome outcome, const std::string& message) {
     result.status = {outcome, s.t, message};
   };
-  if (observer) observer->OnPeriodStart(0, s, cumulative_energy());
+  if (observer) observer->OnPeriodStart(0, s, energy_at(s.t));
 
   try {
     while (true) {
@@ -352,22 +505,61 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
                    " integration steps in one period near t = " + FormatNumber(s.t) + " s");
         break;
       }
-      const double t_stop = stop_time();
-      const auto step = integrator.Step(t_stop);
+      const bool watching_fingers = sampled && !stops_at_samples();
+      const auto step = integrator.Step(stop_time());
       stepped_since_reinit = true;
       s.t = integrator.time();
       s.x.assign(integrator.state(), integrator.state() + s.x.size());
+      if (track) track->Fill(s.t, s.x.data());
       // Steps are projected onto |q| = 1 by CVODES; states interpolated to a
       // root are not, so they are normalised here (and at every restart).
       NormaliseQuaternion(model_, s.x.data());
+      std::vector<int> found;  // guard crossings at s.t: +1 rising, -1 falling
+      if (step == CvodesIntegrator::StepResult::kRoot) found = integrator.RootsFound();
+      double piece_begin = t_begin;
+      // A finger guard crossing the simulator found (watching_fingers): the
+      // run goes back to it, and CVODES restarts there.
+      bool rewound = false;
+      if (watching_fingers) {
+        // The samples inside the step, in order: the finger guards up to
+        // each, then the observers' piece of trajectory before it (the
+        // servo solution changes at it), then the controller.
+        ScopedTimer sample_timer(options.profile ? &result.profile.samples : nullptr, 0.0);
+        std::optional<GuardCrossing> crossing;
+        while (true) {
+          const bool sample_inside =
+              sample_in_period < samples_per_period && next_sample_time() <= s.t;
+          const double t_check = sample_inside ? next_sample_time() : s.t;
+          crossing = finger_watch.Advance(t_check, interpolant);
+          if (crossing || !sample_inside) break;
+          std::vector<double>& x_sample = sample_scratch;
+          interpolant.StateAt(t_check, x_sample.data());
+          NormaliseQuaternion(model_, x_sample.data());
+          if (observer) {
+            observer->OnStep(piece_begin, t_check, s.mode, x_sample.data(), interpolant,
+                             energy_at(t_check));
+          }
+          sampled->Sample(t_check, s.mode, &x_sample);
+          if (track) track->Reset(t_check, x_sample.data());
+          ++sample_in_period;
+          piece_begin = t_check;
+        }
+        if (crossing) {
+          s.t = crossing->t;
+          found.assign(kNumGuards, 0);
+          found[static_cast<int>(crossing->guard)] = crossing->direction;
+          rewound = true;
+        }
+        interpolant.StateAt(s.t, s.x.data());
+        NormaliseQuaternion(model_, s.x.data());
+      }
       if (observer) {
-        observer->OnStep(t_begin, s.t, s.mode, s.x.data(), integrator, cumulative_energy());
+        observer->OnStep(piece_begin, s.t, s.mode, s.x.data(), interpolant, energy_at(s.t));
       }
 
       bool terminated = false;
-      if (step == CvodesIntegrator::StepResult::kRoot) {
+      if (!found.empty()) {
         ScopedTimer event_timer(options.profile ? &result.profile.events : nullptr, 0.0);
-        const std::vector<int> found = integrator.RootsFound();
         bool changed = false;
         if (ns > 0) integrator.Sensitivities(sens.data());
         for (int g = 0; g < kNumGuards && !terminated; ++g) {
@@ -421,13 +613,16 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
                      FormatNumber(s.t) + " s");
           break;
         }
-        if (changed) {
+        // After a rewind CVODES is past s.t: it restarts there in any case.
+        if (changed || rewound) {
           restart(false);
           integrator.SetStopTime(stop_time());
         }
       }
-      const bool at_stop = step == CvodesIntegrator::StepResult::kStopTime || s.t >= t_stop;
-      if (at_stop && t_stop >= period_end) {
+      // CVODES never steps past a stop time, so reaching an instant means
+      // standing on it. Decided before the period bookkeeping moves the grid.
+      const bool at_sample = sampled && s.t >= next_sample_time();
+      if (s.t >= period_end) {
         ++period_index;
         result.periods_completed = period_index;
         periods_without_hand_contact = hand_contact_this_period ? 0 : periods_without_hand_contact + 1;
@@ -448,7 +643,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
                      " periods: the ball no longer reaches the hand");
           break;
         }
-        if (observer) observer->OnPeriodStart(period_index, s, cumulative_energy());
+        if (observer) observer->OnPeriodStart(period_index, s, energy_at(s.t));
         events_this_period = 0;
         steps_this_period = 0;
         hand_contact_this_period = s.mode.finger;
@@ -456,20 +651,21 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
         period_end = t0 + (period_index + 1) * period;
         if (!sampled) integrator.SetStopTime(period_end);
       }
-      if (sampled && at_stop) {
-        // A sample instant (possibly the period end just passed): the
-        // controller measures, then its new held set-points restart CVODES.
+      if (at_sample) {
+        // A sample instant CVODES stopped at (possibly the period end just
+        // passed): the controller measures and sets new held set-points.
         ScopedTimer sample_timer(options.profile ? &result.profile.samples : nullptr, 0.0);
         sampled->Sample(s.t, s.mode, &s.x);
         sample_in_period = sample_in_period >= samples_per_period ? 1 : sample_in_period + 1;
-        restart(true);
+        if (track) track->Reset(s.t, s.x.data());
+        if (restart_at_samples) restart(true);
         integrator.SetStopTime(stop_time());
       }
     }
   } catch (const IntegratorError& e) {
     finish(SimulationOutcome::kIntegratorFailure, e.what());
   }
-  cumulative_energy();
+  energy_at(s.t);
   result.energy = energy;
   if (ns > 0) {
     // At a section stop `sens` is already the root's, mapped through that

@@ -89,6 +89,12 @@ struct SimulationOptions {
   /// not owned). Not combined with sensitivities (the controller's step is
   /// not differentiated; closed-loop monodromies are finite differences).
   SampledSystem* sampled = nullptr;
+  /// Closed loop: solve the hand servo exactly between samples, so CVODES
+  /// goes on through them, and step over the samples while the ball is off
+  /// the finger (model/servo_track.h; the default). false: the reference
+  /// it is tested against, the servo integrated with the plant and CVODES
+  /// stopped and restarted at every sample (about 13x slower in 6-DoF).
+  bool exact_servo = true;
   /// Time the integrator's callbacks and the event handling
   /// (SimulationResult::profile); costs two clock reads per callback.
   bool profile = false;
@@ -101,16 +107,26 @@ struct SimulationOptions {
 /// Field names as in the study's "simulate" section ("cycles" = periods).
 ValidationReport Validate(const SimulationOptions& options);
 
+/// The state anywhere in the piece of trajectory an observer is shown:
+/// CVODES's interpolant, with the closed loop's servo entries from their
+/// exact solution (model/servo_track.h). Quaternion not normalised.
+class StepInterpolant {
+ public:
+  virtual ~StepInterpolant() = default;
+  virtual void StateAt(double t, double* x) const = 0;
+};
+
 /// Receives the simulation as it runs (trajectory recording, metrics).
 class SimulationObserver {
  public:
   virtual ~SimulationObserver() = default;
-  /// After each accepted internal step (t_begin, t_end] in `mode`. The
-  /// integrator can interpolate the state anywhere in that interval.
-  /// `energy` holds the cumulative energy quadratures at t_end (or nullptr).
-  /// `x_end` is the state at t_end with its quaternion normalised.
+  /// After each accepted internal step, or each piece of it between
+  /// controller samples, (t_begin, t_end] in `mode`. `interpolant` gives the
+  /// state anywhere in that interval. `energy` holds the cumulative energy
+  /// quadratures at t_end (or nullptr). `x_end` is the state at t_end with
+  /// its quaternion normalised.
   virtual void OnStep(double /*t_begin*/, double /*t_end*/, const ContactMode& /*mode*/,
-                      const double* /*x_end*/, const CvodesIntegrator& /*integrator*/,
+                      const double* /*x_end*/, const StepInterpolant& /*interpolant*/,
                       const double* /*energy*/) {}
   virtual void OnEvent(const EventRecord& /*event*/) {}
   /// At the start of period `index` (0 = start of the run) with the state there.

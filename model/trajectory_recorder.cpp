@@ -36,12 +36,12 @@ void TrajectoryRecorder::OnPeriodStart(int /*index*/, const HybridState& state,
 }
 
 void TrajectoryRecorder::OnStep(double /*t_begin*/, double t_end, const ContactMode& mode,
-                                const double* /*x_end*/, const CvodesIntegrator& integrator,
+                                const double* /*x_end*/, const StepInterpolant& interpolant,
                                 const double* /*energy*/) {
   // Samples on a fixed grid: k * interval from the start (robust to drift).
   for (double t = t_first_ + next_index_ * interval_; t <= t_end;
        t = t_first_ + (++next_index_) * interval_) {
-    integrator.StateAt(t, scratch_.data());
+    interpolant.StateAt(t, scratch_.data());
     NormaliseQuaternion(model_, scratch_.data());
     Add(t, mode, scratch_.data(), false);
   }

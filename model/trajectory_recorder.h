@@ -23,7 +23,7 @@ class TrajectoryRecorder : public SimulationObserver {
   TrajectoryRecorder(const DribbleModel& model, double interval);
 
   void OnStep(double t_begin, double t_end, const ContactMode& mode, const double* x_end,
-              const CvodesIntegrator& integrator, const double* energy) override;
+              const StepInterpolant& interpolant, const double* energy) override;
   void OnEvent(const EventRecord& event) override;
   void OnPeriodStart(int index, const HybridState& state, const double* energy) override;
 

@@ -28,6 +28,7 @@ dribble_add_test(event_section_test SOURCES event_section_test.cpp LIBS ${model_
 dribble_add_test(sweep_test SOURCES sweep_test.cpp LIBS ${model_libs})
 dribble_add_test(closed_loop_test SOURCES closed_loop_test.cpp LIBS ${cli_libs})
 dribble_add_test(gentle_dribble_test SOURCES gentle_dribble_test.cpp LIBS ${cli_libs})
+dribble_add_test(exact_servo_test SOURCES exact_servo_test.cpp LIBS ${cli_libs})
 dribble_add_test(study_store_test SOURCES study_store_test.cpp LIBS dribble_optim dribble_test_support SQLite::SQLite3)
 dribble_add_test(study_test SOURCES study_test.cpp LIBS ${cli_libs})
 dribble_add_test(cli_test SOURCES cli_test.cpp LIBS ${cli_libs})

@@ -28,8 +28,9 @@ struct ClosedLoopRun {
   std::vector<PeriodMetrics> plant;              ///< PeriodMetricsRecorder, one per cycle
 };
 
-/// `cycles` hand periods of the study's closed loop from its initial state.
-inline ClosedLoopRun RunClosedLoop(const Study& study, int cycles) {
+/// `cycles` hand periods of the study's closed loop from its initial state;
+/// `exact_servo` as SimulationOptions::exact_servo.
+inline ClosedLoopRun RunClosedLoop(const Study& study, int cycles, bool exact_servo = true) {
   const DribbleModel model(study.model, study.initial_state.position);
   HybridSimulator simulator(model, study.solver);
   ClosedLoopRun run;
@@ -40,6 +41,7 @@ inline ClosedLoopRun RunClosedLoop(const Study& study, int cycles) {
   SimulationOptions options = study.simulate;
   options.periods = cycles;
   options.sampled = &loop;
+  options.exact_servo = exact_servo;
   PeriodMetricsRecorder recorder(model);
   run.result = simulator.Run(start, options, &recorder);
   run.periods = SummariseClosedLoop(run.log, study.model.controller.setpoint, start.t, model.period());

@@ -11,7 +11,7 @@ namespace {
 class QuaternionNormWatch : public SimulationObserver {
  public:
   explicit QuaternionNormWatch(const StateLayout& layout) : layout_(layout) {}
-  void OnStep(double, double, const ContactMode&, const double* x, const CvodesIntegrator&,
+  void OnStep(double, double, const ContactMode&, const double* x, const StepInterpolant&,
               const double*) override {
     double norm2 = 0.0;
     for (int i : layout_.quaternion) norm2 += x[i] * x[i];
