@@ -23,31 +23,51 @@ HybridOde::HybridOde(const DribbleModel& model, bool energy_quadratures,
   set_servo_track(nullptr);
 }
 
-int HybridOde::StateSize() const { return model_.layout().size; }
 int HybridOde::NumRoots() const { return kNumGuards; }
 int HybridOde::NumQuadratures() const { return energy_quadratures_ ? kNumEnergyQuadratures : 0; }
 
 void HybridOde::set_servo_track(const ServoTrack* track) {
+  if (track != nullptr && parameters_ != nullptr) {
+    throw std::invalid_argument("a servo track is not combined with parameter directions");
+  }
   servo_track_ = track;
   integrated_entries_.clear();
-  for (int i = 0; i < StateSize(); ++i) {
+  for (int i = 0; i < model_.layout().size; ++i) {
     if (track == nullptr || !track->IsServoEntry(i)) integrated_entries_.push_back(i);
+  }
+  // The layout puts the servo entries last (model/state_layout.h), so an
+  // integrated entry keeps its plant index (Project relies on it).
+  if (!integrated_entries_.empty() &&
+      integrated_entries_.back() != static_cast<int>(integrated_entries_.size()) - 1) {
+    throw std::logic_error("servo entries must follow every integrated entry of the layout");
   }
 }
 
-const double* HybridOde::WithServo(double t, const double* x) {
+int HybridOde::StateSize() const { return static_cast<int>(integrated_entries_.size()); }
+
+void HybridOde::Compress(const double* full, double* reduced) const {
+  const int n = StateSize();
+  for (int i = 0; i < n; ++i) reduced[i] = full[integrated_entries_[i]];
+}
+
+void HybridOde::Expand(double t, const double* reduced, double* full) const {
+  const int n = StateSize();
+  for (int i = 0; i < n; ++i) full[integrated_entries_[i]] = reduced[i];
+  if (servo_track_ != nullptr) servo_track_->Fill(t, full);
+}
+
+const double* HybridOde::PlantState(double t, const double* x) {
   if (servo_track_ == nullptr) return x;
-  std::copy(x, x + StateSize(), servo_scratch_.begin());
-  servo_track_->Fill(t, servo_scratch_.data());
-  return servo_scratch_.data();
+  Expand(t, x, plant_scratch_.data());
+  return plant_scratch_.data();
 }
 
 int HybridOde::Rhs(double t, const double* x, double* xdot) {
-  EvaluateDynamics(model_, mode_, t, WithServo(t, x), xdot);
-  if (servo_track_ != nullptr) {
-    for (int i = 0; i < StateSize(); ++i) {
-      if (servo_track_->IsServoEntry(i)) xdot[i] = 0.0;  // held inside CVODES
-    }
+  if (servo_track_ == nullptr) {
+    EvaluateDynamics(model_, mode_, t, x, xdot);
+  } else {
+    EvaluateDynamics(model_, mode_, t, PlantState(t, x), plant_rate_scratch_.data());
+    Compress(plant_rate_scratch_.data(), xdot);
   }
   for (int i = 0; i < StateSize(); ++i) {
     if (!std::isfinite(xdot[i])) return 1;  // recoverable: CVODES retries a smaller step
@@ -57,26 +77,25 @@ int HybridOde::Rhs(double t, const double* x, double* xdot) {
 
 namespace {
 
-// Column-major df/dx by forward passes of at most N independent directions
-// each, seeded on the `columns` entries only (the others are inputs held by
-// CVODES: their columns are zero). One pass for the open-loop models; a
-// closed loop whose servo is integrated can have more columns than N, and
-// then they are seeded in blocks.
+// Column-major df/dx of the integrated entries (`entries`: their plant
+// indices; all of them in the open loop) by forward passes of at most N
+// independent directions each: one pass for the open-loop models, blocks
+// for a larger state.
 template <class Scalar>
 void DualJacobian(const DribbleModel& model, const ContactMode& mode, double t, const double* x,
-                  int n, const std::vector<int>& columns, double* jacobian) {
+                  const std::vector<int>& entries, double* jacobian) {
   constexpr int kDirections = static_cast<int>(Scalar::Derivatives::RowsAtCompileTime);
   std::array<Scalar, kMaxStateSize> xa, fa;
-  std::fill(jacobian, jacobian + n * n, 0.0);
-  const int nc = static_cast<int>(columns.size());
-  for (int first = 0; first < nc; first += kDirections) {
-    const int last = std::min(nc, first + kDirections);
-    for (int i = 0; i < n; ++i) xa[i] = Scalar(x[i]);
-    for (int j = first; j < last; ++j) xa[columns[j]] = Scalar::Variable(x[columns[j]], j - first);
+  const int n_plant = model.layout().size;
+  const int n = static_cast<int>(entries.size());
+  for (int first = 0; first < n; first += kDirections) {
+    const int last = std::min(n, first + kDirections);
+    for (int i = 0; i < n_plant; ++i) xa[i] = Scalar(x[i]);
+    for (int j = first; j < last; ++j) xa[entries[j]] = Scalar::Variable(x[entries[j]], j - first);
     EvaluateDynamics(model, mode, Scalar(t), xa.data(), fa.data());
     for (int j = first; j < last; ++j) {
-      double* column = jacobian + columns[j] * n;
-      for (int i = 0; i < n; ++i) column[i] = fa[i].d[j - first];
+      double* column = jacobian + j * n;
+      for (int i = 0; i < n; ++i) column[i] = fa[entries[i]].d[j - first];
     }
   }
 }
@@ -84,15 +103,12 @@ void DualJacobian(const DribbleModel& model, const ContactMode& mode, double t, 
 }  // namespace
 
 int HybridOde::Jacobian(double t, const double* x, double* jacobian) {
-  const int n = StateSize();
-  const double* xs = WithServo(t, x);
-  if (static_cast<int>(integrated_entries_.size()) <= kSmallDerivatives) {
-    DualJacobian<SmallAutoDiff>(model_, mode_, t, xs, n, integrated_entries_, jacobian);
+  const double* plant = PlantState(t, x);
+  if (StateSize() <= kSmallDerivatives) {
+    DualJacobian<SmallAutoDiff>(model_, mode_, t, plant, integrated_entries_, jacobian);
   } else {
-    DualJacobian<AutoDiff>(model_, mode_, t, xs, n, integrated_entries_, jacobian);
+    DualJacobian<AutoDiff>(model_, mode_, t, plant, integrated_entries_, jacobian);
   }
-  // With a track the held entries' rows are zero too: their right-hand side
-  // (zeroed in Rhs) depends on the track's constants only.
   return 0;
 }
 
@@ -107,7 +123,7 @@ int HybridOde::ParameterDerivative(double t, const double* x, int k, double* dfd
 }
 
 int HybridOde::Roots(double t, const double* x, double* g) {
-  EvaluateGuards(model_, mode_, t, WithServo(t, x), g);
+  EvaluateGuards(model_, mode_, t, PlantState(t, x), g);
   if (!finger_guards_) {
     for (int k = 0; k < kNumGuards; ++k) {
       if (IsFingerGuard(static_cast<Guard>(k))) g[k] = 1.0;
@@ -117,7 +133,7 @@ int HybridOde::Roots(double t, const double* x, double* g) {
 }
 
 int HybridOde::Quadratures(double t, const double* x, double* qdot) {
-  const PhysicalState<double> s = Unpack(model_, t, WithServo(t, x));
+  const PhysicalState<double> s = Unpack(model_, t, PlantState(t, x));
   EnergyRates(EvaluateContacts(model_, mode_, s), qdot);
   return 0;
 }

@@ -22,10 +22,16 @@ class HybridOde final : public OdeSystem {
   const ContactMode& mode() const { return mode_; }
   /// Parameter directions of the trailing sensitivity columns (nullable, not owned).
   void set_parameters(const ParameterFamily* parameters) { parameters_ = parameters; }
-  /// Closed loop: the servo entries of the state follow `track` (nullable,
-  /// not owned) wherever the model is evaluated, and their derivatives are
-  /// zero, so CVODES holds them (model/servo_track.h says why).
+  /// Closed loop: the servo entries of the plant state follow `track`
+  /// (nullable, not owned; model/servo_track.h says why) and CVODES
+  /// integrates only the other entries: StateSize() is then smaller than
+  /// the layout's, and Compress / Expand convert. Call before the
+  /// integrator is created; not with parameter directions.
   void set_servo_track(const ServoTrack* track);
+  /// The integrated entries of a plant state (layout size) into `reduced`.
+  void Compress(const double* full, double* reduced) const;
+  /// The plant state at t from the integrated entries (the servo's from the track).
+  void Expand(double t, const double* reduced, double* full) const;
   /// false: the guards that watch the finger read +1 (never cross), for a
   /// simulator that watches them itself on the controller's sample grid.
   void set_finger_guards(bool enabled) { finger_guards_ = enabled; }
@@ -45,14 +51,14 @@ class HybridOde final : public OdeSystem {
  private:
   const DribbleModel& model_;
   ContactMode mode_;
-  /// x with the servo entries from servo_track_ at t (or x itself).
-  const double* WithServo(double t, const double* x);
+  /// The plant state at t for an integrator state x (x itself without a track).
+  const double* PlantState(double t, const double* x);
 
   const ParameterFamily* parameters_ = nullptr;
   const ServoTrack* servo_track_ = nullptr;
   bool finger_guards_ = true;
-  std::array<double, kMaxStateSize> servo_scratch_{};
-  std::vector<int> integrated_entries_;  ///< state entries CVODES integrates with a track
+  std::array<double, kMaxStateSize> plant_scratch_{}, plant_rate_scratch_{};
+  std::vector<int> integrated_entries_;  ///< plant entries CVODES integrates (all without a track)
   bool energy_quadratures_;
   bool project_quaternion_;
 };

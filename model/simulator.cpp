@@ -198,20 +198,22 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
   return EventOutcome{};
 }
 
-// CVODES's interpolant of the last step with the servo entries from their
-// exact solution (HybridOde holds them constant inside CVODES).
+// CVODES's interpolant of the last step as a plant state: with a servo
+// track, the servo entries from their exact solution (CVODES does not
+// integrate them, HybridOde::set_servo_track).
 class PlantInterpolant final : public StepInterpolant {
  public:
-  PlantInterpolant(const CvodesIntegrator& integrator, const ServoTrack* track)
-      : integrator_(integrator), track_(track) {}
+  PlantInterpolant(const CvodesIntegrator& integrator, const HybridOde& ode)
+      : integrator_(integrator), ode_(ode), reduced_(ode.StateSize()) {}
   void StateAt(double t, double* x) const override {
-    integrator_.StateAt(t, x);
-    if (track_ != nullptr) track_->Fill(t, x);
+    integrator_.StateAt(t, reduced_.data());
+    ode_.Expand(t, reduced_.data(), x);
   }
 
  private:
   const CvodesIntegrator& integrator_;
-  const ServoTrack* track_;
+  const HybridOde& ode_;
+  mutable std::vector<double> reduced_;
 };
 
 // A guard crossing the simulator found itself.
@@ -427,7 +429,16 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   if (track) {
     track->Reset(s.t, s.x.data());
     ode.set_servo_track(&*track);
+    std::vector<double> atol(ode.StateSize());
+    ode.Compress(integrator_options.atol.data(), atol.data());
+    integrator_options.atol = atol;
   }
+  // The integrator's state: the plant state without the servo entries.
+  std::vector<double> x_integrated(ode.StateSize());
+  auto integrated = [&]() {
+    ode.Compress(s.x.data(), x_integrated.data());
+    return x_integrated.data();
+  };
   ode.set_finger_guards(!sampled || stops_at_samples());
   if (sampled && !stops_at_samples()) finger_watch.Start(s.t, s.mode, s.x.data());
   // Integrate to the next period end or sample instant, whichever is first.
@@ -438,7 +449,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
   Eigen::MatrixXd sens = options.initial_sensitivities;
   try {
     integrator_memory =
-        std::make_unique<CvodesIntegrator>(ode, integrator_options, s.t, s.x.data());
+        std::make_unique<CvodesIntegrator>(ode, integrator_options, s.t, integrated());
     if (ns > 0) integrator_memory->EnableSensitivities(ns, sens.data());
     const auto directions = GuardDirections(model_, s.mode);
     integrator_memory->SetRootDirections(directions.data());
@@ -448,7 +459,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     return result;
   }
   CvodesIntegrator& integrator = *integrator_memory;
-  const PlantInterpolant interpolant(integrator, track ? &*track : nullptr);
+  const PlantInterpolant interpolant(integrator, ode);
   std::vector<double> sample_scratch(s.x.size());
   const int nq = ode.NumQuadratures();
   std::vector<double> energy_before_reinit(nq, 0.0), energy(nq, 0.0), quad(nq, 0.0);
@@ -476,7 +487,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
     const bool watch_fingers = sampled && !stops_at_samples();
     ode.set_finger_guards(!watch_fingers);
     if (watch_fingers) finger_watch.Start(s.t, s.mode, s.x.data());
-    integrator.Reinit(s.t, s.x.data(), ns > 0 ? sens.data() : nullptr, same_rhs);
+    integrator.Reinit(s.t, integrated(), ns > 0 ? sens.data() : nullptr, same_rhs);
     stepped_since_reinit = false;
     const auto directions = GuardDirections(model_, s.mode);
     integrator.SetRootDirections(directions.data());
@@ -509,8 +520,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
       const auto step = integrator.Step(stop_time());
       stepped_since_reinit = true;
       s.t = integrator.time();
-      s.x.assign(integrator.state(), integrator.state() + s.x.size());
-      if (track) track->Fill(s.t, s.x.data());
+      ode.Expand(s.t, integrator.state(), s.x.data());
       // Steps are projected onto |q| = 1 by CVODES; states interpolated to a
       // root are not, so they are normalised here (and at every restart).
       NormaliseQuaternion(model_, s.x.data());
