@@ -245,6 +245,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
   SimulationObserver* observer = metrics ? static_cast<SimulationObserver*>(&recorder)
                                  : trajectory ? static_cast<SimulationObserver*>(&boundaries)
                                               : nullptr;
+  (sensitivities ? counts_.with_sensitivities : counts_.plain) += periods;
   SimulationResult r;
   if (!RunAndCheck(start, options, observer, &r, &out)) return out;
   out.image = Compose(r.final_state.x, CurrentControllerState());
@@ -354,6 +355,7 @@ MapEvaluation ReturnMap::SimulateToSection(const Eigen::VectorXd& y, bool sensit
   }
   // The start's mode is the section's (ExpandOnSection): on the touch-down
   // section d_H = 0 exactly, where ModeAt would call the finger open.
+  ++(sensitivities ? counts_.with_sensitivities : counts_.plain);
   SimulationResult r;
   if (!RunAndCheck(start, options, nullptr, &r, &out)) return out;
   out.image = ReduceOnSection(r.final_state);
@@ -387,6 +389,7 @@ PeriodMetrics ReturnMap::MetricsOfPeriodFrom(const Eigen::VectorXd& y, Simulatio
   options.profile = options_.profile;
   options.max_periods_without_hand_contact = 2;
   PeriodMetricsRecorder recorder(model_);
+  ++counts_.plain;
   const SimulationResult r = simulator_.Run(start, options, &recorder, false);
   profile_ += r.profile;
   *status = r.status;

@@ -74,6 +74,16 @@ struct MapEvaluation {
   bool ok() const { return status.ok(); }
 };
 
+/// How many one-period integrations a ReturnMap has run, by kind: what a
+/// Newton solve costs does not show in its iteration count (a map with
+/// forward sensitivities costs several plain ones in 6-DoF).
+struct MapCounts {
+  int with_sensitivities = 0;  ///< carrying forward sensitivities (monodromy)
+  /// The state alone: trials, finite-difference columns, event sections'
+  /// metrics runs, and each period of Iterate.
+  int plain = 0;
+};
+
 /// Owns a simulator (its CVODES workspace): one ReturnMap per thread.
 class ReturnMap {
  public:
@@ -134,6 +144,10 @@ class ReturnMap {
   /// (ReturnMapOptions::profile; all zero otherwise).
   const SimulationProfile& profile() const { return profile_; }
   void ResetProfile() { profile_ = SimulationProfile{}; }
+  /// Since construction or the last reset (the constructor's own search for
+  /// an event section's reference crossing is not counted).
+  const MapCounts& counts() const { return counts_; }
+  void ResetCounts() { counts_ = MapCounts{}; }
 
  private:
   MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
@@ -170,6 +184,7 @@ class ReturnMap {
   Eigen::VectorXd reference_controller_state_;
   std::pair<bool, bool> reference_controller_mode_{false, false};
   SimulationProfile profile_;
+  MapCounts counts_;
 };
 
 }  // namespace dribble
