@@ -21,6 +21,21 @@ enum class OrbitStatus {
 };
 std::string ToString(OrbitStatus status);
 
+/// Where each Newton step's matrix M_ff - I comes from. A map with forward
+/// sensitivities costs several plain ones (6-DoF: 9 sensitivity columns),
+/// so kBroyden and kChord run the trials without them.
+enum class NewtonJacobian {
+  /// The last true monodromy, corrected after every accepted step by a good
+  /// Broyden rank-1 update on the free coordinates.
+  kBroyden,
+  /// The last true monodromy unchanged (chord method).
+  kChord,
+  /// A true monodromy at every iterate: every trial carries sensitivities
+  /// (fd: 2n more maps per accepted step). The reference for the others.
+  kExact,
+};
+std::string ToString(NewtonJacobian jacobian);
+
 struct OrbitOptions {
   int max_iterations = 20;
   double tolerance = 1e-10;        ///< on ||P(y) - y|| [SI units of y]
@@ -33,6 +48,11 @@ struct OrbitOptions {
   /// study's contact position rather than anywhere on the neutral family
   /// of orbits along the finger. Names absent from the map are ignored.
   std::vector<std::string> pinned = {"ball_x", "ball_y"};
+  NewtonJacobian jacobian = NewtonJacobian::kBroyden;
+  /// kBroyden, kChord: an accepted step that leaves more than this fraction
+  /// of the residual (or a failed line search) means the matrix has gone
+  /// stale: a true monodromy is computed at the iterate before the next step.
+  double refresh_ratio = 0.25;
 };
 
 struct PeriodicOrbit {
@@ -40,6 +60,8 @@ struct PeriodicOrbit {
   std::string message;
   int period = 1;
   Eigen::VectorXd fixed_point;
+  /// The true monodromy at fixed_point (forward sensitivities or central
+  /// differences, ReturnMapOptions::method), never Newton's Broyden matrix.
   Eigen::MatrixXd monodromy;
   int newton_iterations = 0;
   double residual = 0.0;

@@ -23,6 +23,7 @@ dribble_add_test(integrator_test SOURCES integrator_test.cpp LIBS ${model_libs}
 dribble_add_test(rigid_impact_limit_test SOURCES rigid_impact_limit_test.cpp LIBS ${model_libs})
 dribble_add_test(hybrid_events_test SOURCES hybrid_events_test.cpp LIBS ${model_libs})
 dribble_add_test(return_map_test SOURCES return_map_test.cpp LIBS ${model_libs})
+dribble_add_test(newton_broyden_test SOURCES newton_broyden_test.cpp LIBS ${model_libs})
 dribble_add_test(parameter_sensitivity_test SOURCES parameter_sensitivity_test.cpp LIBS ${model_libs})
 dribble_add_test(event_section_test SOURCES event_section_test.cpp LIBS ${model_libs})
 dribble_add_test(sweep_test SOURCES sweep_test.cpp LIBS ${model_libs})

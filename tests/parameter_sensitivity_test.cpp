@@ -76,8 +76,13 @@ void ExpectParameterJacobianAgrees(const ModelParams& params, const InitialState
   const MapEvaluation eval = map.EvaluateWithParameters(orbit.fixed_point, family);
   ASSERT_TRUE(eval.ok()) << eval.status.message;
   ASSERT_EQ(eval.parameter_jacobian.cols(), family.size());
-  // The state columns are the ordinary monodromy.
-  EXPECT_LT((eval.monodromy - orbit.monodromy).norm(), 1e-9 * orbit.monodromy.norm());
+  // The state columns are the ordinary monodromy: that of the same map
+  // without parameter columns (not the orbit's own, whose map also carried
+  // the metrics' energy quadratures, under error control in TightSolver,
+  // and so took other steps).
+  const MapEvaluation plain = map.Evaluate(orbit.fixed_point, true);
+  ASSERT_TRUE(plain.ok()) << plain.status.message;
+  EXPECT_LT((eval.monodromy - plain.monodromy).norm(), 1e-9 * plain.monodromy.norm());
   for (int k = 0; k < family.size(); ++k) {
     const Direction& d = Directions()[k];
     // Central difference with relative step h of the value.
