@@ -25,7 +25,10 @@ Study Load(const std::string& name) {
 
 // `profiled`: the same solve with every callback timed (the timers make it
 // slower; the shares are the result).
-void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled) {
+// `jacobian`: Newton's matrix (the default Broyden; kExact, a monodromy at
+// every trial, is the reference it is measured against).
+void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled,
+                            NewtonJacobian jacobian = NewtonJacobian::kBroyden) {
   const Study study = Load(name);
   const DribbleModel model(study.model, study.initial_state.position);
   const std::vector<double> x0 = model.MakeState(study.initial_state);
@@ -42,6 +45,8 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bo
   Eigen::VectorXd guess = reference.fixed_point;
   for (int i = 0; i < guess.size(); ++i) guess[i] += (i % 2 == 0 ? 1e-3 : -1e-2);
   map.ResetProfile();
+  map.ResetCounts();
+  options.jacobian = jacobian;
   int iterations = 0;
   for (auto _ : state) {
     const PeriodicOrbit orbit = FindPeriodicOrbit(map, guess, options);
@@ -49,6 +54,9 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bo
     benchmark::DoNotOptimize(orbit.floquet.spectral_radius);
   }
   state.counters["newton_iterations"] = iterations;
+  const double solves = static_cast<double>(state.iterations());
+  state.counters["sensitivity_maps"] = map.counts().with_sensitivities / solves;
+  state.counters["plain_maps"] = map.counts().plain / solves;
   if (profiled) bench::ReportProfile(state, map.profile());
 }
 
@@ -57,6 +65,18 @@ void BM_FixedPointAndMonodromy1Dof(benchmark::State& s) {
 }
 void BM_FixedPointAndMonodromy6Dof(benchmark::State& s) {
   FixedPointAndMonodromy(s, "paper_6dof.json", false);
+}
+void BM_FixedPointAndMonodromy1DofExact(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json", false, NewtonJacobian::kExact);
+}
+void BM_FixedPointAndMonodromy6DofExact(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json", false, NewtonJacobian::kExact);
+}
+void BM_FixedPointAndMonodromy1DofChord(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json", false, NewtonJacobian::kChord);
+}
+void BM_FixedPointAndMonodromy6DofChord(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json", false, NewtonJacobian::kChord);
 }
 
 // Finger stiffness (E) x hand period, n x n points; the 100 x 100 target is
@@ -88,6 +108,10 @@ BENCHMARK(BM_FixedPointAndMonodromy1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfiledFixedPoint1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfiledFixedPoint6Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy1DofExact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy6DofExact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy1DofChord)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy6DofChord)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StiffnessPeriodSweep)->Args({20, 1})->Args({20, 2})->Unit(benchmark::kSecond)
     ->UseRealTime();
 
