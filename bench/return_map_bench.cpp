@@ -3,6 +3,7 @@
 // 100 x 100 sweep <= 20 s on 2 threads with a speed-up >= 1.8).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -81,7 +82,8 @@ void BM_FixedPointAndMonodromy6DofChord(benchmark::State& s) {
 
 // Finger stiffness (E) x hand period, n x n points; the 100 x 100 target is
 // extrapolated from the per-point time (the sweep's cost is linear in points).
-void BM_StiffnessPeriodSweep(benchmark::State& state) {
+// `jacobian`: Newton's matrix (kExact: the full-sensitivity reference).
+void StiffnessPeriodSweep(benchmark::State& state, NewtonJacobian jacobian) {
   const Study study = Load("paper_1dof.json");
   SweepOptions options;
   const int n = static_cast<int>(state.range(0));
@@ -89,12 +91,23 @@ void BM_StiffnessPeriodSweep(benchmark::State& state) {
   options.second = SweepAxis{"model.hand.trajectory.period", 0.42, 0.48, n, false};
   options.threads = static_cast<int>(state.range(1));
   options.locate_bifurcations = false;
+  OrbitOptions orbit_options;
+  orbit_options.jacobian = jacobian;
+  int converged = 0;
   for (auto _ : state) {
     const SweepResult r = RunSweep(study.model, study.initial_state, study.solver,
-                                   ReturnMapOptions{}, OrbitOptions{}, options);
+                                   ReturnMapOptions{}, orbit_options, options);
+    converged = static_cast<int>(
+        std::count_if(r.points.begin(), r.points.end(), [](const SweepPoint& p) { return p.ok(); }));
     benchmark::DoNotOptimize(r.points.data());
   }
   state.SetItemsProcessed(state.iterations() * n * n);  // items/s = points per second
+  // Robustness: as many orbits found as with the full-sensitivity Newton.
+  state.counters["converged_points"] = converged;
+}
+void BM_StiffnessPeriodSweep(benchmark::State& s) { StiffnessPeriodSweep(s, NewtonJacobian::kBroyden); }
+void BM_StiffnessPeriodSweepExact(benchmark::State& s) {
+  StiffnessPeriodSweep(s, NewtonJacobian::kExact);
 }
 
 void BM_ProfiledFixedPoint1Dof(benchmark::State& s) {
@@ -114,6 +127,7 @@ BENCHMARK(BM_FixedPointAndMonodromy1DofChord)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6DofChord)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StiffnessPeriodSweep)->Args({20, 1})->Args({20, 2})->Unit(benchmark::kSecond)
     ->UseRealTime();
+BENCHMARK(BM_StiffnessPeriodSweepExact)->Args({20, 1})->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace dribble
