@@ -37,15 +37,18 @@ class NewtonCase {
     exact.jacobian = NewtonJacobian::kExact;
     const PeriodicOrbit reference = FindPeriodicOrbit(*map_, map_->StartPoint(), exact);
     EXPECT_TRUE(reference.ok()) << reference.message;
+    orbit_ = reference.fixed_point;
     guess_ = reference.fixed_point;
     for (int i = 0; i < guess_.size(); ++i) guess_[i] += (i % 2 == 0 ? 1e-3 : -1e-2);
   }
 
-  Solve Run(NewtonJacobian jacobian) {
+  // `offset` scales the guess's distance from the orbit.
+  Solve Run(NewtonJacobian jacobian, double offset = 1.0) {
     OrbitOptions options;
     options.jacobian = jacobian;
     map_->ResetCounts();
-    Solve s{FindPeriodicOrbit(*map_, guess_, options), map_->counts()};
+    const Eigen::VectorXd guess = orbit_ + offset * (guess_ - orbit_);
+    Solve s{FindPeriodicOrbit(*map_, guess, options), map_->counts()};
     return s;
   }
   ReturnMap& map() { return *map_; }
@@ -53,7 +56,7 @@ class NewtonCase {
  private:
   DribbleModel model_;
   std::unique_ptr<ReturnMap> map_;
-  Eigen::VectorXd guess_;
+  Eigen::VectorXd orbit_, guess_;
 };
 
 // Smallest non-dropped singular value of M_ff - I (pinned ball_x, ball_y
@@ -77,6 +80,22 @@ double SmallestSingularValue(const ReturnMap& map, const Eigen::MatrixXd& monodr
     if (sigma[k] > 1e-9 * sigma[0]) smallest = sigma[k];
   }
   return smallest;
+}
+
+// The monodromy's own integration noise at y, relative: how much it changes
+// when y moves by 1e-10 or 1e-9 in every coordinate, far too little to
+// change the true monodromy but enough to change CVODES's steps, on which
+// the sensitivities ride without an error test of their own.
+double MonodromyNoise(ReturnMap& map, const Eigen::VectorXd& y) {
+  const MapEvaluation at = map.Evaluate(y, true, true);
+  double noise = 0.0;
+  for (double h : {1e-10, 1e-9}) {
+    const MapEvaluation moved =
+        map.Evaluate(y + Eigen::VectorXd::Constant(y.size(), h), true, true);
+    EXPECT_TRUE(at.ok() && moved.ok());
+    noise = std::max(noise, (moved.monodromy - at.monodromy).norm() / at.monodromy.norm());
+  }
+  return noise;
 }
 
 std::vector<std::complex<double>> NonNeutral(const PeriodicOrbit& orbit) {
@@ -151,6 +170,36 @@ void ExpectBroydenMatchesExact(int dof, double multiplier_tolerance) {
 TEST(NewtonBroyden, FindsTheFullSensitivityNewtonsOrbitIn1Dof) { ExpectBroydenMatchesExact(1, 1e-6); }
 
 TEST(NewtonBroyden, FindsTheFullSensitivityNewtonsOrbitIn6Dof) { ExpectBroydenMatchesExact(6, 1e-6); }
+
+// Far from the orbit (the sweeps and the optimiser start there too):
+// Broyden refreshes its matrix when the convergence slows and finds the
+// orbit the full Newton finds; where that one fails, it fails the same way.
+TEST(NewtonBroyden, FarFromTheOrbitBehavesAsTheFullSensitivityNewton) {
+  NewtonCase one(1, MonodromyMethod::kSensitivity);
+  const Solve exact1 = one.Run(NewtonJacobian::kExact, 40.0);  // 4 cm, 40 cm/s off
+  const Solve broyden1 = one.Run(NewtonJacobian::kBroyden, 40.0);
+  ExpectSameOrbit(one, broyden1, exact1, 1e-6);
+  EXPECT_LT(broyden1.counts.with_sensitivities, exact1.counts.with_sensitivities);
+
+  // On this 6-DoF orbit (1 cm / 10 cm/s off the paper one) the monodromy's
+  // integration noise is ~4e-6 relative, so the two agree to ten times that.
+  NewtonCase six(6, MonodromyMethod::kSensitivity);
+  const Solve exact6 = six.Run(NewtonJacobian::kExact, 10.0);
+  const Solve broyden6 = six.Run(NewtonJacobian::kBroyden, 10.0);
+  ASSERT_TRUE(exact6.orbit.ok()) << exact6.orbit.message;
+  const double noise = MonodromyNoise(six.map(), exact6.orbit.fixed_point);
+  EXPECT_LT(noise, 1e-4);  // still a monodromy worth comparing
+  ExpectSameOrbit(six, broyden6, exact6, std::max(1e-6, 10.0 * noise));
+  // Here one step is slow: a refresh adds a third map with sensitivities.
+  EXPECT_GT(broyden6.counts.with_sensitivities, 2);
+  EXPECT_LT(broyden6.counts.with_sensitivities, exact6.counts.with_sensitivities);
+
+  // 2 cm, 20 cm/s off in 6-DoF every Newton variant loses the ball.
+  const Solve lost_exact = six.Run(NewtonJacobian::kExact, 20.0);
+  const Solve lost_broyden = six.Run(NewtonJacobian::kBroyden, 20.0);
+  EXPECT_EQ(lost_exact.orbit.status, OrbitStatus::kBallLost);
+  EXPECT_EQ(lost_broyden.orbit.status, lost_exact.orbit.status) << lost_broyden.orbit.message;
+}
 
 TEST(NewtonBroyden, ChordFindsTheSameOrbit) {
   NewtonCase c(1, MonodromyMethod::kSensitivity);
