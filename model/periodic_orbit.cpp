@@ -17,15 +17,6 @@ std::string ToString(OrbitStatus status) {
   return "unknown";
 }
 
-std::string ToString(NewtonJacobian jacobian) {
-  switch (jacobian) {
-    case NewtonJacobian::kBroyden: return "broyden";
-    case NewtonJacobian::kChord: return "chord";
-    case NewtonJacobian::kExact: return "exact";
-  }
-  return "unknown";
-}
-
 namespace {
 
 // The smallest residual the map's integration error allows: 10 rtol |y|.

@@ -34,7 +34,6 @@ enum class NewtonJacobian {
   /// (fd: 2n more maps per accepted step). The reference for the others.
   kExact,
 };
-std::string ToString(NewtonJacobian jacobian);
 
 struct OrbitOptions {
   int max_iterations = 20;
@@ -48,6 +47,7 @@ struct OrbitOptions {
   /// study's contact position rather than anywhere on the neutral family
   /// of orbits along the finger. Names absent from the map are ignored.
   std::vector<std::string> pinned = {"ball_x", "ball_y"};
+  /// Not a study key: kExact and kChord are for tests and benchmarks.
   NewtonJacobian jacobian = NewtonJacobian::kBroyden;
   /// kBroyden, kChord: an accepted step that leaves more than this fraction
   /// of the residual (or a failed line search) means the matrix has gone
@@ -64,6 +64,10 @@ struct PeriodicOrbit {
   /// differences, ReturnMapOptions::method), never Newton's Broyden matrix.
   Eigen::MatrixXd monodromy;
   int newton_iterations = 0;
+  /// ||P(y) - y|| on the free coordinates, of the map Newton iterated on:
+  /// without sensitivities for kBroyden and kChord (the map with them, which
+  /// gives `monodromy`, takes other steps and differs by the integration
+  /// error).
   double residual = 0.0;
   FloquetAnalysis floquet;
   PeriodMetrics metrics;  ///< of one period on the orbit
