@@ -3,6 +3,7 @@
 // 100 x 100 sweep <= 20 s on 2 threads with a speed-up >= 1.8).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -25,7 +26,10 @@ Study Load(const std::string& name) {
 
 // `profiled`: the same solve with every callback timed (the timers make it
 // slower; the shares are the result).
-void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled) {
+// `jacobian`: Newton's matrix (the default Broyden; kExact, a monodromy at
+// every trial, is the reference it is measured against).
+void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled,
+                            NewtonJacobian jacobian = NewtonJacobian::kBroyden) {
   const Study study = Load(name);
   const DribbleModel model(study.model, study.initial_state.position);
   const std::vector<double> x0 = model.MakeState(study.initial_state);
@@ -42,6 +46,8 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bo
   Eigen::VectorXd guess = reference.fixed_point;
   for (int i = 0; i < guess.size(); ++i) guess[i] += (i % 2 == 0 ? 1e-3 : -1e-2);
   map.ResetProfile();
+  map.ResetCounts();
+  options.jacobian = jacobian;
   int iterations = 0;
   for (auto _ : state) {
     const PeriodicOrbit orbit = FindPeriodicOrbit(map, guess, options);
@@ -49,6 +55,9 @@ void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bo
     benchmark::DoNotOptimize(orbit.floquet.spectral_radius);
   }
   state.counters["newton_iterations"] = iterations;
+  const double solves = static_cast<double>(state.iterations());
+  state.counters["sensitivity_maps"] = map.counts().with_sensitivities / solves;
+  state.counters["plain_maps"] = map.counts().plain / solves;
   if (profiled) bench::ReportProfile(state, map.profile());
 }
 
@@ -58,10 +67,23 @@ void BM_FixedPointAndMonodromy1Dof(benchmark::State& s) {
 void BM_FixedPointAndMonodromy6Dof(benchmark::State& s) {
   FixedPointAndMonodromy(s, "paper_6dof.json", false);
 }
+void BM_FixedPointAndMonodromy1DofExact(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json", false, NewtonJacobian::kExact);
+}
+void BM_FixedPointAndMonodromy6DofExact(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json", false, NewtonJacobian::kExact);
+}
+void BM_FixedPointAndMonodromy1DofChord(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json", false, NewtonJacobian::kChord);
+}
+void BM_FixedPointAndMonodromy6DofChord(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json", false, NewtonJacobian::kChord);
+}
 
 // Finger stiffness (E) x hand period, n x n points; the 100 x 100 target is
 // extrapolated from the per-point time (the sweep's cost is linear in points).
-void BM_StiffnessPeriodSweep(benchmark::State& state) {
+// `jacobian`: Newton's matrix (kExact: the full-sensitivity reference).
+void StiffnessPeriodSweep(benchmark::State& state, NewtonJacobian jacobian) {
   const Study study = Load("paper_1dof.json");
   SweepOptions options;
   const int n = static_cast<int>(state.range(0));
@@ -69,12 +91,23 @@ void BM_StiffnessPeriodSweep(benchmark::State& state) {
   options.second = SweepAxis{"model.hand.trajectory.period", 0.42, 0.48, n, false};
   options.threads = static_cast<int>(state.range(1));
   options.locate_bifurcations = false;
+  OrbitOptions orbit_options;
+  orbit_options.jacobian = jacobian;
+  int converged = 0;
   for (auto _ : state) {
     const SweepResult r = RunSweep(study.model, study.initial_state, study.solver,
-                                   ReturnMapOptions{}, OrbitOptions{}, options);
+                                   ReturnMapOptions{}, orbit_options, options);
+    converged = static_cast<int>(
+        std::count_if(r.points.begin(), r.points.end(), [](const SweepPoint& p) { return p.ok(); }));
     benchmark::DoNotOptimize(r.points.data());
   }
   state.SetItemsProcessed(state.iterations() * n * n);  // items/s = points per second
+  // Robustness: as many orbits found as with the full-sensitivity Newton.
+  state.counters["converged_points"] = converged;
+}
+void BM_StiffnessPeriodSweep(benchmark::State& s) { StiffnessPeriodSweep(s, NewtonJacobian::kBroyden); }
+void BM_StiffnessPeriodSweepExact(benchmark::State& s) {
+  StiffnessPeriodSweep(s, NewtonJacobian::kExact);
 }
 
 void BM_ProfiledFixedPoint1Dof(benchmark::State& s) {
@@ -88,8 +121,13 @@ BENCHMARK(BM_FixedPointAndMonodromy1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfiledFixedPoint1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfiledFixedPoint6Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy1DofExact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy6DofExact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy1DofChord)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy6DofChord)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StiffnessPeriodSweep)->Args({20, 1})->Args({20, 2})->Unit(benchmark::kSecond)
     ->UseRealTime();
+BENCHMARK(BM_StiffnessPeriodSweepExact)->Args({20, 1})->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace dribble
