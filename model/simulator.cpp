@@ -263,6 +263,10 @@ class FingerGuardWatch {
     return first;
   }
 
+  // The plant state at the instant the watch stands on, after an Advance
+  // that found no crossing (quaternion normalised).
+  const std::vector<double>& state() const { return x_; }
+
  private:
   void GuardsAt(double t, const StepInterpolant& interpolant, double* g) {
     interpolant.StateAt(t, x_.data());
@@ -543,8 +547,7 @@ SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions
           crossing = finger_watch.Advance(t_check, interpolant);
           if (crossing || !sample_inside) break;
           std::vector<double>& x_sample = sample_scratch;
-          interpolant.StateAt(t_check, x_sample.data());
-          NormaliseQuaternion(model_, x_sample.data());
+          x_sample = finger_watch.state();
           if (observer) {
             observer->OnStep(piece_begin, t_check, s.mode, x_sample.data(), interpolant,
                              energy_at(t_check));
