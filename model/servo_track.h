@@ -26,10 +26,9 @@ class ServoTrack {
   /// set-points stored in the plant state x.
   void Reset(double t0, const double* x);
   /// Writes the servo positions and rates at t and the held set-points
-  /// into x. Exact for t >= start(); t < start() extrapolates backwards
+  /// into x. Exact for t at or after the Reset instant; earlier t extrapolates backwards
   /// with the current set-point (not the previous interval's).
   void Fill(double t, double* x) const;
-  double start() const { return t0_; }
   /// Whether state entry i is a servo position, rate or set-point.
   bool IsServoEntry(int i) const;
 
