@@ -5,6 +5,9 @@ add_library(dribble_cli_lib
   controller_reader.cpp
   trajectory_csv.cpp
   output_writers.cpp
+  atomic_file.cpp
+  input_file.cpp
+  output_directory.cpp
   controller_csv.cpp
   part_writers.cpp
   simulate_command.cpp

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/part_writers.h"
 #include "cli/study.h"
@@ -32,6 +33,9 @@ std::vector<std::string> Split(const std::string& text) {
 }  // namespace
 
 int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostream& err) {
+  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
+    return kExitBadInput;
+  }
   std::ifstream file(options.result_path);
   if (!file) {
     err << options.result_path << ": cannot read the optimisation result\n";

@@ -17,6 +17,126 @@ constexpr std::size_t kMaxDescribedLength = 60;
 // Integers beyond 2^53 are not exact as JSON numbers (doubles).
 constexpr double kMaxExactInteger = 9007199254740992.0;
 
+// Strips nlohmann's "[json.exception.parse_error.101] " prefix.
+std::string WithoutExceptionId(const std::string& what) {
+  const std::size_t end = what.find("] ");
+  return (what.rfind("[json.exception.", 0) == 0 && end != std::string::npos) ? what.substr(end + 2)
+                                                                              : what;
+}
+
+// One open object or array while parsing, to give duplicate keys a path.
+// A frame keeps only its own key or index: the path is put together when a
+// problem needs it, so deep or long input costs no copy per frame.
+struct ParseFrame {
+  bool is_object = true;
+  std::set<std::string> keys;
+  std::string current_key;
+  std::size_t next_index = 0;
+};
+
+// The path of the current child of the innermost frame.
+std::string ChildPath(const std::vector<ParseFrame>& frames) {
+  std::string path;
+  for (const ParseFrame& frame : frames) {
+    path = frame.is_object ? JoinPath(path, frame.current_key)
+                           : path + "[" + std::to_string(frame.next_index) + "]";
+  }
+  return path;
+}
+
+// A SAX pass that builds nothing: it reports keys that appear twice in one
+// object and keeps the syntax error, if any. (nlohmann's parser callback,
+// which could do the same while building the document, rescans the parent
+// array at the end of every object: quadratic in the array's length.)
+class KeyChecker : public json::json_sax_t {
+ public:
+  explicit KeyChecker(ValidationReport* report) : report_(report) {}
+
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(json::number_integer_t) override { return Value(); }
+  bool number_unsigned(json::number_unsigned_t) override { return Value(); }
+  bool number_float(json::number_float_t, const std::string&) override { return Value(); }
+  bool string(std::string&) override { return Value(); }
+  bool binary(json::binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override { return Open(true); }
+  bool start_array(std::size_t) override { return Open(false); }
+  bool end_object() override { return Close(); }
+  bool end_array() override { return Close(); }
+  bool key(std::string& name) override {
+    ParseFrame& frame = frames_.back();
+    frame.current_key = name;
+    if (!frame.keys.insert(name).second) {
+      report_->Add(ChildPath(frames_), "duplicate key (each key may appear once per object)");
+    }
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::detail::exception& e) override {
+    error_ = ValidUtf8(WithoutExceptionId(e.what()));
+    error_byte_ = position;
+    syntax_error_ = dynamic_cast<const json::parse_error*>(&e) != nullptr;
+    return false;
+  }
+
+  /// The syntax error as a problem message, "" when the text parsed.
+  std::string Error() const {
+    if (error_.empty()) return "";
+    return syntax_error_ ? "invalid JSON (byte " + std::to_string(error_byte_) + "): " + error_
+                         : "invalid JSON: " + error_;
+  }
+
+ private:
+  bool Value() {
+    if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().next_index;
+    return true;
+  }
+  bool Open(bool is_object) {
+    ParseFrame frame;
+    frame.is_object = is_object;
+    frames_.push_back(std::move(frame));
+    return true;
+  }
+  bool Close() {
+    frames_.pop_back();
+    return Value();
+  }
+
+  ValidationReport* report_;
+  std::vector<ParseFrame> frames_;
+  std::string error_;
+  std::size_t error_byte_ = 0;
+  bool syntax_error_ = false;
+};
+
+// The byte offset (from 1) where nesting first gets deeper than
+// kMaxJsonDepth, 0 if it never does. Brackets inside strings do not count.
+std::size_t TooDeepAt(const std::string& text) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i + 1;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
 // Problem messages are printed as JSON by `dribble validate --json`, whose
 // dump() throws on text that is not UTF-8. They can quote raw bytes: the
 // parser's error text shows the bytes it read ("last read: '\"\xC3('"), and
@@ -65,28 +185,7 @@ std::string ValidUtf8(const std::string& text) {
   return out;
 }
 
-// Strips nlohmann's "[json.exception.parse_error.101] " prefix.
-std::string WithoutExceptionId(const std::string& what) {
-  const std::size_t end = what.find("] ");
-  return (what.rfind("[json.exception.", 0) == 0 && end != std::string::npos) ? what.substr(end + 2)
-                                                                              : what;
-}
-
-// One open object or array while parsing, to give duplicate keys a path.
-struct ParseFrame {
-  bool is_object = true;
-  std::string path;
-  std::set<std::string> keys;
-  std::string current_key;
-  std::size_t next_index = 0;
-};
-
-std::string ChildPath(const ParseFrame& parent) {
-  return parent.is_object ? JoinPath(parent.path, parent.current_key)
-                          : parent.path + "[" + std::to_string(parent.next_index) + "]";
-}
-
-}  // namespace
+bool IsValidUtf8(const std::string& text) { return ValidUtf8(text) == text; }
 
 std::string DescribeJson(const json& value) {
   if (value.is_number()) return value.dump();
@@ -104,44 +203,22 @@ std::string DescribeJson(const json& value) {
 
 bool ParseJsonText(const std::string& text, const std::string& source, json* out,
                    ValidationReport* report) {
-  std::vector<ParseFrame> frames;
-  const json::parser_callback_t track_keys =
-      [&frames, report](int /*depth*/, json::parse_event_t event, json& parsed) {
-        switch (event) {
-          case json::parse_event_t::object_start:
-          case json::parse_event_t::array_start: {
-            ParseFrame frame;
-            frame.is_object = event == json::parse_event_t::object_start;
-            frame.path = frames.empty() ? "" : ChildPath(frames.back());
-            frames.push_back(std::move(frame));
-            break;
-          }
-          case json::parse_event_t::key: {
-            ParseFrame& frame = frames.back();
-            frame.current_key = parsed.get<std::string>();
-            if (!frame.keys.insert(frame.current_key).second) {
-              report->Add(ChildPath(frame), "duplicate key (each key may appear once per object)");
-            }
-            break;
-          }
-          case json::parse_event_t::object_end:
-          case json::parse_event_t::array_end:
-            frames.pop_back();
-            if (!frames.empty() && !frames.back().is_object) ++frames.back().next_index;
-            break;
-          case json::parse_event_t::value:
-            if (!frames.empty() && !frames.back().is_object) ++frames.back().next_index;
-            break;
-        }
-        return true;
-      };
+  if (const std::size_t at = TooDeepAt(text)) {
+    report->Add(source, "invalid JSON (byte " + std::to_string(at) + "): nested deeper than " +
+                            std::to_string(kMaxJsonDepth) + " arrays and objects (the limit)");
+    return false;
+  }
+  // Two linear passes: the keys and the syntax, then the document.
+  KeyChecker checker(report);
+  json::sax_parse(text, &checker);
+  if (const std::string error = checker.Error(); !error.empty()) {
+    report->Add(source, error);
+    return false;
+  }
   try {
-    *out = json::parse(text, track_keys);
+    *out = json::parse(text);
     return true;
-  } catch (const json::parse_error& e) {
-    report->Add(source, "invalid JSON (byte " + std::to_string(e.byte) +
-                            "): " + ValidUtf8(WithoutExceptionId(e.what())));
-  } catch (const json::exception& e) {  // e.g. a number too large for a double
+  } catch (const json::exception& e) {  // the first pass would have seen it
     report->Add(source, "invalid JSON: " + ValidUtf8(WithoutExceptionId(e.what())));
   }
   return false;

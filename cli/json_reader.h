@@ -19,6 +19,18 @@
 
 namespace dribble {
 
+/// The deepest nesting of arrays and objects a JSON document may have
+/// (docs/study_format.md, Limits). A study nests 6 levels; deeper input is
+/// refused before it is parsed, in time linear in its size.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// `text` with each byte that does not belong to a well-formed UTF-8
+/// sequence shown as the four characters `\xNN`; valid text is unchanged.
+std::string ValidUtf8(const std::string& text);
+
+/// Whether `text` is well-formed UTF-8 (RFC 3629).
+bool IsValidUtf8(const std::string& text);
+
 /// Short text of a JSON value for messages: a number as written ("-0.001"),
 /// otherwise its type and (shortened) text: `string "heavy"`, `boolean true`,
 /// `null`, `array [0,0,0]`, `object {"a":1}`.
@@ -26,7 +38,8 @@ std::string DescribeJson(const nlohmann::json& value);
 
 /// Parses JSON text into *out; false on a syntax error, which is added to
 /// `report` under the path `source` (a file name, or "" for text) with the
-/// parser's line, column and byte offset. A key that appears twice in one
+/// parser's line, column and byte offset; so is nesting deeper than
+/// kMaxJsonDepth (with its byte offset). A key that appears twice in one
 /// object is added under the key's JSON path (the parser alone would keep
 /// the last value silently); *out is still filled then. Comments are not
 /// allowed (strict JSON).

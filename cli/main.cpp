@@ -1,4 +1,5 @@
 /// dribble: design the elastic finger of a blind ball-dribbling robot.
+#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -18,6 +19,10 @@
 
 int main(int argc, char** argv) {
   using namespace dribble;
+  // A file-size limit (ulimit -f) must fail a write with EFBIG, which the
+  // atomic writers report while the old file stays intact, instead of
+  // killing the process in the middle of it.
+  std::signal(SIGXFSZ, SIG_IGN);
   // Under mpirun every rank runs main(); without a launcher this is a group
   // of one that never touches MPI.
   std::unique_ptr<MpiSession> session;

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/exit_codes.h"
+#include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/process_group.h"
 #include "cli/progress_reporter.h"
@@ -96,7 +97,7 @@ int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
     err << "interrupted after " << front.evaluations << " evaluations; "
         << (store ? "rerun with the same --store to resume\n"
                   : "nothing kept (no --store to resume from)\n");
-    return kExitInterrupted;
+    return InterruptExitCode();
   }
   std::string csv;
   for (const auto& n : front.names) csv += n + ",";
@@ -249,7 +250,7 @@ int ReportInterruption(const std::vector<OptimizationResult>& runs, bool stored,
   err << "interrupted after " << done << " evaluations; "
       << (stored ? "rerun with the same --store to resume\n"
                  : "nothing kept (no --store to resume from)\n");
-  return kExitInterrupted;
+  return InterruptExitCode();
 }
 
 // The best run, its files and its summary; the exit code.
@@ -326,6 +327,7 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     report_err << options.study_path << ": optimize: the study has no optimize section\n";
     return kExitBadInput;
   }
+  if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
   // Rank 0 opens (or creates) the one store and checks it belongs to the
   // study; the other ranks learn the outcome and stop with it.
   std::unique_ptr<StudyStore> store;

@@ -1,9 +1,10 @@
 #include "cli/output_writers.h"
 
+#include "cli/atomic_file.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -131,10 +132,7 @@ void PrintPeriodTable(const std::vector<PeriodMetrics>& periods, std::ostream& o
 void WriteTextFile(const std::string& path, const std::string& text) {
   const std::filesystem::path p(path);
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  std::ofstream file(p);
-  if (!file) throw std::runtime_error("cannot write " + path);
-  file << text;
-  if (!file) throw std::runtime_error("error writing " + path);
+  WriteFileAtomically(path, text);
 }
 
 }  // namespace dribble

@@ -33,7 +33,8 @@ std::string FormatFull(double value);
 /// `digits` significant digits ("%.4g"), for human-readable summaries.
 std::string FormatShort(double value, int digits = 4);
 
-/// Writes `text` to `path`, creating parent folders; throws std::runtime_error.
+/// Writes `text` to `path` atomically (cli/atomic_file.h), creating parent
+/// folders; throws std::runtime_error naming the path and the reason.
 void WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace dribble

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/exit_codes.h"
+#include "cli/output_directory.h"
 #include "cli/python_runner.h"
 
 #ifndef DRIBBLE_PLOT_SCRIPT
@@ -64,6 +65,7 @@ int RunPlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {
   }
   const std::string out_dir =
       options.out_dir.empty() ? DefaultPlotDir(options.input) : options.out_dir;
+  if (!CheckOutputDirectory("--out", out_dir, err)) return kExitBadInput;
   const std::string executable = CurrentExecutable();
   const std::string script = LocatePlotScript(executable, DRIBBLE_PLOT_SCRIPT);
   if (script.empty()) {
@@ -79,8 +81,10 @@ int RunPlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {
     err << "dribble plot: no Python 3 interpreter at " << python << "; " << kInstallHint << "\n";
     return kExitComputationFailed;
   }
+  // "--out=DIR" and "--" before the input: a path that begins with a dash
+  // ("-h") reaches the script as a path, never as an option.
   const ProcessResult run =
-      RunProcess({python, script, options.input, "--out", out_dir}, out, err);
+      RunProcess({python, script, "--out=" + out_dir, "--", options.input}, out, err);
   if (!run.started) {
     const std::string why = std::error_code(run.spawn_error, std::generic_category()).message();
     err << "dribble plot: cannot run " << python << " (" << why << "); " << kInstallHint << "\n";

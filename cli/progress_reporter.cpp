@@ -16,7 +16,12 @@ namespace {
 std::atomic<int> g_interrupted{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the SIGINT flag must be lock-free");
 
-extern "C" void OnSigint(int) { g_interrupted.store(1, std::memory_order_relaxed); }
+// Holds the signal number (SIGINT, SIGTERM) of the first stop request, 0
+// while none.
+extern "C" void OnStopSignal(int signal) {
+  int none = 0;
+  g_interrupted.compare_exchange_strong(none, signal, std::memory_order_relaxed);
+}
 
 constexpr double kTerminalInterval = 0.2;  // s: at most five redraws a second
 
@@ -111,19 +116,25 @@ void ProgressReporter::FinishAt(double elapsed_s, const std::string& note, bool 
 InterruptScope::InterruptScope() {
   ClearInterrupt();
   struct sigaction action {};
-  action.sa_handler = &OnSigint;
+  action.sa_handler = &OnStopSignal;
   sigemptyset(&action.sa_mask);
-  // One-shot: the handler resets to SIG_DFL, so a second Ctrl-C kills.
+  // One-shot: the handler resets to SIG_DFL, so a second signal kills.
   action.sa_flags = SA_RESETHAND;
-  installed_ = sigaction(SIGINT, &action, &previous_) == 0;
+  installed_int_ = sigaction(SIGINT, &action, &previous_int_) == 0;
+  installed_term_ = sigaction(SIGTERM, &action, &previous_term_) == 0;
 }
 
 InterruptScope::~InterruptScope() {
-  if (installed_) sigaction(SIGINT, &previous_, nullptr);
+  if (installed_int_) sigaction(SIGINT, &previous_int_, nullptr);
+  if (installed_term_) sigaction(SIGTERM, &previous_term_, nullptr);
 }
 
 bool InterruptRequested() { return g_interrupted.load(std::memory_order_relaxed) != 0; }
-void RequestInterrupt() { g_interrupted.store(1, std::memory_order_relaxed); }
+int InterruptExitCode() {
+  const int signal = g_interrupted.load(std::memory_order_relaxed);
+  return 128 + (signal != 0 ? signal : SIGINT);
+}
+void RequestInterrupt(int signal) { OnStopSignal(signal); }
 void ClearInterrupt() { g_interrupted.store(0, std::memory_order_relaxed); }
 
 }  // namespace dribble

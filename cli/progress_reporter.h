@@ -7,9 +7,11 @@
 /// one line per milestone: every 10 % of a known total, every `every` steps of
 /// an unknown one, and a final line.
 ///
-/// InterruptScope installs a SIGINT handler that only raises a flag; the
-/// optimiser and the sweep check it between evaluations and stop. A second
-/// Ctrl-C gets the default action (the handler is one-shot, SA_RESETHAND).
+/// InterruptScope installs a SIGINT and a SIGTERM handler that only raise a
+/// flag; the optimiser and the sweep check it between evaluations and stop
+/// in order (every finished evaluation stored), with exit code 128 + the
+/// signal: 130 for Ctrl-C, 143 for SIGTERM. A second signal gets the default
+/// action (the handler is one-shot, SA_RESETHAND).
 #include <chrono>
 #include <csignal>
 #include <mutex>
@@ -18,7 +20,8 @@
 
 namespace dribble {
 
-/// Exit code of a command stopped by Ctrl-C (128 + SIGINT, as the shells report it).
+/// Exit code of a command stopped by Ctrl-C (128 + SIGINT, as the shells
+/// report it); SIGTERM gives 143 (InterruptExitCode).
 inline constexpr int kExitInterrupted = 130;
 
 /// Whether stderr is a terminal (isatty).
@@ -67,8 +70,8 @@ class ProgressReporter {
   bool finished_ = false;
 };
 
-/// Installs the SIGINT handler for its lifetime (and clears the flag); the
-/// previous handler is restored on destruction.
+/// Installs the SIGINT and SIGTERM handlers for its lifetime (and clears
+/// the flag); the previous handlers are restored on destruction.
 class InterruptScope {
  public:
   InterruptScope();
@@ -77,14 +80,19 @@ class InterruptScope {
   InterruptScope& operator=(const InterruptScope&) = delete;
 
  private:
-  struct sigaction previous_ {};
-  bool installed_ = false;
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+  bool installed_int_ = false;
+  bool installed_term_ = false;
 };
 
-/// Whether Ctrl-C was pressed (or RequestInterrupt called) since the scope began.
+/// Whether Ctrl-C or SIGTERM came (or RequestInterrupt was called) since the
+/// scope began.
 bool InterruptRequested();
-/// What the handler does; tests call it instead of sending a signal.
-void RequestInterrupt();
+/// 128 + the signal that asked to stop first (130 when none did).
+int InterruptExitCode();
+/// What the handler does for `signal`; tests call it instead of sending one.
+void RequestInterrupt(int signal = SIGINT);
 void ClearInterrupt();
 
 }  // namespace dribble

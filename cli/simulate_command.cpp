@@ -7,6 +7,7 @@
 
 #include "cli/controller_csv.h"
 #include "cli/exit_codes.h"
+#include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/study.h"
 #include "model/control/closed_loop.h"
@@ -48,15 +49,19 @@ class ObserverFan : public SimulationObserver {
 int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
   StudyParseResult parsed;
   if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
-  if (options.cycles < 0) {
-    err << "--cycles: must be >= 1, got " << options.cycles << "\n";
+  if (options.cycles && !(*options.cycles >= 1 && *options.cycles <= kMaxStudyPeriods)) {
+    err << "--cycles: must be in [1, " << kMaxStudyPeriods << "], got " << *options.cycles
+        << "\n";
+    return kExitBadInput;
+  }
+  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
     return kExitBadInput;
   }
   const Study& study = parsed.study;
   const DribbleModel model(study.model, study.initial_state.position);
   HybridSimulator simulator(model, study.solver);
   SimulationOptions sim_options = study.simulate;
-  if (options.cycles > 0) sim_options.periods = options.cycles;
+  if (options.cycles) sim_options.periods = *options.cycles;
   const double interval = study.simulate_output_interval > 0.0 ? study.simulate_output_interval
                                                                : model.period() / 200.0;
   PeriodMetricsRecorder metrics(model);

@@ -1,5 +1,6 @@
 #pragma once
 /// `dribble simulate STUDY [--cycles N] [--out DIR] [--json]`
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -7,7 +8,9 @@ namespace dribble {
 
 struct SimulateOptions {
   std::string study_path;
-  int cycles = 0;       ///< 0: the study's simulate.cycles
+  /// Hand periods, in [1, kMaxStudyPeriods] (cli/study.h); absent: the study's
+  /// simulate.cycles. 0 or less is bad input (it used to mean "absent").
+  std::optional<int> cycles;
   std::string out_dir;  ///< "" : no files
   bool json = false;
 };

@@ -1,16 +1,14 @@
 #include "cli/study.h"
 
-#include <cerrno>
 #include <cinttypes>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "cli/controller_reader.h"
+#include "cli/input_file.h"
 #include "cli/json_reader.h"
 #include "cli/trajectory_csv.h"
 #include "model/physics/material.h"
@@ -21,6 +19,51 @@ namespace dribble {
 namespace {
 
 using nlohmann::json;
+
+// A dribble needs gravity to bring the ball back down (the model accepts 0
+// for contact experiments); 100 m/s^2 is ten times the Earth's.
+constexpr Range kStudyGravity = {0.1, 100.0, "m/s^2"};
+
+// Ranges of the run settings: a run of a million periods or a day of wall
+// time is more than any study asks for.
+constexpr Range kImpactSpeed = Positive(100.0, "m/s");
+constexpr Range kOutputInterval = NonNegative(1e3, "s");
+constexpr Range kRelativeStep = NonNegative(0.1, "");
+constexpr Range kTolerance = Positive(1.0, "");
+
+// An integer setting in [lo, hi]: "must be in [1, 1000000], got 0".
+template <class Integer>
+void RequireCount(JsonObjectReader& r, const std::string& key, Integer value, long lo, long hi) {
+  if (value < lo || value > hi) {
+    r.Problem(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                       std::to_string(value));
+  }
+}
+
+// The form the content hash is taken of: object keys sorted (nlohmann keeps
+// them so), and every number in one spelling whatever the study wrote: an
+// integral value within +-2^53 as an integer (20 for 20, 20.0 and 2e1; 0
+// for -0.0), any other as the shortest text of its double.
+json CanonicalJson(const json& value) {
+  constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
+  if (value.is_object()) {
+    json out = json::object();
+    for (const auto& item : value.items()) out[item.key()] = CanonicalJson(item.value());
+    return out;
+  }
+  if (value.is_array()) {
+    json out = json::array();
+    for (const json& element : value) out.push_back(CanonicalJson(element));
+    return out;
+  }
+  if (value.is_number_float()) {
+    const double number = value.get<double>();
+    if (number == std::floor(number) && std::abs(number) <= kMaxExactInteger) {
+      return json(static_cast<std::int64_t>(number));
+    }
+  }
+  return value;
+}
 
 void ReadLuGre(JsonObjectReader r, LuGreParams* f) {
   r.Read("enabled", &f->enabled);
@@ -46,8 +89,8 @@ void ReadRestitution(JsonObjectReader& floor, NormalContactParams* contact) {
     r.Problem("coefficient", "must be in (0, 1], got " + FormatNumber(e));
     ok = false;
   }
-  if (r.Read("impact_speed", &impact_speed) && !(impact_speed > 0.0)) {
-    r.Problem("impact_speed", "must be > 0, got " + FormatNumber(impact_speed));
+  if (r.Read("impact_speed", &impact_speed) && !kImpactSpeed.Contains(impact_speed)) {
+    r.report()->RequireInRange(r.PathOf("impact_speed"), impact_speed, kImpactSpeed);
     ok = false;
   }
   r.ReportUnknownKeys();
@@ -211,7 +254,10 @@ void ReadModel(JsonObjectReader r, const std::string& base_dir, Study* study) {
   // The physical rules live in model/. Problems of the trajectory samples get
   // the CSV's name; after a CSV error they would only repeat it.
   const std::string kCsvField = "hand.trajectory.file";
-  const ValidationReport model_report = Validate(m);
+  ValidationReport model_report = Validate(m);
+  if (m.gravity >= 0.0 && m.gravity <= 100.0) {
+    model_report.RequireInRange("gravity", m.gravity, kStudyGravity);
+  }
   for (const auto& problem : model_report.problems()) {
     if (problem.path != kCsvField) {
       r.Problem(problem.path, problem.message);
@@ -253,10 +299,16 @@ void ReadSimulate(JsonObjectReader r, Study* study) {
   r.Read("max_periods_without_hand_contact", &o.max_periods_without_hand_contact);
   r.Read("energy_quadratures", &o.energy_quadratures);
   if (r.Read("output_interval", &study->simulate_output_interval)) {
-    r.report()->RequireNonNegative(r.PathOf("output_interval"), study->simulate_output_interval);
+    r.report()->RequireInRange(r.PathOf("output_interval"), study->simulate_output_interval,
+                               kOutputInterval);
   }
   r.ReportUnknownKeys();
   r.report()->Merge(Validate(o), r.path());
+  if (o.periods >= 1) RequireCount(r, "cycles", o.periods, 1, kMaxStudyPeriods);
+  if (o.max_wall_time_s > 0.0) {
+    r.report()->RequireInRange(r.PathOf("max_wall_time_s"), o.max_wall_time_s,
+                               Positive(86400.0, "s"));
+  }
 }
 
 void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
@@ -266,35 +318,32 @@ void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
                                {"apex", PoincareSection::kApex},
                                {"touchdown", PoincareSection::kTouchdown}},
                               &p->map.section);
-  if (r.Read("max_periods_to_section", &p->map.max_periods_to_section) &&
-      p->map.max_periods_to_section < 1) {
-    r.Problem("max_periods_to_section",
-              "must be >= 1, got " + std::to_string(p->map.max_periods_to_section));
+  if (r.Read("max_periods_to_section", &p->map.max_periods_to_section)) {
+    RequireCount(r, "max_periods_to_section", p->map.max_periods_to_section, 1, kMaxStudyPeriods);
   }
   r.ReadEnum<MonodromyMethod>("jacobian",
                               {{"sensitivity", MonodromyMethod::kSensitivity},
                                {"fd", MonodromyMethod::kFiniteDifference}},
                               &p->map.method);
   if (r.Read("fd_relative_step", &p->map.fd_relative_step)) {
-    r.report()->RequireNonNegative(r.PathOf("fd_relative_step"), p->map.fd_relative_step);
+    r.report()->RequireInRange(r.PathOf("fd_relative_step"), p->map.fd_relative_step,
+                               kRelativeStep);
   }
-  if (r.Read("max_iterations", &p->orbit.max_iterations) && p->orbit.max_iterations < 1) {
-    r.Problem("max_iterations", "must be >= 1, got " + std::to_string(p->orbit.max_iterations));
+  if (r.Read("max_iterations", &p->orbit.max_iterations)) {
+    RequireCount(r, "max_iterations", p->orbit.max_iterations, 1, kMaxStudyPeriods);
   }
   if (r.Read("tolerance", &p->orbit.tolerance)) {
-    r.report()->RequirePositive(r.PathOf("tolerance"), p->orbit.tolerance);
+    r.report()->RequireInRange(r.PathOf("tolerance"), p->orbit.tolerance, kTolerance);
   }
-  if (r.Read("transient_periods", &p->orbit.transient_periods) && p->orbit.transient_periods < 0) {
-    r.Problem("transient_periods",
-              "must be >= 0, got " + std::to_string(p->orbit.transient_periods));
+  if (r.Read("transient_periods", &p->orbit.transient_periods)) {
+    RequireCount(r, "transient_periods", p->orbit.transient_periods, 0, kMaxStudyPeriods);
   }
   if (r.Read("neutral_tolerance", &p->orbit.neutral_tolerance)) {
-    r.report()->RequirePositive(r.PathOf("neutral_tolerance"), p->orbit.neutral_tolerance);
+    r.report()->RequireInRange(r.PathOf("neutral_tolerance"), p->orbit.neutral_tolerance,
+                               kTolerance);
   }
-  if (r.Read("error_evolution_periods", &p->error_evolution_periods) &&
-      p->error_evolution_periods < 1) {
-    r.Problem("error_evolution_periods",
-              "must be >= 1, got " + std::to_string(p->error_evolution_periods));
+  if (r.Read("error_evolution_periods", &p->error_evolution_periods)) {
+    RequireCount(r, "error_evolution_periods", p->error_evolution_periods, 1, kMaxStudyPeriods);
   }
   if (const json* perturbation = r.Get("perturbation")) {
     if (!perturbation->is_object()) {
@@ -302,8 +351,11 @@ void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
                                     DescribeJson(*perturbation));
     } else {
       for (const auto& [name, value] : perturbation->items()) {
+        const std::string path = r.PathOf("perturbation." + name);
         if (!value.is_number()) {
-          r.Problem("perturbation." + name, "must be a number, got " + DescribeJson(value));
+          r.report()->Add(path, "must be a number, got " + DescribeJson(value));
+        } else if (!kPerturbationRange.Contains(value.get<double>())) {
+          r.report()->RequireInRange(path, value.get<double>(), kPerturbationRange);
         } else {
           p->perturbation.emplace_back(name, value.get<double>());
         }
@@ -346,24 +398,36 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   }
 }
 
+// A list of a study that is longer than kMaxStudyListItems: reported, and
+// then not read.
+bool TooLong(JsonObjectReader& r, const std::string& key, const json& list) {
+  if (!list.is_array() || list.size() <= kMaxStudyListItems) return false;
+  r.Problem(key, "has " + std::to_string(list.size()) + " items, more than the limit of " +
+                     std::to_string(kMaxStudyListItems));
+  return true;
+}
+
 void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings* s) {
   if (!r.present()) return;
   s->present = true;
+  // False when the list is longer than the limit (reported, not read).
   const auto read_array = [&](const char* key, auto&& read_item) {
     const json* value = r.Get(key);
-    if (value == nullptr) return;
+    if (value == nullptr) return true;
     if (!value->is_array()) {
       r.Problem(key, "must be an array, got " + DescribeJson(*value));
-      return;
+      return true;
     }
+    if (TooLong(r, key, *value)) return false;
     for (std::size_t i = 0; i < value->size(); ++i) {
       JsonObjectReader item(&(*value)[i], r.PathOf(key) + "[" + std::to_string(i) + "]",
                             r.report());
       read_item(item);
       item.ReportUnknownKeys();
     }
+    return true;
   };
-  read_array("variables", [&](JsonObjectReader& item) {
+  const bool variables_read = read_array("variables", [&](JsonObjectReader& item) {
     DesignVariable v;
     v.initial = std::numeric_limits<double>::quiet_NaN();
     item.Read("name", &v.name);
@@ -377,7 +441,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     item.report()->Merge(rules, item.path());
     s->variables.push_back(v);
   });
-  read_array("objective", [&](JsonObjectReader& item) {
+  const bool objective_read = read_array("objective", [&](JsonObjectReader& item) {
     ObjectiveTerm t;
     item.ReadRequired("metric", &t.metric);
     item.Read("weight", &t.weight);
@@ -386,7 +450,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     if (item.ReadChoice("goal", {"minimize", "maximize"}, &goal)) t.maximize = goal == 1;
     s->objective.terms.push_back(t);
   });
-  read_array("constraints", [&](JsonObjectReader& item) {
+  const bool constraints_read = read_array("constraints", [&](JsonObjectReader& item) {
     MetricConstraint c;
     item.ReadRequired("metric", &c.metric);
     item.Read("lower", &c.lower);
@@ -394,10 +458,14 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     item.Read("scale", &c.scale);
     s->objective.constraints.push_back(c);
   });
-  if (s->variables.empty()) r.Problem("variables", "is required: at least one design variable");
+  if (variables_read && s->variables.empty()) {
+    r.Problem("variables", "is required: at least one design variable");
+  }
   // Objective/constraint rules with their JSON paths.
-  const ValidationReport objective_rules = Validate(s->objective);
-  for (const auto& p : objective_rules.problems()) r.report()->Add(r.PathOf(p.path), p.message);
+  if (objective_read && constraints_read) {
+    const ValidationReport objective_rules = Validate(s->objective);
+    for (const auto& p : objective_rules.problems()) r.report()->Add(r.PathOf(p.path), p.message);
+  }
   OptimizerOptions& o = s->optimizer;
   r.Read("backend", &o.backend);
   r.Read("max_evaluations", &o.max_evaluations);
@@ -416,7 +484,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     const json* list = robust.Get("spreads");
     if (list != nullptr && !list->is_array()) {
       robust.Problem("spreads", "must be an array of {path, relative}, got " + DescribeJson(*list));
-    } else if (list != nullptr) {
+    } else if (list != nullptr && !TooLong(robust, "spreads", *list)) {
       for (std::size_t i = 0; i < list->size(); ++i) {
         JsonObjectReader item(&(*list)[i], robust.PathOf("spreads") + "[" + std::to_string(i) + "]",
                               r.report());
@@ -439,7 +507,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     const json* list = pareto.Get("metrics");
     if (list == nullptr || !list->is_array()) {
       pareto.Problem("metrics", "is required: an array of {metric, goal, scale}");
-    } else {
+    } else if (!TooLong(pareto, "metrics", *list)) {
       for (std::size_t i = 0; i < list->size(); ++i) {
         JsonObjectReader item(&(*list)[i], pareto.PathOf("metrics") + "[" + std::to_string(i) + "]",
                               r.report());
@@ -462,7 +530,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
   if (const json* materials = r.Get("materials")) {
     if (!materials->is_array()) {
       r.Problem("materials", "must be an array of catalogue names, got " + DescribeJson(*materials));
-    } else {
+    } else if (!TooLong(r, "materials", *materials)) {
       for (std::size_t i = 0; i < materials->size(); ++i) {
         const json& m = (*materials)[i];
         const std::string path = "materials[" + std::to_string(i) + "]";
@@ -519,9 +587,9 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   StudyParseResult result;
   Study& study = result.study;
   ValidationReport& report = result.report;
-  // nlohmann::json keeps object keys sorted, so dump() is canonical: the same
-  // content gives the same hash whatever the key order and layout.
-  study.content_hash = Fnv1aHex(root.dump());
+  // The same content gives the same hash whatever the key order, layout and
+  // spelling of its numbers.
+  study.content_hash = Fnv1aHex(CanonicalJson(root).dump());
 
   JsonObjectReader r(&root, "", &report);
   r.Ignore("$schema");  // for editors only
@@ -597,17 +665,21 @@ StudyParseResult ParseStudyText(const std::string& text, const std::string& base
 }
 
 StudyParseResult LoadStudy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    StudyParseResult result;
-    result.report.Add(path,
-                      std::string("cannot open the study file (") + std::strerror(errno) + ")");
-    result.study.source_path = path;
+  StudyParseResult result;
+  result.study.source_path = path;
+  // Result files record the study's path as JSON text, which must be UTF-8:
+  // refused here, before any work, rather than after an optimisation.
+  if (!IsValidUtf8(path)) {
+    result.report.Add(ValidUtf8(path), "the file name is not valid UTF-8 (results record it as "
+                                       "JSON text); rename the file");
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseStudyText(text.str(), std::filesystem::path(path).parent_path().string(), path);
+  std::string text, error;
+  if (!ReadInputFile(path, kMaxStudyFileBytes, &text, &error)) {
+    result.report.Add(path, "cannot read the study file: " + error);
+    return result;
+  }
+  return ParseStudyText(text, std::filesystem::path(path).parent_path().string(), path);
 }
 
 bool LoadStudyOrReport(const std::string& path, std::ostream& err, StudyParseResult* parsed) {

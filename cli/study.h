@@ -34,6 +34,21 @@ inline constexpr int kStudySchemaVersion = 1;
 /// (physics.md §1), sqrt(2 * 9.81 * 1.8).
 inline constexpr double kDefaultRestitutionImpactSpeed = 5.94;
 
+/// An error-evolution perturbation of one map coordinate, in its SI unit
+/// (m, m/s, rad/s): small enough that the error evolution measures the
+/// linear contraction (study `poincare.perturbation`, `poincare --perturb`).
+inline constexpr Range kPerturbationRange = {-1.0, 1.0, ""};
+
+/// The most items a list of a study may hold (docs/study_format.md,
+/// Limits): design variables, objective terms and constraints, material
+/// candidates, robustness spreads, Pareto metrics. Longer lists are refused
+/// unread, so that validation stays linear in the file's size.
+inline constexpr std::size_t kMaxStudyListItems = 64;
+
+/// The most periods any count of a study asks for (simulate.cycles, the
+/// poincare section's iteration and period counts, `simulate --cycles`).
+inline constexpr long kMaxStudyPeriods = 1000000;
+
 /// The study's "poincare" section: return map, Newton shooting, error
 /// evolution (docs/study_format.md).
 struct PoincareSettings {

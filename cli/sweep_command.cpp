@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/process_group.h"
 #include "cli/progress_reporter.h"
@@ -100,7 +101,7 @@ int FinishSweepOnRoot(const SweepCommandOptions& options, const SweepOptions& sw
   if (progress != nullptr) progress->Finish("", !result.interrupted);
   if (result.interrupted) {
     err << "interrupted after " << result.points_done << " points; nothing written\n";
-    return kExitInterrupted;
+    return InterruptExitCode();
   }
   const nlohmann::json summary = Summary(result, sweep, study.name);
   if (!options.out_dir.empty()) {
@@ -158,6 +159,7 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
     report_err << report.ToString();
     return kExitBadInput;
   }
+  if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
   ReturnMapOptions map_options = study.poincare_settings.map;
   const InterruptScope interrupt_scope;  // Ctrl-C stops between points
   sweep.stop_requested = [] { return InterruptRequested(); };

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <sstream>
 
+#include "cli/input_file.h"
 #include "model/core/validation.h"
 
 namespace dribble {
@@ -38,12 +39,38 @@ std::vector<std::string> SplitFields(const std::string& line) {
   }
 }
 
+// The whole field must be the number: strtod stops at a NUL byte, which
+// must not hide what follows it ("0.8\0garbage").
 bool ParseNumber(const std::string& field, double* out) {
   if (field.empty()) return false;
   char* end = nullptr;
   errno = 0;
   *out = std::strtod(field.c_str(), &end);
-  return errno == 0 && *end == '\0' && std::isfinite(*out);
+  return errno == 0 && end == field.c_str() + field.size() && std::isfinite(*out);
+}
+
+// Error messages show at most this many bytes of the file's text: the file
+// may be anything (a system file named by mistake), so a message quotes a
+// field's first bytes only, never lines of it.
+constexpr std::size_t kMaxQuotedBytes = 24;
+
+// `text` for a message: its first kMaxQuotedBytes bytes, printable ASCII as
+// is, every other byte as \xNN, then "..." when cut; in double quotes.
+std::string Quote(const std::string& text) {
+  static const char kHex[] = "0123456789ABCDEF";
+  std::string out = "\"";
+  for (std::size_t i = 0; i < text.size() && i < kMaxQuotedBytes; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7F && c != '"' && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xF];
+    }
+  }
+  if (text.size() > kMaxQuotedBytes) out += "...";
+  return out + "\"";
 }
 
 // "Time [s]" -> "time".
@@ -63,6 +90,10 @@ class CsvParser {
  public:
   CsvParser(const std::string& source, TrajectoryCsvResult* result)
       : source_(source), result_(result) {}
+
+  /// False once the file has shown it is not a trajectory CSV (a bad
+  /// header): the rest is not read, so no more of it is quoted.
+  bool readable() const { return readable_; }
 
   void Line(int number, const std::string& line) {
     const std::string text = Trim(line);
@@ -90,7 +121,7 @@ class CsvParser {
     for (std::size_t i = 0; i < columns_; ++i) {
       if (!ParseNumber(fields[i], &values[i])) {
         Error(number, "column " + std::to_string(i + 1) + " (" + ColumnNames()[i] +
-                          ") must be a number, got \"" + fields[i] + "\"");
+                          ") must be a number, got " + Quote(fields[i]));
         ok = false;
       }
     }
@@ -130,9 +161,13 @@ class CsvParser {
       ok = ColumnName(fields[i]) == ColumnNames()[i];
     }
     if (!ok || header_seen_) {
+      // Without a good header the file is not a trajectory CSV (it may be
+      // any file): the rest is not read, so no more of it is quoted.
       Error(number, std::string(header_seen_ ? "a second header is not allowed"
                                              : "header must be time, x, y, z[, phi, beta, gamma]") +
-                        ", got \"" + JoinFields(fields) + "\"");
+                        ", got " + Quote(JoinFields(fields)) +
+                        (header_seen_ ? "" : "; the rest of the file is not read"));
+      readable_ = header_seen_;
     }
     header_seen_ = true;
     if (ok) columns_ = fields.size();
@@ -144,6 +179,7 @@ class CsvParser {
   bool header_seen_ = false;
   int last_sample_line_ = 0;
   std::size_t suppressed_ = 0;
+  bool readable_ = true;
 };
 
 }  // namespace
@@ -153,20 +189,22 @@ TrajectoryCsvResult ParseTrajectoryCsv(std::istream& in, const std::string& sour
   result.trajectory.path = source;
   CsvParser parser(source, &result);
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) parser.Line(number, line);
+  for (int number = 1; parser.readable() && std::getline(in, line); ++number) {
+    parser.Line(number, line);
+  }
   parser.Finish();
   return result;
 }
 
 TrajectoryCsvResult ReadTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
+  std::string text, error;
+  if (!ReadInputFile(path, kMaxTrajectoryCsvBytes, &text, &error)) {
     TrajectoryCsvResult result;
     result.trajectory.path = path;
-    result.errors.push_back(path + ": cannot open the trajectory file (" + std::strerror(errno) +
-                            ")");
+    result.errors.push_back(path + ": cannot read the trajectory file: " + error);
     return result;
   }
+  std::istringstream in(text);
   return ParseTrajectoryCsv(in, path);
 }
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/json_reader.h"
 #include "cli/study.h"
 #include "model/system/dribble_model.h"
 
@@ -15,7 +16,9 @@ int RunValidate(const std::string& study_path, bool json, std::ostream& out, std
     for (const auto& p : parsed.report.problems()) {
       problems.push_back({{"path", p.path}, {"message", p.message}});
     }
-    out << nlohmann::json{{"study", study_path}, {"valid", parsed.ok()}, {"problems", problems}}
+    // The path as valid UTF-8 (dump() throws on other bytes): "caf\xE9.json".
+    out << nlohmann::json{{"study", ValidUtf8(study_path)}, {"valid", parsed.ok()},
+                          {"problems", problems}}
                .dump(2)
         << "\n";
   } else if (parsed.ok()) {

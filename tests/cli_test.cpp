@@ -53,7 +53,7 @@ TEST(Cli, ValidateRejectsABadStudyWithExitCodeTwoNamingThePath) {
   std::ofstream(dir + "/bad.json") << study.dump();
   std::ostringstream out, err;
   EXPECT_EQ(RunValidate(dir + "/bad.json", false, out, err), kExitBadInput);
-  EXPECT_NE(err.str().find("model.finger.thickness: must be > 0, got -0.001"), std::string::npos)
+  EXPECT_NE(err.str().find("model.finger.thickness: must be in (0, 1] m, got -0.001"), std::string::npos)
       << err.str();
   SimulateOptions sim;
   sim.study_path = dir + "/bad.json";

@@ -291,7 +291,7 @@ TEST(StudyParser, NotesMayBeOneString) {
 
 TEST(StudyParser, RejectsNegativeBallMass) {
   const StudyParseResult result = ParseWith("/model/ball/mass", -0.6);
-  EXPECT_EQ(ProblemText(result, "model.ball.mass"), "model.ball.mass: must be > 0, got -0.6");
+  EXPECT_EQ(ProblemText(result, "model.ball.mass"), "model.ball.mass: must be in (0, 100] kg, got -0.6");
 }
 
 TEST(StudyParser, RejectsZeroFingerThickness) {

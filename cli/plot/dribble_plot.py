@@ -18,7 +18,9 @@ import csv
 import json
 import math
 import os
+import shutil
 import sys
+import tempfile
 
 EXIT_OK = 0
 EXIT_FAILED = 1
@@ -38,6 +40,8 @@ except ImportError as error:  # the C++ side names the package to install
 
 # Same input, same SVG bytes: fixed element ids, no date in the metadata.
 matplotlib.rcParams["svg.hashsalt"] = "dribble"
+# Text is shown verbatim: a study named "finger $\\alpha$ v2" is not mathtext.
+matplotlib.rcParams["text.parse_math"] = False
 matplotlib.rcParams["figure.dpi"] = 100
 matplotlib.rcParams["axes.grid"] = True
 matplotlib.rcParams["grid.alpha"] = 0.3
@@ -185,33 +189,62 @@ def parameter_label(path):
 
 # ---------------------------------------------------------------- output
 
+# A figure's title shows at most this many characters of a study name (the
+# full name is kept in plots.json): a 5000-character name cannot fit a figure.
+MAX_TITLE_NAME = 80
+
+
+def shown_name(study):
+    return study if len(study) <= MAX_TITLE_NAME else study[:MAX_TITLE_NAME - 1] + "\u2026"
+
+
 class Figures:
-    """Saves each figure as PNG and SVG and remembers it for plots.json."""
+    """Saves each figure as PNG and SVG and remembers it for plots.json.
+
+    The files are drawn into a staging folder beside the output folder and
+    moved into it only when every figure was drawn (commit), each by an
+    atomic rename, plots.json last: a failed run leaves the output folder as
+    it was (not created, or with the earlier figures), never half-written."""
 
     def __init__(self, out_dir, source_root):
         self.out_dir = out_dir
         self.source_root = source_root  # "source" entries are relative to it
         self.entries = []
+        parent = os.path.dirname(os.path.abspath(out_dir))
+        os.makedirs(parent, exist_ok=True)
+        self.stage_dir = tempfile.mkdtemp(prefix=".%s.staging-" % os.path.basename(
+            os.path.abspath(out_dir)), dir=parent)
+        self.written = []
 
     def save(self, fig, name, title, study, source):
-        fig.suptitle("%s: %s" % (study, title))
+        fig.suptitle("%s: %s" % (shown_name(study), title))
         files = []
         for ext in ("png", "svg"):
-            path = os.path.join(self.out_dir, "%s.%s" % (name, ext))
+            filename = "%s.%s" % (name, ext)
             metadata = {"Date": None} if ext == "svg" else {"Software": None}
-            fig.savefig(path, dpi=120, metadata=metadata)
-            files.append(os.path.basename(path))
-            print("wrote %s" % path)
+            fig.savefig(os.path.join(self.stage_dir, filename), dpi=120, metadata=metadata)
+            files.append(filename)
         plt.close(fig)
+        self.written += files
         self.entries.append({"name": name, "title": title, "study": study,
                              "source": source, "png": files[0], "svg": files[1]})
 
-    def write_index(self):
-        path = os.path.join(self.out_dir, "plots.json")
-        with open(path, "w", encoding="utf-8") as f:
+    def commit(self):
+        """Writes plots.json and moves every file into the output folder."""
+        with open(os.path.join(self.stage_dir, "plots.json"), "w", encoding="utf-8") as f:
             json.dump({"figures": self.entries}, f, indent=2)
             f.write("\n")
-        print("wrote %s" % path)
+            f.flush()
+            os.fsync(f.fileno())
+        os.makedirs(self.out_dir, exist_ok=True)
+        for filename in self.written + ["plots.json"]:
+            os.replace(os.path.join(self.stage_dir, filename),
+                       os.path.join(self.out_dir, filename))
+            print("wrote %s" % os.path.join(self.out_dir, filename))
+        self.discard()
+
+    def discard(self):
+        shutil.rmtree(self.stage_dir, ignore_errors=True)
 
 
 def note(message):
@@ -932,13 +965,14 @@ def main():
     args = parser.parse_args()
     source = os.path.normpath(args.input)
     out_dir = os.path.normpath(args.out)
+    figures = None
     try:
         if os.path.isdir(source):
             jobs = [(fn, arg, "") for fn, arg in results_in(source)]
             for name in sorted(os.listdir(source)):
                 sub = os.path.join(source, name)
                 if (os.path.isdir(sub) and os.path.abspath(sub) != os.path.abspath(out_dir)
-                        and name != "plots"):
+                        and name != "plots" and not name.startswith(".")):
                     jobs += [(fn, arg, name + "_") for fn, arg in results_in(sub)]
             root = source
         elif os.path.isfile(source):
@@ -951,13 +985,12 @@ def main():
                            "controller.csv, sweep.csv, a poincare --json output, "
                            "optimization_result.json, pareto.json or finger.json, "
                            "there or one folder down)" % source)
-        os.makedirs(out_dir, exist_ok=True)
         figures = Figures(out_dir, root)
         for fn, arg, prefix in jobs:
             fn(arg, prefix, figures)
         if not figures.entries:
             raise BadInput("%s: the results found hold nothing to plot" % source)
-        figures.write_index()
+        figures.commit()
     except BadInput as e:
         sys.stderr.write("dribble plot: %s\n" % e)
         return EXIT_BAD_INPUT
@@ -966,6 +999,9 @@ def main():
         traceback.print_exc()
         sys.stderr.write("dribble plot: failed: %s\n" % e)
         return EXIT_FAILED
+    finally:
+        if figures is not None:
+            figures.discard()
     return EXIT_OK
 
 

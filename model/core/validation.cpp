@@ -59,6 +59,27 @@ void ValidationReport::RequireInRange(const std::string& path, double value, dou
   }
 }
 
+bool Range::Contains(double value) const {
+  if (!std::isfinite(value)) return false;
+  const bool above_lo = lo_open ? value > lo : value >= lo;
+  const bool below_hi = hi_open ? value < hi : value <= hi;
+  return above_lo && below_hi;
+}
+
+std::string Range::ToString() const {
+  std::string text = std::string(lo_open ? "(" : "[") + FormatNumber(lo) + ", " +
+                     FormatNumber(hi) + (hi_open ? ")" : "]");
+  if (unit != nullptr && *unit != '\0') text += std::string(" ") + unit;
+  return text;
+}
+
+void ValidationReport::RequireInRange(const std::string& path, double value,
+                                      const Range& range) {
+  if (!range.Contains(value)) {
+    Add(path, "must be in " + range.ToString() + ", got " + FormatNumber(value));
+  }
+}
+
 void ValidationReport::Merge(const ValidationReport& other, const std::string& prefix) {
   for (const auto& p : other.problems_) Add(JoinPath(prefix, p.path), p.message);
 }

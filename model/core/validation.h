@@ -2,6 +2,7 @@
 /// Collecting parameter problems: every rule broken is reported with the path
 /// of the field (JSON-style, e.g. "model.finger.thickness"), the value and the
 /// rule, so a user sees all mistakes of a study at once.
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,6 +11,41 @@ namespace dribble {
 
 /// Shortest decimal text that reads back as the same double ("-0.001", "1e+07").
 std::string FormatNumber(double value);
+
+/// The physical range of one parameter: finite values between lo and hi,
+/// each end closed unless marked open, in `unit` ("" = dimensionless).
+struct Range {
+  double lo;
+  double hi;
+  const char* unit;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool Contains(double value) const;  ///< false for NaN and infinities
+  std::string ToString() const;       ///< "(0, 10] m", "[1, 3]"
+};
+
+/// (0, hi] in `unit`: a positive quantity with a physical upper bound.
+constexpr Range Positive(double hi, const char* unit) { return {0.0, hi, unit, true, false}; }
+/// [0, hi] in `unit`.
+constexpr Range NonNegative(double hi, const char* unit) { return {0.0, hi, unit}; }
+/// [-bound, bound] in `unit`.
+constexpr Range Symmetric(double bound, const char* unit) { return {-bound, bound, unit}; }
+
+/// One row of a parameter table: the field's name as in the study file
+/// (relative to the struct), the member and its range. Each struct keeps one
+/// such table in its .cpp, so a value's name, unit and range are written once.
+template <class Params>
+struct FieldRange {
+  const char* name;
+  double Params::*field;
+  Range range;
+};
+
+/// A table row with the struct left out, for documentation and tests.
+struct NamedRange {
+  std::string name;  ///< path relative to the struct's study object
+  Range range;
+};
 
 struct ValidationProblem {
   std::string path;     ///< dotted path of the field, e.g. "model.ball.mass"
@@ -25,6 +61,13 @@ class ValidationReport {
   void RequireNonNegative(const std::string& path, double value);
   /// lo <= value <= hi (closed interval).
   void RequireInRange(const std::string& path, double value, double lo, double hi);
+  /// A finite value inside `range`: "must be in (0, 10] m, got 1e+308".
+  void RequireInRange(const std::string& path, double value, const Range& range);
+  /// Every row of a parameter table, at its name.
+  template <class Params, std::size_t N>
+  void RequireInRanges(const Params& params, const FieldRange<Params> (&table)[N]) {
+    for (const FieldRange<Params>& row : table) RequireInRange(row.name, params.*row.field, row.range);
+  }
   /// Appends every problem of `other`, with `prefix.` before its paths.
   void Merge(const ValidationReport& other, const std::string& prefix = "");
 
@@ -46,7 +89,21 @@ class InvalidParameters : public std::invalid_argument {
   ValidationReport report_;
 };
 
+/// The rows of a parameter table as names and ranges, each name after
+/// `prefix` (JoinPath).
+template <class Params, std::size_t N>
+std::vector<NamedRange> NamedRanges(const FieldRange<Params> (&table)[N],
+                                    const std::string& prefix = "");
+
 /// Joins a path prefix and a field name ("a.b" + "c" -> "a.b.c").
 std::string JoinPath(const std::string& prefix, const std::string& field);
+
+template <class Params, std::size_t N>
+std::vector<NamedRange> NamedRanges(const FieldRange<Params> (&table)[N],
+                                    const std::string& prefix) {
+  std::vector<NamedRange> rows;
+  for (const FieldRange<Params>& row : table) rows.push_back({JoinPath(prefix, row.name), row.range});
+  return rows;
+}
 
 }  // namespace dribble

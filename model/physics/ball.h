@@ -1,6 +1,7 @@
 #pragma once
 /// The basketball: a homogeneous sphere (seed eq. 1).
 #include <string>
+#include <vector>
 
 #include "model/core/validation.h"
 
@@ -19,5 +20,7 @@ inline double ThinShellInertia(double mass, double radius) {
 
 /// Field names as in the study file ("mass", "radius", "inertia").
 ValidationReport Validate(const BallParams& ball);
+/// The physical range of each field (what Validate checks).
+std::vector<NamedRange> BallRanges();
 
 }  // namespace dribble

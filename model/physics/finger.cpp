@@ -2,21 +2,44 @@
 
 namespace dribble {
 
+namespace {
+
+// Physical ranges of a material: diamond's E is 1.2e12 Pa, osmium's density
+// 2.3e4 kg/m^3, and no solid is stronger than about E/10 (1e11 Pa). E may
+// go a thousand times past diamond: the rigid-finger limit is studied with
+// the strip's E (3e14 Pa gives K(a) = 1e7 N/m for the default strip).
+constexpr FieldRange<Material> kMaterialRanges[] = {
+    {"youngs_modulus", &Material::youngs_modulus, Positive(1e15, "Pa")},
+    {"density", &Material::density, Positive(1e5, "kg/m^3")},
+    {"yield_strength", &Material::yield_strength, Positive(1e11, "Pa")},
+    {"fatigue_strength", &Material::fatigue_strength, NonNegative(1e11, "Pa")},
+};
+
+// Physical ranges of the strip: a hand-held finger is shorter than 10 m and
+// thinner than its width (checked below); 1e12 N/m is stiffer than any ball.
+constexpr FieldRange<FingerParams> kFingerRanges[] = {
+    {"width", &FingerParams::width, Positive(1.0, "m")},
+    {"thickness", &FingerParams::thickness, Positive(1.0, "m")},
+    {"length", &FingerParams::length, Positive(10.0, "m")},
+    {"mount[0]", &FingerParams::mount_dx, Symmetric(10.0, "m")},
+    {"mount[1]", &FingerParams::mount_dz, Symmetric(10.0, "m")},
+    {"damping", &FingerParams::damping, NonNegative(1e12, "N s/m^2")},
+    {"clamp_margin", &FingerParams::clamp_margin, NonNegative(10.0, "m")},
+    {"ball_stiffness", &FingerParams::ball_stiffness, NonNegative(1e12, "N/m")},
+    {"deflection_ratio_limit", &FingerParams::deflection_ratio_limit, Positive(1.0, "")},
+};
+
+}  // namespace
+
+std::vector<NamedRange> MaterialRanges() { return NamedRanges(kMaterialRanges); }
+std::vector<NamedRange> FingerRanges() { return NamedRanges(kFingerRanges); }
+
 ValidationReport Validate(const FingerParams& f) {
   ValidationReport report;
-  report.RequirePositive("material.youngs_modulus", f.material.youngs_modulus);
-  report.RequirePositive("material.density", f.material.density);
-  report.RequirePositive("material.yield_strength", f.material.yield_strength);
-  report.RequireNonNegative("material.fatigue_strength", f.material.fatigue_strength);
-  report.RequirePositive("width", f.width);
-  report.RequirePositive("thickness", f.thickness);
-  report.RequirePositive("length", f.length);
-  report.RequireFinite("mount[0]", f.mount_dx);
-  report.RequireFinite("mount[1]", f.mount_dz);
-  report.RequireNonNegative("damping", f.damping);
-  report.RequireNonNegative("clamp_margin", f.clamp_margin);
-  report.RequireNonNegative("ball_stiffness", f.ball_stiffness);
-  report.RequirePositive("deflection_ratio_limit", f.deflection_ratio_limit);
+  ValidationReport material;
+  material.RequireInRanges(f.material, kMaterialRanges);
+  report.Merge(material, "material");
+  report.RequireInRanges(f, kFingerRanges);
   if (!(f.contact_position > 0.0 && f.contact_position <= f.length)) {
     report.Add("contact_position", "must be in (0, length = " + FormatNumber(f.length) +
                                        "], got " + FormatNumber(f.contact_position));

@@ -4,6 +4,7 @@
 /// (seed eqs. 9-13, with eq. 13 corrected: K(a) = 3 E I_y / a^3).
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "model/physics/lugre.h"
 #include "model/physics/material.h"
@@ -41,6 +42,11 @@ struct FingerParams {
 };
 
 ValidationReport Validate(const FingerParams& finger);
+/// The physical range of each material field ("youngs_modulus", ...) and
+/// of each strip field ("width", "mount[0]", ...): what Validate checks
+/// besides the rules that relate two fields.
+std::vector<NamedRange> MaterialRanges();
+std::vector<NamedRange> FingerRanges();
 
 /// I_y = b h^3 / 12 [m^4] of a strip bending through its thickness.
 inline double StripAreaMoment(double width, double thickness) {

@@ -10,16 +10,76 @@ std::string ToString(HandModelType type) {
   return type == HandModelType::kImpedance ? "impedance" : "ideal";
 }
 
+namespace {
+
+// Physical ranges: a robot's hand moves within metres of the floor (a hand
+// 1 km up is how the tests take it out of reach) at a dribbling period of
+// well under 100 s.
+constexpr Range kHandPosition = Symmetric(1e3, "m");
+constexpr Range kHandPeriod = Positive(100.0, "s");
+constexpr Range kHandAngle = Symmetric(1e3, "rad");
+
+constexpr FieldRange<SineTrajectory> kSineRanges[] = {
+    {"center", &SineTrajectory::center, kHandPosition},
+    {"amplitude", &SineTrajectory::amplitude, NonNegative(10.0, "m")},
+    {"period", &SineTrajectory::period, kHandPeriod},
+    {"phase", &SineTrajectory::phase, kHandAngle},
+};
+
+constexpr FieldRange<ServoParams> kServoRanges[] = {
+    {"frequency", &ServoParams::frequency, Positive(1e4, "Hz")},
+    {"damping", &ServoParams::damping, Positive(100.0, "")},
+};
+
+constexpr FieldRange<ImpedanceParams> kImpedanceRanges[] = {
+    {"mass", &ImpedanceParams::mass, Positive(1e3, "kg")},
+    {"stiffness", &ImpedanceParams::stiffness, Positive(1e12, "N/m")},
+    {"damping", &ImpedanceParams::damping, NonNegative(1e12, "N s/m")},
+};
+
+// The samples of a measured trajectory: the period they span and every
+// coordinate within the ranges of the sine's.
+void ValidateCsvSamples(const CsvTrajectory& csv, ValidationReport* report) {
+  const double span = csv.time.back() - csv.time.front();
+  if (!kHandPeriod.Contains(span)) {
+    report->Add("trajectory.file", "the samples must span a period in " + kHandPeriod.ToString() +
+                                       ", got " + FormatNumber(span));
+  }
+  for (std::size_t k = 0; k < csv.time.size(); ++k) {
+    bool inside = true;
+    for (int i = 0; i < 3; ++i) {
+      inside = inside && kHandPosition.Contains(csv.position[k][i]);
+      inside = inside && (csv.angles.empty() || kHandAngle.Contains(csv.angles[k][i]));
+    }
+    if (!inside) {
+      report->Add("trajectory.file", "sample " + std::to_string(k + 1) +
+                                         ": positions must be in " +
+                                         kHandPosition.ToString() + ", angles in " +
+                                         kHandAngle.ToString());
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<NamedRange> HandRanges() {
+  std::vector<NamedRange> rows = NamedRanges(kSineRanges, "trajectory");
+  for (auto& row : NamedRanges(kServoRanges, "servo")) rows.push_back(row);
+  for (auto& row : NamedRanges(kImpedanceRanges, "impedance")) rows.push_back(row);
+  return rows;
+}
+
 ValidationReport Validate(const HandParams& hand) {
   ValidationReport report;
   const TrajectoryParams& tr = hand.trajectory;
   if (tr.type == TrajectoryType::kSine) {
-    report.RequireFinite("trajectory.center", tr.sine.center);
-    report.RequireNonNegative("trajectory.amplitude", tr.sine.amplitude);
-    report.RequirePositive("trajectory.period", tr.sine.period);
-    report.RequireFinite("trajectory.phase", tr.sine.phase);
+    ValidationReport sine;
+    sine.RequireInRanges(tr.sine, kSineRanges);
+    report.Merge(sine, "trajectory");
   } else {
     const std::size_t n = tr.csv.time.size();
+    if (n >= 1) ValidateCsvSamples(tr.csv, &report);
     if (n < 4) {
       report.Add("trajectory.file", "needs at least 4 samples, got " + std::to_string(n));
     } else {
@@ -38,12 +98,13 @@ ValidationReport Validate(const HandParams& hand) {
       }
     }
   }
-  report.RequirePositive("servo.frequency", hand.servo.frequency);
-  report.RequirePositive("servo.damping", hand.servo.damping);
+  ValidationReport servo;
+  servo.RequireInRanges(hand.servo, kServoRanges);
+  report.Merge(servo, "servo");
   if (hand.model == HandModelType::kImpedance) {
-    report.RequirePositive("impedance.mass", hand.impedance.mass);
-    report.RequirePositive("impedance.stiffness", hand.impedance.stiffness);
-    report.RequireNonNegative("impedance.damping", hand.impedance.damping);
+    ValidationReport impedance;
+    impedance.RequireInRanges(hand.impedance, kImpedanceRanges);
+    report.Merge(impedance, "impedance");
   }
   return report;
 }

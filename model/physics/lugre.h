@@ -7,6 +7,7 @@
 /// The vector form keeps presliding memory through reversals of v_r, which
 /// the magnitude form of some re-implementations does not (physics.md §0).
 #include <cmath>
+#include <vector>
 
 #include "model/core/scalar.h"
 #include "model/core/validation.h"
@@ -25,6 +26,8 @@ struct LuGreParams {
 };
 
 ValidationReport Validate(const LuGreParams& friction);
+/// The physical range of each field (what Validate checks when enabled).
+std::vector<NamedRange> LuGreRanges();
 
 /// |v_r| below this [m/s] is regularised (SmoothNorm): the bristle law has no
 /// derivative at zero slip. 1e-9 m/s changes forces by < 1e-9 relative.

@@ -16,10 +16,22 @@ NormalContactLaw NormalContactLawFromString(const std::string& name) {
                               "' (expected hunt_crossley or kelvin_voigt)");
 }
 
+namespace {
+
+// Physical ranges: 1e12 N/m is stiffer than a steel anvil under a ball
+// (the default floor is 4.1e4 N/m).
+constexpr FieldRange<NormalContactParams> kNormalContactRanges[] = {
+    {"stiffness", &NormalContactParams::stiffness, Positive(1e12, "N/m^n")},
+    {"damping", &NormalContactParams::damping, NonNegative(1e12, "N s/m^(n+1)")},
+};
+
+}  // namespace
+
+std::vector<NamedRange> NormalContactRanges() { return NamedRanges(kNormalContactRanges); }
+
 ValidationReport Validate(const NormalContactParams& contact) {
   ValidationReport report;
-  report.RequirePositive("stiffness", contact.stiffness);
-  report.RequireNonNegative("damping", contact.damping);
+  report.RequireInRanges(contact, kNormalContactRanges);
   if (contact.law == NormalContactLaw::kHuntCrossley) {
     // n >= 1 keeps the force and its derivative continuous at d = 0, which is
     // what makes the saltation matrix the identity at touch-down.

@@ -35,6 +35,9 @@ struct NormalContactParams {
 };
 
 ValidationReport Validate(const NormalContactParams& contact);
+/// The physical range of stiffness and damping (the exponent's rule depends
+/// on the law: [1, 3] for Hunt-Crossley).
+std::vector<NamedRange> NormalContactRanges();
 
 /// Normal force before clipping, for penetration d >= 0 and its rate d_dot
 /// (positive while compressing). With the corrected sign, the damping term

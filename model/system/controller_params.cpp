@@ -6,25 +6,99 @@ namespace dribble {
 
 namespace {
 
-void RequireFiniteVector(ValidationReport* report, const std::string& path,
-                         const Eigen::VectorXd& v) {
-  for (int i = 0; i < v.size(); ++i) report->RequireFinite(path + "[" + std::to_string(i) + "]", v[i]);
+// Physical ranges: a wrist sensor carries kilograms, not tonnes; filters and
+// observers act within a dribble (well under 10 s); forces at the hand stay
+// below a meganewton.
+constexpr Range kTimeConstant = Positive(10.0, "s");
+constexpr Range kForceThreshold = Positive(1e6, "N");
+constexpr Range kGain = Symmetric(1e9, "");
+constexpr Range kOffset = Symmetric(10.0, "m");
+
+constexpr FieldRange<ControllerParams> kControllerRanges[] = {
+    {"sample_time", &ControllerParams::sample_time, Positive(1.0, "s")},
+    {"wrench_filter_time_constant", &ControllerParams::wrench_filter_time_constant, kTimeConstant},
+    {"estimate_filter_time_constant", &ControllerParams::estimate_filter_time_constant,
+     kTimeConstant},
+    {"disturbance_observer_time_constant", &ControllerParams::disturbance_observer_time_constant,
+     kTimeConstant},
+    {"contact_force_threshold", &ControllerParams::contact_force_threshold, kForceThreshold},
+    {"location_force_threshold", &ControllerParams::location_force_threshold, kForceThreshold},
+    {"observer_gain_position", &ControllerParams::observer_gain_position,
+     Positive(1e9, "m^(1/2)/s")},
+    {"observer_gain_velocity", &ControllerParams::observer_gain_velocity, Positive(1e9, "m/s^2")},
+    {"observer_boundary_layer", &ControllerParams::observer_boundary_layer, Positive(10.0, "m")},
+    {"observer_lateral_factor", &ControllerParams::observer_lateral_factor, {1e-6, 1.0, ""}},
+    {"max_tilt", &ControllerParams::max_tilt, {1e-6, 0.5 * M_PI, "rad"}},
+};
+
+constexpr FieldRange<WristSensorParams> kSensorRanges[] = {
+    {"load_mass", &WristSensorParams::load_mass, NonNegative(100.0, "kg")},
+    {"force_noise", &WristSensorParams::force_noise, NonNegative(1e6, "N")},
+    {"torque_noise", &WristSensorParams::torque_noise, NonNegative(1e6, "N m")},
+};
+constexpr Range kForceBias = Symmetric(1e6, "N");
+constexpr Range kTorqueBias = Symmetric(1e6, "N m");
+
+constexpr FieldRange<PidGains> kPidRanges[] = {
+    {"kp", &PidGains::kp, kGain},
+    {"ki", &PidGains::ki, kGain},
+    {"kd", &PidGains::kd, kGain},
+};
+
+constexpr FieldRange<ControllerModelMismatch> kMismatchRanges[] = {
+    {"finger_stiffness_factor", &ControllerModelMismatch::finger_stiffness_factor,
+     Positive(100.0, "")},
+    {"ball_mass_factor", &ControllerModelMismatch::ball_mass_factor, Positive(100.0, "")},
+    {"restitution_factor", &ControllerModelMismatch::restitution_factor, Positive(100.0, "")},
+    {"reference_impact_speed", &ControllerModelMismatch::reference_impact_speed,
+     Positive(100.0, "m/s")},
+};
+
+template <class Vector>
+void RequireVectorInRange(ValidationReport* report, const std::string& path, const Vector& v,
+                          const Range& range) {
+  for (int i = 0; i < v.size(); ++i) {
+    report->RequireInRange(path + "[" + std::to_string(i) + "]", v[i], range);
+  }
+}
+
+template <class Params, std::size_t N>
+void RequireInRangesAt(ValidationReport* report, const std::string& prefix, const Params& params,
+                       const FieldRange<Params> (&table)[N]) {
+  ValidationReport part;
+  part.RequireInRanges(params, table);
+  report->Merge(part, prefix);
 }
 
 }  // namespace
 
+std::vector<NamedRange> ControllerRanges() {
+  std::vector<NamedRange> rows = NamedRanges(kControllerRanges);
+  const auto add = [&rows](const std::vector<NamedRange>& more) {
+    rows.insert(rows.end(), more.begin(), more.end());
+  };
+  add(NamedRanges(kSensorRanges, "sensor"));
+  add(NamedRanges(kPidRanges, "radial"));
+  add(NamedRanges(kPidRanges, "tangential"));
+  add(NamedRanges(kMismatchRanges, "model"));
+  for (int i = 0; i < 3; ++i) {
+    const std::string index = "[" + std::to_string(i) + "]";
+    add({{"sensor.load_center" + index, kOffset},
+         {"sensor.force_bias" + index, kForceBias},
+         {"sensor.torque_bias" + index, kTorqueBias},
+         {"initial_estimate_offset" + index, kOffset}});
+    if (i < 2) add({{"setpoint" + index, kOffset}});
+  }
+  return rows;
+}
+
 ValidationReport Validate(const ControllerParams& c) {
   ValidationReport r;
-  r.RequirePositive("sample_time", c.sample_time);
-  r.RequireNonNegative("sensor.load_mass", c.sensor.load_mass);
-  RequireFiniteVector(&r, "sensor.load_center", c.sensor.load_center);
-  r.RequireNonNegative("sensor.force_noise", c.sensor.force_noise);
-  r.RequireNonNegative("sensor.torque_noise", c.sensor.torque_noise);
-  RequireFiniteVector(&r, "sensor.force_bias", c.sensor.force_bias);
-  RequireFiniteVector(&r, "sensor.torque_bias", c.sensor.torque_bias);
-  r.RequirePositive("wrench_filter_time_constant", c.wrench_filter_time_constant);
-  r.RequirePositive("estimate_filter_time_constant", c.estimate_filter_time_constant);
-  r.RequirePositive("disturbance_observer_time_constant", c.disturbance_observer_time_constant);
+  r.RequireInRanges(c, kControllerRanges);
+  RequireInRangesAt(&r, "sensor", c.sensor, kSensorRanges);
+  RequireVectorInRange(&r, "sensor.load_center", c.sensor.load_center, kOffset);
+  RequireVectorInRange(&r, "sensor.force_bias", c.sensor.force_bias, kForceBias);
+  RequireVectorInRange(&r, "sensor.torque_bias", c.sensor.torque_bias, kTorqueBias);
   if (c.sample_time > 0.0 && c.disturbance_observer_time_constant > 0.0 &&
       c.disturbance_observer_time_constant < 0.5 * c.sample_time) {
     // Forward-Euler observer: the error factor 1 - T/tau must stay above -1.
@@ -33,29 +107,16 @@ ValidationReport Validate(const ControllerParams& c) {
               " s for a stable discrete observer, got " +
               FormatNumber(c.disturbance_observer_time_constant));
   }
-  r.RequirePositive("contact_force_threshold", c.contact_force_threshold);
   if (!(c.location_force_threshold >= c.contact_force_threshold)) {
     r.Add("location_force_threshold", "must be >= contact_force_threshold = " +
                                           FormatNumber(c.contact_force_threshold) + ", got " +
                                           FormatNumber(c.location_force_threshold));
   }
-  r.RequirePositive("observer_gain_position", c.observer_gain_position);
-  r.RequirePositive("observer_gain_velocity", c.observer_gain_velocity);
-  r.RequirePositive("observer_boundary_layer", c.observer_boundary_layer);
-  r.RequireInRange("observer_lateral_factor", c.observer_lateral_factor, 1e-6, 1.0);
-  RequireFiniteVector(&r, "initial_estimate_offset", c.initial_estimate_offset);
-  RequireFiniteVector(&r, "setpoint", c.setpoint);
-  for (const auto& [name, g] : {std::pair<const char*, const PidGains&>{"radial", c.radial},
-                                {"tangential", c.tangential}}) {
-    r.RequireFinite(std::string(name) + ".kp", g.kp);
-    r.RequireFinite(std::string(name) + ".ki", g.ki);
-    r.RequireFinite(std::string(name) + ".kd", g.kd);
-  }
-  r.RequireInRange("max_tilt", c.max_tilt, 1e-6, 0.5 * M_PI);
-  r.RequirePositive("model.finger_stiffness_factor", c.model.finger_stiffness_factor);
-  r.RequirePositive("model.ball_mass_factor", c.model.ball_mass_factor);
-  r.RequirePositive("model.restitution_factor", c.model.restitution_factor);
-  r.RequirePositive("model.reference_impact_speed", c.model.reference_impact_speed);
+  RequireVectorInRange(&r, "initial_estimate_offset", c.initial_estimate_offset, kOffset);
+  RequireVectorInRange(&r, "setpoint", c.setpoint, kOffset);
+  RequireInRangesAt(&r, "radial", c.radial, kPidRanges);
+  RequireInRangesAt(&r, "tangential", c.tangential, kPidRanges);
+  RequireInRangesAt(&r, "model", c.model, kMismatchRanges);
   return r;
 }
 

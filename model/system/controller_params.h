@@ -90,5 +90,8 @@ struct ControllerParams {
 
 /// Checks every field; `path` is the study path of the object.
 ValidationReport Validate(const ControllerParams& controller);
+/// The physical range of each number, by its path in the study's
+/// controller object ("sample_time", "sensor.load_center[2]", ...).
+std::vector<NamedRange> ControllerRanges();
 
 }  // namespace dribble

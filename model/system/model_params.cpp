@@ -22,13 +22,73 @@ IntegrationMethod IntegrationMethodFromString(const std::string& name) {
                               "' (expected auto, bdf or adams)");
 }
 
+namespace {
+
+// Physical ranges. Gravity 0 is allowed here for contact experiments (a
+// bounce with gravity neglected); a study needs gravity to bring the ball
+// back (cli/study.cpp, kStudyGravity).
+constexpr FieldRange<ModelParams> kModelRanges[] = {
+    {"gravity", &ModelParams::gravity, NonNegative(100.0, "m/s^2")},
+    {"lost_radius", &ModelParams::lost_radius, Positive(1e3, "m")},
+};
+
+// The ball starts within a kilometre of the origin, at speeds a hand can
+// give it.
+constexpr Range kInitialPosition = Symmetric(1e3, "m");
+constexpr Range kInitialVelocity = Symmetric(1e3, "m/s");
+constexpr Range kInitialAngularVelocity = Symmetric(1e4, "rad/s");
+constexpr FieldRange<InitialState> kInitialStateRanges[] = {
+    {"time", &InitialState::time, Symmetric(1e6, "s")},
+};
+
+// Tolerances CVODES can meet in double precision (an rtol below 1e-13 ends
+// in CV_TOO_MUCH_ACC) and loose enough to still mean something.
+constexpr FieldRange<SolverParams> kSolverRanges[] = {
+    {"rtol", &SolverParams::rtol, {1e-13, 1e-2, "", false, true}},
+    {"atol", &SolverParams::atol, {1e-20, 1e-2, "m"}},
+    {"atol_bristle", &SolverParams::atol_bristle, {1e-20, 1e-2, "m"}},
+    {"max_step", &SolverParams::max_step, NonNegative(1e3, "s")},
+};
+constexpr long kMaxStepsPerPeriod = 1000000000;  // a billion steps: hours of CPU time
+constexpr int kMaxEventsPerPeriod = 10000000;
+
+}  // namespace
+
+std::vector<NamedRange> ModelRanges() {
+  std::vector<NamedRange> rows = NamedRanges(kModelRanges);
+  const auto add = [&rows](std::vector<NamedRange> more, const std::string& prefix) {
+    for (NamedRange& row : more) rows.push_back({JoinPath(prefix, row.name), row.range});
+  };
+  add(BallRanges(), "ball");
+  add(NormalContactRanges(), "floor");
+  add(LuGreRanges(), "floor.friction");
+  add(MaterialRanges(), "finger.material");
+  add(FingerRanges(), "finger");
+  add(LuGreRanges(), "finger.friction");
+  add(HandRanges(), "hand");
+  add(ControllerRanges(), "controller");
+  return rows;
+}
+
+std::vector<NamedRange> InitialStateRanges() {
+  std::vector<NamedRange> rows = NamedRanges(kInitialStateRanges);
+  for (int i = 0; i < 3; ++i) {
+    const std::string index = "[" + std::to_string(i) + "]";
+    rows.push_back({"position" + index, kInitialPosition});
+    rows.push_back({"velocity" + index, kInitialVelocity});
+    rows.push_back({"angular_velocity" + index, kInitialAngularVelocity});
+  }
+  return rows;
+}
+
+std::vector<NamedRange> SolverRanges() { return NamedRanges(kSolverRanges); }
+
 ValidationReport Validate(const ModelParams& m) {
   ValidationReport report;
   if (m.dof != 1 && m.dof != 3 && m.dof != 6) {
     report.Add("dof", "must be 1, 3 or 6, got " + std::to_string(m.dof));
   }
-  report.RequireNonNegative("gravity", m.gravity);
-  report.RequirePositive("lost_radius", m.lost_radius);
+  report.RequireInRanges(m, kModelRanges);
   report.Merge(Validate(m.ball), "ball");
   report.Merge(Validate(m.floor), "floor");
   report.Merge(Validate(m.finger), "finger");
@@ -89,11 +149,12 @@ ValidationReport Validate(const InitialState& s, const ModelParams& m) {
   ValidationReport report;
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
-    report.RequireFinite("position" + index, s.position[i]);
-    report.RequireFinite("velocity" + index, s.velocity[i]);
-    report.RequireFinite("angular_velocity" + index, s.angular_velocity[i]);
+    report.RequireInRange("position" + index, s.position[i], kInitialPosition);
+    report.RequireInRange("velocity" + index, s.velocity[i], kInitialVelocity);
+    report.RequireInRange("angular_velocity" + index, s.angular_velocity[i],
+                          kInitialAngularVelocity);
   }
-  report.RequireFinite("time", s.time);
+  report.RequireInRanges(s, kInitialStateRanges);
   if (std::isfinite(s.position.z()) && !(s.position.z() >= 0.5 * m.ball.radius)) {
     report.Add("position[2]", "must be >= radius / 2 = " + FormatNumber(0.5 * m.ball.radius) +
                                   " (ball centre above the floor), got " +
@@ -104,19 +165,14 @@ ValidationReport Validate(const InitialState& s, const ModelParams& m) {
 
 ValidationReport Validate(const SolverParams& s) {
   ValidationReport report;
-  if (!(s.rtol > 0.0 && s.rtol < 1e-2)) {
-    report.Add("rtol", "must be > 0 and < 0.01, got " + FormatNumber(s.rtol));
+  report.RequireInRanges(s, kSolverRanges);
+  if (s.max_steps_per_period < 100 || s.max_steps_per_period > kMaxStepsPerPeriod) {
+    report.Add("max_steps_per_period", "must be in [100, " + std::to_string(kMaxStepsPerPeriod) +
+                                           "], got " + std::to_string(s.max_steps_per_period));
   }
-  report.RequirePositive("atol", s.atol);
-  report.RequirePositive("atol_bristle", s.atol_bristle);
-  report.RequireNonNegative("max_step", s.max_step);
-  if (s.max_steps_per_period < 100) {
-    report.Add("max_steps_per_period", "must be >= 100, got " +
-                                           std::to_string(s.max_steps_per_period));
-  }
-  if (s.max_events_per_period < 4) {
-    report.Add("max_events_per_period", "must be >= 4, got " +
-                                            std::to_string(s.max_events_per_period));
+  if (s.max_events_per_period < 4 || s.max_events_per_period > kMaxEventsPerPeriod) {
+    report.Add("max_events_per_period", "must be in [4, " + std::to_string(kMaxEventsPerPeriod) +
+                                            "], got " + std::to_string(s.max_events_per_period));
   }
   return report;
 }

@@ -27,6 +27,10 @@ struct ModelParams {
 
 /// Field names as in the study's "model" object.
 ValidationReport Validate(const ModelParams& model);
+/// The physical range of every number of the model, by its path in the
+/// study's "model" object ("ball.mass", "finger.friction.sigma0", ...);
+/// Validate checks these besides the rules that relate two fields.
+std::vector<NamedRange> ModelRanges();
 
 /// Initial ball state in the world frame. The locked coordinates of reduced
 /// models take their values from here (position) or are zero (velocities).
@@ -41,6 +45,8 @@ struct InitialState {
 /// ball radius (the centre may not start deeper than r/2 into the floor,
 /// outside the contact law's range).
 ValidationReport Validate(const InitialState& initial, const ModelParams& model);
+/// The range of each initial-state number ("position[2]", "time", ...).
+std::vector<NamedRange> InitialStateRanges();
 
 /// kAuto: Adams-Moulton, for every model. Chosen by measurement
 /// (docs/model.md, Integrator): the steps are limited by accuracy, not by the
@@ -65,5 +71,7 @@ struct SolverParams {
 };
 
 ValidationReport Validate(const SolverParams& solver);
+/// The range of each real solver setting ("rtol", "atol", ...).
+std::vector<NamedRange> SolverRanges();
 
 }  // namespace dribble
