@@ -8,6 +8,7 @@ add_library(dribble_cli_lib
   atomic_file.cpp
   input_file.cpp
   output_directory.cpp
+  store_lock.cpp
   controller_csv.cpp
   part_writers.cpp
   simulate_command.cpp

@@ -16,6 +16,7 @@
 #include "cli/process_group.h"
 #include "cli/progress_reporter.h"
 #include "cli/rank_messages.h"
+#include "cli/store_lock.h"
 #include "cli/study.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
@@ -35,9 +36,23 @@ nlohmann::json MetricsJson(const DesignEvaluation& e) {
   return m;
 }
 
+// Whether the run has a best design: some evaluation succeeded. Without
+// one there is no objective and no metric to show (null, "none"), never a
+// made-up 0 or NaN.
+bool HasBestDesign(const OptimizationResult& r) { return !r.design.empty() && r.evaluation.ok(); }
+
+// A metric or constraint value for the text output: "none" when there is
+// no value, "unbounded (...)" for an infinite safety factor.
+std::string ValueText(double value) {
+  if (std::isnan(value)) return "none";
+  if (std::isinf(value) && value > 0.0) return "unbounded (no stress in the cycle)";
+  return FormatNumber(value);
+}
+
 nlohmann::json RunJson(const OptimizationResult& r, const std::string& material) {
   nlohmann::json design = nlohmann::json::object();
   for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) design[r.names[i]] = r.design[i];
+  const bool has_design = HasBestDesign(r);
   nlohmann::json constraints = nlohmann::json::array();
   for (const auto& c : r.constraints) {
     constraints.push_back({{"constraint", c.label}, {"metric", c.metric}, {"value", c.value},
@@ -46,7 +61,8 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material)
   return {{"material", material},
           {"design", design},
           {"metrics", MetricsJson(r.evaluation)},
-          {"objective", std::isfinite(r.objective) ? nlohmann::json(r.objective) : nlohmann::json()},
+          {"objective", has_design && std::isfinite(r.objective) ? nlohmann::json(r.objective)
+                                                                  : nlohmann::json()},
           {"constraints", constraints},
           {"feasible", r.feasible},
           {"termination", r.termination},
@@ -57,21 +73,6 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material)
           {"wall_time_s", r.wall_time_s},
           {"backend", r.backend},
           {"gradient", r.gradient.empty() ? nlohmann::json() : nlohmann::json(r.gradient)}};
-}
-
-// Opens the study's store at `path`; an exit code and the reason on `err` if not.
-int OpenStore(const std::string& path, const Study& study, std::unique_ptr<StudyStore>* store,
-              std::ostream& err) {
-  const std::filesystem::path store_dir = std::filesystem::path(path).parent_path();
-  if (!store_dir.empty()) std::filesystem::create_directories(store_dir);
-  try {
-    *store = std::make_unique<StudyStore>(path, study.content_hash, study.optimize.dump(),
-                                          kProgramVersion);
-  } catch (const StoreMismatch& e) {
-    err << "--store " << path << ": " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  return kExitSuccess;
 }
 
 // The optimize.pareto front (epsilon-constraint sweeps) and its files.
@@ -188,13 +189,48 @@ void MergeRankStores(const std::string& store_path, const Study& study, StudySto
   if (parts.empty()) return;
   std::vector<EvaluationRecord> records;
   for (const std::string& path : parts) {
-    const StudyStore part(path, study.content_hash, study.optimize.dump(), kProgramVersion);
-    for (EvaluationRecord& r : part.Evaluations()) records.push_back(std::move(r));
+    try {
+      const StudyStore part(path, study.content_hash, study.optimize.dump(), kProgramVersion);
+      for (EvaluationRecord& r : part.Evaluations()) records.push_back(std::move(r));
+    } catch (const StoreMismatch& e) {
+      throw StoreMismatch(std::string(e.what()) + " (a rank journal " + path +
+                          " of another study: remove it, or give another --store)");
+    }
   }
   store->Import(records);
   for (const std::string& path : parts) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
   }
+}
+
+// Opens the study's store at `path` and takes its writer's lock (kept in
+// *lock for the run), then merges rank journals a killed spread run left;
+// an exit code and the reason on `err` if not. The store's folder must
+// exist (docs/optimization.md); another study's store or rank journal is
+// bad input, a store that another process writes is refused at once.
+int OpenStore(const std::string& path, const Study& study, std::unique_ptr<StoreLock>* lock,
+              std::unique_ptr<StudyStore>* store, std::ostream& err) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder.empty() ? "." : folder, ec)) {
+    err << "--store " << path << ": the folder " << folder.string()
+        << " does not exist (create it first: --store does not)\n";
+    return kExitBadInput;
+  }
+  try {
+    *lock = std::make_unique<StoreLock>(
+        path, DescribeThisProcess("dribble optimize " + study.source_path));
+    *store = std::make_unique<StudyStore>(path, study.content_hash, study.optimize.dump(),
+                                          kProgramVersion);
+    MergeRankStores(path, study, store->get());
+  } catch (const StoreMismatch& e) {
+    err << "--store " << path << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const StoreBusy& e) {
+    err << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  return kExitSuccess;
 }
 
 // The robust aggregate of `design` with its samples spread over `group`:
@@ -290,18 +326,22 @@ int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
         << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed
         << " failed, " << FormatNumber(wall) << " s)\n";
     if (runs.size() > 1) out << "best material: " << materials[best] << "\n";
+    if (!HasBestDesign(r)) {
+      out << "no successful evaluation: no design, objective or metrics to show\n";
+    }
     for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) {
       out << "  " << r.names[i] << " = " << FormatNumber(r.design[i]) << "\n";
     }
-    out << "objective " << FormatNumber(r.objective) << "\n";
+    if (HasBestDesign(r)) out << "objective " << ValueText(r.objective) << "\n";
     for (const auto& c : r.constraints) {
       out << "  " << (c.satisfied ? (c.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
-          << c.label << "   (value " << FormatNumber(c.value) << ")\n";
+          << c.label << "   (value " << ValueText(c.value) << ")\n";
     }
     for (const char* m : {"spectral_radius", "contact_time_hand", "peak_power", "max_stress",
                           "stress_safety_factor", "deflection_ratio", "apex_height",
                           "finger_mass"}) {
-      out << "  " << m << " = " << FormatNumber(r.evaluation.Metric(m)) << "\n";
+      if (!HasBestDesign(r)) break;
+      out << "  " << m << " = " << ValueText(ConstraintMetric(r.evaluation, m)) << "\n";
     }
     if (!r.feasible) out << r.message << "\n";
     if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/optimization_result.json\n";
@@ -330,11 +370,11 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
   // Rank 0 opens (or creates) the one store and checks it belongs to the
   // study; the other ranks learn the outcome and stop with it.
+  std::unique_ptr<StoreLock> store_lock;
   std::unique_ptr<StudyStore> store;
   int store_code = kExitSuccess;
   if (!options.store_path.empty() && group.root()) {
-    store_code = OpenStore(options.store_path, study, &store, err);
-    if (store) MergeRankStores(options.store_path, study, store.get());
+    store_code = OpenStore(options.store_path, study, &store_lock, &store, err);
   }
   if (spread) store_code = std::stoi(group.Broadcast(std::to_string(store_code)));
   if (store_code != kExitSuccess) return store_code;

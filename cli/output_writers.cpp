@@ -112,21 +112,41 @@ nlohmann::json PeriodMetricsToJson(const PeriodMetrics& m, const StateLayout& la
   };
 }
 
+namespace {
+
+// A table cell of `width` characters: "-" for a value a cycle does not
+// have (an infinite safety factor, no apex), never "inf" or "nan".
+std::string Cell(double value, int width, int decimals) {
+  char text[32];
+  if (std::isfinite(value)) {
+    std::snprintf(text, sizeof text, "%*.*f", width, decimals, value);
+  } else {
+    std::snprintf(text, sizeof text, "%*s", width, "-");
+  }
+  return text;
+}
+
+}  // namespace
+
 void PrintPeriodTable(const std::vector<PeriodMetrics>& periods, std::ostream& out) {
   char line[256];
   std::snprintf(line, sizeof line, "%5s %9s %9s %9s %8s %8s %8s %8s %8s %7s %7s %7s %8s %6s\n",
                 "cycle", "t [s]", "z [m]", "vz [m/s]", "Tc_h[ms]", "Tc_f[ms]", "F_h [N]",
                 "F_f [N]", "P_pk [W]", "E [J]", "apex[m]", "d [mm]", "s [MPa]", "SF");
   out << line;
+  bool unloaded = false;
   for (const PeriodMetrics& m : periods) {
+    unloaded = unloaded || !std::isfinite(m.stress_safety_factor);
     std::snprintf(line, sizeof line,
-                  "%5d %9.4f %9.5f %9.5f %8.2f %8.2f %8.1f %8.1f %8.1f %7.3f %7.4f %7.2f %8.1f %6.2f\n",
+                  "%5d %9.4f %9.5f %9.5f %8.2f %8.2f %8.1f %8.1f %8.1f %7.3f %s %7.2f %8.1f %s\n",
                   m.index, m.t_start, m.ball_height_start, m.ball_velocity_start,
                   1e3 * m.contact_time_hand, 1e3 * m.contact_time_floor, m.peak_hand_force,
-                  m.peak_floor_force, m.peak_power, m.energy_per_cycle, m.apex_height,
-                  1e3 * m.peak_deflection, 1e-6 * m.max_stress, m.stress_safety_factor);
+                  m.peak_floor_force, m.peak_power, m.energy_per_cycle,
+                  Cell(m.apex_height, 7, 4).c_str(), 1e3 * m.peak_deflection, 1e-6 * m.max_stress,
+                  Cell(m.stress_safety_factor, 6, 2).c_str());
     out << line;
   }
+  if (unloaded) out << "SF -: no hand contact in the cycle, nothing stresses the strip\n";
 }
 
 void WriteTextFile(const std::string& path, const std::string& text) {

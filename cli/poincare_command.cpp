@@ -1,5 +1,6 @@
 #include "cli/poincare_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -40,6 +41,21 @@ bool BuildPerturbation(const std::vector<std::pair<std::string, double>>& pairs,
   return true;
 }
 
+// The error evolution measures a contraction over at least this many
+// periods (model/analysis/error_evolution.h).
+constexpr int kMinErrorEvolutionPeriods = 12;
+
+// Why the error evolution has no observed contraction; "" when it has one.
+std::string MissingContraction(const ErrorEvolution& e, int periods) {
+  if (!e.status.ok()) return "the perturbed run ended " + ToString(e.status.outcome);
+  if (periods < kMinErrorEvolutionPeriods) {
+    return "it needs at least " + std::to_string(kMinErrorEvolutionPeriods) + " periods, got " +
+           std::to_string(periods);
+  }
+  if (!(std::isfinite(e.observed_ratio) && e.observed_ratio > 0.0)) return "the error vanished";
+  return "";
+}
+
 }  // namespace
 
 int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::ostream& err) {
@@ -69,6 +85,12 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
       const double value = eq == std::string::npos ? 0.0 : std::strtod(text.c_str() + eq + 1, &end);
       if (eq == std::string::npos || end == text.c_str() + eq + 1 || *end != '\0') {
         err << "--perturb: expected NAME=VALUE, got '" << text << "'\n";
+        return kExitBadInput;
+      }
+      if (!kPerturbationRange.Contains(value)) {
+        err << "--perturb " << text << ": must be in " << kPerturbationRange.ToString()
+            << " (a small perturbation, in the coordinate's SI unit), got " << FormatNumber(value)
+            << "\n";
         return kExitBadInput;
       }
       perturbation.emplace_back(text.substr(0, eq), value);
@@ -104,6 +126,10 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
   std::string problem;
   if (!BuildPerturbation(perturbation, map.coordinate_names(), &delta, &problem)) {
     err << "poincare.perturbation / --perturb: " << problem << "\n";
+    return kExitBadInput;
+  }
+  if (delta.isZero(0.0)) {
+    err << "poincare.perturbation / --perturb: must move at least one coordinate, got all zero\n";
     return kExitBadInput;
   }
 
@@ -156,10 +182,16 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
     result["error_evolution"] = {
         {"perturbation", std::vector<double>(delta.data(), delta.data() + delta.size())},
         {"errors", evolution.errors},
-        {"observed_ratio", evolution.observed_ratio},
+        {"observed_ratio", nlohmann::json()},
         {"predicted_ratio", orbit.floquet.spectral_radius},
         {"status", ToString(evolution.status.outcome)},
     };
+    const std::string missing = MissingContraction(evolution, settings.error_evolution_periods);
+    if (missing.empty()) {
+      result["error_evolution"]["observed_ratio"] = evolution.observed_ratio;
+    } else {
+      result["error_evolution"]["observed_ratio_note"] = missing;
+    }
   }
   if (options.json) {
     out << result.dump(2) << "\n";
@@ -188,10 +220,14 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
           << " s, peak_power " << FormatNumber(orbit.metrics.peak_power) << " W, apex_height "
           << FormatNumber(orbit.metrics.apex_height) << " m\n";
       const auto& ev = result["error_evolution"];
-      out << "error evolution over " << settings.error_evolution_periods
-          << " periods: observed contraction " << FormatNumber(ev["observed_ratio"].get<double>())
-          << " per period (spectral radius predicts "
-          << FormatNumber(orbit.floquet.spectral_radius) << ")\n";
+      out << "error evolution over " << settings.error_evolution_periods << " periods: ";
+      if (!ev["observed_ratio"].is_null()) {
+        out << "observed contraction " << FormatNumber(ev["observed_ratio"].get<double>())
+            << " per period";
+      } else {
+        out << "no observed contraction (" << ev["observed_ratio_note"].get<std::string>() << ")";
+      }
+      out << " (spectral radius predicts " << FormatNumber(orbit.floquet.spectral_radius) << ")\n";
     }
   }
   return orbit.ok() ? kExitSuccess : kExitComputationFailed;

@@ -1,6 +1,5 @@
 #include "cli/study.h"
 
-#include <cinttypes>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -571,17 +570,6 @@ void ReadNotes(JsonObjectReader& r, std::string* notes) {
 }
 
 }  // namespace
-
-std::string Fnv1aHex(const std::string& text) {
-  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 offset basis
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ULL;  // FNV-1a 64 prime
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016" PRIx64, hash);
-  return hex;
-}
 
 StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   StudyParseResult result;

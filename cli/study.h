@@ -22,6 +22,7 @@
 #include "model/analysis/periodic_orbit.h"
 #include "model/analysis/return_map.h"
 #include "model/simulation/simulator.h"
+#include "model/core/fnv1a.h"  // Fnv1aHex, the content hash
 #include "model/core/validation.h"
 
 namespace dribble {
@@ -132,7 +133,5 @@ StudyParseResult LoadStudy(const std::string& path);
 /// (one a line, prefixed by the count) and returns false.
 bool LoadStudyOrReport(const std::string& path, std::ostream& err, StudyParseResult* parsed);
 
-/// FNV-1a 64-bit hash of `text`, as 16 lower-case hex digits.
-std::string Fnv1aHex(const std::string& text);
 
 }  // namespace dribble

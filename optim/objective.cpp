@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dribble {
 
@@ -58,12 +59,25 @@ double ObjectiveValue(const ObjectiveSpec& spec, const DesignEvaluation& e) {
   return f;
 }
 
+double ConstraintMetric(const DesignEvaluation& e, const std::string& metric) {
+  const double v = e.Metric(metric);
+  if (std::isnan(v) && metric == "stress_safety_factor" && e.ok() && e.Metric("max_stress") == 0.0) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return v;
+}
+
 std::vector<double> ConstraintValues(const ObjectiveSpec& spec, const DesignEvaluation& e) {
+  // A metric without a finite value violates its bounds by one scale, except
+  // an infinite one on the side of its bound: it meets it by one scale (the
+  // back-ends need finite constraint values).
   std::vector<double> g;
   for (const MetricConstraint& c : spec.constraints) {
-    const double v = e.Metric(c.metric);
+    const double v = ConstraintMetric(e, c.metric);
     if (std::isfinite(c.upper)) g.push_back(std::isfinite(v) ? (v - c.upper) / c.scale : 1.0);
-    if (std::isfinite(c.lower)) g.push_back(std::isfinite(v) ? (c.lower - v) / c.scale : 1.0);
+    if (std::isfinite(c.lower)) {
+      g.push_back(std::isfinite(v) ? (c.lower - v) / c.scale : (v > 0.0 ? -1.0 : 1.0));
+    }
   }
   return g;
 }

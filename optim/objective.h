@@ -36,8 +36,16 @@ ValidationReport Validate(const ObjectiveSpec& spec);
 double ObjectiveValue(const ObjectiveSpec& spec, const DesignEvaluation& evaluation);
 
 /// One entry per finite bound, in order: g <= 0 is feasible. A missing
-/// metric gives +1 (violated).
+/// metric gives +1 (violated); an infinite one (ConstraintMetric) gives -1
+/// on the side of its bound (met), +1 on the other.
 std::vector<double> ConstraintValues(const ObjectiveSpec& spec, const DesignEvaluation& evaluation);
+
+/// The value of `metric` that a constraint judges: the evaluation's, except
+/// that a stress safety factor missing from a successful evaluation whose
+/// max_stress is 0 (a cycle without hand contact: nothing bends the strip)
+/// is +infinity, which meets a lower bound and fails an upper one. NaN when
+/// the metric is absent otherwise.
+double ConstraintMetric(const DesignEvaluation& evaluation, const std::string& metric);
 
 /// What each ConstraintValues entry means, e.g. "max_stress <= 7.3e+08"; and its bound.
 struct ConstraintLabel {

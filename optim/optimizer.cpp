@@ -198,7 +198,7 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
       c.label = labels[j].text;
       c.metric = labels[j].metric;
       c.bound = labels[j].bound;
-      c.value = best.evaluation.Metric(labels[j].metric);
+      c.value = ConstraintMetric(best.evaluation, labels[j].metric);
       c.g = best.constraints[j];
       c.satisfied = c.g <= 1e-6;
       c.active = std::abs(c.g) <= options.active_tolerance;

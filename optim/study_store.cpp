@@ -1,8 +1,12 @@
 #include "optim/study_store.h"
 
+#include "model/core/fnv1a.h"
+
 #include <sqlite3.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <limits>
 #include <unordered_map>
@@ -11,7 +15,8 @@ namespace dribble {
 
 namespace {
 
-constexpr int kSchemaVersion = 1;         // PRAGMA user_version of a study store
+constexpr int kSchemaVersion = 2;         // PRAGMA user_version of a study store
+constexpr int kChecksumlessVersion = 1;   // stores before the per-row checksum
 constexpr int kBusyTimeoutMs = 60000;     // writers of a shared store wait this long
 
 // The schema; the evaluations_wide view is rebuilt as value names appear.
@@ -35,6 +40,7 @@ CREATE TABLE evaluations (
   created_utc     TEXT NOT NULL,
   design_json     TEXT NOT NULL,
   metrics_json    TEXT NOT NULL,
+  checksum        TEXT,
   UNIQUE (run, sequence)
 );
 CREATE TABLE design_values (
@@ -207,6 +213,18 @@ NamedValues DesignValues(const EvaluationRecord& record) {
   return values;
 }
 
+// The row's checksum: FNV-1a 64 of every stored field of the evaluation,
+// its values by their 17-digit text (which reads back bit for bit).
+std::string RowChecksum(const EvaluationRecord& r) {
+  std::string text = std::to_string(r.run) + "\n" + std::to_string(r.sequence) + "\n" + r.outcome +
+                     "\n" + r.message + "\n" +
+                     (std::isnan(r.objective) ? "null" : FormatDouble(r.objective)) + "\n" +
+                     FormatDouble(r.wall_time_s) + "\n" + r.backend + "\n" + r.program_version +
+                     "\n" + r.created_utc + "\n" + JsonObject(DesignValues(r)) + "\n" +
+                     JsonObject(r.metrics);
+  return Fnv1aHex(text);
+}
+
 std::string Where(const EvaluationRecord& record) {
   return "run " + std::to_string(record.run) + ", sequence " + std::to_string(record.sequence);
 }
@@ -271,7 +289,7 @@ void RebuildWideView(sqlite3* db, const std::vector<std::string>& columns) {
   std::string sql =
       "DROP VIEW IF EXISTS evaluations_wide;\n"
       "CREATE VIEW evaluations_wide AS SELECT e.id, e.run, e.sequence, e.outcome, e.message, "
-      "e.objective, e.wall_time_s, e.backend, e.program_version, e.created_utc";
+      "e.objective, e.wall_time_s, e.backend, e.program_version, e.created_utc, e.checksum";
   for (const std::string& column : columns) {
     const bool design = column.rfind(kValueTables[0].prefix, 0) == 0;
     const ValueTable& t = kValueTables[design ? 0 : 1];
@@ -308,15 +326,18 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
   sqlite3* db = db_.get();
   sqlite3_extended_result_codes(db, 1);
   sqlite3_busy_timeout(db, kBusyTimeoutMs);
+  {
+    // Identified before anything is changed: a file that is not this
+    // study's store is refused as it was (not even switched to WAL).
+    Transaction look(db, /*write=*/false);
+    Identify();
+    look.Commit();
+  }
   Exec(db, "PRAGMA foreign_keys = ON; PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
 
   Transaction transaction(db, /*write=*/true);
-  if (Scalar(db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'study'") ==
-      0) {
-    if (Scalar(db, "SELECT COUNT(*) FROM sqlite_master") != 0) {
-      throw std::runtime_error(StoreName(db) +
-                               ": not a study store (an SQLite database without a study table)");
-    }
+  const int version = Identify();  // again: another process may have created it meanwhile
+  if (version == 0) {
     Exec(db, kSchema);
     Exec(db, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
     RebuildWideView(db, {});
@@ -329,25 +350,57 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
     insert.Run();
     created_by_version_ = program_version;
   } else {
-    const long long version = Scalar(db, "PRAGMA user_version");
-    if (version != kSchemaVersion) {
-      throw std::runtime_error(StoreName(db) + ": schema version " + std::to_string(version) +
-                               ", this program reads version " + std::to_string(kSchemaVersion));
-    }
-    if (Scalar(db, "SELECT COUNT(*) FROM study") != 1) {
-      throw std::runtime_error(StoreName(db) + ": the study table must hold exactly one row");
-    }
-    Statement study(db, "SELECT hash, program_version FROM study");
-    study.Step();
-    const std::string stored_hash = study.Text(0);
-    created_by_version_ = study.Text(1);
-    if (stored_hash != study_hash) {
-      throw StoreMismatch(StoreName(db) + " was written by study " + stored_hash +
-                          ", not by this study " + study_hash);
-    }
+    if (version == kChecksumlessVersion) AddChecksums();
     for (std::string& column : WideColumns(db)) wide_columns_.insert(std::move(column));
   }
   transaction.Commit();
+}
+
+int StudyStore::Identify() {
+  sqlite3* db = db_.get();
+  if (Scalar(db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'study'") ==
+      0) {
+    if (Scalar(db, "SELECT COUNT(*) FROM sqlite_master") != 0) {
+      throw StoreMismatch(StoreName(db) +
+                          ": not a study store (an SQLite database without a study table)");
+    }
+    return 0;
+  }
+  const long long version = Scalar(db, "PRAGMA user_version");
+  if (version != kSchemaVersion && version != kChecksumlessVersion) {
+    throw std::runtime_error(StoreName(db) + ": schema version " + std::to_string(version) +
+                             ", this program reads versions " +
+                             std::to_string(kChecksumlessVersion) + " and " +
+                             std::to_string(kSchemaVersion));
+  }
+  if (Scalar(db, "SELECT COUNT(*) FROM study") != 1) {
+    throw std::runtime_error(StoreName(db) + ": the study table must hold exactly one row");
+  }
+  Statement study(db, "SELECT hash, program_version FROM study");
+  study.Step();
+  const std::string stored_hash = study.Text(0);
+  created_by_version_ = study.Text(1);
+  if (stored_hash != study_hash_) {
+    throw StoreMismatch(StoreName(db) + " was written by study " + stored_hash +
+                        ", not by this study " + study_hash_);
+  }
+  return static_cast<int>(version);
+}
+
+// Version 1 stores had no checksum: each row gets the checksum of what it
+// holds now, inside the caller's transaction.
+void StudyStore::AddChecksums() {
+  sqlite3* db = db_.get();
+  Exec(db, "ALTER TABLE evaluations ADD COLUMN checksum TEXT");
+  Statement update(db, "UPDATE evaluations SET checksum = ?1 WHERE run = ?2 AND sequence = ?3");
+  for (const EvaluationRecord& r : Read(true, 0, true, 0, /*verify=*/false)) {
+    update.Bind(1, RowChecksum(r));
+    update.Bind(2, static_cast<long long>(r.run));
+    update.Bind(3, static_cast<long long>(r.sequence));
+    update.Run();
+  }
+  Exec(db, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  RebuildWideView(db, WideColumns(db));
 }
 
 StudyStore::~StudyStore() = default;
@@ -408,14 +461,18 @@ bool StudyStore::Insert(const EvaluationRecord& record, bool keep_origin) {
   sqlite3* db = db_.get();
   const NamedValues design = DesignValues(record);
   // An imported record keeps who wrote it and when; a new one is this
-  // program's, now.
-  const bool keep_version = keep_origin && !record.program_version.empty();
-  const bool keep_time = keep_origin && !record.created_utc.empty();
-  Statement insert(db, std::string("INSERT INTO evaluations (run, sequence, outcome, message, "
-                                   "objective, wall_time_s, backend, program_version, "
-                                   "created_utc, design_json, metrics_json) VALUES "
-                                   "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ") +
-                           (keep_time ? "?11" : kNowUtc) + ", ?9, ?10)");
+  // program's, now. The checksum covers both.
+  EvaluationRecord stored = record;
+  if (!keep_origin || stored.program_version.empty()) stored.program_version = program_version_;
+  if (!keep_origin || stored.created_utc.empty()) {
+    Statement now(db, std::string("SELECT ") + kNowUtc);
+    now.Step();
+    stored.created_utc = now.Text(0);
+  }
+  Statement insert(db, "INSERT INTO evaluations (run, sequence, outcome, message, objective, "
+                       "wall_time_s, backend, program_version, created_utc, design_json, "
+                       "metrics_json, checksum) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                       "?11, ?12)");
   insert.Bind(1, static_cast<long long>(record.run));
   insert.Bind(2, static_cast<long long>(record.sequence));
   insert.Bind(3, record.outcome);
@@ -423,10 +480,11 @@ bool StudyStore::Insert(const EvaluationRecord& record, bool keep_origin) {
   insert.BindNullable(5, record.objective);
   insert.Bind(6, record.wall_time_s);
   insert.Bind(7, record.backend);
-  insert.Bind(8, keep_version ? record.program_version : program_version_);
-  insert.Bind(9, JsonObject(design));
-  insert.Bind(10, JsonObject(record.metrics));
-  if (keep_time) insert.Bind(11, record.created_utc);
+  insert.Bind(8, stored.program_version);
+  insert.Bind(9, stored.created_utc);
+  insert.Bind(10, JsonObject(design));
+  insert.Bind(11, JsonObject(record.metrics));
+  insert.Bind(12, RowChecksum(stored));
   insert.Run();
   const long long id = sqlite3_last_insert_rowid(db);
 
@@ -448,7 +506,7 @@ bool StudyStore::Insert(const EvaluationRecord& record, bool keep_origin) {
 }
 
 std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_sequences,
-                                               long sequence) const {
+                                               long sequence, bool verify) const {
   sqlite3* db = db_.get();
   const std::string filter =
       " WHERE (?1 OR e.run = ?2) AND (?3 OR e.sequence = ?4) ORDER BY e.run, e.sequence";
@@ -458,13 +516,17 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
     q->Bind(3, static_cast<long long>(all_sequences));
     q->Bind(4, static_cast<long long>(sequence));
   };
-  Transaction transaction(db, /*write=*/false);  // one snapshot for the three queries
+  // One snapshot for the three queries (the caller's, inside a transaction).
+  std::optional<Transaction> snapshot;
+  if (sqlite3_get_autocommit(db) != 0) snapshot.emplace(db, /*write=*/false);
   std::vector<EvaluationRecord> records;
   std::unordered_map<long long, std::size_t> index;  // evaluation id -> records[]
+  std::vector<std::array<std::string, 3>> stored;  // design_json, metrics_json, checksum
   Statement evaluations(db,
-                        "SELECT e.id, e.run, e.sequence, e.outcome, e.message, e.objective, "
-                        "e.wall_time_s, e.backend, e.program_version, e.created_utc "
-                        "FROM evaluations e" + filter);
+                        std::string("SELECT e.id, e.run, e.sequence, e.outcome, e.message, "
+                                    "e.objective, e.wall_time_s, e.backend, e.program_version, "
+                                    "e.created_utc, e.design_json, e.metrics_json, ") +
+                            (verify ? "e.checksum" : "''") + " FROM evaluations e" + filter);
   bind_filter(&evaluations);
   while (evaluations.Step()) {
     EvaluationRecord r;
@@ -479,6 +541,7 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
     r.created_utc = evaluations.Text(9);
     index[evaluations.Int(0)] = records.size();
     records.push_back(std::move(r));
+    stored.push_back({evaluations.Text(10), evaluations.Text(11), evaluations.Text(12)});
   }
   for (const ValueTable& t : kValueTables) {
     Statement values(db, std::string("SELECT v.evaluation_id, v.name, v.value FROM ") + t.table +
@@ -496,20 +559,32 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
       }
     }
   }
-  transaction.Commit();
+  if (snapshot) snapshot->Commit();
+  for (std::size_t i = 0; verify && i < records.size(); ++i) VerifyRow(records[i], stored[i]);
   return records;
+}
+
+void StudyStore::VerifyRow(const EvaluationRecord& r,
+                           const std::array<std::string, 3>& stored) const {
+  if (JsonObject(DesignValues(r)) == stored[0] && JsonObject(r.metrics) == stored[1] &&
+      RowChecksum(r) == stored[2]) {
+    return;
+  }
+  throw StoreCorrupt(StoreName(db_.get()) + ": evaluation (" + Where(r) +
+                     ") does not match its checksum: the row was changed outside dribble "
+                     "(restore the store from a copy, or start a new store)");
 }
 
 std::optional<EvaluationRecord> StudyStore::Find(int run, long sequence) const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<EvaluationRecord> found = Read(false, run, false, sequence);
+  std::vector<EvaluationRecord> found = Read(false, run, false, sequence, true);
   if (found.empty()) return std::nullopt;
   return std::move(found.front());
 }
 
 std::vector<EvaluationRecord> StudyStore::Evaluations(int run) const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return Read(run < 0, run, true, 0);
+  return Read(run < 0, run, true, 0, true);
 }
 
 long StudyStore::Count() const {

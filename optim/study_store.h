@@ -14,6 +14,7 @@
 /// A StudyStore is one SQLite connection: not thread-safe (use one per thread
 /// or serialise the calls). Several processes may share a store file; writers
 /// wait for each other (busy timeout).
+#include <array>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -45,8 +46,16 @@ struct EvaluationRecord {
   std::string created_utc;
 };
 
-/// The store was written by another study (different content hash).
+/// The file is not this study's store: it was written by another study
+/// (different content hash), or it is another SQLite database.
 class StoreMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A stored evaluation does not match its checksum: the row was changed
+/// outside dribble (a hand edit, a damaged file). Never replayed.
+class StoreCorrupt : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -55,9 +64,12 @@ class StudyStore {
  public:
   /// Opens `path` (created if missing). A new store records the study hash,
   /// the study JSON and the program version; an existing one must carry the
-  /// same study hash, else StoreMismatch naming both hashes. Throws
-  /// std::runtime_error with the SQLite message on I/O errors, and for a file
-  /// that is not a study store (another SQLite database, a newer schema).
+  /// same study hash, else StoreMismatch naming both hashes; another SQLite
+  /// database is a StoreMismatch too. Throws std::runtime_error with the
+  /// SQLite message on I/O errors, and for a newer schema.
+  /// A file that is refused is left exactly as it was: it is identified by
+  /// reading alone, before the store switches it to WAL. A version-1 store
+  /// (before checksums) gets the checksum of each row as it stands.
   StudyStore(const std::string& path, const std::string& study_hash, const std::string& study_json,
              const std::string& program_version);
   ~StudyStore();  // closes
@@ -65,7 +77,8 @@ class StudyStore {
   StudyStore& operator=(const StudyStore&) = delete;
 
   /// The stored evaluation (run, sequence), if any. Doubles are bit-identical
-  /// to the appended ones; a NULL objective reads back as NaN.
+  /// to the appended ones; a NULL objective reads back as NaN. Throws
+  /// StoreCorrupt when the row does not match its checksum (Evaluations too).
   std::optional<EvaluationRecord> Find(int run, long sequence) const;
 
   /// Appends one evaluation in its own transaction (durable when it returns).
@@ -106,7 +119,16 @@ class StudyStore {
   };
 
   std::vector<EvaluationRecord> Read(bool all_runs, int run, bool all_sequences,
-                                     long sequence) const;
+                                     long sequence, bool verify) const;
+  /// Throws StoreCorrupt unless `r` (read from the value tables) matches the
+  /// row's stored design_json, metrics_json and checksum.
+  void VerifyRow(const EvaluationRecord& r, const std::array<std::string, 3>& stored) const;
+  /// Checks what the open file is, in the caller's transaction: 0 an empty
+  /// database (a new store), else its schema version; throws for anything
+  /// but this study's store.
+  int Identify();
+  /// Version 1 -> 2: a checksum for every row.
+  void AddChecksums();
   /// Inserts one checked record inside the caller's transaction; with
   /// keep_origin its program version and creation time are kept. Returns
   /// whether it brought a value name the wide view lacks.
