@@ -30,6 +30,10 @@ constexpr Range kOutputInterval = NonNegative(1e3, "s");
 constexpr Range kRelativeStep = NonNegative(0.1, "");
 constexpr Range kTolerance = Positive(1.0, "");
 
+constexpr Range kWallTime = Positive(86400.0, "s");  // a day
+constexpr Range kPeriodCount = {1.0, static_cast<double>(kMaxStudyPeriods), ""};
+constexpr Range kTransientCount = {0.0, static_cast<double>(kMaxStudyPeriods), ""};
+
 // An integer setting in [lo, hi]: "must be in [1, 1000000], got 0".
 template <class Integer>
 void RequireCount(JsonObjectReader& r, const std::string& key, Integer value, long lo, long hi) {
@@ -305,8 +309,7 @@ void ReadSimulate(JsonObjectReader r, Study* study) {
   r.report()->Merge(Validate(o), r.path());
   if (o.periods >= 1) RequireCount(r, "cycles", o.periods, 1, kMaxStudyPeriods);
   if (o.max_wall_time_s > 0.0) {
-    r.report()->RequireInRange(r.PathOf("max_wall_time_s"), o.max_wall_time_s,
-                               Positive(86400.0, "s"));
+    r.report()->RequireInRange(r.PathOf("max_wall_time_s"), o.max_wall_time_s, kWallTime);
   }
 }
 
@@ -570,6 +573,33 @@ void ReadNotes(JsonObjectReader& r, std::string* notes) {
 }
 
 }  // namespace
+
+std::vector<NamedRange> StudyRanges() {
+  std::vector<NamedRange> rows;
+  const auto add = [&rows](const std::vector<NamedRange>& more, const std::string& prefix) {
+    for (const NamedRange& row : more) rows.push_back({JoinPath(prefix, row.name), row.range});
+  };
+  add(ModelRanges(), "model");
+  for (NamedRange& row : rows) {
+    if (row.name == "model.gravity") row.range = kStudyGravity;
+  }
+  add(InitialStateRanges(), "initial_state");
+  add(SolverRanges(), "solver");
+  add({{"floor.restitution.impact_speed", kImpactSpeed}}, "model");
+  add({{"cycles", kPeriodCount},
+       {"max_wall_time_s", kWallTime},
+       {"output_interval", kOutputInterval}},
+      "simulate");
+  add({{"max_periods_to_section", kPeriodCount},
+       {"fd_relative_step", kRelativeStep},
+       {"max_iterations", kPeriodCount},
+       {"tolerance", kTolerance},
+       {"transient_periods", kTransientCount},
+       {"neutral_tolerance", kTolerance},
+       {"error_evolution_periods", kPeriodCount}},
+      "poincare");
+  return rows;
+}
 
 StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   StudyParseResult result;

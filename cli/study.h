@@ -115,6 +115,12 @@ struct StudyParseResult {
   bool ok() const { return report.ok(); }
 };
 
+/// The range of every number of a study that has one, by its JSON path
+/// ("model.ball.mass", "solver.rtol", "simulate.cycles", ...): what
+/// ParseStudy checks, and what docs/study_format.md and
+/// studies/study.schema.json state. (Perturbations: kPerturbationRange.)
+std::vector<NamedRange> StudyRanges();
+
 /// Parses a study document. Relative paths in it (hand trajectory CSV) are
 /// resolved against `base_dir` ("" = the working directory).
 StudyParseResult ParseStudy(const nlohmann::json& root, const std::string& base_dir);
