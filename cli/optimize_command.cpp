@@ -498,9 +498,15 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
       if (progress) {
         const char* material = materials[static_cast<std::size_t>(candidate)].c_str();
         char note[160];
-        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", candidates > 1 ? "[" : "",
-                      candidates > 1 ? material : "", candidates > 1 ? "] " : "",
-                      best && best->feasible ? "" : "(infeasible) ", best ? best->objective : NAN);
+        if (best) {
+          std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", candidates > 1 ? "[" : "",
+                        candidates > 1 ? material : "", candidates > 1 ? "] " : "",
+                        best->feasible ? "" : "(infeasible) ", best->objective);
+        } else {  // no successful evaluation yet: no objective to show, not "nan"
+          std::snprintf(note, sizeof note, "%s%s%sno successful evaluation yet",
+                        candidates > 1 ? "[" : "", candidates > 1 ? material : "",
+                        candidates > 1 ? "] " : "");
+        }
         progress->Update(evaluations_done, note);
       }
       if (options.on_evaluation) options.on_evaluation(evaluations_done);

@@ -254,14 +254,14 @@ void ReadModel(JsonObjectReader r, const std::string& base_dir, Study* study) {
   ReadController(r.Object("controller"), &m.controller);
   r.ReportUnknownKeys();
 
-  // The physical rules live in model/. Problems of the trajectory samples get
-  // the CSV's name; after a CSV error they would only repeat it.
+  // The physical rules live in model/, but for gravity, whose range a study
+  // narrows. Problems of the trajectory samples get the CSV's name; after a
+  // CSV error they would only repeat it.
   const std::string kCsvField = "hand.trajectory.file";
-  ValidationReport model_report = Validate(m);
-  if (m.gravity >= 0.0 && m.gravity <= 100.0) {
-    model_report.RequireInRange("gravity", m.gravity, kStudyGravity);
-  }
+  r.report()->RequireInRange(r.PathOf("gravity"), m.gravity, kStudyGravity);
+  const ValidationReport model_report = Validate(m);
   for (const auto& problem : model_report.problems()) {
+    if (problem.path == "gravity") continue;
     if (problem.path != kCsvField) {
       r.Problem(problem.path, problem.message);
     } else if (csv_usable) {

@@ -46,6 +46,14 @@ dribble_add_test(report_test SOURCES report_test.cpp LIBS ${cli_libs})
 # report_test also runs the executable, to check the subcommands' wiring.
 target_compile_definitions(report_test PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
 add_dependencies(report_test dribble)
+# Issue 16: hostile input, failing disks and killed processes. These run the
+# executable too (tests/run_dribble.h), to measure its time and memory.
+foreach(reliability_test input_limits_test parameter_ranges_test)
+  dribble_add_test(${reliability_test} SOURCES ${reliability_test}.cpp LIBS ${cli_libs} SQLite::SQLite3)
+  target_compile_definitions(${reliability_test} PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
+  add_dependencies(${reliability_test} dribble)
+endforeach()
+
 # The study fuzzer's entry point over its kept crash inputs (docs/fuzzing.md).
 dribble_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cpp fuzz/study_fuzz_target.cpp
   LIBS ${cli_libs})
