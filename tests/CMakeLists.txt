@@ -48,7 +48,8 @@ target_compile_definitions(report_test PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE
 add_dependencies(report_test dribble)
 # Issue 16: hostile input, failing disks and killed processes. These run the
 # executable too (tests/run_dribble.h), to measure its time and memory.
-foreach(reliability_test input_limits_test parameter_ranges_test)
+foreach(reliability_test input_limits_test parameter_ranges_test output_safety_test
+    store_safety_test plot_names_test)
   dribble_add_test(${reliability_test} SOURCES ${reliability_test}.cpp LIBS ${cli_libs} SQLite::SQLite3)
   target_compile_definitions(${reliability_test} PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
   add_dependencies(${reliability_test} dribble)

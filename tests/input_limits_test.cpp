@@ -38,18 +38,6 @@ using testing::RunDribble;
 constexpr double kMaxSeconds = 5.0;
 constexpr double kMaxMemoryMib = 600.0;
 
-std::string TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dribble_input_limits_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-nlohmann::json DefaultStudy() {
-  std::ifstream in(testing::SourceDir() + "/studies/default.json");
-  return nlohmann::json::parse(in);
-}
-
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
@@ -63,7 +51,7 @@ void ExpectBoundedRefusal(const DribbleRun& run, const std::string& message) {
 
 TEST(InputLimits, AHundredThousandNestedArraysAreRefusedInMillisecondsNamingTheLimit) {
   // The probe's 100 KB study: 100 000 nested arrays took > 30 s and > 6 GB.
-  const std::string dir = TempDir("nesting");
+  const std::string dir = testing::FreshTempDir("input_limits_nesting");
   WriteText(dir + "/deep.json", std::string(100000, '[') + std::string(100000, ']'));
   ExpectBoundedRefusal(RunDribble({"validate", dir + "/deep.json"}),
                        "nested deeper than 64 arrays and objects (the limit)");
@@ -87,12 +75,12 @@ TEST(InputLimits, NestingWithinTheLimitParsesAndOneLevelMoreIsRefused) {
 TEST(InputLimits, AnObjectiveOfAHundredThousandTermsIsRefusedUnreadNamingTheLimit) {
   // 100 000 terms took 4.2 s (200 000: 14.4 s): nlohmann's parser callback
   // rescanned the array at every element. Now the list is refused unread.
-  nlohmann::json study = DefaultStudy();
+  nlohmann::json study = testing::DefaultStudy();
   study["optimize"]["objective"] = nlohmann::json::array();
   for (int i = 0; i < 100000; ++i) {
     study["optimize"]["objective"].push_back({{"metric", "peak_power"}, {"weight", 1}});
   }
-  const std::string dir = TempDir("long_array");
+  const std::string dir = testing::FreshTempDir("input_limits_long_array");
   WriteText(dir + "/long.json", study.dump());
   ASSERT_LT(fs::file_size(dir + "/long.json"), kMaxStudyFileBytes);
   const DribbleRun run = RunDribble({"validate", dir + "/long.json"});
@@ -122,9 +110,9 @@ TEST(InputLimits, ADeviceIsRefusedAsAStudyAndAsATrajectoryCsvBeforeAByteIsRead) 
   ExpectBoundedRefusal(RunDribble({"validate", "/dev/zero"}),
                        "/dev/zero: cannot read the study file: not a regular file "
                        "(a character device)");
-  nlohmann::json study = DefaultStudy();
+  nlohmann::json study = testing::DefaultStudy();
   study["model"]["hand"]["trajectory"] = {{"type", "csv"}, {"file", "/dev/zero"}};
-  const std::string dir = TempDir("device_csv");
+  const std::string dir = testing::FreshTempDir("input_limits_device_csv");
   WriteText(dir + "/study.json", study.dump());
   ExpectBoundedRefusal(RunDribble({"validate", dir + "/study.json"}),
                        "model.hand.trajectory.file: /dev/zero: cannot read the trajectory "
@@ -132,7 +120,7 @@ TEST(InputLimits, ADeviceIsRefusedAsAStudyAndAsATrajectoryCsvBeforeAByteIsRead) 
 }
 
 TEST(InputLimits, AFifoAndAFolderAreRefusedWithoutBlocking) {
-  const std::string dir = TempDir("fifo");
+  const std::string dir = testing::FreshTempDir("input_limits_fifo");
   const std::string fifo = dir + "/pipe.json";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   std::string text, error;
@@ -146,7 +134,7 @@ TEST(InputLimits, AFifoAndAFolderAreRefusedWithoutBlocking) {
 }
 
 TEST(InputLimits, FilesAboveTheSizeLimitsAreRefusedNamingTheLimit) {
-  const std::string dir = TempDir("size");
+  const std::string dir = testing::FreshTempDir("input_limits_size");
   // Sparse files: the size is what is checked, before any byte is read.
   const auto sparse = [&](const std::string& name, std::size_t bytes) {
     const std::string path = dir + "/" + name;
@@ -183,7 +171,7 @@ TEST(InputLimits, ACsvFieldWithTextAfterANulByteIsNotANumber) {
 TEST(InputLimits, ACsvErrorQuotesTheFirstBytesOfAFileOnlyEscaped) {
   // A system file named as the trajectory by mistake: one message, with the
   // first 24 bytes of its first line, escaped; nothing of the lines after.
-  const std::string dir = TempDir("system_file");
+  const std::string dir = testing::FreshTempDir("input_limits_system_file");
   WriteText(dir + "/shadow", "root:$6$secret-salt\x01\xff:19000:0:99999:7:::\n"
                              "daemon:*:19000:0:99999:7:::second-line-secret\n");
   const TrajectoryCsvResult result = ReadTrajectoryCsv(dir + "/shadow");

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -18,6 +19,10 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/test_support.h"
 
 #ifndef DRIBBLE_EXECUTABLE
 #error "DRIBBLE_EXECUTABLE (the dribble executable) must be defined by the build"
@@ -40,6 +45,21 @@ struct RunSettings {
   std::function<bool()> terminate_when;
   double kill_after_s = 120.0;  ///< SIGKILL: a hang must not hang the suite
 };
+
+/// A fresh empty folder under the temporary folder, named after the test.
+inline std::string FreshTempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("dribble_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+/// studies/default.json, as a path and as a document to edit.
+inline std::string DefaultStudyPath() { return SourceDir() + "/studies/default.json"; }
+inline nlohmann::json DefaultStudy() {
+  std::ifstream in(DefaultStudyPath());
+  return nlohmann::json::parse(in);
+}
 
 inline std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
