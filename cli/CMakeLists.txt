@@ -9,6 +9,7 @@ add_library(dribble_cli_lib
   input_file.cpp
   output_directory.cpp
   store_lock.cpp
+  command_line.cpp
   controller_csv.cpp
   part_writers.cpp
   simulate_command.cpp

@@ -57,6 +57,7 @@ endforeach()
 
 # The study fuzzer's entry point over its kept crash inputs (docs/fuzzing.md).
 dribble_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cpp fuzz/study_fuzz_target.cpp
+  fuzz/csv_fuzz_target.cpp fuzz/results_fuzz_target.cpp fuzz/cli_fuzz_target.cpp
   LIBS ${cli_libs})
 
 # The installed package from outside: installs this build into a temporary

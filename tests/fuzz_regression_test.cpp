@@ -15,6 +15,9 @@
 #include <vector>
 
 #include "cli/study.h"
+#include "tests/fuzz/cli_fuzz_target.h"
+#include "tests/fuzz/csv_fuzz_target.h"
+#include "tests/fuzz/results_fuzz_target.h"
 #include "tests/fuzz/study_fuzz_target.h"
 #include "tests/test_support.h"
 
@@ -38,6 +41,21 @@ std::vector<fs::path> FilesIn(const fs::path& dir, const std::string& ext) {
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+// Runs `run` on every file of tests/fuzz/<folder>/ (at least one); a thrown
+// exception (the oracle's FuzzBug among them) is a failure naming the file.
+template <class Run>
+void ReplayEach(const std::string& folder, Run run) {
+  const auto inputs = FilesIn(dribble::testing::SourceDir() + "/tests/fuzz/" + folder, "");
+  ASSERT_FALSE(inputs.empty()) << "tests/fuzz/" << folder << " holds no input";
+  for (const auto& input : inputs) {
+    try {
+      run(input, ReadBytes(input));
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << folder << "/" << input.filename().string() << ": threw " << e.what();
+    }
+  }
 }
 
 // Runs one input; a thrown exception becomes a test failure naming the file.
@@ -110,4 +128,54 @@ TEST(FuzzRegression, ProblemMessagesShowBytesThatAreNotUtf8AsEscapes) {
   EXPECT_NE(message_of("describe_json_cuts_inside_a_character.json").find(cut + "..."),
             std::string::npos)
       << message_of("describe_json_cuts_inside_a_character.json");
+}
+
+TEST(FuzzRegression, EveryKeptCsvInputIsReadWithoutAnException) {
+  ReplayEach("regressions/csv", [](const fs::path&, const std::string& bytes) {
+    dribble::fuzz::RunCsvFuzzInput(bytes);
+  });
+}
+
+TEST(FuzzRegression, TheCsvSeedsAreReadAndAcceptedThroughTheModel) {
+  ReplayEach("seeds/csv", [](const fs::path& input, const std::string& bytes) {
+    const dribble::fuzz::CsvFuzzResult result = dribble::fuzz::RunCsvFuzzInput(bytes);
+    EXPECT_TRUE(result.read && result.accepted) << input.filename();
+  });
+}
+
+TEST(FuzzRegression, EveryKeptResultFileEndsInADocumentedExitCode) {
+  ReplayEach("regressions/results", [](const fs::path&, const std::string& bytes) {
+    dribble::fuzz::RunResultFuzzInput(bytes, dribble::testing::SourceDir());
+  });
+}
+
+TEST(FuzzRegression, TheResultSeedsAreReportedAndTheOptimumExported) {
+  // The seeds reach the readers' whole path: each is reported, and the
+  // optimisation result (whose study is tests/fuzz/seeds/data/) exported.
+  ReplayEach("seeds/results", [](const fs::path& input, const std::string& bytes) {
+    const dribble::fuzz::ResultFuzzResult result =
+        dribble::fuzz::RunResultFuzzInput(bytes, dribble::testing::SourceDir());
+    EXPECT_EQ(result.report_code, 0) << input.filename();
+    if (bytes[0] == 0) {
+      EXPECT_EQ(result.export_code, 0) << input.filename();
+    }
+  });
+}
+
+TEST(FuzzRegression, EveryKeptArgumentVectorEndsInADocumentedExitCode) {
+  ReplayEach("regressions/cli", [](const fs::path&, const std::string& bytes) {
+    dribble::fuzz::RunCliFuzzInput(bytes);
+  });
+}
+
+TEST(FuzzRegression, TheArgumentVectorSeedsEndAsTheCommandLineDocuments) {
+  ReplayEach("seeds/cli", [](const fs::path& input, const std::string& bytes) {
+    const int code = dribble::fuzz::RunCliFuzzInput(bytes);
+    // In the empty working folder the seeds name no file but "." (plot then
+    // runs DRIBBLE_PYTHON=/bin/false, which fails: 1); --help is 0.
+    const std::string name = input.filename().string();
+    EXPECT_EQ(code, name == "00_help" ? 0 : name == "09_plot" ? 1 : 2) << name;
+  });
+  EXPECT_EQ(dribble::fuzz::FuzzArguments(std::string("a\0\0b", 4)),
+            (std::vector<std::string>{"a", "", "b"}));
 }

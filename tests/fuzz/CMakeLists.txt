@@ -8,3 +8,15 @@ target_include_directories(study_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(study_fuzzer PRIVATE
   DRIBBLE_FUZZ_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies")
 target_link_options(study_fuzzer PRIVATE -fsanitize=fuzzer)
+
+# The fuzzers of the trajectory CSV reader, of the result readers of export
+# and report, and of the command line (argument vectors): see each
+# *_fuzz_target.h. Seeds in tests/fuzz/seeds/<name>/.
+foreach(target csv results cli)
+  add_executable(${target}_fuzzer ${target}_fuzzer.cpp ${target}_fuzz_target.cpp)
+  dribble_warnings(${target}_fuzzer)
+  target_link_libraries(${target}_fuzzer PRIVATE dribble_cli_lib)
+  target_include_directories(${target}_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${target}_fuzzer PRIVATE DRIBBLE_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
