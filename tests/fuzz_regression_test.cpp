@@ -17,6 +17,7 @@
 #include "cli/study.h"
 #include "tests/fuzz/cli_fuzz_target.h"
 #include "tests/fuzz/csv_fuzz_target.h"
+#include "tests/fuzz/fuzz_oracle.h"
 #include "tests/fuzz/results_fuzz_target.h"
 #include "tests/fuzz/study_fuzz_target.h"
 #include "tests/test_support.h"
@@ -144,8 +145,19 @@ TEST(FuzzRegression, TheCsvSeedsAreReadAndAcceptedThroughTheModel) {
 }
 
 TEST(FuzzRegression, EveryKeptResultFileEndsInADocumentedExitCode) {
-  ReplayEach("regressions/results", [](const fs::path&, const std::string& bytes) {
-    dribble::fuzz::RunResultFuzzInput(bytes, dribble::testing::SourceDir());
+  // A file named open_* reproduces a bug of the report and export readers
+  // that this branch does not own (tests/fuzz/regressions/README.md): it
+  // must still reproduce it, so that the fix is noticed here and the file
+  // renamed without the prefix, after which it must pass like the others.
+  ReplayEach("regressions/results", [](const fs::path& input, const std::string& bytes) {
+    const bool open = input.filename().string().rfind("open_", 0) == 0;
+    if (!open) {
+      dribble::fuzz::RunResultFuzzInput(bytes, dribble::testing::SourceDir());
+      return;
+    }
+    EXPECT_THROW(dribble::fuzz::RunResultFuzzInput(bytes, dribble::testing::SourceDir()),
+                 dribble::fuzz::FuzzBug)
+        << input.filename() << " passes now: drop the open_ prefix";
   });
 }
 

@@ -73,9 +73,11 @@ int RunCliFuzzInput(const std::string& bytes) {
   const SingleProcess group;
   std::ostringstream out, err;
   const CommandStreams streams{out, err, err};
-  return RunUnderOracle([&] {
+  const int code = RunUnderOracle([&] {
     return RunCommandLine(static_cast<int>(argv.size()), argv.data(), group, streams);
   });
+  CheckMessages(err.str());
+  return code;
 }
 
 }  // namespace dribble::fuzz

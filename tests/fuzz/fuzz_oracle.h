@@ -42,6 +42,21 @@ class ScopedWorkingFolder {
   std::filesystem::path previous_;
 };
 
+/// A message that shows a raw nlohmann type or range error
+/// ("[json.exception.type_error.302] type must be number, but is string")
+/// is a bug too: it names neither the path nor the rule (issue 16, "Exit
+/// codes"). A syntax error may quote the parser (it gives the file, line
+/// and column).
+inline void CheckMessages(const std::string& text) {
+  for (const char* raw : {"[json.exception.type_error", "[json.exception.out_of_range",
+                          "[json.exception.invalid_iterator", "[json.exception.other_error"}) {
+    const std::size_t at = text.find(raw);
+    if (at != std::string::npos) {
+      throw FuzzBug("raw JSON library error in a message: " + text.substr(at, 120));
+    }
+  }
+}
+
 /// Runs `command` (returning an exit code) and applies the oracle; returns
 /// the exit code, or -1 for an exception main() would report as exit 1.
 inline int RunUnderOracle(const std::function<int()>& command) {

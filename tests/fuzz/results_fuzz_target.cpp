@@ -56,6 +56,7 @@ ResultFuzzResult RunResultFuzzInput(const std::string& bytes, const std::string&
     options.formats = "json";
     result.export_code = RunUnderOracle([&] { return RunExport(options, out, err); });
   }
+  CheckMessages(err.str());
   return result;
 }
 
