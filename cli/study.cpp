@@ -576,28 +576,25 @@ void ReadNotes(JsonObjectReader& r, std::string* notes) {
 
 std::vector<NamedRange> StudyRanges() {
   std::vector<NamedRange> rows;
-  const auto add = [&rows](const std::vector<NamedRange>& more, const std::string& prefix) {
-    for (const NamedRange& row : more) rows.push_back({JoinPath(prefix, row.name), row.range});
-  };
-  add(ModelRanges(), "model");
+  AppendRanges(ModelRanges(), "model", &rows);
   for (NamedRange& row : rows) {
     if (row.name == "model.gravity") row.range = kStudyGravity;
   }
-  add(InitialStateRanges(), "initial_state");
-  add(SolverRanges(), "solver");
-  add({{"floor.restitution.impact_speed", kImpactSpeed}}, "model");
-  add({{"cycles", kPeriodCount},
-       {"max_wall_time_s", kWallTime},
-       {"output_interval", kOutputInterval}},
-      "simulate");
-  add({{"max_periods_to_section", kPeriodCount},
-       {"fd_relative_step", kRelativeStep},
-       {"max_iterations", kPeriodCount},
-       {"tolerance", kTolerance},
-       {"transient_periods", kTransientCount},
-       {"neutral_tolerance", kTolerance},
-       {"error_evolution_periods", kPeriodCount}},
-      "poincare");
+  AppendRanges(InitialStateRanges(), "initial_state", &rows);
+  AppendRanges(SolverRanges(), "solver", &rows);
+  AppendRanges({{"floor.restitution.impact_speed", kImpactSpeed}}, "model", &rows);
+  AppendRanges({{"cycles", kPeriodCount},
+                {"max_wall_time_s", kWallTime},
+                {"output_interval", kOutputInterval}},
+               "simulate", &rows);
+  AppendRanges({{"max_periods_to_section", kPeriodCount},
+                {"fd_relative_step", kRelativeStep},
+                {"max_iterations", kPeriodCount},
+                {"tolerance", kTolerance},
+                {"transient_periods", kTransientCount},
+                {"neutral_tolerance", kTolerance},
+                {"error_evolution_periods", kPeriodCount}},
+               "poincare", &rows);
   return rows;
 }
 

@@ -80,6 +80,11 @@ void ValidationReport::RequireInRange(const std::string& path, double value,
   }
 }
 
+void AppendRanges(const std::vector<NamedRange>& rows, const std::string& prefix,
+                  std::vector<NamedRange>* out) {
+  for (const NamedRange& row : rows) out->push_back({JoinPath(prefix, row.name), row.range});
+}
+
 void ValidationReport::Merge(const ValidationReport& other, const std::string& prefix) {
   for (const auto& p : other.problems_) Add(JoinPath(prefix, p.path), p.message);
 }

@@ -95,6 +95,11 @@ template <class Params, std::size_t N>
 std::vector<NamedRange> NamedRanges(const FieldRange<Params> (&table)[N],
                                     const std::string& prefix = "");
 
+/// Appends `rows` to *out, each name after `prefix` (JoinPath): the tables of
+/// a struct's members under the member's name.
+void AppendRanges(const std::vector<NamedRange>& rows, const std::string& prefix,
+                  std::vector<NamedRange>* out);
+
 /// Joins a path prefix and a field name ("a.b" + "c" -> "a.b.c").
 std::string JoinPath(const std::string& prefix, const std::string& field);
 

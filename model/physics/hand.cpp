@@ -65,8 +65,8 @@ void ValidateCsvSamples(const CsvTrajectory& csv, ValidationReport* report) {
 
 std::vector<NamedRange> HandRanges() {
   std::vector<NamedRange> rows = NamedRanges(kSineRanges, "trajectory");
-  for (auto& row : NamedRanges(kServoRanges, "servo")) rows.push_back(row);
-  for (auto& row : NamedRanges(kImpedanceRanges, "impedance")) rows.push_back(row);
+  AppendRanges(NamedRanges(kServoRanges), "servo", &rows);
+  AppendRanges(NamedRanges(kImpedanceRanges), "impedance", &rows);
   return rows;
 }
 

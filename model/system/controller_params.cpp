@@ -74,20 +74,18 @@ void RequireInRangesAt(ValidationReport* report, const std::string& prefix, cons
 
 std::vector<NamedRange> ControllerRanges() {
   std::vector<NamedRange> rows = NamedRanges(kControllerRanges);
-  const auto add = [&rows](const std::vector<NamedRange>& more) {
-    rows.insert(rows.end(), more.begin(), more.end());
-  };
-  add(NamedRanges(kSensorRanges, "sensor"));
-  add(NamedRanges(kPidRanges, "radial"));
-  add(NamedRanges(kPidRanges, "tangential"));
-  add(NamedRanges(kMismatchRanges, "model"));
+  AppendRanges(NamedRanges(kSensorRanges), "sensor", &rows);
+  AppendRanges(NamedRanges(kPidRanges), "radial", &rows);
+  AppendRanges(NamedRanges(kPidRanges), "tangential", &rows);
+  AppendRanges(NamedRanges(kMismatchRanges), "model", &rows);
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
-    add({{"sensor.load_center" + index, kOffset},
-         {"sensor.force_bias" + index, kForceBias},
-         {"sensor.torque_bias" + index, kTorqueBias},
-         {"initial_estimate_offset" + index, kOffset}});
-    if (i < 2) add({{"setpoint" + index, kOffset}});
+    AppendRanges({{"sensor.load_center" + index, kOffset},
+                  {"sensor.force_bias" + index, kForceBias},
+                  {"sensor.torque_bias" + index, kTorqueBias},
+                  {"initial_estimate_offset" + index, kOffset}},
+                 "", &rows);
+    if (i < 2) rows.push_back({"setpoint" + index, kOffset});
   }
   return rows;
 }

@@ -56,17 +56,14 @@ constexpr int kMaxEventsPerPeriod = 10000000;
 
 std::vector<NamedRange> ModelRanges() {
   std::vector<NamedRange> rows = NamedRanges(kModelRanges);
-  const auto add = [&rows](std::vector<NamedRange> more, const std::string& prefix) {
-    for (NamedRange& row : more) rows.push_back({JoinPath(prefix, row.name), row.range});
-  };
-  add(BallRanges(), "ball");
-  add(NormalContactRanges(), "floor");
-  add(LuGreRanges(), "floor.friction");
-  add(MaterialRanges(), "finger.material");
-  add(FingerRanges(), "finger");
-  add(LuGreRanges(), "finger.friction");
-  add(HandRanges(), "hand");
-  add(ControllerRanges(), "controller");
+  AppendRanges(BallRanges(), "ball", &rows);
+  AppendRanges(NormalContactRanges(), "floor", &rows);
+  AppendRanges(LuGreRanges(), "floor.friction", &rows);
+  AppendRanges(MaterialRanges(), "finger.material", &rows);
+  AppendRanges(FingerRanges(), "finger", &rows);
+  AppendRanges(LuGreRanges(), "finger.friction", &rows);
+  AppendRanges(HandRanges(), "hand", &rows);
+  AppendRanges(ControllerRanges(), "controller", &rows);
   return rows;
 }
 
