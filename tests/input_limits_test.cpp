@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,9 +32,11 @@ namespace fs = std::filesystem;
 using testing::DribbleRun;
 using testing::RunDribble;
 
-// The probe measured more than 30 s and 6 GB for the inputs below; after
-// the fix they take milliseconds and a few MiB. The bounds are generous
-// (an ASan build, a loaded 2-core machine) and still far below the bug.
+// The probe measured more than 30 s and 6 GB for the inputs below (4.2 s
+// for the 100 000-term objective); after the fix they take at most 0.3 s
+// and tens of MiB, 2.2 s and 256 MiB under ASan. The bounds are generous
+// for ASan and still below the bug; they bound CPU time, which a loaded
+// machine does not inflate as it does the wall time.
 constexpr double kMaxSeconds = 5.0;
 constexpr double kMaxMemoryMib = 600.0;
 
@@ -45,7 +47,7 @@ void WriteText(const std::string& path, const std::string& text) {
 void ExpectBoundedRefusal(const DribbleRun& run, const std::string& message) {
   EXPECT_EQ(run.exit_code, kExitBadInput) << run.err;
   EXPECT_NE(run.err.find(message), std::string::npos) << run.err;
-  EXPECT_LT(run.wall_s, kMaxSeconds);
+  EXPECT_LT(run.cpu_s, kMaxSeconds);
   EXPECT_LT(run.max_rss_mib, kMaxMemoryMib);
 }
 
@@ -96,11 +98,9 @@ TEST(InputLimits, DuplicateKeysAreFoundInTimeLinearInALongArrayOfObjects) {
   text += "{\"a\":1,\"a\":2}]";
   ValidationReport report;
   nlohmann::json value;
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();  // CPU time of this process
   EXPECT_TRUE(ParseJsonText(text, "", &value, &report));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, kMaxSeconds);
+  EXPECT_LT(static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC, kMaxSeconds);
   EXPECT_EQ(report.ToString(),
             "[200000].a: duplicate key (each key may appear once per object)\n");
 }

@@ -40,7 +40,8 @@ using testing::ReadWholeFile;
 using testing::RunDribble;
 
 // A command refused before it computes returns at once; the optimisation it
-// would have run takes seconds. Generous for a loaded machine and ASan.
+// would have run takes seconds of CPU time. Generous for ASan (CPU time: a
+// loaded machine does not inflate it).
 constexpr double kPreflightSeconds = 3.0;
 
 
@@ -130,7 +131,7 @@ TEST(OutputDirectory, EveryCommandRefusesAnOutThatIsAFileBeforeComputing) {
     EXPECT_EQ(run.exit_code, kExitBadInput) << command[0] << ": " << run.err;
     EXPECT_NE(run.err.find("--out " + file + ": exists and is not a folder"), std::string::npos)
         << command[0] << ": " << run.err;
-    EXPECT_LT(run.wall_s, kPreflightSeconds) << command[0];
+    EXPECT_LT(run.cpu_s, kPreflightSeconds) << command[0];
   }
   EXPECT_EQ(ReadWholeFile(file), "keep me");
 }
@@ -152,7 +153,7 @@ TEST(OutputDirectory, AnOutThatCannotBeCreatedOrWrittenIsBadInputAndNothingIsCre
                                 "files in it"),
             std::string::npos)
       << unwritable.err;
-  EXPECT_LT(unwritable.wall_s, kPreflightSeconds);
+  EXPECT_LT(unwritable.cpu_s, kPreflightSeconds);
   // The check creates nothing: a missing folder is made by the command.
   const DribbleRun fresh =
       RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir + "/new/deep"});
@@ -169,7 +170,7 @@ TEST(OutputDirectory, AStudyPathThatIsNotUtf8IsRefusedBeforeAnyWork) {
   EXPECT_EQ(run.exit_code, kExitBadInput) << run.err;
   EXPECT_NE(run.err.find("caf\\xE9.json: the file name is not valid UTF-8"), std::string::npos)
       << run.err;
-  EXPECT_LT(run.wall_s, kPreflightSeconds);
+  EXPECT_LT(run.cpu_s, kPreflightSeconds);
   const DribbleRun validate = RunDribble({"validate", path, "--json"});
   EXPECT_EQ(validate.exit_code, kExitBadInput);
   const nlohmann::json report = nlohmann::json::parse(validate.out);

@@ -35,6 +35,8 @@ struct DribbleRun {
   int signal = 0;      ///< the signal that ended it, else 0
   std::string out, err;
   double wall_s = 0.0;
+  double cpu_s = 0.0;        ///< user + system time of the child [s]: unlike the
+                             ///< wall time, not inflated by a loaded machine
   double max_rss_mib = 0.0;  ///< peak resident memory of the child [MiB]
 };
 
@@ -110,6 +112,8 @@ inline DribbleRun RunDribble(const std::vector<std::string>& args,
   }
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.max_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
+  const auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  run.cpu_s = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);
   close(out_fd);

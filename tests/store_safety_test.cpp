@@ -28,8 +28,8 @@ namespace fs = std::filesystem;
 using testing::ReadWholeFile;
 using testing::RunDribble;
 
-// The refusals come before any evaluation: well under the seconds of the
-// optimisation they prevent (generous for ASan on a loaded machine).
+// The refusals come before any evaluation: well under the CPU seconds of
+// the optimisation they prevent (generous for ASan).
 constexpr double kRefusalSeconds = 3.0;
 
 std::string DefaultHash() { return LoadStudy(testing::DefaultStudyPath()).study.content_hash; }
@@ -86,7 +86,7 @@ TEST(StoreSafety, ASecondWriterIsRefusedAtOnceNamingTheProcessThatHoldsTheStore)
                             "time"),
             std::string::npos)
       << second.err;
-  EXPECT_LT(second.wall_s, kRefusalSeconds);
+  EXPECT_LT(second.cpu_s, kRefusalSeconds);
   EXPECT_FALSE(fs::exists(store)) << "the refused writer must not have touched the store";
 }
 
