@@ -8,6 +8,11 @@ add_library(dribble_cli_lib
   multiplier_output.cpp
   study_writer.cpp
   orbit_command.cpp
+  atomic_file.cpp
+  input_file.cpp
+  output_directory.cpp
+  store_lock.cpp
+  command_line.cpp
   controller_csv.cpp
   part_writers.cpp
   simulate_command.cpp

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/part_writers.h"
 #include "cli/result_readers.h"
@@ -265,6 +266,9 @@ std::string FileText(const std::string& format, const FingerPart& part, const js
 }  // namespace
 
 int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostream& err) {
+  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
+    return kExitBadInput;
+  }
   std::vector<std::string> formats;
   std::vector<double> gauges;
   if (!CheckOptions(options, &formats, &gauges, err)) return kExitBadInput;

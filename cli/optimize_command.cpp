@@ -12,11 +12,13 @@
 
 #include "cli/exit_codes.h"
 #include "cli/optimized_study.h"
+#include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/process_group.h"
 #include "cli/progress_reporter.h"
 #include "cli/rank_messages.h"
 #include "cli/result_readers.h"
+#include "cli/store_lock.h"
 #include "cli/study.h"
 #include "cli/version.h"
 #include "optim/design_problem.h"
@@ -33,6 +35,19 @@ nlohmann::json MetricsJson(const DesignEvaluation& e) {
   nlohmann::json m = nlohmann::json::object();
   for (const auto& [name, value] : e.metrics) m[name] = value;
   return m;
+}
+
+// Whether the run has a best design: some evaluation succeeded. Without
+// one there is no objective and no metric to show (null, "none"), never a
+// made-up 0 or NaN.
+bool HasBestDesign(const OptimizationResult& r) { return !r.design.empty() && r.evaluation.ok(); }
+
+// A metric or constraint value for the text output: "none" when there is
+// no value, "unbounded (...)" for an infinite safety factor.
+std::string ValueText(double value) {
+  if (std::isnan(value)) return "none";
+  if (std::isinf(value) && value > 0.0) return "unbounded (no stress in the cycle)";
+  return FormatNumber(value);
 }
 
 // Failed evaluations within this distance of the optimum (scaled
@@ -60,6 +75,7 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material,
                        const FailureSummary& failures) {
   nlohmann::json design = nlohmann::json::object();
   for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) design[r.names[i]] = r.design[i];
+  const bool has_design = HasBestDesign(r);
   nlohmann::json constraints = nlohmann::json::array();
   for (const auto& c : r.constraints) {
     constraints.push_back({{"constraint", c.label}, {"metric", c.metric}, {"value", c.value},
@@ -68,7 +84,8 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material,
   return {{"material", material},
           {"design", design},
           {"metrics", MetricsJson(r.evaluation)},
-          {"objective", std::isfinite(r.objective) ? nlohmann::json(r.objective) : nlohmann::json()},
+          {"objective", has_design && std::isfinite(r.objective) ? nlohmann::json(r.objective)
+                                                                  : nlohmann::json()},
           {"constraints", constraints},
           {"feasible", r.feasible},
           {"termination", r.termination},
@@ -80,21 +97,6 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material,
           {"backend", r.backend},
           {"gradient", r.gradient.empty() ? nlohmann::json() : nlohmann::json(r.gradient)},
           {"failures", FailuresJson(failures)}};
-}
-
-// Opens the study's store at `path`; an exit code and the reason on `err` if not.
-int OpenStore(const std::string& path, const Study& study, std::unique_ptr<StudyStore>* store,
-              std::ostream& err) {
-  const std::filesystem::path store_dir = std::filesystem::path(path).parent_path();
-  if (!store_dir.empty()) std::filesystem::create_directories(store_dir);
-  try {
-    *store = std::make_unique<StudyStore>(path, study.content_hash, study.optimize.dump(),
-                                          ProgramVersion());
-  } catch (const StoreMismatch& e) {
-    err << "--store " << path << ": " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  return kExitSuccess;
 }
 
 // The optimize.pareto front (epsilon-constraint sweeps) and its files.
@@ -120,7 +122,7 @@ int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
     err << "interrupted after " << front.evaluations << " evaluations; "
         << (store ? "rerun with the same --store to resume\n"
                   : "nothing kept (no --store to resume from)\n");
-    return kExitInterrupted;
+    return InterruptExitCode();
   }
   std::string csv;
   for (const auto& n : front.names) csv += n + ",";
@@ -213,13 +215,48 @@ void MergeRankStores(const std::string& store_path, const Study& study, StudySto
   if (parts.empty()) return;
   std::vector<EvaluationRecord> records;
   for (const std::string& path : parts) {
-    const StudyStore part(path, study.content_hash, study.optimize.dump(), ProgramVersion());
-    for (EvaluationRecord& r : part.Evaluations()) records.push_back(std::move(r));
+    try {
+      const StudyStore part(path, study.content_hash, study.optimize.dump(), ProgramVersion());
+      for (EvaluationRecord& r : part.Evaluations()) records.push_back(std::move(r));
+    } catch (const StoreMismatch& e) {
+      throw StoreMismatch(std::string(e.what()) + " (a rank journal " + path +
+                          " of another study: remove it, or give another --store)");
+    }
   }
   store->Import(records);
   for (const std::string& path : parts) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
   }
+}
+
+// Opens the study's store at `path` and takes its writer's lock (kept in
+// *lock for the run), then merges rank journals a killed spread run left;
+// an exit code and the reason on `err` if not. The store's folder must
+// exist (docs/optimization.md); another study's store or rank journal is
+// bad input, a store that another process writes is refused at once.
+int OpenStore(const std::string& path, const Study& study, std::unique_ptr<StoreLock>* lock,
+              std::unique_ptr<StudyStore>* store, std::ostream& err) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder.empty() ? "." : folder, ec)) {
+    err << "--store " << path << ": the folder " << folder.string()
+        << " does not exist (create it first: --store does not)\n";
+    return kExitBadInput;
+  }
+  try {
+    *lock = std::make_unique<StoreLock>(
+        path, DescribeThisProcess("dribble optimize " + study.source_path));
+    *store = std::make_unique<StudyStore>(path, study.content_hash, study.optimize.dump(),
+                                          ProgramVersion());
+    MergeRankStores(path, study, store->get());
+  } catch (const StoreMismatch& e) {
+    err << "--store " << path << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const StoreBusy& e) {
+    err << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  return kExitSuccess;
 }
 
 // The robust aggregate of `design` with its samples spread over `group`:
@@ -275,7 +312,7 @@ int ReportInterruption(const std::vector<OptimizationResult>& runs, bool stored,
   err << "interrupted after " << done << " evaluations; "
       << (stored ? "rerun with the same --store to resume\n"
                  : "nothing kept (no --store to resume from)\n");
-  return kExitInterrupted;
+  return InterruptExitCode();
 }
 
 // The optimum's study beside the result, its entry in the result; a line
@@ -368,18 +405,22 @@ int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
         << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed
         << " failed, " << FormatNumber(wall) << " s)\n";
     if (runs.size() > 1) out << "best material: " << materials[best] << "\n";
+    if (!HasBestDesign(r)) {
+      out << "no successful evaluation: no design, objective or metrics to show\n";
+    }
     for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) {
       out << "  " << r.names[i] << " = " << FormatNumber(r.design[i]) << "\n";
     }
-    out << "objective " << FormatNumber(r.objective) << "\n";
+    if (HasBestDesign(r)) out << "objective " << ValueText(r.objective) << "\n";
     for (const auto& c : r.constraints) {
       out << "  " << (c.satisfied ? (c.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
-          << c.label << "   (value " << FormatNumber(c.value) << ")\n";
+          << c.label << "   (value " << ValueText(c.value) << ")\n";
     }
     for (const char* m : {"spectral_radius", "contact_time_hand", "peak_power", "max_stress",
                           "stress_safety_factor", "deflection_ratio", "apex_height",
                           "finger_mass"}) {
-      out << "  " << m << " = " << FormatNumber(r.evaluation.Metric(m)) << "\n";
+      if (!HasBestDesign(r)) break;
+      out << "  " << m << " = " << ValueText(ConstraintMetric(r.evaluation, m)) << "\n";
     }
     if (!r.feasible) out << r.message << "\n";
     out << "failed evaluations: " << r.failed;
@@ -411,13 +452,14 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     report_err << options.study_path << ": optimize: the study has no optimize section\n";
     return kExitBadInput;
   }
+  if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
   // Rank 0 opens (or creates) the one store and checks it belongs to the
   // study; the other ranks learn the outcome and stop with it.
+  std::unique_ptr<StoreLock> store_lock;
   std::unique_ptr<StudyStore> store;
   int store_code = kExitSuccess;
   if (!options.store_path.empty() && group.root()) {
-    store_code = OpenStore(options.store_path, study, &store, err);
-    if (store) MergeRankStores(options.store_path, study, store.get());
+    store_code = OpenStore(options.store_path, study, &store_lock, &store, err);
   }
   if (spread) store_code = std::stoi(group.Broadcast(std::to_string(store_code)));
   if (store_code != kExitSuccess) return store_code;
@@ -538,9 +580,15 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
       if (progress) {
         const char* material = materials[static_cast<std::size_t>(candidate)].c_str();
         char note[160];
-        std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", candidates > 1 ? "[" : "",
-                      candidates > 1 ? material : "", candidates > 1 ? "] " : "",
-                      best && best->feasible ? "" : "(infeasible) ", best ? best->objective : NAN);
+        if (best) {
+          std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", candidates > 1 ? "[" : "",
+                        candidates > 1 ? material : "", candidates > 1 ? "] " : "",
+                        best->feasible ? "" : "(infeasible) ", best->objective);
+        } else {  // no successful evaluation yet: no objective to show, not "nan"
+          std::snprintf(note, sizeof note, "%s%s%sno successful evaluation yet",
+                        candidates > 1 ? "[" : "", candidates > 1 ? material : "",
+                        candidates > 1 ? "] " : "");
+        }
         progress->Update(evaluations_done, note);
       }
       if (options.on_evaluation) options.on_evaluation(evaluations_done);

@@ -1,5 +1,6 @@
 #include "cli/poincare_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -44,7 +45,8 @@ constexpr int kMinErrorEvolutionPeriods = 12;
 // Whether the error evolution measured a contraction, and the line saying so.
 bool ErrorEvolutionMeasured(const ErrorEvolution& e, int periods) {
   return e.status.ok() && periods >= kMinErrorEvolutionPeriods &&
-         static_cast<int>(e.errors.size()) == periods + 1;
+         static_cast<int>(e.errors.size()) == periods + 1 && std::isfinite(e.observed_ratio) &&
+         e.observed_ratio > 0.0;
 }
 
 void PrintErrorEvolution(const ErrorEvolution& e, int periods, double spectral_radius,
@@ -95,6 +97,12 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
         err << "--perturb: expected NAME=VALUE, got '" << text << "'\n";
         return kExitBadInput;
       }
+      if (!kPerturbationRange.Contains(value)) {
+        err << "--perturb " << text << ": must be in " << kPerturbationRange.ToString()
+            << " (a small perturbation, in the coordinate's SI unit), got " << FormatNumber(value)
+            << "\n";
+        return kExitBadInput;
+      }
       perturbation.emplace_back(text.substr(0, eq), value);
     }
   }
@@ -133,6 +141,10 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
   std::string problem;
   if (!BuildPerturbation(perturbation, map.coordinate_names(), &delta, &problem)) {
     err << "poincare.perturbation / --perturb: " << problem << "\n";
+    return kExitBadInput;
+  }
+  if (delta.isZero(0.0)) {
+    err << "poincare.perturbation / --perturb: must move at least one coordinate, got all zero\n";
     return kExitBadInput;
   }
   nlohmann::json result = {

@@ -23,6 +23,7 @@
 #include "model/analysis/periodic_orbit.h"
 #include "model/analysis/return_map.h"
 #include "model/simulation/simulator.h"
+#include "model/core/fnv1a.h"  // Fnv1aHex, the content hash
 #include "model/core/validation.h"
 
 namespace dribble {
@@ -34,6 +35,21 @@ inline constexpr int kStudySchemaVersion = 1;
 /// "impact_speed" is not given: a drop from 1.80 m, the FIBA test
 /// (physics.md §1), sqrt(2 * 9.81 * 1.8).
 inline constexpr double kDefaultRestitutionImpactSpeed = 5.94;
+
+/// An error-evolution perturbation of one map coordinate, in its SI unit
+/// (m, m/s, rad/s): small enough that the error evolution measures the
+/// linear contraction (study `poincare.perturbation`, `poincare --perturb`).
+inline constexpr Range kPerturbationRange = {-1.0, 1.0, ""};
+
+/// The most items a list of a study may hold (docs/study_format.md,
+/// Limits): design variables, objective terms and constraints, material
+/// candidates, robustness spreads, Pareto metrics. Longer lists are refused
+/// unread, so that validation stays linear in the file's size.
+inline constexpr std::size_t kMaxStudyListItems = 64;
+
+/// The most periods any count of a study asks for (simulate.cycles, the
+/// poincare section's iteration and period counts, `simulate --cycles`).
+inline constexpr long kMaxStudyPeriods = 1000000;
 
 /// The study's "poincare" section: return map, Newton shooting, error
 /// evolution (docs/study_format.md).
@@ -105,6 +121,12 @@ struct StudyParseResult {
   bool ok() const { return report.ok(); }
 };
 
+/// The range of every number of a study that has one, by its JSON path
+/// ("model.ball.mass", "solver.rtol", "simulate.cycles", ...): what
+/// ParseStudy checks, and what docs/study_format.md and
+/// studies/study.schema.json state. (Perturbations: kPerturbationRange.)
+std::vector<NamedRange> StudyRanges();
+
 /// Parses a study document. Relative paths in it (hand trajectory CSV) are
 /// resolved against `base_dir` ("" = the working directory).
 StudyParseResult ParseStudy(const nlohmann::json& root, const std::string& base_dir);
@@ -130,8 +152,5 @@ OrbitSettings StudyOrbitSettings(const Study& study);
 inline StartingPoint StudyStart(const Study& study) {
   return {study.initial_state, study.has_initial_state};
 }
-
-/// FNV-1a 64-bit hash of `text`, as 16 lower-case hex digits.
-std::string Fnv1aHex(const std::string& text);
 
 }  // namespace dribble

@@ -61,8 +61,18 @@ add_dependencies(report_test dribble)
 dribble_add_test(main_job_test SOURCES main_job_test.cpp LIBS ${cli_libs})
 target_compile_definitions(main_job_test PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
 add_dependencies(main_job_test dribble)
+# Issue 16: hostile input, failing disks and killed processes. These run the
+# executable too (tests/run_dribble.h), to measure its time and memory.
+foreach(reliability_test input_limits_test parameter_ranges_test output_safety_test
+    store_safety_test plot_names_test)
+  dribble_add_test(${reliability_test} SOURCES ${reliability_test}.cpp LIBS ${cli_libs} SQLite::SQLite3)
+  target_compile_definitions(${reliability_test} PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
+  add_dependencies(${reliability_test} dribble)
+endforeach()
+
 # The study fuzzer's entry point over its kept crash inputs (docs/fuzzing.md).
 dribble_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cpp fuzz/study_fuzz_target.cpp
+  fuzz/csv_fuzz_target.cpp fuzz/results_fuzz_target.cpp fuzz/cli_fuzz_target.cpp
   LIBS ${cli_libs})
 
 # The installed package from outside: installs this build into a temporary

@@ -64,21 +64,36 @@ TEST(Plausibility, AThicknessInMillimetresWrittenAsMetresIsWarnedAbout) {
   EXPECT_NE(v.out.find("valid study"), std::string::npos);
 }
 
-TEST(Plausibility, AWidthInMillimetresIsWarnedAbout) {
+TEST(Plausibility, AWidthInMillimetresIsAnErrorAndAWidthInDecimetresAWarning) {
+  // 40 mm written as 40: beyond the physical range of a width (1 m).
+  const Validated mm =
+      ValidateEdited("width_mm", [](json* s) { (*s)["model"]["finger"]["width"] = 40.0; });
+  EXPECT_EQ(mm.code, kExitBadInput);
+  EXPECT_NE(mm.err.find("model.finger.width: must be in (0, 1] m, got 40"), std::string::npos)
+      << mm.err;
+  // 6 dm written as 0.6: in range, but no finger is that wide.
   const Validated v =
-      ValidateEdited("width", [](json* s) { (*s)["model"]["finger"]["width"] = 40.0; });
+      ValidateEdited("width", [](json* s) { (*s)["model"]["finger"]["width"] = 0.6; });
   EXPECT_EQ(v.code, kExitSuccess);
-  EXPECT_NE(v.err.find("warning: model.finger.width: a strip 40 m wide (>= 0.5 m)"),
+  EXPECT_NE(v.err.find("warning: model.finger.width: a strip 0.6 m wide (>= 0.5 m)"),
             std::string::npos)
       << v.err;
 }
 
 TEST(Plausibility, AnAmplitudeInCentimetresMovesTheHandThroughTheFloor) {
+  // 13 cm written as 13: beyond the physical range of an amplitude (10 m).
+  const Validated cm = ValidateEdited(
+      "amplitude_cm", [](json* s) { (*s)["model"]["hand"]["trajectory"]["amplitude"] = 13.0; });
+  EXPECT_EQ(cm.code, kExitBadInput);
+  EXPECT_NE(cm.err.find("model.hand.trajectory.amplitude: must be in [0, 10] m, got 13"),
+            std::string::npos)
+      << cm.err;
+  // 1.3 dm written as 1.3: in range, and the hand goes through the floor.
   const Validated v = ValidateEdited(
-      "amplitude", [](json* s) { (*s)["model"]["hand"]["trajectory"]["amplitude"] = 13.0; });
+      "amplitude", [](json* s) { (*s)["model"]["hand"]["trajectory"]["amplitude"] = 1.3; });
   EXPECT_EQ(v.code, kExitSuccess);
-  // Lowest point z0 - A = 0.85 - 13 m; one diameter 2 r = 0.2388 m.
-  EXPECT_NE(v.err.find("warning: model.hand.trajectory: the hand comes down to z = -12.15 m, "
+  // Lowest point z0 - A = 0.85 - 1.3 m; one diameter 2 r = 0.2388 m.
+  EXPECT_NE(v.err.find("warning: model.hand.trajectory: the hand comes down to z = -0.45 m, "
                        "less than one ball diameter (0.2388 m)"),
             std::string::npos)
       << v.err;

@@ -3,6 +3,7 @@
 /// back-end integrates the hybrid system, its tolerances, and the limits
 /// that turn a runaway integration into a typed failure.
 #include <string>
+#include <vector>
 
 #include "model/core/enum_names.h"
 #include "model/core/validation.h"
@@ -54,6 +55,8 @@ struct SolverParams {
 
 /// Field names as in the study's "solver" section.
 ValidationReport Validate(const SolverParams& solver);
+/// The range of each real solver setting ("rtol", "atol", ...).
+std::vector<NamedRange> SolverRanges();
 
 /// The back-end a run uses: `method` unless kAuto. kAuto: kErk in the open
 /// loop (measured 5-10x faster on the return maps, docs/performance.md) and

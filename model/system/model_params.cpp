@@ -7,13 +7,57 @@
 
 namespace dribble {
 
+namespace {
+
+// Physical ranges. Gravity 0 is allowed here for contact experiments (a
+// bounce with gravity neglected); a study needs gravity to bring the ball
+// back (cli/study.cpp, kStudyGravity).
+constexpr FieldRange<ModelParams> kModelRanges[] = {
+    {"gravity", &ModelParams::gravity, NonNegative(100.0, "m/s^2")},
+    {"lost_radius", &ModelParams::lost_radius, Positive(1e3, "m")},
+};
+
+// The ball starts within a kilometre of the origin, at speeds a hand can
+// give it.
+constexpr Range kInitialPosition = Symmetric(1e3, "m");
+constexpr Range kInitialVelocity = Symmetric(1e3, "m/s");
+constexpr Range kInitialAngularVelocity = Symmetric(1e4, "rad/s");
+constexpr FieldRange<InitialState> kInitialStateRanges[] = {
+    {"time", &InitialState::time, Symmetric(1e6, "s")},
+};
+
+}  // namespace
+
+std::vector<NamedRange> ModelRanges() {
+  std::vector<NamedRange> rows = NamedRanges(kModelRanges);
+  AppendRanges(BallRanges(), "ball", &rows);
+  AppendRanges(NormalContactRanges(), "floor", &rows);
+  AppendRanges(LuGreRanges(), "floor.friction", &rows);
+  AppendRanges(MaterialRanges(), "finger.material", &rows);
+  AppendRanges(FingerRanges(), "finger", &rows);
+  AppendRanges(LuGreRanges(), "finger.friction", &rows);
+  AppendRanges(HandRanges(), "hand", &rows);
+  AppendRanges(ControllerRanges(), "controller", &rows);
+  return rows;
+}
+
+std::vector<NamedRange> InitialStateRanges() {
+  std::vector<NamedRange> rows = NamedRanges(kInitialStateRanges);
+  for (int i = 0; i < 3; ++i) {
+    const std::string index = "[" + std::to_string(i) + "]";
+    rows.push_back({"position" + index, kInitialPosition});
+    rows.push_back({"velocity" + index, kInitialVelocity});
+    rows.push_back({"angular_velocity" + index, kInitialAngularVelocity});
+  }
+  return rows;
+}
+
 ValidationReport Validate(const ModelParams& m) {
   ValidationReport report;
   if (m.dof != 1 && m.dof != 3 && m.dof != 6) {
     report.Add("dof", "must be 1, 3 or 6, got " + std::to_string(m.dof));
   }
-  report.RequireNonNegative("gravity", m.gravity);
-  report.RequirePositive("lost_radius", m.lost_radius);
+  report.RequireInRanges(m, kModelRanges);
   report.Merge(Validate(m.ball), "ball");
   report.Merge(Validate(m.floor), "floor");
   report.Merge(Validate(m.finger), "finger");
@@ -74,11 +118,12 @@ ValidationReport Validate(const InitialState& s, const ModelParams& m) {
   ValidationReport report;
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
-    report.RequireFinite("position" + index, s.position[i]);
-    report.RequireFinite("velocity" + index, s.velocity[i]);
-    report.RequireFinite("angular_velocity" + index, s.angular_velocity[i]);
+    report.RequireInRange("position" + index, s.position[i], kInitialPosition);
+    report.RequireInRange("velocity" + index, s.velocity[i], kInitialVelocity);
+    report.RequireInRange("angular_velocity" + index, s.angular_velocity[i],
+                          kInitialAngularVelocity);
   }
-  report.RequireFinite("time", s.time);
+  report.RequireInRanges(s, kInitialStateRanges);
   if (!report.ok() || !Validate(m.ball).ok()) return report;
   // A contact closing at t0 is legal; a ball started deep inside the floor
   // or the finger is a mistake the contact laws would fire out.

@@ -27,6 +27,10 @@ struct ModelParams {
 
 /// Field names as in the study's "model" object.
 ValidationReport Validate(const ModelParams& model);
+/// The physical range of every number of the model, by its path in the
+/// study's "model" object ("ball.mass", "finger.friction.sigma0", ...);
+/// Validate checks these besides the rules that relate two fields.
+std::vector<NamedRange> ModelRanges();
 
 /// Initial ball state in the world frame. The locked coordinates of reduced
 /// models take their values from here (position) or are zero (velocities).
@@ -41,5 +45,7 @@ struct InitialState {
 /// ball and the finger: the ball may not overlap the floor or the finger by
 /// more than kMaxInitialOverlapFraction of its radius (model/system/plausibility.h).
 ValidationReport Validate(const InitialState& initial, const ModelParams& model);
+/// The range of each initial-state number ("position[2]", "time", ...).
+std::vector<NamedRange> InitialStateRanges();
 
 }  // namespace dribble
