@@ -24,6 +24,7 @@ Controller::Controller(const ControllerParams& params, const ControllerPlantMode
       trajectory_(plant.hand.trajectory, plant.base),
       locator_(plant.finger, plant.flexural_rigidity, plant.ball.radius),
       wrench_filter_(params.wrench_filter_time_constant, params.sample_time),
+      display_filter_(params.wrench_filter_time_constant, params.sample_time),
       disturbance_observer_(params.disturbance_observer_time_constant, params.sample_time),
       ball_observer_(plant.ball, GainsOf(params), params.sample_time),
       estimate_filter_(params.estimate_filter_time_constant, params.sample_time) {}
@@ -31,6 +32,7 @@ Controller::Controller(const ControllerParams& params, const ControllerPlantMode
 void Controller::Reset(const ControllerMeasurement& first, const Eigen::Vector3d& ball_position_guess,
                        const Eigen::Vector3d& ball_velocity_guess) {
   wrench_filter_.Reset(Vector6d::Zero());
+  display_filter_.Reset(Vector6d::Zero());
   disturbance_observer_.Reset(first.hand_velocity);
   ball_observer_.Reset(ball_position_guess, ball_velocity_guess);
   Vector6d estimate;
@@ -78,10 +80,9 @@ double Controller::Pid(const PidGains& gains, double error, double error_rate,
 
 const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   ControllerSignals& s = signals_;
-  // PT2 on the raw wrench.
   Vector6d raw;
   raw << m.force, m.torque;
-  s.filtered_wrench = wrench_filter_.Update(raw);
+  s.filtered_wrench = display_filter_.Update(raw);  // logs only
   // Load weight and inertial force, with the observed hand acceleration.
   ControllerMeasurement ahead = m;
   ahead.t += params_.sample_time;
@@ -91,15 +92,23 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   const Eigen::Vector3d gravity(0.0, 0.0, -plant_.ball.gravity);
   const Eigen::Vector3d load_force =
       params_.sensor.load_mass * (rotation.transpose() * (gravity - s.hand_acceleration_estimate));
-  s.compensated_wrench.head<3>() = s.filtered_wrench.head<3>() - load_force;
-  s.compensated_wrench.tail<3>() =
-      s.filtered_wrench.tail<3>() - params_.sensor.load_center.cross(load_force);
+  // The load is compensated before the PT2, not after it: the PT2 is linear,
+  // so PT2(F) - PT2(F_L) = PT2(F - F_L), i.e. this is the estimate filtered
+  // with the same PT2, in phase with the filtered wrench. Subtracting the
+  // unfiltered F_L from PT2(F) left the PT2's lag of the load's inertial
+  // force in the contact wrench, m_L A Omega^3 x lag, and its torque
+  // c_L x that in M/F (eq. 17). The filter then holds the contact wrench
+  // alone, which is zero in flight: its start at zero is exact.
+  Vector6d compensated;
+  compensated << m.force - load_force,
+      m.torque - params_.sensor.load_center.cross(load_force);
+  s.compensated_wrench = wrench_filter_.Update(compensated);
   const Eigen::Vector3d contact_force = s.compensated_wrench.head<3>();
   // The observer's dynamics take the unfiltered (compensated) force: the
   // PT2's lag would otherwise add an impulse F(t) * 2 tau at every lift-off,
   // which becomes a velocity error of the whole flight; its white noise only
   // random-walks the velocity by sigma T sqrt(n) / m (mm/s).
-  const Eigen::Vector3d raw_contact_force = m.force - load_force;
+  const Eigen::Vector3d raw_contact_force = compensated.head<3>();
   // Hand contact when the finger is pressed harder than the threshold; the
   // wrench locates the ball only well above it.
   const bool was_locating = s.locating;

@@ -3,8 +3,8 @@
 /// robot: one Step per sample with the wrist wrench and the robot's own hand
 /// pose, returning the next set-points. Signal chain (seed Fig. 6):
 ///
-///   wrench -> PT2 -> minus load weight and inertia (acceleration from the
-///   disturbance observer, eqs. 14-16) -> contact point and ball centre
+///   wrench -> minus load weight and inertia (acceleration from the
+///   disturbance observer, eqs. 14-16) -> PT2 -> contact point and ball centre
 ///   (eqs. 17-18) -> sliding-mode observer in contact / model prediction in
 ///   flight -> PT3 -> hand tracking (eq. 19) and PID tilts (eqs. 20-21).
 ///
@@ -41,7 +41,10 @@ using ControllerCommand = Eigen::Matrix<double, kNumHandCoordinates, 1>;
 
 /// Internal signals of the last step, for logs and plots.
 struct ControllerSignals {
+  /// PT2 of the measured wrench, load included (logs and plots only).
   Eigen::Matrix<double, 6, 1> filtered_wrench = Eigen::Matrix<double, 6, 1>::Zero();
+  /// PT2 of the measured wrench minus the load's weight and inertia: the
+  /// contact wrench that detects and locates the ball (eqs. 17-18).
   Eigen::Matrix<double, 6, 1> compensated_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d hand_acceleration_estimate = Eigen::Vector3d::Zero();
   bool in_contact = false;  ///< filtered normal force above contact_force_threshold
@@ -97,7 +100,10 @@ class Controller {
   ControllerPlantModel plant_;
   HandTrajectory trajectory_;
   ContactLocator locator_;
-  LagFilter<6, 2> wrench_filter_;
+  LagFilter<6, 2> wrench_filter_;  // PT2 on the load-compensated wrench
+  // PT2 on the raw wrench for ControllerSignals::filtered_wrench only: no
+  // control decision reads it, so it is not part of GetState.
+  LagFilter<6, 2> display_filter_;
   DisturbanceObserver disturbance_observer_;
   BallObserver ball_observer_;
   LagFilter<6, 3> estimate_filter_;
