@@ -13,6 +13,7 @@ dribble_add_test(ballistic_flight_test SOURCES ballistic_flight_test.cpp LIBS ${
 dribble_add_test(floor_contact_test SOURCES floor_contact_test.cpp LIBS ${model_libs})
 dribble_add_test(cantilever_test SOURCES cantilever_test.cpp LIBS ${model_libs})
 dribble_add_test(lugre_test SOURCES lugre_test.cpp LIBS ${model_libs})
+dribble_add_test(friction_slip_test SOURCES friction_slip_test.cpp LIBS ${cli_libs})
 dribble_add_test(quaternion_test SOURCES quaternion_test.cpp LIBS ${model_libs})
 dribble_add_test(event_location_test SOURCES event_location_test.cpp LIBS ${model_libs})
 dribble_add_test(dof_consistency_test SOURCES dof_consistency_test.cpp LIBS ${model_libs})

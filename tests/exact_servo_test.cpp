@@ -133,20 +133,28 @@ PathDifference CompareFastPathWithReference(const std::string& study_name, int c
 }
 
 // The fast path and the reference integrate the same equations, so they may
-// differ only by integration error, which falls with the tolerance: ~100x
-// from rtol 1e-8 to 1e-10 (measured 2.8e-6 -> 2.7e-8 m in 3-DoF, 4.1e-6 ->
-// 4.3e-8 m in 6-DoF). A model difference (a wrong servo solution, a missed
-// or misplaced touch-down) would not fall. Asserted: at least 30x, and at
-// rtol 1e-10 the ball and estimate within 3e-7 m, contact times within
-// 1e-8 s, peak finger forces within 1e-6 (each ~5x the measured value).
+// differ only by integration error, which falls with the tolerance. With
+// CVODES it falls as rtol: ~100x from rtol 1e-8 to 1e-10 (measured 2.5e-6
+// -> 2.0e-8 m in 3-DoF, 3.7e-6 -> 4.3e-8 m in 6-DoF). ERKStep's differences
+// are 20-1000x smaller at the same rtol (7e-10 m against 2.5e-6 m at the
+// first lift-off at 1e-8) and fall irregularly with it, as its step
+// sequence through each contact changes: over 1e-8 -> 1e-10 measured 27x
+// (3-DoF) and 24x (6-DoF) with the default friction, between 6x and 760x
+// over other sigma1, sigma2, and 4400x / 3200x over 1e-8 -> 1e-12. A model
+// difference (a wrong servo solution, a missed or misplaced touch-down)
+// would not fall. Asserted: at least 30x with CVODES, 5x with ERKStep (the
+// least measured), and at rtol 1e-10 the ball and estimate within 3e-7 m,
+// contact times within 1e-8 s, peak finger forces within 1e-6 (each ~5x the
+// measured value).
 void ExpectFastPathConvergesToReference(const std::string& study_name, int cycles,
                                         IntegrationMethod method, bool impedance_hand = false) {
   const PathDifference loose =
       CompareFastPathWithReference(study_name, cycles, 1e-8, impedance_hand, method);
   const PathDifference tight =
       CompareFastPathWithReference(study_name, cycles, 1e-10, impedance_hand, method);
-  EXPECT_LT(30.0 * tight.ball, loose.ball) << study_name;
-  EXPECT_LT(30.0 * tight.estimate, loose.estimate) << study_name;
+  const double falls_by = method == IntegrationMethod::kErk ? 5.0 : 30.0;
+  EXPECT_LT(falls_by * tight.ball, loose.ball) << study_name;
+  EXPECT_LT(falls_by * tight.estimate, loose.estimate) << study_name;
   EXPECT_LT(tight.ball, 3e-7) << study_name;
   EXPECT_LT(tight.estimate, 3e-7) << study_name;
   EXPECT_LT(tight.contact_time, 1e-8) << study_name;

@@ -123,7 +123,8 @@ TEST(StudyParser, DefaultStudyHoldsTheReferenceParameterSet) {
   EXPECT_DOUBLE_EQ(s.model.floor.contact.stiffness, 4.1e4);
   EXPECT_DOUBLE_EQ(s.model.floor.contact.damping, 2.9e3);
   EXPECT_DOUBLE_EQ(s.model.floor.friction.v_s, 0.1);
-  EXPECT_DOUBLE_EQ(s.model.finger.friction.sigma1, 2.0);
+  EXPECT_DOUBLE_EQ(s.model.finger.friction.sigma1, 0.2);
+  EXPECT_DOUBLE_EQ(s.model.finger.friction.sigma2, 0.03);
   EXPECT_EQ(s.model.finger.material.name, "C75S");
   EXPECT_DOUBLE_EQ(s.model.finger.material.youngs_modulus, 210e9);
   EXPECT_DOUBLE_EQ(s.model.finger.thickness, 2.34e-3);

@@ -15,8 +15,8 @@ namespace dribble {
 
 struct LuGreParams {
   double sigma0 = 1000.0;  ///< bristle stiffness per unit load [1/m], > 0
-  double sigma1 = 2.0;     ///< bristle damping per unit load [s/m], >= 0
-  double sigma2 = 0.25;    ///< viscous term per unit load [s/m], >= 0
+  double sigma1 = 0.2;     ///< bristle damping per unit load [s/m], >= 0
+  double sigma2 = 0.03;    ///< viscous term per unit load [s/m], >= 0
   double mu_c = 0.8;       ///< Coulomb level [-], > 0
   double mu_s = 0.9;       ///< static level [-], >= mu_c
   double v_s = 0.1;        ///< Stribeck speed [m/s], > 0
