@@ -111,6 +111,12 @@ TEST(ContactLocator, LocatesTheSimulatedBallFromThePlantsSensorWrench) {
   x[L.velocity[0]] = 0.3;
   x[L.velocity[1]] = -0.2;
   x[L.angular_velocity[2]] = 4.0;
+  // Bristles deflected as in steady sliding along z_H, s = g / sigma0
+  // (seed eq. 5 at ds/dt = 0): friction of about mu_c F_n tilts the force.
+  // At s = 0 only the damping terms (sigma1 + sigma2) |v| would act,
+  // 0.23 F_n per m/s of slip with the defaults.
+  const LuGreParams& friction = study.model.finger.friction;
+  x[L.finger_bristle[1]] = friction.mu_c / friction.sigma0;
   ContactMode mode;
   mode.finger = true;
   WristSensor sensor(model);
@@ -180,6 +186,93 @@ TEST(LagFilter, FirstOrderStageIsTheExactSampledLag) {
   EXPECT_NEAR(pt3.output()[1], -1.0, 1e-12);
 }
 
+// ------------------------------------------------- load compensation (10.3)
+
+// Per-sample variance gain of the PT2 on white noise, an independent closed
+// form: two equal stages y += alpha (u - y) have the impulse response
+// h_k = alpha^2 (k + 1) q^k (q = 1 - alpha), so sum h_k^2 = alpha^4 (1 + q^2)
+// / (1 - q^2)^3.
+double Pt2NoiseGain(double time_constant, double sample_time) {
+  const double alpha = 1.0 - std::exp(-sample_time / time_constant);
+  const double x = (1.0 - alpha) * (1.0 - alpha);
+  return std::sqrt(std::pow(alpha, 4) * (1.0 + x) / std::pow(1.0 - x, 3));
+}
+
+// The 3-DoF study's loop with the ball out of the finger's reach for two
+// periods (it bounces on the floor 0.5 m along the strip, beyond the tip),
+// the hand at its nominal lateral place and untilted: the wrist measures
+// only the load's weight and inertia (and noise), so the compensated wrench
+// is the compensation's error.
+ClosedLoopRun RunInFreeFlight(double force_noise, double torque_noise) {
+  Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  ControllerParams& c = study.model.controller;
+  c.track_ball = false;
+  c.radial = PidGains{};
+  c.sensor.force_noise = force_noise;
+  c.sensor.torque_noise = torque_noise;
+  c.sensor.seed = 7;
+  study.initial_state.position.y() = 0.5;
+  study.simulate.max_periods_without_hand_contact = 3;
+  return RunClosedLoop(study, 2);
+}
+
+// Noise-free, the compensated wrench is the load mass times the disturbance
+// observer's error alone. For the sine the observer's model acceleration is
+// exact and its trapezoidal propagation errs by T^3 a'' / 12 per sample,
+// which its correction (factor 1 - T/tau_d per sample) sums to
+// |a_hat - a| <= T^2 A Omega^4 / 12 (3.2e-4 m/s^2); the PT2 (unit DC gain,
+// positive impulse response) does not enlarge a bound: m_L times that,
+// 1.108e-4 N, is reached where |a''| peaks (measured 1.11e-4 N).
+// Subtracting the unfiltered load from the filtered wrench instead left the
+// PT2's lag of the load's inertial force, m_L A Omega^3 x 0.31 ms: measured
+// 0.030 N, and 0.87 N in the first samples, where the PT2 of the raw wrench
+// starts at zero against the load's 3.4 N weight.
+TEST(LoadCompensation, CompensatedWrenchInFreeFlightIsTheObserversErrorAlone) {
+  const ClosedLoopRun run = RunInFreeFlight(0.0, 0.0);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  const Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  const double amplitude = study.model.hand.trajectory.sine.amplitude;
+  const double omega = 2.0 * M_PI / study.model.hand.trajectory.sine.period;
+  const double dt = study.model.controller.sample_time;
+  const WristSensorParams& load = study.model.controller.sensor;
+  const double force_bound =
+      load.load_mass * dt * dt * amplitude * std::pow(omega, 4) / 12.0 + 1e-12;
+  const double torque_bound = load.load_center.norm() * force_bound + 1e-12;
+  ASSERT_EQ(run.log.size(), 900u);
+  for (const ControllerSample& s : run.log) {
+    ASSERT_EQ(s.true_contact.force.norm(), 0.0) << "the ball touched the finger at " << s.t;
+    EXPECT_LT(s.signals.compensated_wrench.head<3>().cwiseAbs().maxCoeff(), force_bound) << s.t;
+    EXPECT_LT(s.signals.compensated_wrench.tail<3>().cwiseAbs().maxCoeff(), torque_bound) << s.t;
+    EXPECT_FALSE(s.signals.in_contact) << s.t;
+  }
+}
+
+// With sensor noise (0.1 N, 5 mN m per component and sample) what is left
+// is the PT2's output of that noise: per component a standard deviation
+// sigma g, g = Pt2NoiseGain (0.78 at tau = 0.5 ms, 1 kHz). Every sample
+// within 5 sigma g (a Gaussian leaves it once in 1.7e6 samples; 5400 here),
+// and the spread over the 2 x 450 samples within 10 % of sigma g (its
+// sampling error is ~2 % for about 1000 independent samples per axis group).
+TEST(LoadCompensation, CompensatedWrenchInFreeFlightIsTheFilteredNoise) {
+  const double force_noise = 0.1, torque_noise = 0.005;
+  const ClosedLoopRun run = RunInFreeFlight(force_noise, torque_noise);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  const Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  const double gain = Pt2NoiseGain(study.model.controller.wrench_filter_time_constant,
+                                   study.model.controller.sample_time);
+  double force_square = 0.0, torque_square = 0.0;
+  for (const ControllerSample& s : run.log) {
+    const Eigen::Matrix<double, 6, 1>& w = s.signals.compensated_wrench;
+    EXPECT_LT(w.head<3>().cwiseAbs().maxCoeff(), 5.0 * force_noise * gain) << s.t;
+    EXPECT_LT(w.tail<3>().cwiseAbs().maxCoeff(), 5.0 * torque_noise * gain) << s.t;
+    force_square += w.head<3>().squaredNorm();
+    torque_square += w.tail<3>().squaredNorm();
+  }
+  const double samples = 3.0 * run.log.size();
+  EXPECT_NEAR(std::sqrt(force_square / samples), force_noise * gain, 0.1 * force_noise * gain);
+  EXPECT_NEAR(std::sqrt(torque_square / samples), torque_noise * gain, 0.1 * torque_noise * gain);
+}
+
 // ---------------------------------------------------------------- the paper
 
 // Seed Fig. 11: from a 5 cm offset along the finger the 3-DoF ball goes to
@@ -191,8 +284,8 @@ TEST(ClosedLoop3Dof, BallConvergesToTheSetPointAndTheObserverInTwoCycles) {
   ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
   ASSERT_EQ(run.periods.size(), 16u);
   EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, 1e-9);
-  // Below 1 mm from cycle 10 on (measured: 1.0 mm at 8, then a steady
-  // 0.9 mm: the PT2's lag biases the located contact point slightly).
+  // Below 1 mm from cycle 10 on (measured 0.29 mm at cycle 8, 0.065 mm at
+  // 10; the steady error is asserted by SettlesWithinATenthOfAMillimetre).
   EXPECT_GT(run.periods[2].lateral_error_start, 5e-3);  // it does start far off
   for (int c = 10; c < 16; ++c) EXPECT_LT(run.periods[c].lateral_error_start, 1e-3) << c;
   // Observer: 50 mm wrong at the start; from cycle 2 on its largest error
@@ -209,6 +302,31 @@ TEST(ClosedLoop3Dof, BallConvergesToTheSetPointAndTheObserverInTwoCycles) {
   ASSERT_GE(n, 16u);
   EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-4);
   EXPECT_NEAR(run.plant[n - 1].contact_time_hand, run.plant[n - 2].contact_time_hand, 1e-4);
+}
+
+// Seed Fig. 11: "the ball is stabilized at zero". From the 50 mm start the
+// lateral error shrinks by about half a cycle (the lateral loop's
+// multipliers 0.48 and -0.44, docs/model.md 10.9), so 30 cycles leave the
+// transient far below the bound. Over the last 5 cycles every sample of the
+// true ball in the run's own log lies within 0.1 mm (issue 14) of the
+// set-point horizontally (measured 0.0026 mm; 0.87 mm before the load was
+// compensated ahead of the PT2, docs/model.md 10.3).
+TEST(ClosedLoop3Dof, SettlesWithinATenthOfAMillimetre) {
+  const Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
+  constexpr int kCycles = 30, kLast = 5;
+  const ClosedLoopRun run = RunClosedLoop(study, kCycles);
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
+  const double period = study.model.hand.trajectory.sine.period;
+  const double steady_from = study.initial_state.time + (kCycles - kLast) * period;
+  double worst = 0.0;
+  int samples = 0;
+  for (const ControllerSample& s : run.log) {
+    if (s.t < steady_from) continue;
+    worst = std::max(worst, (s.true_ball.head<2>() - study.model.controller.setpoint).norm());
+    ++samples;
+  }
+  EXPECT_GE(samples, kLast * 450 - 1);  // 1 kHz over 5 periods of 0.45 s
+  EXPECT_LE(worst, 0.1e-3);
 }
 
 // Seed Figs. 12-13: all three axes stable from a perturbed start; the peak
@@ -247,9 +365,9 @@ TEST(ClosedLoop3Dof, StaysStableFor200CyclesWithSensorNoise) {
   for (std::size_t c = 50; c < run.periods.size(); ++c) {
     worst_late = std::max(worst_late, run.periods[c].lateral_error_start);
   }
-  // Noise-free the error settles at 0.9 mm; with noise it wanders by a few
-  // millimetres (measured up to 3.7 mm in 30 cycles), never near the 20 mm
-  // between the contact point and the finger tip.
+  // Noise-free the error settles at 0.003 mm; with noise it wanders by a few
+  // millimetres (measured up to 5.3 mm from cycle 50 to 200), never near
+  // the 20 mm between the contact point and the finger tip.
   EXPECT_LT(worst_late, 10e-3);
 }
 
@@ -288,7 +406,7 @@ TEST(ClosedLoop3Dof, MultipliersOfTheClosedLoopOrbitAreInsideTheUnitCircle) {
   const Eigen::VectorXcd multipliers = eval.monodromy.eigenvalues();
   const double radius = multipliers.cwiseAbs().maxCoeff();
   EXPECT_LT(radius, 1.0);
-  EXPECT_GT(radius, 0.3);  // not a degenerate map (measured 0.63)
+  EXPECT_GT(radius, 0.3);  // not a degenerate map (measured 0.72: the vertical pair)
 }
 
 // A restitution mismatch that would ask the predictor for e > 1 is a study

@@ -99,11 +99,12 @@ TEST_F(GentleDribble6Dof, PeakNormalForceIsAboutTwentyNewtons) {
 }
 
 // Stable in all three axes: the lateral error (x and y) falls below 1 mm
-// by cycle 8 (measured 0.63 mm at cycle 7, then down to a 0.06 mm bias),
-// and the vertical cycle repeats (apex and hand-contact time).
+// by cycle 8 (measured 22 mm at cycle 2, 1.9 mm at 4, 0.09 mm at 6, then
+// down to a 0.004 mm bias), and the vertical cycle repeats (apex and
+// hand-contact time).
 TEST_F(GentleDribble6Dof, LateralErrorBelowOneMillimetreFromCycleEight) {
   ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
-  EXPECT_GT(run_->periods[4].lateral_error_start, 5e-3);  // it does start far off
+  EXPECT_GT(run_->periods[2].lateral_error_start, 5e-3);  // it does start far off
   for (int c = 8; c < kCycles; ++c) EXPECT_LT(run_->periods[c].lateral_error_start, 1e-3) << c;
   for (int c = 15; c < kCycles; ++c) EXPECT_LT(run_->periods[c].lateral_error_start, 0.2e-3) << c;
   const std::size_t n = run_->plant.size();
