@@ -340,7 +340,7 @@ TEST(ClosedLoop6Dof, StableInAllAxesWithThePeakNormalForceReported) {
   for (std::size_t c = 2; c < 16; ++c) EXPECT_LT(run.periods[c].max_estimate_error, 0.012) << c;
   const std::size_t n = run.plant.size();
   EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-3);
-  // The 8 kN/m finger of physics.md section 8 meets the ball at ~3 m/s
+  // The study's 8 kN/m finger (K = 3 E I / a^3) meets the ball at ~3 m/s
   // relative speed: F ~ v sqrt(K m) = 3 sqrt(8e3 * 0.6) ~ 200 N; the seed's
   // 20 N needs a softer finger and a gentler cycle
   // (paper_6dof_closed_loop_gentle.json, tests/gentle_dribble_test.cpp).

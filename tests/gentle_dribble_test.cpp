@@ -70,13 +70,14 @@ TEST_F(GentleDribble6Dof, RunCompletesFromThePerturbedStart) {
   }
 }
 
-// "About 20 N": the short elastic impact F ~ v_rel sqrt(K m) (physics.md
-// section 7), with v_rel = 0.74 m/s at touch-down, gives 20.0 N. Every
-// cycle stays in 20 N +- 25 % (measured 16.0-22.1 N: the first contacts
+// "About 20 N": the short elastic impact F ~ v_rel sqrt(K m) (a mass m
+// meeting a spring K at v_rel: the peak of its half sine), with v_rel =
+// 0.74 m/s at touch-down, gives 20.0 N. Every
+// cycle stays in 20 N +- 25 % (measured 15.8-22.6 N: the first contacts
 // are tilted by up to 0.1 rad and the vertical orbit, multiplier 0.83,
 // takes a few cycles to settle). Once settled, the peak agrees with the
 // estimate of its own cycle to 10 % (measured: v_rel 0.71-0.76 m/s, the
-// peak 0.2-2.2 % above v_rel sqrt(K m); gravity pulls the ball off the
+// peak 0.05-2.4 % above v_rel sqrt(K m); gravity pulls the ball off the
 // finger, the hand accelerates into it, and the two nearly cancel).
 TEST_F(GentleDribble6Dof, PeakNormalForceIsAboutTwentyNewtons) {
   ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
@@ -118,8 +119,8 @@ TEST_F(GentleDribble6Dof, LateralErrorBelowOneMillimetreFromCycleEight) {
 }
 
 // The observer, 50 mm off at the start: from cycle 2 on its largest error
-// over a whole cycle stays below 3 mm (measured <= 2.4 mm, <= 0.6 mm from
-// cycle 4), and at every cycle's end below 1 mm (measured <= 0.33 mm).
+// over a whole cycle stays below 3 mm (measured <= 2.0 mm, <= 0.42 mm from
+// cycle 4), and at every cycle's end below 1 mm (measured <= 0.24 mm).
 TEST_F(GentleDribble6Dof, ObserverConverges) {
   ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
   for (int c = 2; c < kCycles; ++c) EXPECT_LT(run_->periods[c].max_estimate_error, 3e-3) << c;
@@ -133,10 +134,11 @@ TEST_F(GentleDribble6Dof, ObserverConverges) {
 // cycles: the located point's error is about lever x noise / force, 1 mm at
 // 15 N. A wider boundary layer (10 mm: lower linear observer gains, the
 // vertical F_n/K is 6.6x noisier than with the 8 kN/m finger), a 1 ms PT2
-// and location above 12 N trade the noise-free precision (lateral bias
-// 0.25 mm, a 4 mm vertical estimate error at the floor bounce) for
-// survival: measured 40 cycles, lateral error <= 4.7 mm from cycle 10,
-// peaks 12.7-24.8 N (100 cycles with this seed, 40 with seeds 1, 3, 11).
+// and location above 12 N trade the noise-free precision (a 4.2 mm
+// vertical estimate error at the floor bounce) for survival: measured 40
+// cycles, lateral error <= 3.3 mm from cycle 10, peaks 13.4-24.6 N (100
+// cycles with this seed, lateral error <= 8.7 mm; 40 with seeds 1, 3, 11,
+// <= 11.0, 8.6, 4.1 mm).
 TEST(GentleDribble6DofWithNoise, NoiseTolerantObserverSettingsKeepTheBall) {
   Study study = LoadShippedStudy("paper_6dof_closed_loop_gentle.json");
   ControllerParams& c = study.model.controller;
