@@ -1,6 +1,7 @@
 #include "cli/poincare_command.h"
 
 #include <cstdio>
+#include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -8,6 +9,7 @@
 #include "cli/exit_codes.h"
 #include "cli/model_warnings.h"
 #include "cli/output_writers.h"
+#include "cli/progress_reporter.h"
 #include "cli/study.h"
 #include "model/analysis/error_evolution.h"
 #include "model/analysis/floquet.h"
@@ -93,6 +95,37 @@ void PrintErrorEvolution(const ErrorEvolution& e, int periods, double spectral_r
   }
 }
 
+// Progress of the finite-difference monodromies on stderr, one stage per
+// monodromy ("fd monodromy 2 (periods): 58/114 (...)"): the
+// closed loop's monodromy is always by differences, 2 x 57 periods in
+// 3-DoF and 2 x 70 in 6-DoF, and Newton may need more than one.
+class MonodromyProgress {
+ public:
+  // Only the process's own stderr can be a terminal (a test's stream is not).
+  explicit MonodromyProgress(std::ostream& err)
+      : err_(err), terminal_(&err == &std::cerr && StderrIsTerminal()) {}
+  void Column(int done, int total) {
+    if (done == 1 || !reporter_) {
+      ++count_;
+      reporter_ = std::make_unique<ProgressReporter>(
+          err_, "fd monodromy " + std::to_string(count_) + " (periods)", 2L * total, terminal_);
+    }
+    reporter_->Update(2L * done);
+    if (done == total) Close(true);
+  }
+  // Ends a monodromy's line; one that failed midway ends as not done.
+  void Close(bool completed = false) {
+    if (reporter_) reporter_->Finish("", completed);
+    reporter_.reset();
+  }
+
+ private:
+  std::ostream& err_;
+  bool terminal_;
+  std::unique_ptr<ProgressReporter> reporter_;
+  int count_ = 0;
+};
+
 }  // namespace
 
 int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::ostream& err) {
@@ -136,6 +169,10 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
     }
   }
 
+  const auto progress = std::make_shared<MonodromyProgress>(err);
+  if (options.progress) {
+    settings.map.fd_progress = [progress](int done, int total) { progress->Column(done, total); };
+  }
   const DribbleModel model(study.model, study.initial_state.position);
   // The initial state is given at initial_state.time; the section must be the
   // same instant (mod T) for it to be a point of the map. An event section's
@@ -165,6 +202,7 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
   OrbitOptions orbit_options = settings.orbit;
   if (map.closed_loop() && orbit_options.transient_periods == 0) orbit_options.transient_periods = 20;
   const PeriodicOrbit orbit = FindPeriodicOrbit(map, map.StartPoint(), orbit_options);
+  progress->Close();
   nlohmann::json result = {
       {"study", study.name},
       {"study_hash", study.content_hash},

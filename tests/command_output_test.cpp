@@ -1,5 +1,6 @@
 // What the commands print and write where a new user was misled (issue 13,
-// item 7): the closed loop's monodromy method and its zero multipliers, the
+// item 7): the closed loop's monodromy method and its zero multipliers (and
+// the progress of its finite differences, issue 14), the
 // study hash of poincare and sweep results, an error evolution too short to
 // measure, the closed loop's controller.csv, the linear-theory warning, the
 // failed evaluations by reason, the section message, and the README's
@@ -63,6 +64,33 @@ TEST(CommandOutput, ClosedLoopPoincareNamesTheFdMonodromyAndCountsTheZeroMultipl
   ASSERT_GT(zero, 0) << r.out;
   EXPECT_LT(listed, 20);  // a summary, not the 57-row list
   EXPECT_EQ(listed + zero, coordinates) << r.out;
+  // Its 2 x 57 periods per monodromy are reported on stderr (not a
+  // terminal here: a line at every tenth), each monodromy to its end.
+  std::istringstream progress(r.err);
+  int monodromies = 0, lines = 0;
+  for (std::string line; std::getline(progress, line);) {
+    if (!std::regex_search(line, m, std::regex(R"(^fd monodromy (\d+) \(periods\): (\d+)/114 )"))) {
+      continue;
+    }
+    ++lines;
+    if (m[2] == "114") monodromies = std::max(monodromies, std::stoi(m[1]));
+  }
+  EXPECT_GE(monodromies, 1) << r.err;
+  EXPECT_EQ(lines, 10 * monodromies) << r.err;
+}
+
+// An open-loop orbit with sensitivities runs no finite differences and
+// reports none; asked not to, the closed loop is silent too.
+TEST(CommandOutput, PoincareReportsProgressOnlyForFiniteDifferenceMonodromies) {
+  EXPECT_EQ(Poincare(StudyFile("paper_3dof.json"), 1, false).err, "");
+  PoincareCommandOptions options;
+  options.study_path = StudyFile("paper_3dof_closed_loop.json");
+  options.cycles = 1;
+  options.progress = false;
+  const CommandRun quiet = testing::RunCommand(
+      [&options](std::ostream& out, std::ostream& err) { return RunPoincare(options, out, err); });
+  EXPECT_EQ(quiet.code, kExitSuccess);
+  EXPECT_EQ(quiet.err, "");
 }
 
 TEST(CommandOutput, PoincareAndSweepJsonCarryTheStudyHash) {

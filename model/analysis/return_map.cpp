@@ -274,6 +274,7 @@ namespace {
 // integration noise (rtol / h): h = rtol^(1/3).
 template <class Apply>
 void FiniteDifferenceMonodromy(const Eigen::VectorXd& y, double relative, Apply image,
+                               const std::function<void(int, int)>& progress,
                                MapEvaluation* out) {
   out->monodromy.resize(y.size(), y.size());
   for (int j = 0; j < y.size(); ++j) {
@@ -289,6 +290,7 @@ void FiniteDifferenceMonodromy(const Eigen::VectorXd& y, double relative, Apply 
       return;
     }
     out->monodromy.col(j) = (up.image - down.image) / (2.0 * h);
+    if (progress) progress(j + 1, static_cast<int>(y.size()));
   }
 }
 
@@ -310,14 +312,16 @@ MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
     if (out.ok() && with_metrics) out.metrics = MetricsOfPeriodFrom(y, &out.status);
     if (!out.ok() || !with_monodromy || sensitivities) return out;
     FiniteDifferenceMonodromy(
-        y, relative, [&](const Eigen::VectorXd& z) { return SimulateToSection(z, false); }, &out);
+        y, relative, [&](const Eigen::VectorXd& z) { return SimulateToSection(z, false); },
+        options_.fd_progress, &out);
     return out;
   }
   MapEvaluation out = Simulate(y, 1, sensitivities, with_metrics, nullptr);
   if (!out.ok() || !with_monodromy || sensitivities) return out;
   FiniteDifferenceMonodromy(
       y, relative,
-      [&](const Eigen::VectorXd& z) { return Simulate(z, 1, false, false, nullptr); }, &out);
+      [&](const Eigen::VectorXd& z) { return Simulate(z, 1, false, false, nullptr); },
+      options_.fd_progress, &out);
   return out;
 }
 

@@ -27,6 +27,7 @@
 /// step is not differentiated), and the sensor noise restarts from its seed
 /// in every evaluation, so the map is a deterministic function. The closed
 /// loop has the time section only.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +62,11 @@ struct ReturnMapOptions {
   double fd_relative_step = 0.0;
   /// Accumulate where the time goes (ReturnMap::profile); benchmarks only.
   bool profile = false;
+  /// Called after each column of a finite-difference monodromy with the
+  /// columns done and the map's dimension (each column is two period
+  /// simulations: 114 in the 3-DoF closed loop); empty: not called. For a
+  /// caller's progress report; called on the thread evaluating the map.
+  std::function<void(int done, int total)> fd_progress;
 };
 
 /// Result of one application of the map.
