@@ -175,7 +175,11 @@ TEST(EventSection, SixDofApexSectionKeepsTheNeutralDirectionsAndTheStroboscopicM
   for (const auto& m : apex.orbit.floquet.multipliers) {
     if (std::abs(m) > 1e-3) nonzero.push_back(m);
   }
-  ASSERT_EQ(nonzero.size(), 7u) << ::testing::PrintToString(apex.orbit.floquet.multipliers);
+  // 3 neutral, the vertical pair, and the spin with the lateral velocity
+  // twice, two multipliers each (0.048 and -0.042 with the friction
+  // defaults of docs/model.md 3.3; the second was ~1e-7 with the previous,
+  // ten times more damped bristles).
+  ASSERT_EQ(nonzero.size(), 9u) << ::testing::PrintToString(apex.orbit.floquet.multipliers);
   const double mismatch = MultiplierMismatch(nonzero, time.orbit.floquet.multipliers);
   EXPECT_LT(mismatch, 1e-6);
   EXPECT_NEAR(apex.orbit.floquet.spectral_radius, time.orbit.floquet.spectral_radius, 1e-6);

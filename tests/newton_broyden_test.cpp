@@ -195,11 +195,16 @@ TEST(NewtonBroyden, FarFromTheOrbitBehavesAsTheFullSensitivityNewton) {
   EXPECT_GE(broyden6.counts.with_sensitivities, 2);
   EXPECT_LT(broyden6.counts.with_sensitivities, exact6.counts.with_sensitivities);
 
-  // 2 cm, 20 cm/s off in 6-DoF every Newton variant loses the ball.
+  // 2 cm, 20 cm/s off in 6-DoF neither variant finds the orbit. How each
+  // fails follows its trials' path through the lateral dynamics, which the
+  // friction sets: with the defaults of docs/model.md 3.3 the full Newton
+  // runs out of its 20 iterations (residual 0.11) and Broyden's last
+  // iterate returns to the section in floor contact (ball_lost); with the
+  // previous, ten times more damped bristles both lost the ball.
   const Solve lost_exact = six.Run(NewtonJacobian::kExact, 20.0);
   const Solve lost_broyden = six.Run(NewtonJacobian::kBroyden, 20.0);
-  EXPECT_EQ(lost_exact.orbit.status, OrbitStatus::kBallLost);
-  EXPECT_EQ(lost_broyden.orbit.status, lost_exact.orbit.status) << lost_broyden.orbit.message;
+  EXPECT_FALSE(lost_exact.orbit.ok()) << lost_exact.orbit.message;
+  EXPECT_FALSE(lost_broyden.orbit.ok()) << lost_broyden.orbit.message;
 }
 
 TEST(NewtonBroyden, ChordFindsTheSameOrbit) {

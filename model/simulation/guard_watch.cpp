@@ -108,6 +108,10 @@ std::optional<GuardCrossing> GuardWatch::Search(const Sample& a, const Sample& b
     return Locate(a, b, crossed, interpolant);
   }
   if (depth >= kMaxDepth) return std::nullopt;
+  // Below the root tolerance of LocateOne an interval is one instant: a
+  // guard near zero there (just after a restart on it, a first step of
+  // 1e-13 s) changes sign by rounding only, which is no crossing.
+  if (b.t - a.t <= 100.0 * DBL_EPSILON * (std::abs(b.t) + (b.t - a.t))) return std::nullopt;
   bool look_inside = false;
   for (int k = 0; k < kNumGuards && !look_inside; ++k) look_inside = MayCrossInside(k, a, b);
   if (!look_inside) return std::nullopt;
