@@ -9,7 +9,9 @@
 #include <cstdio>
 
 #include "closed_loop_support.h"
+#include "model/system/dynamics.h"
 #include "model/simulation/trajectory_recorder.h"
+#include "test_support.h"
 
 namespace dribble {
 namespace {
@@ -75,6 +77,45 @@ TEST(FrictionSlip, ShippedDribblesSlipInsideTheBandsSpeedRange) {
     EXPECT_LT(slip.finger, kSlipSpeedRange) << name;
     // The speeds the studies' own dribble reaches: well below 1 m/s.
     EXPECT_LT(std::max(slip.floor, slip.finger), 0.5) << name;
+  }
+}
+
+
+// The lightly damped bristles of the defaults made ERKStep's first step
+// after a finger lift-off 1.7e-13 s here (a spinning 6-DoF ball on a foam
+// finger), which the guard watch bisected to the rounding of the deflection
+// guard and took for a touch-down at the lift-off instant; the finger then
+// pulled the ball (F_n down to -150 N) and it rolled 1 m away. Every
+// lift-off must open the contact for good: no touch-down at its instant,
+// and no pulling finger.
+TEST(FrictionSlip, ALiftOffAfterASpinningContactIsNotTakenForATouchDown) {
+  ModelParams p = testing::PaperModel(6);
+  p.finger.damping = 200.0;
+  p.finger.slope_force = true;
+  InitialState init = testing::PaperInitialState();
+  init.position.y() = 0.02;
+  init.angular_velocity = {3.0, 1.0, 2.0};
+  const DribbleModel model(p, Eigen::Vector3d(0, 0, 0));
+  for (const IntegrationMethod method : {IntegrationMethod::kErk, IntegrationMethod::kAdams}) {
+    SolverParams solver = testing::TightSolver(1e-10);
+    solver.method = method;
+    HybridSimulator simulator(model, solver);
+    TrajectoryRecorder recorder(model, 1e-3);
+    SimulationOptions options;
+    options.periods = 3;
+    const SimulationResult r = simulator.Run(MakeHybridState(model, init), options, &recorder);
+    ASSERT_TRUE(r.status.ok()) << ToString(method) << ": " << r.status.message;
+    const std::vector<EventRecord>& events = recorder.events();
+    for (std::size_t k = 1; k < events.size(); ++k) {
+      const bool reopened = events[k - 1].action == EventAction::kLiftoff && events[k - 1].at_finger &&
+                            events[k].action == EventAction::kTouchdown && events[k].at_finger;
+      EXPECT_FALSE(reopened && events[k].t - events[k - 1].t < 1e-9)
+          << ToString(method) << ": touch-down at the lift-off at t = " << events[k].t;
+    }
+    for (const TrajectorySample& s : recorder.samples()) {
+      if (!s.mode.finger) continue;
+      EXPECT_GE(s.contact.finger_normal_force, -1e-6) << ToString(method) << " " << s.t;
+    }
   }
 }
 
