@@ -29,8 +29,10 @@ Study Load(const std::string& name) {
 // `jacobian`: Newton's matrix (the default Broyden; kExact, a monodromy at
 // every trial, is the reference it is measured against).
 void FixedPointAndMonodromy(benchmark::State& state, const std::string& name, bool profiled,
-                            NewtonJacobian jacobian = NewtonJacobian::kBroyden) {
-  const Study study = Load(name);
+                            NewtonJacobian jacobian = NewtonJacobian::kBroyden,
+                            IntegrationMethod method = IntegrationMethod::kAuto) {
+  Study study = Load(name);
+  study.solver.method = method;
   const DribbleModel model(study.model, study.initial_state.position);
   const std::vector<double> x0 = model.MakeState(study.initial_state);
   ReturnMapOptions map_options;
@@ -66,6 +68,15 @@ void BM_FixedPointAndMonodromy1Dof(benchmark::State& s) {
 }
 void BM_FixedPointAndMonodromy6Dof(benchmark::State& s) {
   FixedPointAndMonodromy(s, "paper_6dof.json", false);
+}
+// The same solves on CVODES (Adams), for the back-ends' ratio in one run.
+void BM_FixedPointAndMonodromy1DofAdams(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_1dof.json", false, NewtonJacobian::kBroyden,
+                         IntegrationMethod::kAdams);
+}
+void BM_FixedPointAndMonodromy6DofAdams(benchmark::State& s) {
+  FixedPointAndMonodromy(s, "paper_6dof.json", false, NewtonJacobian::kBroyden,
+                         IntegrationMethod::kAdams);
 }
 void BM_FixedPointAndMonodromy1DofExact(benchmark::State& s) {
   FixedPointAndMonodromy(s, "paper_1dof.json", false, NewtonJacobian::kExact);
@@ -125,6 +136,8 @@ BENCHMARK(BM_FixedPointAndMonodromy1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfiledFixedPoint1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProfiledFixedPoint6Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6Dof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy1DofAdams)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPointAndMonodromy6DofAdams)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy1DofExact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6DofExact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy1DofChord)->Unit(benchmark::kMillisecond);

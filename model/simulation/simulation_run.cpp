@@ -181,6 +181,7 @@ bool SimulationRun::Start(HybridState start) {
   quadratures_.assign(nq_, 0.0);
   watch_.Start(s_.t, s_.mode, s_.x.data());
   hand_contact_this_period_ = s_.mode.finger;
+  visit_mode_ = s_.mode;
   if (observer_) observer_->OnPeriodStart(0, s_, EnergyAt(s_.t));
   return true;
 }
@@ -241,10 +242,7 @@ void SimulationRun::Advance() {
   const double t_begin = integrator_->time();
   integrator_->Step(StopTime());
   s_.t = integrator_->time();
-  if (first_step_pending_) {
-    first_step_in_mode_[ModeIndex(s_.mode)] = s_.t - integrator_->step_start();
-    first_step_pending_ = false;
-  }
+  longest_step_this_visit_ = std::max(longest_step_this_visit_, s_.t - integrator_->step_start());
   ode_->Expand(s_.t, integrator_->state(), s_.x.data());
   // Dense output and steps are not projected onto |q| = 1 (but by CVODES
   // BDF): every reported state is normalised, as is every restart.
@@ -465,16 +463,29 @@ void SimulationRun::TakeSample(double t, std::vector<double>* x) {
   sample_in_period_ = sample_in_period_ >= samples_per_period_ ? 1 : sample_in_period_ + 1;
 }
 
+double SimulationRun::StepHint() {
+  // A quarter of the new mode's longest step last time: near the steps the
+  // error test will accept there, where the integrator's own estimate for a
+  // restart is orders of magnitude smaller and takes ten steps to grow back.
+  // Before a first visit, a thousandth of the hand period.
+  const double hint = 0.25 * longest_step_in_mode_[ModeIndex(s_.mode)];
+  return hint > 0.0 ? hint : 1e-3 * period_;
+}
+
 void SimulationRun::Restart(bool same_rhs, const std::array<int, kNumGuards>* crossed_here) {
   // The energies integrated so far go on from their value here: after an
   // event RefineAt has set them, at a sample the dense output gives them.
   if (same_rhs) EnergyAt(s_.t);
   energy_before_restart_ = energy_;
+  if (!same_rhs) {  // a new visit to a contact mode
+    longest_step_in_mode_[ModeIndex(visit_mode_)] = longest_step_this_visit_;
+    longest_step_this_visit_ = 0.0;
+    visit_mode_ = s_.mode;
+  }
   NormaliseQuaternion(model_, s_.x.data());
   ode_->set_mode(s_.mode);
   integrator_->Reset(s_.t, Integrated(), ns_ > 0 ? sensitivities_.data() : nullptr, same_rhs,
-                     first_step_in_mode_[ModeIndex(s_.mode)]);
-  first_step_pending_ = !same_rhs;
+                     same_rhs ? 0.0 : StepHint());
   watch_.Start(s_.t, s_.mode, s_.x.data(), crossed_here);
 }
 

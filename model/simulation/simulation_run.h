@@ -106,10 +106,13 @@ class SimulationRun {
   int period_index_ = 0, events_this_period_ = 0, periods_without_hand_contact_ = 0;
   long steps_this_period_ = 0;
   bool hand_contact_this_period_ = false;
-  // Per contact mode (floor, finger bits): the first step the integrator
-  // took after its last restart into that mode, the next restart's hint.
-  std::array<double, 4> first_step_in_mode_{};
-  bool first_step_pending_ = true;
+  // Per contact mode (floor, finger bits): the longest step of the last
+  // visit to that mode, whose quarter is the first step tried on the next
+  // restart into it; and the longest step of the current visit.
+  std::array<double, 4> longest_step_in_mode_{};
+  double longest_step_this_visit_ = 0.0;
+  ContactMode visit_mode_;
+  double StepHint();
   bool done_ = false;
   double wall_start_ = 0.0;
 };
