@@ -54,6 +54,7 @@ dribble_model_layer(simulation
     simulation/cvodes_integrator.cpp
     simulation/verner_table.cpp
     simulation/erk_integrator.cpp
+    simulation/small_vector_ops.cpp
     simulation/dense_lu_solver.cpp
     simulation/integrator_profile.cpp
     simulation/hybrid_ode.cpp

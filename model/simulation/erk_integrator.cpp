@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "model/simulation/small_vector_ops.h"
 #include "model/simulation/verner_table.h"
 
 namespace dribble {
@@ -157,6 +158,7 @@ struct ErkIntegrator::Impl {
     // Fused vector operations: one pass for each stage's linear combination
     // instead of one per term (off by default in the serial N_Vector).
     Check(N_VEnableFusedOps_Serial(z, SUNTRUE), "N_VEnableFusedOps_Serial");
+    InstallSmallVectorOps(z);
     z_start = N_VClone(z);
     z_previous_start = N_VClone(z);
     dense = N_VClone(z);
