@@ -39,14 +39,24 @@ target_compile_definitions(dribble_cli_lib PRIVATE
 # see it as a ProcessGroup (cli/process_group.h) and need no MPI.
 add_executable(dribble main.cpp mpi_session.cpp)
 if(DRIBBLE_MPI)
-  # libmpi must come before Ipopt's libraries on the link line: Debian's
-  # Ipopt links the sequential MUMPS, whose libdmumps_seq exports dummy
-  # MPI_Init, MPI_Comm_rank and MPI_Finalize; listed first, it would win the
-  # symbol lookup and MPI_Init would silently do nothing.
-  target_link_libraries(dribble PRIVATE MPI::MPI_C)
+  # MPI lives in a plug-in that MpiSession loads only under an MPI launcher
+  # (cli/mpi_world.h): linked into the executable, Open MPI's seven
+  # libraries cost every command about 1.5 ms of start-up. The plug-in sits
+  # beside the executable in the build tree and in lib/dribble/ installed.
+  add_library(dribble_mpi MODULE mpi_world.cpp)
+  target_include_directories(dribble_mpi PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(dribble_mpi PRIVATE MPI::MPI_C)
+  set_target_properties(dribble_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # mpi.h read by a C++ compiler would pull in the deprecated C++ bindings,
   # which MPI::MPI_C does not link; dribble calls the C API only.
-  target_compile_definitions(dribble PRIVATE DRIBBLE_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_compile_definitions(dribble_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  dribble_warnings(dribble_mpi)
+  install(TARGETS dribble_mpi LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/dribble")
+  file(RELATIVE_PATH mpi_plugin_dir "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}/dribble")
+  target_compile_definitions(dribble PRIVATE DRIBBLE_HAVE_MPI
+    DRIBBLE_MPI_PLUGIN_RELATIVE_DIR="${mpi_plugin_dir}")
+  target_link_libraries(dribble PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(dribble dribble_mpi)
 endif()
 target_link_libraries(dribble PRIVATE dribble_cli_lib)
 dribble_warnings(dribble)

@@ -1,12 +1,10 @@
 #include "cli/mpi_session.h"
 
-#include <climits>
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <stdexcept>
-
-#ifdef DRIBBLE_HAVE_MPI
-#include <mpi.h>
-#endif
 
 namespace dribble {
 
@@ -27,9 +25,40 @@ bool LaunchedByMpi() {
 }
 
 #ifdef DRIBBLE_HAVE_MPI
-void Check(int rc, const char* call) {
-  // MPI's default error handler aborts first; this covers a handler that returns.
-  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string(call) + " failed");
+// The folder of this executable (/proc/self/exe), with its trailing '/'.
+std::string ExecutableDirectory() {
+  std::string path(4096, '\0');
+  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size() - 1);
+  if (n <= 0) return "./";
+  path.resize(static_cast<std::size_t>(n));
+  return path.substr(0, path.rfind('/') + 1);
+}
+
+// libdribble_mpi.so beside the executable (the build tree) or in
+// ../lib/dribble/ (an installation). RTLD_DEEPBIND: the plug-in's MPI_*
+// references bind to libmpi, not to the dummy MPI_Init of the sequential
+// MUMPS that Debian's Ipopt may have loaded into the global scope.
+MpiWorld* LoadWorld(int* argc, char*** argv) {
+  const std::string dir = ExecutableDirectory();
+  std::string errors;
+  for (const std::string& path :
+       {dir + "libdribble_mpi.so", dir + DRIBBLE_MPI_PLUGIN_RELATIVE_DIR "/libdribble_mpi.so"}) {
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_DEEPBIND);
+    if (handle == nullptr) {
+      errors += std::string("\n  ") + dlerror();
+      continue;
+    }
+    // Never closed: MPI's own exit handlers live in the libraries it loaded.
+    using Create = decltype(&dribble_mpi_world_create);
+    auto create = reinterpret_cast<Create>(dlsym(handle, "dribble_mpi_world_create"));
+    if (create == nullptr) throw std::runtime_error("MPI plug-in " + path + ": " + dlerror());
+    char error[512] = "";
+    MpiWorld* world = create(argc, argv, error, sizeof error);
+    if (world == nullptr) throw std::runtime_error(error);
+    return world;
+  }
+  throw std::runtime_error("launched by an MPI launcher, but the MPI plug-in could not be loaded:" +
+                           errors);
 }
 #endif
 
@@ -41,59 +70,9 @@ bool MpiSession::Supported() { return true; }
 
 MpiSession::MpiSession(int* argc, char*** argv) {
   if (!LaunchedByMpi()) return;
-  Check(MPI_Init(argc, argv), "MPI_Init");
-  initialized_ = true;
-  Check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
-  Check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
-}
-
-MpiSession::~MpiSession() {
-  if (initialized_) MPI_Finalize();
-}
-
-std::vector<std::string> MpiSession::GatherToRoot(const std::string& bytes) const {
-  if (size_ == 1) return {bytes};
-  // MPI counts are ints: the sizes first, then one Gatherv of the bytes.
-  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
-    throw std::runtime_error("a rank's message exceeds 2 GiB");
-  }
-  const int count = static_cast<int>(bytes.size());
-  std::vector<int> counts(root() ? size_ : 0);
-  Check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD),
-        "MPI_Gather");
-  std::vector<int> offsets(counts.size());
-  long long total = 0;
-  for (std::size_t r = 0; r < counts.size(); ++r) {
-    if (total > INT_MAX) throw std::runtime_error("the gathered messages exceed 2 GiB");
-    offsets[r] = static_cast<int>(total);
-    total += counts[r];
-  }
-  std::string all(static_cast<std::size_t>(total), '\0');
-  Check(MPI_Gatherv(bytes.data(), count, MPI_BYTE, all.data(), counts.data(), offsets.data(),
-                    MPI_BYTE, 0, MPI_COMM_WORLD),
-        "MPI_Gatherv");
-  std::vector<std::string> messages;
-  for (std::size_t r = 0; r < counts.size(); ++r) {
-    messages.push_back(all.substr(static_cast<std::size_t>(offsets[r]),
-                                  static_cast<std::size_t>(counts[r])));
-  }
-  return messages;
-}
-
-std::string MpiSession::Broadcast(const std::string& bytes) const {
-  if (size_ == 1) return bytes;
-  if (root() && bytes.size() > static_cast<std::size_t>(INT_MAX)) {
-    throw std::runtime_error("a broadcast message exceeds 2 GiB");
-  }
-  int count = root() ? static_cast<int>(bytes.size()) : 0;
-  Check(MPI_Bcast(&count, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
-  std::string message = root() ? bytes : std::string(static_cast<std::size_t>(count), '\0');
-  Check(MPI_Bcast(message.data(), count, MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
-  return message;
-}
-
-void MpiSession::Abort(int code) const {
-  if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
+  world_.reset(LoadWorld(argc, argv));
+  rank_ = world_->rank();
+  size_ = world_->size();
 }
 
 #else  // built without MPI: always a group of one
@@ -108,16 +87,20 @@ MpiSession::MpiSession(int*, char***) {
   }
 }
 
-MpiSession::~MpiSession() = default;
+#endif
+
+MpiSession::~MpiSession() = default;  // the world's destructor calls MPI_Finalize
 
 std::vector<std::string> MpiSession::GatherToRoot(const std::string& bytes) const {
-  return {bytes};
+  return world_ ? world_->GatherToRoot(bytes) : std::vector<std::string>{bytes};
 }
 
-std::string MpiSession::Broadcast(const std::string& bytes) const { return bytes; }
+std::string MpiSession::Broadcast(const std::string& bytes) const {
+  return world_ ? world_->Broadcast(bytes) : bytes;
+}
 
-void MpiSession::Abort(int) const {}
-
-#endif
+void MpiSession::Abort(int code) const {
+  if (world_) world_->Abort(code);
+}
 
 }  // namespace dribble

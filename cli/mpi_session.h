@@ -4,14 +4,18 @@
 /// and collectives of MPI_COMM_WORLD as a ProcessGroup.
 ///
 /// MPI is initialised only when an MPI launcher started the process (mpirun
-/// sets OMPI_COMM_WORLD_SIZE, PMIx launchers PMIX_RANK, others PMI_RANK). A
-/// plain `dribble ...` never calls into MPI: it starts as fast as before and
-/// needs no MPI runtime at all. Built without MPI (CMake DRIBBLE_MPI=OFF) the
+/// sets OMPI_COMM_WORLD_SIZE, PMIx launchers PMIX_RANK, others PMI_RANK),
+/// by the plug-in libdribble_mpi.so (cli/mpi_world.h), loaded then from
+/// beside the executable (or ../lib/dribble/ when installed). A plain
+/// `dribble ...` never loads MPI: it needs no MPI runtime at all and starts
+/// without Open MPI's libraries. Built without MPI (CMake DRIBBLE_MPI=OFF) the
 /// session is always a group of one, and refuses a launch of several ranks,
 /// which would otherwise run the whole command once per rank.
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "cli/mpi_world.h"
 #include "cli/process_group.h"
 
 namespace dribble {
@@ -19,7 +23,7 @@ namespace dribble {
 class MpiSession final : public ProcessGroup {
  public:
   /// Throws std::runtime_error when launched as several ranks by a build
-  /// without MPI, or when MPI_Init fails.
+  /// without MPI, when the plug-in cannot be loaded, or when MPI_Init fails.
   MpiSession(int* argc, char*** argv);
   ~MpiSession() override;
   MpiSession(const MpiSession&) = delete;
@@ -39,7 +43,7 @@ class MpiSession final : public ProcessGroup {
   static bool Supported();
 
  private:
-  [[maybe_unused]] bool initialized_ = false;  // used only when built with MPI
+  std::unique_ptr<MpiWorld> world_;  // null: a group of one, MPI never loaded
   int rank_ = 0;
   int size_ = 1;
 };

@@ -21,5 +21,20 @@ target_include_directories(dribble_optim PUBLIC
   $<INSTALL_INTERFACE:include/dribble>)
 target_link_libraries(dribble_optim
   PUBLIC dribble_model
-  PRIVATE SQLite::SQLite3 NLopt::nlopt PkgConfig::IPOPT)
+  PRIVATE SQLite::SQLite3 NLopt::nlopt ${CMAKE_DL_LIBS})
 dribble_warnings(dribble_optim)
+
+# Ipopt in a plug-in that RunIpopt loads on first use (optim/ipopt_plugin.h):
+# linked into dribble_optim, its 13 libraries cost every command of the
+# executable about 3.5 ms of start-up.
+include(GNUInstallDirs)
+add_library(dribble_ipopt MODULE ipopt_plugin.cpp)
+target_include_directories(dribble_ipopt PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dribble_ipopt PRIVATE PkgConfig::IPOPT)
+dribble_warnings(dribble_ipopt)
+install(TARGETS dribble_ipopt LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/dribble")
+target_compile_definitions(dribble_optim PRIVATE
+  DRIBBLE_IPOPT_PLUGIN_BUILD_PATH="$<TARGET_FILE:dribble_ipopt>"
+  DRIBBLE_IPOPT_PLUGIN_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/dribble/libdribble_ipopt.so")
+# Whatever links dribble_optim can run Ipopt: build the plug-in with it.
+add_dependencies(dribble_optim dribble_ipopt)

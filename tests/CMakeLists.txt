@@ -19,6 +19,7 @@ dribble_add_test(dof_consistency_test SOURCES dof_consistency_test.cpp LIBS ${mo
 dribble_add_test(energy_balance_test SOURCES energy_balance_test.cpp LIBS ${model_libs})
 dribble_add_test(hand_trajectory_test SOURCES hand_trajectory_test.cpp LIBS ${model_libs})
 dribble_add_test(jacobian_test SOURCES jacobian_test.cpp LIBS ${model_libs})
+dribble_add_test(vertical_contacts_test SOURCES vertical_contacts_test.cpp LIBS ${model_libs})
 dribble_add_test(integrator_test SOURCES integrator_test.cpp LIBS ${model_libs}
   SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared)
 dribble_add_test(rigid_impact_limit_test SOURCES rigid_impact_limit_test.cpp LIBS ${model_libs})

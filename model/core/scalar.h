@@ -23,7 +23,12 @@ struct Dual {
 
   Dual() = default;
   Dual(double value) : v(value) {}  // NOLINT: implicit, constants mix freely
-  Dual(double value, const Derivatives& derivatives) : v(value), d(derivatives) {}
+  /// From any expression of the derivatives, evaluated straight into d (no
+  /// zeroed temporary: the operators below build their results this way,
+  /// which took the 6-DoF sensitivity right-hand side's Dual copies from
+  /// 14 % of a solve to a few).
+  template <class Expr>
+  Dual(double value, const Eigen::MatrixBase<Expr>& derivatives) : v(value), d(derivatives) {}
   /// The independent variable number `index` with value `value`.
   static Dual Variable(double value, int index) {
     Dual x(value);
@@ -45,13 +50,23 @@ struct Dual {
 };
 
 template <int N> Dual<N> operator-(const Dual<N>& a) { return {-a.v, -a.d}; }
-template <int N> Dual<N> operator+(Dual<N> a, const Dual<N>& b) { return a += b; }
-template <int N> Dual<N> operator-(Dual<N> a, const Dual<N>& b) { return a -= b; }
-template <int N> Dual<N> operator*(Dual<N> a, const Dual<N>& b) { return a *= b; }
-template <int N> Dual<N> operator/(Dual<N> a, const Dual<N>& b) { return a /= b; }
-template <int N> Dual<N> operator+(Dual<N> a, double b) { a.v += b; return a; }
-template <int N> Dual<N> operator+(double b, Dual<N> a) { a.v += b; return a; }
-template <int N> Dual<N> operator-(Dual<N> a, double b) { a.v -= b; return a; }
+template <int N> Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
+  return {a.v + b.v, a.d + b.d};
+}
+template <int N> Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
+  return {a.v - b.v, a.d - b.d};
+}
+template <int N> Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
+  return {a.v * b.v, a.d * b.v + b.d * a.v};
+}
+template <int N> Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
+  const double inv = 1.0 / b.v;
+  const double q = a.v * inv;
+  return {q, (a.d - b.d * q) * inv};
+}
+template <int N> Dual<N> operator+(const Dual<N>& a, double b) { return {a.v + b, a.d}; }
+template <int N> Dual<N> operator+(double b, const Dual<N>& a) { return {a.v + b, a.d}; }
+template <int N> Dual<N> operator-(const Dual<N>& a, double b) { return {a.v - b, a.d}; }
 template <int N> Dual<N> operator-(double b, const Dual<N>& a) { return {b - a.v, -a.d}; }
 template <int N> Dual<N> operator*(const Dual<N>& a, double b) { return {a.v * b, a.d * b}; }
 template <int N> Dual<N> operator*(double b, const Dual<N>& a) { return {a.v * b, a.d * b}; }

@@ -105,6 +105,9 @@ class HandTrajectory {
   HandTrajectory(const TrajectoryParams& params, const Eigen::Vector2d& lateral_origin);
 
   double period() const;
+  /// Whether the orientation is the nominal one at all times (a sine, or a
+  /// CSV trajectory without angles).
+  bool fixed_orientation() const { return angle_splines_.empty(); }
 
   /// Commanded pose at time t (t may be a Dual number, for d/dt).
   template <class T>

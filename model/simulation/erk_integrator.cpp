@@ -20,12 +20,13 @@ namespace dribble {
 
 namespace {
 
-// The augmented state's blocks, in order: state, sensitivities, quadratures.
+// The augmented state's blocks, in order: state, sensitivities (the m
+// rows OdeSystem::SensitivityRows of each of the ns columns), quadratures.
 struct AugmentedLayout {
-  int n = 0, ns = 0, nq = 0;
+  int n = 0, m = 0, ns = 0, nq = 0;
   int sensitivity_offset() const { return n; }
-  int quadrature_offset() const { return n + n * ns; }
-  int size() const { return n + n * ns + nq; }
+  int quadrature_offset() const { return n + m * ns; }
+  int size() const { return n + m * ns + nq; }
 };
 
 }  // namespace
@@ -34,6 +35,9 @@ struct ErkIntegrator::Impl {
   OdeSystem* system = nullptr;
   IntegratorOptions options;
   AugmentedLayout layout;
+  // The sensitivity rows carried (all n unless the system says fewer).
+  std::vector<int> rows;
+  bool all_rows = true;
   SUNContext context = nullptr;
   ARKodeButcherTable table = nullptr;
   void* memory = nullptr;  // the adaptive integrator
@@ -76,10 +80,11 @@ struct ErkIntegrator::Impl {
     const AugmentedLayout& L = self->layout;
     const double* x = N_VGetArrayPointer(z);
     double* out = N_VGetArrayPointer(zdot);
-    const int flag =
-        L.ns > 0 ? self->system->RhsWithSensitivities(t, x, L.ns, x + L.sensitivity_offset(), out,
-                                                      out + L.sensitivity_offset())
-                 : self->system->Rhs(t, x, out);
+    const double* s = x + L.sensitivity_offset();
+    double* sdot = out + L.sensitivity_offset();
+    const int flag = L.ns == 0        ? self->system->Rhs(t, x, out)
+                     : self->all_rows ? self->system->RhsWithSensitivities(t, x, L.ns, s, out, sdot)
+                                      : self->system->RhsWithRowSensitivities(t, x, L.ns, s, out, sdot);
     if (flag != 0) return flag;
     if (L.nq > 0) return self->system->Quadratures(t, x, out + L.quadrature_offset());
     return 0;
@@ -103,7 +108,7 @@ struct ErkIntegrator::Impl {
       }
     };
     block(0, L.n, o.rtol, true);
-    block(L.sensitivity_offset(), L.n * L.ns, o.sensitivity_rtol, o.sensitivity_error_control);
+    block(L.sensitivity_offset(), L.m * L.ns, o.sensitivity_rtol, o.sensitivity_error_control);
     block(L.quadrature_offset(), L.nq, o.quadrature_rtol, o.quadrature_error_control);
     return 0;
   }
@@ -119,6 +124,20 @@ struct ErkIntegrator::Impl {
     AddCounters();
     Check(ERKStepReInit(memory, &Impl::RhsCallback, t, z), "ERKStepReInit");
     Check(ERKStepSetInitStep(memory, h), "ERKStepSetInitStep");
+  }
+
+  // Full sensitivities s (n x ns) into the carried rows at z, and back
+  // (the rows not carried are zero: nothing depends on them).
+  void CompactSensitivities(const double* s, double* carried) const {
+    for (int k = 0; k < layout.ns; ++k) {
+      for (int r = 0; r < layout.m; ++r) carried[k * layout.m + r] = s[k * layout.n + rows[r]];
+    }
+  }
+  void ExpandSensitivities(const double* carried, double* s) const {
+    std::fill(s, s + static_cast<std::size_t>(layout.n) * layout.ns, 0.0);
+    for (int k = 0; k < layout.ns; ++k) {
+      for (int r = 0; r < layout.m; ++r) s[k * layout.n + rows[r]] = carried[k * layout.m + r];
+    }
   }
 
   void AddCounters() {
@@ -197,10 +216,16 @@ void ErkIntegrator::EnableSensitivities(int ns, const double* s0) {
   Impl& m = *impl_;
   if (m.memory) throw std::logic_error("EnableSensitivities after the first step");
   const std::vector<double> x0(m.initial.begin(), m.initial.begin() + m.layout.n);
+  m.rows = m.system->SensitivityRows();
+  m.all_rows = m.rows.empty();
+  if (m.all_rows) {
+    for (int i = 0; i < m.layout.n; ++i) m.rows.push_back(i);
+  }
+  m.layout.m = static_cast<int>(m.rows.size());
   m.layout.ns = ns;
   m.initial = x0;
-  m.initial.insert(m.initial.end(), s0, s0 + static_cast<std::size_t>(m.layout.n) * ns);
   m.initial.resize(m.layout.size(), 0.0);
+  m.CompactSensitivities(s0, m.initial.data() + m.layout.sensitivity_offset());
 }
 
 void ErkIntegrator::Reset(double t, const double* x, const double* s, bool same_rhs,
@@ -210,7 +235,7 @@ void ErkIntegrator::Reset(double t, const double* x, const double* s, bool same_
   if (L.ns > 0 && s == nullptr) throw std::invalid_argument("Reset needs the sensitivities");
   std::vector<double>& z = m.initial;
   std::copy(x, x + L.n, z.begin());
-  if (L.ns > 0) std::copy(s, s + static_cast<std::size_t>(L.n) * L.ns, z.begin() + L.n);
+  if (L.ns > 0) m.CompactSensitivities(s, z.data() + L.sensitivity_offset());
   std::fill(z.begin() + L.quadrature_offset(), z.end(), 0.0);
   if (m.memory) {
     std::copy(z.begin(), z.end(), m.Data(m.z));
@@ -270,9 +295,7 @@ void ErkIntegrator::StateAt(double t, double* x) const {
 }
 
 void ErkIntegrator::SensitivitiesAt(double t, double* s) const {
-  const AugmentedLayout& L = impl_->layout;
-  const double* z = AugmentedAt(t);
-  std::copy(z + L.sensitivity_offset(), z + L.quadrature_offset(), s);
+  impl_->ExpandSensitivities(AugmentedAt(t) + impl_->layout.sensitivity_offset(), s);
 }
 
 void ErkIntegrator::QuadraturesAt(double t, double* q) const {
@@ -314,7 +337,7 @@ void ErkIntegrator::Refine(double t, double* x, double* s, double* q) {
     }
   }
   std::copy(z, z + L.n, x);
-  if (s != nullptr) std::copy(z + L.sensitivity_offset(), z + L.quadrature_offset(), s);
+  if (s != nullptr) m.ExpandSensitivities(z + L.sensitivity_offset(), s);
   if (q != nullptr) std::copy(z + L.quadrature_offset(), z + L.size(), q);
 }
 

@@ -5,7 +5,9 @@
 ///
 /// The forward sensitivities (the variational equations s' = J s, plus
 /// df/dp for parameter directions) and the quadratures are integrated as
-/// part of one augmented state z = [x, s_1 .. s_ns, q], so every entry is
+/// part of one augmented state z = [x, s_1 .. s_ns, q] (each s_k on the
+/// rows OdeSystem::SensitivityRows only: the rows nothing depends on, the
+/// 6-DoF quaternion's, are not integrated and read as zero), so every entry is
 /// under the same error test. The error weights give each block (state,
 /// sensitivities, quadratures) its own tolerances and the same say in the
 /// step size however many entries it has: the weighted RMS norm over z is

@@ -34,6 +34,13 @@ void HybridOde::set_servo_track(const ServoTrack* track) {
   for (int i = 0; i < model_.layout().size; ++i) {
     if (track == nullptr || !track->IsServoEntry(i)) integrated_entries_.push_back(i);
   }
+  sensitivity_rows_.clear();
+  const StateLayout& L = model_.layout();
+  for (int i = 0; track == nullptr && i < L.size; ++i) {
+    const bool attitude = i == L.angle_x || std::find(L.quaternion.begin(), L.quaternion.end(),
+                                                      i) != L.quaternion.end();
+    if (!attitude) sensitivity_rows_.push_back(i);
+  }
   // The layout puts the servo entries last (model/state_layout.h), so an
   // integrated entry keeps its plant index (Project relies on it).
   if (!integrated_entries_.empty() &&
@@ -100,20 +107,21 @@ void DualJacobian(const DribbleModel& model, const ContactMode& mode, double t, 
 }
 
 // f and the directional derivatives J s_k of the ns <= N columns of s in one
-// forward pass, each plant entry seeded with its row of s.
+// forward pass, each plant entry rows[r] seeded with row r of s (m x ns);
+// the other entries are constants (no row depends on them).
 template <class Scalar>
 void DirectionalRhs(const DribbleModel& model, const ContactMode& mode, double t, const double* x,
-                    int ns, const double* s, double* xdot, double* sdot) {
+                    int ns, const double* s, const int* rows, int m, double* xdot, double* sdot) {
   std::array<Scalar, kMaxStateSize> xa, fa;
   const int n = model.layout().size;
-  for (int i = 0; i < n; ++i) {
-    xa[i] = Scalar(x[i]);
-    for (int k = 0; k < ns; ++k) xa[i].d[k] = s[k * n + i];
+  for (int i = 0; i < n; ++i) xa[i] = Scalar(x[i]);
+  for (int r = 0; r < m; ++r) {
+    for (int k = 0; k < ns; ++k) xa[rows[r]].d[k] = s[k * m + r];
   }
   EvaluateDynamics(model, mode, Scalar(t), xa.data(), fa.data());
-  for (int i = 0; i < n; ++i) {
-    xdot[i] = fa[i].v;
-    for (int k = 0; k < ns; ++k) sdot[k * n + i] = fa[i].d[k];
+  for (int i = 0; i < n; ++i) xdot[i] = fa[i].v;
+  for (int r = 0; r < m; ++r) {
+    for (int k = 0; k < ns; ++k) sdot[k * m + r] = fa[rows[r]].d[k];
   }
 }
 
@@ -131,24 +139,59 @@ int HybridOde::RhsWithSensitivities(double t, const double* x, int ns, const dou
   if (servo_track_ != nullptr || ns > kMaxDerivatives) {
     return OdeSystem::RhsWithSensitivities(t, x, ns, s, xdot, sdot);
   }
+  const int n = StateSize();
+  if (static_cast<int>(all_rows_.size()) != n) {
+    all_rows_.resize(n);
+    for (int i = 0; i < n; ++i) all_rows_[i] = i;
+  }
+  return DirectionalSensitivities(t, x, ns, s, all_rows_.data(), n, xdot, sdot);
+}
+
+std::vector<int> HybridOde::SensitivityRows() const { return sensitivity_rows_; }
+
+int HybridOde::RhsWithRowSensitivities(double t, const double* x, int ns, const double* s,
+                                       double* xdot, double* sdot) {
+  const std::vector<int>& rows = sensitivity_rows_;
+  const int m = static_cast<int>(rows.size());
+  if (ns <= kMaxDerivatives) {
+    return DirectionalSensitivities(t, x, ns, s, rows.data(), m, xdot, sdot);
+  }
+  // More directions than one forward pass carries: J S on the full rows,
+  // the others zero (nothing depends on them).
+  const int n = StateSize();
+  full_s_scratch_.assign(static_cast<std::size_t>(n) * ns, 0.0);
+  full_sdot_scratch_.resize(static_cast<std::size_t>(n) * ns);
+  for (int k = 0; k < ns; ++k) {
+    for (int r = 0; r < m; ++r) full_s_scratch_[k * n + rows[r]] = s[k * m + r];
+  }
+  const int flag =
+      OdeSystem::RhsWithSensitivities(t, x, ns, full_s_scratch_.data(), xdot, full_sdot_scratch_.data());
+  for (int k = 0; k < ns; ++k) {
+    for (int r = 0; r < m; ++r) sdot[k * m + r] = full_sdot_scratch_[k * n + rows[r]];
+  }
+  return flag;
+}
+
+int HybridOde::DirectionalSensitivities(double t, const double* x, int ns, const double* s,
+                                        const int* rows, int m, double* xdot, double* sdot) {
   if (ns <= kSmallDerivatives) {
-    DirectionalRhs<SmallAutoDiff>(model_, mode_, t, x, ns, s, xdot, sdot);
+    DirectionalRhs<SmallAutoDiff>(model_, mode_, t, x, ns, s, rows, m, xdot, sdot);
   } else if (ns <= kMediumDerivatives) {
-    DirectionalRhs<MediumAutoDiff>(model_, mode_, t, x, ns, s, xdot, sdot);
+    DirectionalRhs<MediumAutoDiff>(model_, mode_, t, x, ns, s, rows, m, xdot, sdot);
   } else {
-    DirectionalRhs<AutoDiff>(model_, mode_, t, x, ns, s, xdot, sdot);
+    DirectionalRhs<AutoDiff>(model_, mode_, t, x, ns, s, rows, m, xdot, sdot);
   }
   const int n = StateSize();
   const int np = NumParameters();
   for (int k = 0; k < np; ++k) {
     // The parameter columns' forcing: s_k' = J s_k + df/dp_k.
-    double* column = sdot + static_cast<std::size_t>(ns - np + k) * n;
+    double* column = sdot + static_cast<std::size_t>(ns - np + k) * m;
     std::array<double, kMaxStateSize> dfdp{};
     parameters_->RhsDerivative(k, mode_, t, x, dfdp.data());
-    for (int i = 0; i < n; ++i) column[i] += dfdp[i];
+    for (int r = 0; r < m; ++r) column[r] += dfdp[rows[r]];
   }
   // Recoverable: the integrator retries a smaller step.
-  const bool finite = AllFinite(xdot, n) && AllFinite(sdot, static_cast<std::size_t>(n) * ns);
+  const bool finite = AllFinite(xdot, n) && AllFinite(sdot, static_cast<std::size_t>(m) * ns);
   return finite ? 0 : 1;
 }
 
@@ -173,8 +216,7 @@ int HybridOde::ParameterDerivative(double t, const double* x, int k, double* dfd
 }
 
 int HybridOde::Quadratures(double t, const double* x, double* qdot) {
-  const PhysicalState<double> s = Unpack(model_, t, PlantState(t, x));
-  EnergyRates(EvaluateContacts(model_, mode_, s), qdot);
+  EnergyRates(ContactsAt(model_, mode_, t, PlantState(t, x)), qdot);
   return 0;
 }
 

@@ -41,6 +41,13 @@ class HybridOde final : public OdeSystem {
   int Jacobian(double t, const double* x, double* jacobian) override;
   int RhsWithSensitivities(double t, const double* x, int ns, const double* s, double* xdot,
                            double* sdot) override;
+  /// Every entry but the attitude (6-DoF quaternion, 3-DoF angle): the
+  /// forces on a homogeneous sphere do not depend on it, so no other row
+  /// does, and the return map drops it (30 % of the 6-DoF sensitivity
+  /// state). All entries with a servo track.
+  std::vector<int> SensitivityRows() const override;
+  int RhsWithRowSensitivities(double t, const double* x, int ns, const double* s, double* xdot,
+                              double* sdot) override;
   int Quadratures(double t, const double* x, double* qdot) override;
   bool HasProjection() const override;
   void Project(double t, const double* x, double* corr) override;
@@ -57,6 +64,11 @@ class HybridOde final : public OdeSystem {
   const ServoTrack* servo_track_ = nullptr;
   std::array<double, kMaxStateSize> plant_scratch_{}, plant_rate_scratch_{};
   std::vector<int> integrated_entries_;  ///< plant entries CVODES integrates (all without a track)
+  // f and J s over the sensitivity rows `rows` (nullptr: all n entries).
+  int DirectionalSensitivities(double t, const double* x, int ns, const double* s,
+                               const int* rows, int m, double* xdot, double* sdot);
+  std::vector<int> all_rows_, sensitivity_rows_;
+  std::vector<double> full_s_scratch_, full_sdot_scratch_;
   bool energy_quadratures_;
   bool project_quaternion_;
 };

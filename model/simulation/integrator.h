@@ -31,6 +31,18 @@ class OdeSystem {
   /// default forms J; a system may do better (directional derivatives).
   virtual int RhsWithSensitivities(double t, const double* x, int ns, const double* s,
                                    double* xdot, double* sdot);
+  /// The state entries whose sensitivity rows an integrator must carry:
+  /// those the right-hand side of some entry depends on, plus the rows the
+  /// caller reads. Empty (the default): all of them. A one-step back-end
+  /// that integrates sensitivities as augmented state carries only these
+  /// rows and calls RhsWithRowSensitivities.
+  virtual std::vector<int> SensitivityRows() const { return {}; }
+  /// RhsWithSensitivities with s and sdot holding only the SensitivityRows()
+  /// (rows x ns, column-major). Called only when that list is not empty.
+  virtual int RhsWithRowSensitivities(double /*t*/, const double* /*x*/, int /*ns*/,
+                                      const double* /*s*/, double* /*xdot*/, double* /*sdot*/) {
+    return -1;
+  }
   virtual int Quadratures(double t, const double* x, double* qdot) = 0;
   /// Projects x onto the invariant manifold in place (x + corr); false if none.
   virtual bool HasProjection() const { return false; }

@@ -168,7 +168,11 @@ struct SimulationResult {
   IntegrationMethod method = IntegrationMethod::kErk;  ///< the back-end used (never kAuto)
   long guard_evaluations = 0;  ///< guard-table evaluations of the loop's watch
   std::vector<double> energy;  ///< cumulative energy quadratures (kNumEnergyQuadratures)
-  Eigen::MatrixXd sensitivities;  ///< dx(t_end)/dy when requested (n x ns)
+  /// dx(t_end)/dy when requested (n x ns). With `erk` the attitude rows
+  /// (6-DoF quaternion, 3-DoF angle) are zero: no other entry depends on a
+  /// homogeneous sphere's attitude, so they are not integrated
+  /// (HybridOde::SensitivityRows); CVODES integrates them.
+  Eigen::MatrixXd sensitivities;
   bool reached_section = false;   ///< the run ended at SimulationOptions::stop_at_section
   SimulationProfile profile;      ///< when SimulationOptions::profile
 };

@@ -64,6 +64,120 @@ PhysicalState<T> Unpack(const DribbleModel& model, const T& t, const T* x) {
   return s;
 }
 
+namespace {
+
+// The floor's normal contact at ball height z and vertical velocity vz
+// (seed eqs. 3-4, damping sign corrected).
+template <class T>
+void FloorNormalContact(const ModelParams& p, const ContactMode& mode, const T& z, const T& vz,
+                        ContactState<T>* c) {
+  c->floor_penetration = p.ball.radius - z;
+  c->floor_penetration_rate = -vz;
+  if (!mode.floor) return;
+  const NormalContactParams& fc = p.floor.contact;
+  c->floor_normal_force = UnclippedNormalForce(fc, c->floor_penetration, c->floor_penetration_rate);
+  c->floor_damping_power =
+      NormalContactDampingPower(fc, c->floor_penetration, c->floor_penetration_rate);
+  c->floor_elastic_energy = NormalContactElasticEnergy(fc, c->floor_penetration);
+}
+
+// The finger's force on the ball in contact (seed eqs. 9-13 with the
+// corrections of DESIGN.md), from the contact geometry already in c (arc
+// length, deflection and their rates), the hand frame's axes in the world,
+// the velocity of the hand's material point under the contact, the slip of
+// the ball's contact point against it and that of the ball's centre.
+template <class T>
+void FingerContactForces(const DribbleModel& model, const Vec2<T>& bristle, const Vec3<T>& x_h,
+                         const Vec3<T>& y_h, const Vec3<T>& z_h, const Vec3<T>& v_surface,
+                         const Vec3<T>& slip, const Vec3<T>& centre_slip, ContactState<T>* c) {
+  const FingerParams& f = model.params().finger;
+  const T& a = c->arc_length;
+  const T& d = c->deflection;
+  const T& d_dot = c->deflection_rate;
+  c->finger_stiffness = FingerContactStiffness(f, model.flexural_rigidity(), a);
+  const T& K = c->finger_stiffness;
+  c->finger_normal_force = K * d + f.damping * d * d_dot;
+  c->finger_damping_power = f.damping * d * d_dot * d_dot;
+  c->finger_elastic_energy = 0.5 * K * d * d;
+  // dK/da: -3 K / a for the strip; in series with the ball, scaled by
+  // (K_eff / K_strip)^2.
+  const T k_strip = CantileverStiffness(model.flexural_rigidity(), a);
+  const T ratio = K / k_strip;
+  const T stiffness_slope = -3.0 * k_strip / a * ratio * ratio;
+  // The slope force is the tilt of the deflected strip's normal: like the
+  // normal force it passes through the ball's centre and exerts no torque.
+  const T slope_force = f.slope_force ? T(-0.5 * stiffness_slope * d * d) : T(0);
+  Vec3<T> tangential = Vec3<T>::Zero();
+  if (model.layout().HasFingerBristle()) {
+    const Vec2<T> v_r(y_h.dot(slip), z_h.dot(slip));
+    c->finger_bristle_rate = BristleRate(f.friction, bristle, v_r);
+    const Vec2<T> mu = FrictionCoefficient(f.friction, bristle, c->finger_bristle_rate, v_r);
+    const Vec3<T> friction = (mu.x() * y_h + mu.y() * z_h) * c->finger_normal_force;
+    c->finger_friction_power = friction.dot(slip);
+    tangential += friction;
+  }
+  c->finger_tangential_force = tangential;
+  c->finger_force = c->finger_normal_force * x_h + slope_force * z_h + tangential;
+  c->hand_power = c->finger_force.dot(v_surface);
+  // Without the slope force, K(a) d^2/2 changes with a at no force's
+  // expense; this term closes the energy balance. It vanishes when a is
+  // constant (1-DoF with a hand that neither rotates nor moves sideways).
+  c->finger_nonconservative_power =
+      slope_force * z_h.dot(centre_slip) + 0.5 * stiffness_slope * c->arc_length_rate * d * d;
+}
+
+// The vertical fast path (HasVerticalContacts): EvaluateContacts for the
+// 1-DoF ball (x, y locked, no rotation, no friction states) under an ideal
+// hand in the nominal orientation, whose axes in the world are x_H = -e_z,
+// y_H = -e_x, z_H = +e_y (euler_sequence.h), so the hand-frame coordinates
+// are components of the world ones. The contact laws are the same
+// functions as the general path's; tests/vertical_contacts_test.cpp checks
+// that every field agrees with EvaluateContacts. It is 5x cheaper per
+// right-hand side in Dual<3> (no 3x3 rotation, no Unpack, no hand pose of
+// Dual numbers beyond the trajectory's own).
+template <class T>
+ContactState<T> VerticalContacts(const DribbleModel& model, const ContactMode& mode, const T& t,
+                                 const T* x) {
+  const ModelParams& p = model.params();
+  const StateLayout& L = model.layout();
+  const FingerParams& f = p.finger;
+  const double r = p.ball.radius;
+  const Eigen::Vector3d& locked = model.locked_position();
+  const T& z = x[L.position[2]];
+  const T& vz = x[L.velocity[2]];
+  ContactState<T> c;
+  FloorNormalContact(p, mode, z, vz, &c);
+  const HandPose<T> hand = model.trajectory().Evaluate(t);
+  // rel = p - p_hand and its rate (the hand does not rotate); the ball's
+  // coordinates in H are (x_H, y_H, z_H) . rel = (-rel_z, -rel_x, rel_y).
+  const T rel_x = locked.x() - hand.position.x(), rel_y = locked.y() - hand.position.y();
+  const T rel_z = z - hand.position.z();
+  const T rate_x = -hand.velocity.x(), rate_y = -hand.velocity.y();
+  const T rate_z = vz - hand.velocity.z();
+  c.ball_in_hand = Vec3<T>(-rel_z, -rel_x, rel_y);
+  c.arc_length = rel_y - f.mount_dz;
+  c.arc_length_rate = rate_y;
+  c.deflection = f.mount_dx + r + rel_z;
+  c.deflection_rate = rate_z;
+  const Vec3<T> x_h(T(0), T(0), T(-1)), y_h(T(-1), T(0), T(0)), z_h(T(0), T(1), T(0));
+  c.finger_normal_world = x_h;
+  if (mode.finger) {
+    // The ball does not spin: its contact point slips as its centre does.
+    const Vec3<T> slip(rate_x, rate_y, rate_z);
+    FingerContactForces(model, Vec2<T>(Vec2<T>::Zero()), x_h, y_h, z_h, hand.velocity, slip, slip,
+                        &c);
+  }
+  return c;
+}
+
+}  // namespace
+
+bool HasVerticalContacts(const DribbleModel& model) {
+  const StateLayout& L = model.layout();
+  return L.dof == 1 && !L.HasImpedanceHand() && !L.HasCommandedHand() &&
+         model.trajectory().fixed_orientation();
+}
+
 template <class T>
 ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& mode,
                                  const PhysicalState<T>& s) {
@@ -73,25 +187,17 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
   ContactState<T> c;
 
   // Floor (seed eqs. 3-4, damping sign corrected; eqs. 5-8 for friction).
-  c.floor_penetration = r - s.position.z();
-  c.floor_penetration_rate = -s.velocity.z();
-  if (mode.floor) {
-    const NormalContactParams& fc = p.floor.contact;
-    c.floor_normal_force = UnclippedNormalForce(fc, c.floor_penetration, c.floor_penetration_rate);
-    c.floor_damping_power =
-        NormalContactDampingPower(fc, c.floor_penetration, c.floor_penetration_rate);
-    c.floor_elastic_energy = NormalContactElasticEnergy(fc, c.floor_penetration);
-    if (L.HasFloorBristle()) {
-      const Vec3<T> r_c(T(0), T(0), T(-r));
-      const Vec3<T> v_c = s.velocity + s.angular_velocity.cross(r_c);
-      const Vec2<T> v_r(v_c.x(), v_c.y());  // the floor does not move
-      c.floor_bristle_rate = BristleRate(p.floor.friction, s.floor_bristle, v_r);
-      const Vec2<T> mu =
-          FrictionCoefficient(p.floor.friction, s.floor_bristle, c.floor_bristle_rate, v_r);
-      c.floor_tangential_force = Vec3<T>(mu.x() * c.floor_normal_force,
-                                         mu.y() * c.floor_normal_force, T(0));
-      c.floor_friction_power = c.floor_tangential_force.dot(v_c);
-    }
+  FloorNormalContact(p, mode, s.position.z(), s.velocity.z(), &c);
+  if (mode.floor && L.HasFloorBristle()) {
+    const Vec3<T> r_c(T(0), T(0), T(-r));
+    const Vec3<T> v_c = s.velocity + s.angular_velocity.cross(r_c);
+    const Vec2<T> v_r(v_c.x(), v_c.y());  // the floor does not move
+    c.floor_bristle_rate = BristleRate(p.floor.friction, s.floor_bristle, v_r);
+    const Vec2<T> mu =
+        FrictionCoefficient(p.floor.friction, s.floor_bristle, c.floor_bristle_rate, v_r);
+    c.floor_tangential_force = Vec3<T>(mu.x() * c.floor_normal_force,
+                                       mu.y() * c.floor_normal_force, T(0));
+    c.floor_friction_power = c.floor_tangential_force.dot(v_c);
   }
 
   // Finger (seed eqs. 9-13 with the corrections of DESIGN.md).
@@ -108,14 +214,6 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
   c.deflection_rate = -ball_in_hand_rate.x();
   c.finger_normal_world = x_h;
   if (mode.finger) {
-    const T& a = c.arc_length;
-    const T& d = c.deflection;
-    const T& d_dot = c.deflection_rate;
-    c.finger_stiffness = FingerContactStiffness(f, model.flexural_rigidity(), a);
-    const T& K = c.finger_stiffness;
-    c.finger_normal_force = K * d + f.damping * d * d_dot;
-    c.finger_damping_power = f.damping * d * d_dot * d_dot;
-    c.finger_elastic_energy = 0.5 * K * d * d;
     // The hand's material point under the contact (rigid hand, undeflected
     // strip surface) and the slip of the ball's contact point against it.
     const Vec3<T> surface_in_hand(T(f.mount_dx), c.ball_in_hand.y(), c.ball_in_hand.z());
@@ -123,35 +221,17 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
     const Vec3<T> v_surface = s.hand.velocity + s.hand.angular_velocity.cross(surface_offset);
     const Vec3<T> r_c = -r * x_h;
     const Vec3<T> slip = s.velocity + s.angular_velocity.cross(r_c) - v_surface;
-    // dK/da: -3 K / a for the strip; in series with the ball, scaled by
-    // (K_eff / K_strip)^2.
-    const T k_strip = CantileverStiffness(model.flexural_rigidity(), a);
-    const T ratio = K / k_strip;
-    const T stiffness_slope = -3.0 * k_strip / a * ratio * ratio;
-    // The slope force is the tilt of the deflected strip's normal: like the
-    // normal force it passes through the ball's centre and exerts no torque.
-    const T slope_force = f.slope_force ? T(-0.5 * stiffness_slope * d * d) : T(0);
-    Vec3<T> tangential = Vec3<T>::Zero();
-    if (L.HasFingerBristle()) {
-      const Vec2<T> v_r(y_h.dot(slip), z_h.dot(slip));
-      c.finger_bristle_rate = BristleRate(f.friction, s.finger_bristle, v_r);
-      const Vec2<T> mu =
-          FrictionCoefficient(f.friction, s.finger_bristle, c.finger_bristle_rate, v_r);
-      const Vec3<T> friction = (mu.x() * y_h + mu.y() * z_h) * c.finger_normal_force;
-      c.finger_friction_power = friction.dot(slip);
-      tangential += friction;
-    }
-    c.finger_tangential_force = tangential;
-    c.finger_force = c.finger_normal_force * x_h + slope_force * z_h + tangential;
-    c.hand_power = c.finger_force.dot(v_surface);
-    // Without the slope force, K(a) d^2/2 changes with a at no force's
-    // expense; this term closes the energy balance. It vanishes when a is
-    // constant (1-DoF with a hand that neither rotates nor moves sideways).
-    const Vec3<T> centre_slip = s.velocity - v_surface;
-    c.finger_nonconservative_power = slope_force * z_h.dot(centre_slip) +
-                                     0.5 * stiffness_slope * c.arc_length_rate * d * d;
+    FingerContactForces(model, s.finger_bristle, x_h, y_h, z_h, v_surface, slip,
+                        Vec3<T>(s.velocity - v_surface), &c);
   }
   return c;
+}
+
+template <class T>
+ContactState<T> ContactsAt(const DribbleModel& model, const ContactMode& mode, const T& t,
+                           const T* x) {
+  if (HasVerticalContacts(model)) return VerticalContacts(model, mode, t, x);
+  return EvaluateContacts(model, mode, Unpack(model, t, x));
 }
 
 template <class T>
@@ -159,6 +239,16 @@ void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const 
                       const T* x, T* xdot, ContactState<T>* contacts) {
   const ModelParams& p = model.params();
   const StateLayout& L = model.layout();
+  if (HasVerticalContacts(model)) {
+    // z and v_z alone; the same sums as below, whose other terms are zero.
+    const ContactState<T> c = VerticalContacts(model, mode, t, x);
+    T force_z = c.finger_force.z() + c.floor_tangential_force.z();
+    force_z += c.floor_normal_force;
+    xdot[L.position[2]] = x[L.velocity[2]];
+    xdot[L.velocity[2]] = force_z / p.ball.mass - p.gravity;
+    if (contacts != nullptr) *contacts = c;
+    return;
+  }
   const PhysicalState<T> s = Unpack(model, t, x);
   const ContactState<T> c = EvaluateContacts(model, mode, s);
   const double r = p.ball.radius;

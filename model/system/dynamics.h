@@ -56,6 +56,18 @@ template <class T>
 ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& mode,
                                  const PhysicalState<T>& s);
 
+/// Whether the contacts of `model` reduce to the vertical line: 1-DoF, an
+/// ideal hand of fixed (nominal) orientation. ContactsAt and
+/// EvaluateDynamics then take the vertical fast path (dynamics.cpp), which
+/// gives EvaluateContacts' values without its 3-D geometry.
+bool HasVerticalContacts(const DribbleModel& model);
+
+/// EvaluateContacts(model, mode, Unpack(model, t, x)), by the vertical fast
+/// path where HasVerticalContacts.
+template <class T>
+ContactState<T> ContactsAt(const DribbleModel& model, const ContactMode& mode, const T& t,
+                           const T* x);
+
 /// dx/dt for the given mode. `contacts` (nullable) receives the contact state.
 template <class T>
 void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const T& t,
@@ -85,6 +97,8 @@ void EnergyRates(const ContactState<T>& c, T* qdot) {
   PREFIX template PhysicalState<T> Unpack(const DribbleModel&, const T&, const T*);          \
   PREFIX template ContactState<T> EvaluateContacts(const DribbleModel&, const ContactMode&,  \
                                                    const PhysicalState<T>&);                 \
+  PREFIX template ContactState<T> ContactsAt(const DribbleModel&, const ContactMode&,        \
+                                             const T&, const T*);                            \
   PREFIX template void EvaluateDynamics(const DribbleModel&, const ContactMode&, const T&,   \
                                         const T*, T*, ContactState<T>*);
 DRIBBLE_DYNAMICS_INSTANTIATE(extern, double)

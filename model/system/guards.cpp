@@ -9,8 +9,8 @@ template <class T>
 void EvaluateGuards(const DribbleModel& model, const ContactMode& mode, const T& t, const T* x,
                     T* g) {
   const ModelParams& p = model.params();
-  const PhysicalState<T> s = Unpack(model, t, x);
-  const ContactState<T> c = EvaluateContacts(model, ContactMode{}, s);
+  const StateLayout& L = model.layout();
+  const ContactState<T> c = ContactsAt(model, ContactMode{}, t, x);
   const T inactive(1.0);
   auto at = [g](Guard id) -> T& { return g[static_cast<int>(id)]; };
 
@@ -33,13 +33,13 @@ void EvaluateGuards(const DribbleModel& model, const ContactMode& mode, const T&
   const T half_width(0.5 * p.finger.width);
   at(Guard::kFingerSide) = p.dof == 6 ? T(half_width * half_width - c.ball_in_hand.y() * c.ball_in_hand.y())
                                       : inactive;
-  at(Guard::kApex) = s.velocity.z();
+  at(Guard::kApex) = x[L.velocity[2]];
   if (p.dof == 1) {
     at(Guard::kBallEscape) = inactive;
   } else {
     const Eigen::Vector3d& centre = model.locked_position();
-    const T dx = s.position.x() - centre.x();
-    const T dy = s.position.y() - centre.y();
+    const T dx = (L.position[0] >= 0 ? x[L.position[0]] : T(centre.x())) - centre.x();
+    const T dy = x[L.position[1]] - centre.y();
     at(Guard::kBallEscape) = p.lost_radius * p.lost_radius - (dx * dx + dy * dy);
   }
 }
