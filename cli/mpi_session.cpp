@@ -35,15 +35,17 @@ std::string ExecutableDirectory() {
 }
 
 // libdribble_mpi.so beside the executable (the build tree) or in
-// ../lib/dribble/ (an installation). RTLD_DEEPBIND: the plug-in's MPI_*
-// references bind to libmpi, not to the dummy MPI_Init of the sequential
-// MUMPS that Debian's Ipopt may have loaded into the global scope.
+// ../lib/dribble/ (an installation). No RTLD_DEEPBIND: Open MPI's memory
+// hooks do not survive it (free(): invalid pointer at the first collective).
+// The dummy MPI_Init of the sequential MUMPS that Debian's Ipopt links
+// cannot shadow libmpi's either: the Ipopt plug-in is loaded RTLD_LOCAL
+// (optim/ipopt_backend.cpp), so its symbols never enter the global scope.
 MpiWorld* LoadWorld(int* argc, char*** argv) {
   const std::string dir = ExecutableDirectory();
   std::string errors;
   for (const std::string& path :
        {dir + "libdribble_mpi.so", dir + DRIBBLE_MPI_PLUGIN_RELATIVE_DIR "/libdribble_mpi.so"}) {
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_DEEPBIND);
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       errors += std::string("\n  ") + dlerror();
       continue;

@@ -67,16 +67,16 @@ TEST(CommandOutput, ClosedLoopPoincareNamesTheFdMonodromyAndCountsTheZeroMultipl
   // Its 2 x 57 periods per monodromy are reported on stderr (not a
   // terminal here: a line at every tenth), each monodromy to its end.
   std::istringstream progress(r.err);
-  int monodromies = 0, lines = 0;
+  int monodromies = 0, progress_lines = 0;
   for (std::string line; std::getline(progress, line);) {
     if (!std::regex_search(line, m, std::regex(R"(^fd monodromy (\d+) \(periods\): (\d+)/114 )"))) {
       continue;
     }
-    ++lines;
+    ++progress_lines;
     if (m[2] == "114") monodromies = std::max(monodromies, std::stoi(m[1]));
   }
   EXPECT_GE(monodromies, 1) << r.err;
-  EXPECT_EQ(lines, 10 * monodromies) << r.err;
+  EXPECT_EQ(progress_lines, 10 * monodromies) << r.err;
 }
 
 // An open-loop orbit with sensitivities runs no finite differences and
