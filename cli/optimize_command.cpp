@@ -543,10 +543,13 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
         base.finger.material = *m;
       }
     }
-    // Nominal evaluation, or the robust aggregate over the seeded spread.
+    // Nominal evaluation (continuing from the nearest evaluated design's
+    // orbit), or the robust aggregate over the seeded spread (each sample
+    // from the study's start: its orbit is the aggregate's, not one sample's).
     DesignEvaluator evaluator = [&study, &settings, &evaluation, &group, spread_samples,
-                                 sample_threads](const ModelParams& p) {
-      if (!settings.robust) return EvaluateDesign(p, StudyStart(study), evaluation);
+                                 sample_threads](const ModelParams& p,
+                                                 const SectionState* neighbour) {
+      if (!settings.robust) return EvaluateDesign(p, StudyStart(study), evaluation, neighbour);
       if (spread_samples) {
         return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
       }

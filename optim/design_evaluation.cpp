@@ -26,10 +26,12 @@ const std::vector<std::string>& DesignMetricNames() {
 }
 
 OrbitSolution SolveDesignOrbit(const DribbleModel& model, const StartingPoint& start,
-                               const EvaluationSettings& settings) {
+                               const EvaluationSettings& settings,
+                               const SectionState* neighbour) {
   OrbitRequest request;
   request.settings = settings;
   request.initial = start.initial();
+  request.neighbour = neighbour;
   return SolveOrbit(model, request);
 }
 
@@ -69,7 +71,8 @@ void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, Metri
 }
 
 DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& start,
-                                const EvaluationSettings& settings) {
+                                const EvaluationSettings& settings,
+                                const SectionState* neighbour) {
   DesignEvaluation out;
   const ValidationReport report = Validate(params);
   if (!report.ok()) {
@@ -79,7 +82,7 @@ DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& 
   }
   out.metrics = FingerMetrics(params.finger);
   const DribbleModel model(params, start.state.position);
-  const OrbitSolution solution = SolveDesignOrbit(model, start, settings);
+  const OrbitSolution solution = SolveDesignOrbit(model, start, settings, neighbour);
   if (!solution.ok()) {
     out.outcome = OutcomeName(solution.orbit);
     out.message = solution.orbit.message;

@@ -22,9 +22,9 @@ struct DesignEvaluation {
   std::string outcome = "ok";  ///< "ok", "invalid_parameters" or an OrbitStatus name
   std::string message;
   MetricValues metrics;        ///< orbit metrics (when ok) and static finger metrics (always)
-  /// The orbit's state on its section (when ok; not journalled, so empty
-  /// for an evaluation replayed from a store): the sensitivity gradient
-  /// starts there instead of solving the orbit again.
+  /// The orbit's state on its section (when ok; journalled in the store's
+  /// orbit values): the next evaluations continue from it, and the
+  /// sensitivity gradient starts there instead of solving the orbit again.
   SectionState on_orbit;
   bool ok() const { return outcome == "ok"; }
   /// The metric's value, or NaN when absent.
@@ -35,9 +35,11 @@ struct DesignEvaluation {
 const std::vector<std::string>& DesignMetricNames();
 
 /// `start`: the ball's lateral coordinates and, when given, the initial
-/// state the orbit search starts from (else from the physics).
+/// state the orbit search starts from (else from the physics). `neighbour`
+/// (nullable): the orbit of a nearby design, tried first (continuation).
 DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& start,
-                                const EvaluationSettings& settings);
+                                const EvaluationSettings& settings,
+                                const SectionState* neighbour = nullptr);
 
 /// The finger's static metrics (mass, first natural frequency, stiffness at
 /// the contact point), known whatever the orbit does.
@@ -50,6 +52,7 @@ void AppendOrbitMetrics(const FingerParams& finger, const PeriodicOrbit& orbit,
 
 /// The periodic orbit of a design, as EvaluateDesign computes it.
 OrbitSolution SolveDesignOrbit(const DribbleModel& model, const StartingPoint& start,
-                               const EvaluationSettings& settings);
+                               const EvaluationSettings& settings,
+                               const SectionState* neighbour = nullptr);
 
 }  // namespace dribble

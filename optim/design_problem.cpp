@@ -11,6 +11,31 @@
 
 namespace dribble {
 
+namespace {
+
+// The orbit's state on its section as the store's orbit values:
+// "section_time" [s], then the plant state entries "x0", "x1", ...
+MetricValues OrbitValues(const SectionState& on_orbit) {
+  if (on_orbit.state.empty()) return {};
+  MetricValues values = {{"section_time", on_orbit.time}};
+  for (std::size_t i = 0; i < on_orbit.state.size(); ++i) {
+    values.emplace_back("x" + std::to_string(i), on_orbit.state[i]);
+  }
+  return values;
+}
+
+// The inverse of OrbitValues (empty when the record has none: stores written
+// before orbit values were journalled).
+SectionState OrbitFromValues(const MetricValues& values) {
+  SectionState on_orbit;
+  if (values.empty() || values.front().first != "section_time") return on_orbit;
+  on_orbit.time = values.front().second;
+  for (std::size_t i = 1; i < values.size(); ++i) on_orbit.state.push_back(values[i].second);
+  return on_orbit;
+}
+
+}  // namespace
+
 TangentEvaluator MakeTangentEvaluator(const StartingPoint& start,
                                       const EvaluationSettings& settings) {
   return [start, settings](const DesignParamsAt& params_at, const DesignEvaluation& centre,
@@ -26,7 +51,9 @@ DesignProblem::DesignProblem(ModelParams base, StartingPoint start, EvaluationSe
                              double feasibility_tolerance)
     : DesignProblem(
           std::move(base),
-          [start, settings](const ModelParams& p) { return EvaluateDesign(p, start, settings); },
+          [start, settings](const ModelParams& p, const SectionState* neighbour) {
+            return EvaluateDesign(p, start, settings, neighbour);
+          },
           std::move(space), std::move(spec), store, run, feasibility_tolerance) {
   // The closed loop's map differentiates no controller step (its monodromy
   // is by finite differences), and parameter columns exist for the
@@ -62,6 +89,23 @@ DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, Design
   }
 }
 
+const SectionState* DesignProblem::NearestOrbit(const std::vector<double>& u) const {
+  if (!continuation_ || !variables_keep_period_) return nullptr;
+  const SectionState* nearest = nullptr;
+  double nearest_distance = std::numeric_limits<double>::infinity();
+  for (const ProblemEvaluation& e : history_) {
+    if (!e.evaluation.ok() || e.evaluation.on_orbit.state.empty()) continue;
+    const std::vector<double> v = space_.ToScaled(e.design);
+    double distance = 0.0;
+    for (std::size_t i = 0; i < u.size(); ++i) distance = std::max(distance, std::abs(u[i] - v[i]));
+    if (distance < nearest_distance) {  // the first of equals: deterministic
+      nearest_distance = distance;
+      nearest = &e.evaluation.on_orbit;
+    }
+  }
+  return nearest;
+}
+
 const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in) {
   std::vector<double> u = u_in;
   for (double& v : u) v = std::min(1.0, std::max(0.0, v));
@@ -82,13 +126,14 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
       pe.evaluation.outcome = record->outcome;
       pe.evaluation.message = record->message;
       pe.evaluation.metrics = record->metrics;
+      pe.evaluation.on_orbit = OrbitFromValues(record->orbit);
       pe.wall_time_s = record->wall_time_s;
       replayed = true;
     }
   }
   if (!replayed) {
     const auto start = std::chrono::steady_clock::now();
-    pe.evaluation = evaluator_(space_.Apply(base_, pe.design));
+    pe.evaluation = evaluator_(space_.Apply(base_, pe.design), NearestOrbit(u));
     pe.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -108,6 +153,7 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
     record.outcome = pe.evaluation.outcome;
     record.message = pe.evaluation.message;
     record.metrics = pe.evaluation.metrics;
+    record.orbit = OrbitValues(pe.evaluation.on_orbit);
     record.objective = pe.objective;
     record.wall_time_s = pe.wall_time_s;
     record.backend = backend_;
@@ -172,6 +218,7 @@ ProblemGradient DesignProblem::Gradient(const std::vector<double>& u,
 DesignProblem DesignProblem::WithRun(int run) const {
   DesignProblem copy(base_, evaluator_, space_, spec_, store_, run, feasibility_tolerance_);
   copy.backend_ = backend_;
+  copy.continuation_ = continuation_;
   copy.on_evaluation = on_evaluation;
   copy.stop_requested = stop_requested;
   copy.tangent_evaluator_ = tangent_evaluator_;

@@ -36,7 +36,10 @@ bool IsBetter(const ProblemEvaluation& a, const ProblemEvaluation& b);
 
 /// Evaluates one design's model parameters (EvaluateDesign by default; tests
 /// substitute analytic functions to check the optimisation machinery).
-using DesignEvaluator = std::function<DesignEvaluation(const ModelParams&)>;
+/// `neighbour` (nullable): the orbit of the nearest design evaluated before,
+/// to continue from.
+using DesignEvaluator =
+    std::function<DesignEvaluation(const ModelParams&, const SectionState* neighbour)>;
 /// The metrics along the orbit tangent (EvaluateAlongOrbitTangent with the
 /// problem's initial state and settings bound).
 using TangentEvaluator = std::function<TangentEvaluations(
@@ -72,6 +75,13 @@ class DesignProblem {
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
   int run() const { return run_; }
   void set_backend(const std::string& name) { backend_ = name; }
+  /// Each evaluation continues from the nearest evaluated design's orbit
+  /// (the default). A gradient-based back-end turns it off: continuation
+  /// makes f(u) depend on the path at the integration accuracy (Newton
+  /// from another start lands elsewhere in the map's noise), which costs
+  /// Ipopt's line search twice the evaluations (measured, the paper
+  /// optimisation with sensitivity gradients: 383 against 175).
+  void set_continuation(bool on) { continuation_ = on; }
 
   /// The same problem (evaluator, store, callbacks) with no evaluations yet,
   /// journalled as store run `run`: a multistart start of its own.
@@ -117,10 +127,16 @@ class DesignProblem {
   bool StopRequested() const { return stop_requested && stop_requested(); }
 
  private:
+  /// The orbit of the evaluated design nearest to scaled u (max norm) that
+  /// has one, to continue from; nullptr when none has, or when a variable
+  /// moves the hand period (a neighbour's section would be another phase).
+  const SectionState* NearestOrbit(const std::vector<double>& u) const;
+
   ModelParams base_;
   DesignEvaluator evaluator_;
   TangentEvaluator tangent_evaluator_;
   bool variables_keep_period_ = true;
+  bool continuation_ = true;
   DesignSpace space_;
   ObjectiveSpec spec_;
   std::vector<ConstraintLabel> labels_;

@@ -106,6 +106,12 @@ double FdStep(const OptimizerOptions& options, double solver_rtol) {
                                : std::min(1e-2, std::max(1e-4, std::cbrt(solver_rtol)));
 }
 
+// Ipopt and NLopt's LD_/GD_ algorithms need f(u) to be a function of u
+// alone (DesignProblem::set_continuation).
+bool UsesGradients(const std::string& stage) {
+  return stage == "ipopt" || stage.rfind("LD_", 0) == 0 || stage.rfind("GD_", 0) == 0;
+}
+
 }  // namespace
 
 StartOutcome RunStart(DesignProblem& problem, const OptimizerOptions& options, double solver_rtol,
@@ -122,6 +128,7 @@ StartOutcome RunStart(DesignProblem& problem, const OptimizerOptions& options, d
   std::vector<double> u = StartPoint(problem.space(), options, start);
   for (std::size_t s = 0; s < stages.size() && !problem.StopRequested(); ++s) {
     problem.set_backend(stages[s]);
+    problem.set_continuation(!UsesGradients(stages[s]));
     // A chain's next stage starts from this start's own best design.
     if (s > 0 && problem.best() != nullptr) u = problem.space().ToScaled(problem.best()->design);
     if (stages[s] == "ipopt") {

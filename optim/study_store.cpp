@@ -59,6 +59,18 @@ CREATE TABLE metric_values (
 );
 )sql";
 
+// The orbit values (EvaluationRecord::orbit), added to the schema-2 stores
+// that predate them when they are opened: their rows simply have none.
+constexpr const char* kOrbitValuesTable = R"sql(
+CREATE TABLE IF NOT EXISTS orbit_values (
+  evaluation_id   INTEGER NOT NULL REFERENCES evaluations (id),
+  name            TEXT NOT NULL,
+  value           REAL NOT NULL,
+  position        INTEGER NOT NULL,
+  UNIQUE (evaluation_id, name)
+);
+)sql";
+
 constexpr const char* kNowUtc = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 std::string StoreName(sqlite3* db) {
@@ -222,6 +234,8 @@ std::string RowChecksum(const EvaluationRecord& r) {
                      FormatDouble(r.wall_time_s) + "\n" + r.backend + "\n" + r.program_version +
                      "\n" + r.created_utc + "\n" + JsonObject(DesignValues(r)) + "\n" +
                      JsonObject(r.metrics);
+  // Rows without orbit values keep the checksum they were written with.
+  if (!r.orbit.empty()) text += "\n" + JsonObject(r.orbit);
   return Fnv1aHex(text);
 }
 
@@ -252,6 +266,7 @@ void CheckRecord(const EvaluationRecord& record) {
   }
   CheckValues(record, DesignValues(record), "design variable");
   CheckValues(record, record.metrics, "metric");
+  CheckValues(record, record.orbit, "orbit value");
   if (!std::isfinite(record.wall_time_s)) {
     throw std::invalid_argument("evaluation (" + Where(record) +
                                 "): wall_time_s must be finite, got " +
@@ -263,7 +278,14 @@ struct ValueTable {
   const char* table;
   const char* prefix;  // of the view's column names
 };
-constexpr ValueTable kValueTables[] = {{"design_values", "design."}, {"metric_values", "metric."}};
+constexpr ValueTable kValueTables[] = {
+    {"design_values", "design."}, {"metric_values", "metric."}, {"orbit_values", "orbit."}};
+
+// The record's values that table `t` holds.
+NamedValues* ValuesIn(const ValueTable& t, NamedValues* design, EvaluationRecord* record) {
+  if (&t == &kValueTables[0]) return design;
+  return &t == &kValueTables[1] ? &record->metrics : &record->orbit;
+}
 
 // All value column names of the view, from the whole store, in order of first appearance.
 std::vector<std::string> WideColumns(sqlite3* db) {
@@ -291,8 +313,11 @@ void RebuildWideView(sqlite3* db, const std::vector<std::string>& columns) {
       "CREATE VIEW evaluations_wide AS SELECT e.id, e.run, e.sequence, e.outcome, e.message, "
       "e.objective, e.wall_time_s, e.backend, e.program_version, e.created_utc, e.checksum";
   for (const std::string& column : columns) {
-    const bool design = column.rfind(kValueTables[0].prefix, 0) == 0;
-    const ValueTable& t = kValueTables[design ? 0 : 1];
+    const ValueTable* found = &kValueTables[0];
+    for (const ValueTable& t : kValueTables) {
+      if (column.rfind(t.prefix, 0) == 0) found = &t;
+    }
+    const ValueTable& t = *found;
     const std::string name = column.substr(std::char_traits<char>::length(t.prefix));
     sql += std::string(",\n  (SELECT v.value FROM ") + t.table +
            " v WHERE v.evaluation_id = e.id AND v.name = " + Quoted("%Q", name) + ") AS \"" +
@@ -339,6 +364,7 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
   const int version = Identify();  // again: another process may have created it meanwhile
   if (version == 0) {
     Exec(db, kSchema);
+    Exec(db, kOrbitValuesTable);
     Exec(db, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
     RebuildWideView(db, {});
     Statement insert(db, std::string("INSERT INTO study (hash, study_json, program_version, "
@@ -351,6 +377,7 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
     created_by_version_ = program_version;
   } else {
     if (version == kChecksumlessVersion) AddChecksums();
+    Exec(db, kOrbitValuesTable);
     for (std::string& column : WideColumns(db)) wide_columns_.insert(std::move(column));
   }
   transaction.Commit();
@@ -489,8 +516,9 @@ bool StudyStore::Insert(const EvaluationRecord& record, bool keep_origin) {
   const long long id = sqlite3_last_insert_rowid(db);
 
   bool new_column = false;
+  NamedValues design_values = design;
   for (const ValueTable& t : kValueTables) {
-    const NamedValues& values = &t == &kValueTables[0] ? design : record.metrics;
+    const NamedValues& values = *ValuesIn(t, &design_values, &stored);
     Statement value(db, std::string("INSERT INTO ") + t.table +
                             " (evaluation_id, name, value, position) VALUES (?1, ?2, ?3, ?4)");
     for (std::size_t i = 0; i < values.size(); ++i) {
@@ -555,7 +583,7 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
         r.design_names.push_back(values.Text(1));
         r.design.push_back(values.Double(2));
       } else {
-        r.metrics.emplace_back(values.Text(1), values.Double(2));
+        ValuesIn(t, nullptr, &r)->emplace_back(values.Text(1), values.Double(2));
       }
     }
   }

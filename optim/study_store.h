@@ -37,6 +37,10 @@ struct EvaluationRecord {
   std::string outcome;         ///< "ok", "no_orbit", "ball_lost", "not_converged", ...
   std::string message;
   std::vector<std::pair<std::string, double>> metrics;  ///< name -> value (finite values only)
+  /// The orbit's state on its section, which later evaluations continue
+  /// from: "section_time" [s], then the plant state "x0", "x1", ... (empty
+  /// when the evaluation failed, and in rows of older stores).
+  std::vector<std::pair<std::string, double>> orbit;
   double objective = 0.0;      ///< NaN allowed for failed evaluations (stored as NULL)
   double wall_time_s = 0.0;
   std::string backend;         ///< e.g. "LN_COBYLA"

@@ -91,10 +91,14 @@ TEST(Export, TheChosenPartMeetsEveryConstraintAtItsOwnOrbitOnAStockGauge) {
   }
   // Force and deflection are the same sample of the orbit: equal to rounding.
   EXPECT_NEAR(ratio, force / (k * a), 1e-9 * ratio);
-  // The designed part is the optimum, evaluated again: the same numbers.
+  // The designed part is the optimum, evaluated again: the same orbit. The
+  // optimiser continued from a neighbour's orbit, export starts from the
+  // study's initial state: two Newton solutions within the orbit tolerance
+  // (1e-10) of the fixed point, whose multipliers agree to the monodromy's
+  // accuracy at the study's rtol 1e-8 (docs/model.md: ~1e-7 at most).
   const json optimum = ReadJsonFile(result);
-  EXPECT_DOUBLE_EQ(finger["designed"]["spectral_radius"].get<double>(),
-                   optimum["metrics"]["spectral_radius"].get<double>());
+  EXPECT_NEAR(finger["designed"]["spectral_radius"].get<double>(),
+              optimum["metrics"]["spectral_radius"].get<double>(), 1e-7);
   // The drawing lists the constraints, none in red.
   const std::string svg = ReadFile(dir + "/out/finger.svg");
   EXPECT_NE(svg.find("deflection_ratio &lt;= 0.15"), std::string::npos);

@@ -23,7 +23,7 @@ namespace {
 // the strip's width and thickness: the optimum is the projection of
 // (0.3, 0.5) onto the line, (0.2, 0.4), with the constraint active.
 DesignProblem AnalyticProblem(StudyStore* store = nullptr) {
-  DesignEvaluator evaluator = [](const ModelParams& p) {
+  DesignEvaluator evaluator = [](const ModelParams& p, const SectionState*) {
     DesignEvaluation e;
     const double x = p.finger.width, y = p.finger.thickness;
     e.metrics = {{"peak_power", (x - 0.3) * (x - 0.3) + (y - 0.5) * (y - 0.5)},
@@ -294,7 +294,7 @@ namespace {
 // min f1 = x^2 and f2 = (x - 1)^2 on x in [0, 1]: every x is Pareto-optimal
 // and the front is sqrt(f1) + sqrt(f2) = 1.
 TEST(Optimization, EpsilonConstraintFrontOfTwoParabolasLiesOnTheKnownCurve) {
-  DesignEvaluator evaluator = [](const ModelParams& p) {
+  DesignEvaluator evaluator = [](const ModelParams& p, const SectionState*) {
     DesignEvaluation e;
     const double x = p.finger.width;
     e.metrics = {{"peak_power", x * x}, {"max_stress", (x - 1) * (x - 1)}};
