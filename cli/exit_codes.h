@@ -1,5 +1,6 @@
 #pragma once
-/// Process exit codes (DESIGN.md, Command line).
+/// Process exit codes (the README's command table; docs/study_format.md,
+/// Errors and exit code).
 namespace dribble {
 inline constexpr int kExitSuccess = 0;
 inline constexpr int kExitComputationFailed = 1;  ///< the computation failed (reported)

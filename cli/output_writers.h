@@ -21,7 +21,7 @@ void WriteTrajectoryCsv(const std::vector<TrajectorySample>& samples, std::ostre
 void WriteEventsCsv(const DribbleModel& model, const std::vector<EventRecord>& events,
                     std::ostream& out);
 
-/// Metrics of one period as JSON, with the DESIGN.md metric names.
+/// Metrics of one period as JSON, with the metric names of docs/model.md section 7.
 nlohmann::json PeriodMetricsToJson(const PeriodMetrics& m, const StateLayout& layout);
 
 /// Human-readable per-cycle table.

@@ -222,7 +222,7 @@ int RunPoincare(const PoincareCommandOptions& options, std::ostream& out, std::o
                          {"coordinates", n.dominant_coordinates}});
     }
     result["neutral"] = neutral;
-    // The orbit's metrics, with the DESIGN.md names, at the top level.
+    // The orbit's metrics, with the names of docs/model.md section 7, at the top level.
     const nlohmann::json metrics = PeriodMetricsToJson(orbit.metrics, model.layout());
     for (auto it = metrics.begin(); it != metrics.end(); ++it) {
       if (it.key() != "cycle" && it.key() != "state_start") result[it.key()] = it.value();

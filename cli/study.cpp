@@ -81,7 +81,7 @@ void ReadLuGre(JsonObjectReader r, LuGreParams* f) {
 }
 
 // "restitution": { "coefficient", "impact_speed" } instead of "damping"
-// (Hunt-Crossley only): D = chi(e) K / v_in, physics.md §2.
+// (Hunt-Crossley only): D = chi(e) K / v_in, docs/theory.md section 2.
 void ReadRestitution(JsonObjectReader& floor, NormalContactParams* contact) {
   const bool has_damping = floor.Has("damping");
   JsonObjectReader r = floor.Object("restitution");

@@ -33,7 +33,7 @@ inline constexpr int kStudySchemaVersion = 1;
 
 /// Impact speed [m/s] at which floor.restitution.coefficient holds when
 /// "impact_speed" is not given: a drop from 1.80 m, the FIBA test
-/// (physics.md §1), sqrt(2 * 9.81 * 1.8).
+/// (FIBA Official Basketball Rules; docs/theory.md section 1), sqrt(2 * 9.81 * 1.8).
 inline constexpr double kDefaultRestitutionImpactSpeed = 5.94;
 
 /// An error-evolution perturbation of one map coordinate, in its SI unit

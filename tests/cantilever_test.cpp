@@ -1,4 +1,5 @@
-// The Euler-Bernoulli finger against hand calculations (physics.md §4).
+// The Euler-Bernoulli finger against hand calculations (Timoshenko & Gere; Roark
+// Table 8.1; Blevins 1979 for f1; docs/theory.md section 4).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +19,7 @@ TEST(Cantilever, StiffnessIsThreeEIOverACubed) {
   EXPECT_NEAR(I, 4.27097e-11, 1e-16);
   const double K = CantileverStiffness(210e9 * I, 0.15);
   EXPECT_NEAR(K, 3 * 210e9 * I / std::pow(0.15, 3), 1e-9);
-  EXPECT_NEAR(K, 7972.47, 0.01);  // physics.md §8: 7.97 kN/m
+  EXPECT_NEAR(K, 7972.47, 0.01);  // docs/theory.md section 8: 7.97 kN/m
   // The seed's E I / (3 a^3) is 9x smaller.
   EXPECT_NEAR(K / (210e9 * I / (3 * std::pow(0.15, 3))), 9.0, 1e-12);
 }
@@ -54,7 +55,7 @@ TEST(Cantilever, FingerForceOnTheBallIsStiffnessTimesDeflection) {
 }
 
 TEST(Cantilever, FirstNaturalFrequencyMatchesTheReferenceSizing) {
-  // physics.md §8: the 40 x 2.34 mm strip of L = 0.17 m has f1 = 68 Hz.
+  // docs/theory.md section 7, row 3: the 40 x 2.34 mm strip of L = 0.17 m has f1 = 68 Hz.
   FingerParams f;
   EXPECT_NEAR(FirstNaturalFrequency(f), 68.0, 1.0);
   EXPECT_NEAR(FingerMass(f), 7850 * 0.040 * 2.34e-3 * 0.17, 1e-12);

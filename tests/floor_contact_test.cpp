@@ -64,7 +64,7 @@ TEST(FloorContact, CalibratedDampingGivesTheTargetRestitution) {
   c.stiffness = 4.1e4;
   c.damping = HuntCrossleyDampingForRestitution(c.stiffness, 0.8, 5.94);
   EXPECT_NEAR(MeasuredRestitution(c, 5.94), 0.8, 1e-3);
-  // The relation holds for any exponent n (physics.md §2).
+  // The relation holds for any exponent n (docs/theory.md section 2).
   c.exponent = 1.5;
   c.damping = HuntCrossleyDampingForRestitution(c.stiffness, 0.8, 5.94);
   EXPECT_NEAR(MeasuredRestitution(c, 5.94), 0.8, 1e-3);
@@ -83,7 +83,7 @@ TEST(FloorContact, RestitutionFallsMonotonicallyAsDampingRises) {
 }
 
 TEST(FloorContact, HuntCrossleyChiMatchesTheExactRelationTable) {
-  // physics.md §2: exact chi for e = 0.9, 0.8, 0.6 is 0.167, 0.373, 0.975 (3 digits).
+  // docs/theory.md section 2: exact chi for e = 0.9, 0.8, 0.6 is 0.167, 0.373, 0.975 (3 digits).
   EXPECT_NEAR(HuntCrossleyChiForRestitution(0.9), 0.167, 1e-3);
   EXPECT_NEAR(HuntCrossleyChiForRestitution(0.8), 0.373, 1e-3);
   EXPECT_NEAR(HuntCrossleyChiForRestitution(0.6), 0.975, 1e-3);

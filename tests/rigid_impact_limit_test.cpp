@@ -1,4 +1,4 @@
-// Rigid-contact limit of the 1-DoF model (physics.md §2 and §5).
+// Rigid-contact limit of the 1-DoF model (docs/theory.md sections 2 and 5; Holmes 1982).
 //
 // The reference is built here, independently of model/: the exact impact map
 // of a ball that flies ballistically between a fixed floor (restitution law
@@ -57,7 +57,7 @@ double BisectRoot(F f, double lo, double hi) {
 }
 
 // Hunt-Crossley impact (F = d^n (K + D d'), gravity neglected): with
-// chi = D v_in / K, the restitution e solves (physics.md §2)
+// chi = D v_in / K, the restitution e solves (docs/theory.md section 2)
 //   G(chi, e) = ln[(1 + chi)/(1 - chi e)] - chi (1 + e) = 0.
 // Derivation: m v dv/dd = -d^n (K + D v) and v_out = e v_in integrate to it.
 double HcResidual(double chi, double e) {
@@ -273,7 +273,7 @@ RigidSystem MakeRigid(bool hunt_crossley) {
 // Reference: the rigid impact map's Jacobian is right (central differences of
 // the map itself) and the restitution helpers are consistent.
 TEST(RigidImpactMap, RestitutionRelationsMatchTheirDefinitions) {
-  // physics.md §2 table (exact column): 0.167, 0.373, 0.975 for e = 0.9,
+  // docs/theory.md section 2 table (exact row): 0.167, 0.373, 0.975 for e = 0.9,
   // 0.8, 0.6. The first is the root 0.166482 rounded up (G(0.167, 0.9) =
   // 8e-6 > 0, G(0.1665, 0.9) = 3e-7 > 0, G(0.1664, 0.9) < 0).
   EXPECT_NEAR(HcChi(0.9), 0.16648, 1e-5);

@@ -201,7 +201,7 @@ TEST(StudyParser, RestitutionGivesTheExactHuntCrossleyDamping) {
   ASSERT_TRUE(result.ok()) << result.report.ToString();
   EXPECT_DOUBLE_EQ(result.study.model.floor.contact.damping,
                    HuntCrossleyDampingForRestitution(4.1e4, 0.78, 5.94));
-  // physics.md §8: D = 2.9e3 N s/m^2 is the value for e = 0.78 at 5.94 m/s.
+  // docs/theory.md section 8: D = 2.9e3 N s/m^2 is the value for e = 0.78 at 5.94 m/s.
   EXPECT_NEAR(result.study.model.floor.contact.damping, 2.9e3, 0.02 * 2.9e3);
 }
 

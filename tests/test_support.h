@@ -10,7 +10,7 @@
 
 namespace dribble::testing {
 
-/// The paper-like 1-DoF model of studies/paper_1dof.json (physics.md §8):
+/// The paper-like 1-DoF model of studies/paper_1dof.json (docs/theory.md section 8):
 /// hand centre 0.85 m, phase pi, so t = 0 is in flight, ball falling.
 inline ModelParams PaperModel(int dof = 1) {
   ModelParams p;

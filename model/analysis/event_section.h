@@ -1,6 +1,6 @@
 #pragma once
 /// Event (state-dependent) Poincaré sections of the return map: the ball's
-/// apex and the finger touch-down (DESIGN.md Return map; docs/model.md 8.9).
+/// apex and the finger touch-down (docs/model.md section 8.9; docs/theory.md section 6).
 ///
 /// The hand follows a T-periodic trajectory, so the system is not autonomous.
 /// It becomes autonomous with the time as one more state, taken modulo T:

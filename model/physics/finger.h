@@ -37,7 +37,8 @@ struct FingerParams {
   double ball_stiffness = 0.0;
   LuGreParams friction;
   /// Deflection ratio d/a above which linear beam theory errs by more than
-  /// about 5 % in stiffness (physics.md §4 elastica table): warned about.
+  /// about 5 % in stiffness (elastica against linear theory, docs/theory.md
+  /// section 4; Bisshopp & Drucker 1945): warned about.
   double deflection_ratio_limit = 0.15;
 };
 
@@ -59,7 +60,8 @@ inline double FlexuralRigidity(const FingerParams& f) {
 }
 
 /// Stiffness at the load point of a cantilever loaded at arc length a:
-/// K = 3 E I / a^3 [N/m] (physics.md §4 [M1]; the seed's EI/(3a^3) is 9x too small).
+/// K = 3 E I / a^3 [N/m] (Timoshenko & Gere; Roark Table 8.1;
+/// docs/theory.md section 4; the seed's EI/(3a^3) is 9x too small).
 template <class T>
 T CantileverStiffness(double flexural_rigidity, const T& a) {
   return 3.0 * flexural_rigidity / (a * a * a);
@@ -80,7 +82,8 @@ inline double ClampStress(double force, double a, double thickness, double area_
 }
 
 /// First bending natural frequency of the free strip [Hz]:
-/// f1 = (1.8751^2 / 2 pi) sqrt(E I / (rho A L^4)) (physics.md §4 [M3]).
+/// f1 = (1.8751^2 / 2 pi) sqrt(E I / (rho A L^4)) (Blevins 1979;
+/// docs/theory.md section 4).
 double FirstNaturalFrequency(const FingerParams& f);
 
 /// Mass of the free length [kg].

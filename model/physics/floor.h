@@ -6,7 +6,7 @@
 namespace dribble {
 
 struct FloorParams {
-  NormalContactParams contact;  ///< K_F, D_F, n (physics.md §8: 4.1e4 N/m, 2.9e3 N s/m^2, 1)
+  NormalContactParams contact;  ///< K_F, D_F, n (docs/theory.md section 8: 4.1e4 N/m, 2.9e3 N s/m^2, 1)
   LuGreParams friction;
 };
 

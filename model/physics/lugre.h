@@ -5,7 +5,8 @@
 ///   mu    = -(sigma0 s + sigma1 ds/dt + sigma2 v_r),  F_t = mu F_n
 ///   g(v)  = mu_c + (mu_s - mu_c) exp(-|v / v_s|^alpha)
 /// The vector form keeps presliding memory through reversals of v_r, which
-/// the magnitude form of some re-implementations does not (physics.md §0).
+/// the magnitude form of some re-implementations does not (docs/model.md
+/// section 4, row 4; Canudas de Wit et al. 1995 give the signed form).
 #include <cmath>
 #include <vector>
 

@@ -43,7 +43,7 @@ ValidationReport Validate(const NormalContactParams& contact) {
 namespace {
 
 // ln[(1+chi)/(1-chi e)] - chi (1+e): negative between 0 and the root,
-// positive beyond (physics.md §2).
+// positive beyond (docs/theory.md section 2).
 double RestitutionResidual(double chi, double e) {
   return std::log1p(chi) - std::log1p(-chi * e) - chi * (1.0 + e);
 }

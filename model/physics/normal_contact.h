@@ -1,7 +1,8 @@
 #pragma once
 /// Normal contact force laws (seed eq. 4, sign corrected) and the calibration
 /// of Hunt-Crossley damping from a coefficient of restitution
-/// (reference/physics.md section 2, exact relation).
+/// (Hunt & Crossley 1975; the exact relation is derived in docs/theory.md
+/// section 2).
 #include <string>
 
 #include "model/core/scalar.h"
@@ -41,7 +42,7 @@ std::vector<NamedRange> NormalContactRanges();
 
 /// Normal force before clipping, for penetration d >= 0 and its rate d_dot
 /// (positive while compressing). With the corrected sign, the damping term
-/// opposes the motion: D d^n d_dot d_dot >= 0 is dissipated (physics.md §2).
+/// opposes the motion: D d^n d_dot d_dot >= 0 is dissipated (Hunt & Crossley 1975).
 template <class T>
 T UnclippedNormalForce(const NormalContactParams& p, const T& d, const T& d_dot) {
   if (p.law == NormalContactLaw::kKelvinVoigt) return p.stiffness * d + p.damping * d_dot;
@@ -72,7 +73,7 @@ T NormalContactDampingPower(const NormalContactParams& p, const T& d, const T& d
 }
 
 /// chi = D v_in / K of the Hunt-Crossley law that gives restitution e, the root
-/// of ln[(1 + chi)/(1 - chi e)] = chi (1 + e) (physics.md §2, gravity neglected;
+/// of ln[(1 + chi)/(1 - chi e)] = chi (1 + e) (docs/theory.md section 2, gravity neglected;
 /// independent of n and of the mass). Requires 0 < e <= 1; chi = 0 for e = 1.
 double HuntCrossleyChiForRestitution(double restitution);
 

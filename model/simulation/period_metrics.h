@@ -1,5 +1,5 @@
 #pragma once
-/// Per-period metrics of a simulation (names as in DESIGN.md "Metrics"),
+/// Per-period metrics of a simulation (names as in docs/model.md section 7),
 /// collected by an observer of the hybrid simulator.
 #include <limits>
 #include <vector>

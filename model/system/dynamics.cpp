@@ -82,7 +82,7 @@ void FloorNormalContact(const ModelParams& p, const ContactMode& mode, const T& 
 }
 
 // The finger's force on the ball in contact (seed eqs. 9-13 with the
-// corrections of DESIGN.md), from the contact geometry already in c (arc
+// corrections of docs/model.md section 4), from the contact geometry already in c (arc
 // length, deflection and their rates), the hand frame's axes in the world,
 // the velocity of the hand's material point under the contact, the slip of
 // the ball's contact point against it and that of the ball's centre.
@@ -200,7 +200,7 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
     c.floor_friction_power = c.floor_tangential_force.dot(v_c);
   }
 
-  // Finger (seed eqs. 9-13 with the corrections of DESIGN.md).
+  // Finger (seed eqs. 9-13 with the corrections of docs/model.md section 4).
   const FingerParams& f = p.finger;
   const Mat3<T>& R = s.hand.rotation;
   const Vec3<T> x_h = R.col(0), y_h = R.col(1), z_h = R.col(2);

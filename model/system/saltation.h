@@ -1,6 +1,6 @@
 #pragma once
 /// Saltation matrices: how a perturbation of the state jumps across an
-/// event (Kong et al., Proc. IEEE 112(6), 2024; DESIGN.md Return map):
+/// event (Kong et al., Proc. IEEE 112(6), 2024; docs/theory.md section 6):
 ///   S = DR + (f+ - DR f- - dR/dt) grad_x g^T / (dg/dt + grad_x g . f-)
 /// with the guard g of the mode before the event, its time derivative (the
 /// finger moves with the hand, so finger guards depend on t), the reset R
