@@ -306,11 +306,11 @@ TEST(ClosedLoop3Dof, BallConvergesToTheSetPointAndTheObserverInTwoCycles) {
 
 // Seed Fig. 11: "the ball is stabilized at zero". From the 50 mm start the
 // lateral error shrinks by about half a cycle (the lateral loop's
-// multipliers 0.48 and -0.44, docs/model.md 10.9), so 30 cycles leave the
+// multipliers 0.48 and -0.44, docs/controller.md 10.9), so 30 cycles leave the
 // transient far below the bound. Over the last 5 cycles every sample of the
 // true ball in the run's own log lies within 0.1 mm (issue 14) of the
 // set-point horizontally (measured 0.0026 mm; 0.87 mm before the load was
-// compensated ahead of the PT2, docs/model.md 10.3).
+// compensated ahead of the PT2, docs/controller.md 10.3).
 TEST(ClosedLoop3Dof, SettlesWithinATenthOfAMillimetre) {
   const Study study = LoadShippedStudy("paper_3dof_closed_loop.json");
   constexpr int kCycles = 30, kLast = 5;

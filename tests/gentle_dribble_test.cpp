@@ -2,7 +2,7 @@
 // axes from a perturbed start; the peak contact force along the finger
 // normal ... about 20 N" (seed Section IV-C, Fig. 13), on
 // studies/paper_6dof_closed_loop_gentle.json (its notes give every value's
-// reason; docs/model.md 10.9 the measured figures).
+// reason; docs/controller.md 10.9 the measured figures).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -174,7 +174,7 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
     u[kHandY] = plant_.base.y();
     u[kHandPhi] = 0.0;
   }
-  // Eqs. (20)-(21). Signs (docs/model.md): beta < 0 tilts the normal toward
+  // Eqs. (20)-(21). Signs (docs/controller.md section 10.6): beta < 0 tilts the normal toward
   // +z_H and pushes the ball outward (larger d); gamma > 0 pushes it toward
   // larger phi. With positive gains both terms restore.
   u[kHandBeta] = -Pid(params_.radial, d_desired - d, -d_rate, &radial_integral_);
