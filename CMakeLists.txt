@@ -59,10 +59,40 @@ add_subdirectory(optim)
 add_subdirectory(cli)
 include(DribblePackage)
 
+# The Python module `dribble` (docs/python.md), built with Debian's pybind11
+# against Debian's /usr/bin/python3: pybind11-dev and the module's ABI are
+# Debian's, whatever python3 comes first on PATH (a pyenv one, say).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the dribble module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+# Not in the sanitizer and fuzzing builds: an instrumented module loads only
+# with the sanitizer runtime preloaded into python3.
+if(Python3_FOUND AND pybind11_FOUND AND NOT DRIBBLE_SANITIZE AND NOT DRIBBLE_FUZZ)
+  set(dribble_python_default ON)
+else()
+  set(dribble_python_default OFF)
+endif()
+option(DRIBBLE_PYTHON "Build the Python module dribble (pybind11)" ${dribble_python_default})
+if(DRIBBLE_PYTHON)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "DRIBBLE_PYTHON=ON but Python 3 or pybind11 was not found "
+                        "(Debian: python3-dev pybind11-dev python3-pybind11 python3-numpy)")
+  endif()
+endif()
+
 if(DRIBBLE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# After tests/: its pytest suite registers with the CTest enabled above.
+if(DRIBBLE_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(DRIBBLE_BUILD_BENCH)

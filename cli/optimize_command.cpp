@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -592,6 +593,10 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
         progress->Update(evaluations_done, note);
       }
       if (options.on_evaluation) options.on_evaluation(evaluations_done);
+      if (options.on_progress) {
+        options.on_progress(evaluations_done,
+                            best ? best->objective : std::numeric_limits<double>::quiet_NaN());
+      }
     };
     return problem;
   };

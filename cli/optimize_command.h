@@ -28,6 +28,11 @@ struct OptimizeCommandOptions {
   /// Test hook: called after every evaluation (replayed ones too) with the
   /// evaluations done so far, serialised; e.g. RequestInterrupt() to simulate Ctrl-C.
   std::function<void(long)> on_evaluation;
+  /// Called with on_evaluation, with the best objective so far of the
+  /// evaluation's material candidate (NaN before a successful evaluation):
+  /// what the progress line shows, for callers that show it their own way
+  /// (the Python module's optimize(progress=...)).
+  std::function<void(long, double)> on_progress;
   /// The processes sharing the optimisation (every rank calls RunOptimize
   /// with the same options); nullptr = this process alone.
   const ProcessGroup* group = nullptr;

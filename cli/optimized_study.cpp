@@ -44,8 +44,19 @@ bool OrbitStart(const DribbleModel& model, const Study& study, HybridState* star
   return true;
 }
 
-// The JSON object at a parameter path ("model.finger.width", "finger.mount[0]",
-// "finger.youngs_modulus"), creating objects on the way; sets it to `value`.
+// The design's own values into the study's model section. The area moment
+// is a thickness in the file.
+void ApplyDesign(const Study& study, const ModelParams& params, json* root) {
+  json& model = (*root)["model"];
+  for (const DesignVariable& v : study.optimize_settings.variables) {
+    const bool area = v.path == "finger.area_moment" || v.path == "model.finger.area_moment";
+    const std::string path = area ? "finger.thickness" : v.path;
+    SetJsonParameter(&model, path, GetDesignParameter(params, path));
+  }
+}
+
+}  // namespace
+
 void SetJsonParameter(json* model, const std::string& path, double value) {
   std::string key = path.rfind("model.", 0) == 0 ? path.substr(6) : path;
   if (key == "finger.youngs_modulus") key = "finger.material.youngs_modulus";
@@ -67,19 +78,6 @@ void SetJsonParameter(json* model, const std::string& path, double value) {
     (*node)[last.substr(0, bracket)][std::stoul(last.substr(bracket + 1))] = value;
   }
 }
-
-// The design's own values into the study's model section. The area moment
-// is a thickness in the file.
-void ApplyDesign(const Study& study, const ModelParams& params, json* root) {
-  json& model = (*root)["model"];
-  for (const DesignVariable& v : study.optimize_settings.variables) {
-    const bool area = v.path == "finger.area_moment" || v.path == "model.finger.area_moment";
-    const std::string path = area ? "finger.thickness" : v.path;
-    SetJsonParameter(&model, path, GetDesignParameter(params, path));
-  }
-}
-
-}  // namespace
 
 OptimizedStudy WriteOptimizedStudy(const Study& study, const std::string& material,
                                    const std::vector<double>& design, const std::string& out_dir) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/study.h"
 
 namespace dribble {
@@ -29,6 +31,13 @@ struct OptimizedStudy {
 /// written: ok false (with the reason) when the optimum's orbit cannot be
 /// solved, has no instant in flight far enough from its events, or the
 /// written study does not parse.
+/// Sets the number at a parameter path ("model.finger.width",
+/// "finger.mount[0]", "finger.youngs_modulus") in a study's `model` object,
+/// creating objects on the way; a material given by its catalogue name
+/// becomes {"name": ...} so that one of its values can be set. Used for the
+/// optimum's design and by the Python module's Study.with_values.
+void SetJsonParameter(nlohmann::json* model, const std::string& path, double value);
+
 OptimizedStudy WriteOptimizedStudy(const Study& study, const std::string& material,
                                    const std::vector<double>& design, const std::string& out_dir);
 
