@@ -8,6 +8,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <pybind11/eval.h>
 #include <pybind11/pybind11.h>
 
 #include "model/core/validation.h"
@@ -22,6 +23,9 @@ py::object JsonToPython(const nlohmann::json& value);
 /// with str keys, lists, tuples and numpy arrays (as nested lists). Raises
 /// TypeError for anything else, naming `where`.
 nlohmann::json PythonToJson(py::handle value, const std::string& where = "value");
+
+/// A path argument: str or os.PathLike through os.fspath; "" for None.
+std::string PathArgument(const py::object& value);
 
 /// Raises dribble.StudyError with `message` and the report's problems as
 /// (path, rule, value) tuples. Needs the GIL.

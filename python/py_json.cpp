@@ -91,6 +91,11 @@ json PythonToJson(py::handle value, const std::string& where) {
                        std::string(py::str(py::type::of(value))) + ")");
 }
 
+std::string PathArgument(const py::object& value) {
+  if (value.is_none()) return "";
+  return py::module_::import("os").attr("fspath")(value).cast<std::string>();
+}
+
 void RaiseStudyError(const std::string& message, const ValidationReport& report) {
   py::list problems;
   for (const ValidationProblem& p : report.problems()) problems.append(ProblemTuple(p));

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include <pybind11/stl.h>
+
 #include "cli/exit_codes.h"
 #include "cli/export_command.h"
 #include "cli/optimize_command.h"
@@ -167,7 +169,7 @@ py::object Export(const py::object& result, const std::string& formats, const st
     }
     options.result_path = result.attr("result_path").cast<std::string>();
   } else {
-    options.result_path = py::module_::import("os").attr("fspath")(result).cast<std::string>();
+    options.result_path = PathArgument(result);
   }
   options.formats = formats;
   options.out_dir = out;
@@ -215,9 +217,9 @@ class OptimizeResult(_types.SimpleNamespace):
            m.attr("__dict__"));
   m.def(
       "optimize",
-      [](const PyStudy& study, const std::optional<std::string>& store, const py::object& progress,
-         const std::optional<std::string>& out, int threads) {
-        return Optimize(study, store.value_or(""), progress, out.value_or(""), threads);
+      [](const PyStudy& study, const py::object& store, const py::object& progress,
+         const py::object& out, int threads) {
+        return Optimize(study, PathArgument(store), progress, PathArgument(out), threads);
       },
       py::arg("study"), py::arg("store") = py::none(), py::arg("progress") = py::none(),
       py::arg("out") = py::none(), py::arg("threads") = 1,
@@ -227,9 +229,9 @@ class OptimizeResult(_types.SimpleNamespace):
       "optimized_study.json (--out). Ctrl-C stops it (KeyboardInterrupt).");
   m.def(
       "export",
-      [](const py::object& result, const std::string& formats, const std::optional<std::string>& out,
+      [](const py::object& result, const std::string& formats, const py::object& out,
          const std::optional<std::string>& gauges, double clamp_length) {
-        return Export(result, formats, out.value_or(""), gauges.value_or(""), clamp_length);
+        return Export(result, formats, PathArgument(out), gauges.value_or(""), clamp_length);
       },
       py::arg("result"), py::arg("formats") = "json,csv,svg,dxf,stl", py::arg("out") = py::none(),
       py::arg("gauges") = py::none(), py::arg("clamp_length") = 0.03,

@@ -153,7 +153,9 @@ class StudyError(ValueError):
            m.attr("__dict__"));
 
   py::class_<PyStudy>(m, "Study", "A study: the JSON document of docs/study_format.md.")
-      .def_static("load", &PyStudy::Load, py::arg("path"),
+      .def_static(
+          "load", [](const py::object& path) { return PyStudy::Load(PathArgument(path)); },
+          py::arg("path"),
                   "Reads a study file as `dribble` does. Raises StudyError if it cannot be "
                   "read or is not JSON.")
       .def_static(
