@@ -1,6 +1,8 @@
 // The Python module `dribble` (docs/python.md): studies, simulation,
 // periodic orbits, sweeps, optimisation and export, on the C++ code the
 // `dribble` commands run.
+#include <string>
+
 #include "cli/version.h"
 #include "model/core/validation.h"
 #include "python/bindings.h"
@@ -28,7 +30,9 @@ void TranslateInvalidParameters(std::exception_ptr error) {
 
 PYBIND11_MODULE(dribble, m) {
   m.doc() = "dribble: the elastic finger of a ball-dribbling robot (docs/python.md).";
-  m.attr("__version__") = dribble::ProgramVersion();
+  // "dribble 0.1.0" -> "0.1.0": Python's __version__ is the number alone.
+  const std::string version = dribble::ProgramVersion();
+  m.attr("__version__") = version.substr(version.find(' ') + 1);
   dribble::python::RegisterStudy(m);
   dribble::python::RegisterSimulate(m);
   dribble::python::RegisterOrbit(m);

@@ -73,3 +73,8 @@ def test_unknown_key_and_unreadable_file(default_study, tmp_path):
 def test_from_dict_refuses_what_json_cannot_hold():
     with pytest.raises(TypeError):
         dribble.Study.from_dict({"name": object()})
+
+
+def test_version_is_the_cli_s():
+    # `dribble --version` prints "dribble 0.1.0"; __version__ is the number.
+    assert run_cli("--version").stdout.split() == ["dribble", dribble.__version__]
