@@ -74,7 +74,7 @@ def agreement(name):
 
 print("1-DoF fixed point + monodromy from a guess near the orbit (paper_1dof, rtol 1e-10, atol 1e-12)")
 print(f"{'':34} {'wall [ms]':>10} {'cpu [ms]':>10}  (medians of 5)")
-print(f"{'C++ (CVODES, sensitivities)':34} {t_cpp*1e3:10.3f} {c_cpp*1e3:10.3f}  BM_FixedPointAndMonodromy1Dof, {int(med.get('newton_iterations', 0))} Newton iterations")
+print(f"{'C++ (ERKStep, sensitivities)':34} {t_cpp*1e3:10.3f} {c_cpp*1e3:10.3f}  BM_FixedPointAndMonodromy1Dof, {int(med.get('newton_iterations', 0))} Newton iterations")
 print(f"{'Python (solve_ivp ' + py['method'] + ', FD)':34} {t_py*1e3:10.3f} {c_py*1e3:10.3f}  "
       f"{py['newton_iterations']} Newton iterations, {py['map_evaluations']} map evaluations, "
       f"{py['rhs_calls']} rhs calls")
