@@ -210,7 +210,7 @@ json CandidatesJson(const StockChoice& choice, const ObjectiveSpec& spec) {
     const double rho = c.evaluation.Metric("spectral_radius");
     list.push_back({{"width", c.width},
                     {"thickness", c.thickness},
-                    {"outcome", c.evaluation.outcome},
+                    {"outcome", ToString(c.evaluation.outcome)},
                     {"message", c.evaluation.message},
                     {"objective", std::isfinite(c.objective) ? json(c.objective) : json()},
                     {"spectral_radius", std::isfinite(rho) ? json(rho) : json()},
@@ -231,7 +231,7 @@ void PrintCandidates(const StockChoice& choice, const ObjectiveSpec& spec, std::
     std::snprintf(head, sizeof head, "  %6.3f  %7.2f  ", c.thickness * 1e3, c.width * 1e3);
     out << head << (std::isfinite(c.objective) ? FormatShort(c.objective, 6) : "n/a") << "    ";
     if (!c.evaluation.ok()) {
-      out << "no periodic orbit (" << c.evaluation.outcome << ")";
+      out << "no periodic orbit (" << ToString(c.evaluation.outcome) << ")";
     } else if (c.feasible) {
       out << "meets every constraint" << (static_cast<int>(i) == choice.chosen ? "  <- chosen" : "");
     } else {

@@ -1,5 +1,6 @@
 #include "cli/rank_messages.h"
 
+#include <optional>
 #include <stdexcept>
 
 #include "cli/byte_codec.h"
@@ -108,7 +109,7 @@ SweepPoint ReadPoint(ByteReader& r) {
 // evaluation reports; the fixed point only seeds a sensitivity gradient in
 // the process that solved the orbit.
 void Write(ByteWriter& w, const DesignEvaluation& e) {
-  w.String(e.outcome);
+  w.String(ToString(e.outcome));
   w.String(e.message);
   w.Int(static_cast<std::int64_t>(e.metrics.size()));
   for (const auto& [name, value] : e.metrics) {
@@ -119,7 +120,12 @@ void Write(ByteWriter& w, const DesignEvaluation& e) {
 
 DesignEvaluation ReadEvaluation(ByteReader& r) {
   DesignEvaluation e;
-  e.outcome = r.String();
+  const std::string outcome = r.String();
+  const std::optional<EvaluationOutcome> named = EvaluationOutcomeNamed(outcome);
+  if (!named) {
+    throw std::runtime_error("a rank sent the unknown evaluation outcome '" + outcome + "'");
+  }
+  e.outcome = *named;
   e.message = r.String();
   const std::int64_t n = r.Int();
   for (std::int64_t k = 0; k < n; ++k) {

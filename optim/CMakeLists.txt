@@ -4,6 +4,7 @@ add_library(dribble_optim
   study_store.cpp
   design_space.cpp
   design_evaluation.cpp
+  evaluation_outcome.cpp
   objective.cpp
   design_problem.cpp
   sensitivity_gradient.cpp

@@ -76,7 +76,7 @@ DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& 
   DesignEvaluation out;
   const ValidationReport report = Validate(params);
   if (!report.ok()) {
-    out.outcome = "invalid_parameters";
+    out.outcome = EvaluationOutcome::kInvalidParameters;
     out.message = report.problems().front().ToString();
     return out;
   }
@@ -84,7 +84,7 @@ DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& 
   const DribbleModel model(params, start.state.position);
   const OrbitSolution solution = SolveDesignOrbit(model, start, settings, neighbour);
   if (!solution.ok()) {
-    out.outcome = OutcomeName(solution.orbit);
+    out.outcome = OutcomeOf(solution.orbit);
     out.message = solution.orbit.message;
     return out;
   }

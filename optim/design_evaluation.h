@@ -8,6 +8,7 @@
 #include "model/system/dribble_model.h"
 #include "model/system/model_params.h"
 #include "model/analysis/orbit_solver.h"
+#include "optim/evaluation_outcome.h"
 
 namespace dribble {
 
@@ -19,14 +20,14 @@ using EvaluationSettings = OrbitSettings;
 using MetricValues = std::vector<std::pair<std::string, double>>;
 
 struct DesignEvaluation {
-  std::string outcome = "ok";  ///< "ok", "invalid_parameters" or an OrbitStatus name
+  EvaluationOutcome outcome = EvaluationOutcome::kOk;
   std::string message;
   MetricValues metrics;        ///< orbit metrics (when ok) and static finger metrics (always)
   /// The orbit's state on its section (when ok; journalled in the store's
   /// orbit values): the next evaluations continue from it, and the
   /// sensitivity gradient starts there instead of solving the orbit again.
   SectionState on_orbit;
-  bool ok() const { return outcome == "ok"; }
+  bool ok() const { return outcome == EvaluationOutcome::kOk; }
   /// The metric's value, or NaN when absent.
   double Metric(const std::string& name) const;
 };

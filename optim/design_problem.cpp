@@ -123,7 +123,13 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
                                  ", evaluation " + std::to_string(pe.sequence) +
                                  ": this optimisation does not repeat the journalled one");
       }
-      pe.evaluation.outcome = record->outcome;
+      const std::optional<EvaluationOutcome> outcome = EvaluationOutcomeNamed(record->outcome);
+      if (!outcome) {
+        throw std::runtime_error("the store holds an evaluation with the unknown outcome '" +
+                                 record->outcome + "' at run " + std::to_string(run_) +
+                                 ", evaluation " + std::to_string(pe.sequence));
+      }
+      pe.evaluation.outcome = *outcome;
       pe.evaluation.message = record->message;
       pe.evaluation.metrics = record->metrics;
       pe.evaluation.on_orbit = OrbitFromValues(record->orbit);
@@ -150,7 +156,7 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
     record.sequence = pe.sequence;
     record.design_names = space_.names();
     record.design = pe.design;
-    record.outcome = pe.evaluation.outcome;
+    record.outcome = ToString(pe.evaluation.outcome);
     record.message = pe.evaluation.message;
     record.metrics = pe.evaluation.metrics;
     record.orbit = OrbitValues(pe.evaluation.on_orbit);

@@ -156,7 +156,7 @@ StartOutcome RunStart(DesignProblem& problem, const OptimizerOptions& options, d
   for (const auto& pe : problem.history()) {
     if (pe.evaluation.ok()) continue;
     ++outcome.failed;
-    outcome.failures.push_back({pe.evaluation.outcome, pe.design});
+    outcome.failures.push_back({ToString(pe.evaluation.outcome), pe.design});
   }
   if (const ProblemEvaluation* best = problem.best()) {
     outcome.has_best = true;

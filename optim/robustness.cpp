@@ -79,7 +79,7 @@ RobustnessReport AggregateRobustness(std::vector<DesignEvaluation> samples,
   // Too many failures for the quantile to be meaningful: the design fails.
   const int allowed = static_cast<int>(std::floor((1.0 - options.quantile) * options.samples));
   if (report.failed > allowed) {
-    report.aggregate.outcome = "not_robust";
+    report.aggregate.outcome = EvaluationOutcome::kNotRobust;
     report.aggregate.message = std::to_string(report.failed) + " of " +
                                std::to_string(options.samples) +
                                " perturbed designs have no periodic orbit";

@@ -26,7 +26,7 @@ DesignEvaluation EvaluatePeriodFrom(const ModelParams& params, const Eigen::Vect
   ReturnMap map(model, settings.solver, map_options, section.state);
   const MapEvaluation eval = map.Evaluate(y, true, true);
   if (!eval.ok()) {
-    out.outcome = ToString(eval.status.outcome);
+    out.outcome = OutcomeOf(eval.status.outcome);
     out.message = eval.status.message;
     return out;
   }

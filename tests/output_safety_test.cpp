@@ -253,7 +253,7 @@ TEST(NoMadeUpResults, AnInfiniteSafetyFactorMeetsALowerBoundAndFailsAnUpperOne) 
   // A cycle without hand contact: nothing stresses the strip. It showed as
   // nan and counted as VIOLATED.
   DesignEvaluation unloaded;
-  unloaded.outcome = "ok";
+  unloaded.outcome = EvaluationOutcome::kOk;
   unloaded.metrics = {{"max_stress", 0.0}, {"contact_time_hand", 0.0}};
   EXPECT_EQ(ConstraintMetric(unloaded, "stress_safety_factor"),
             std::numeric_limits<double>::infinity());
@@ -267,7 +267,7 @@ TEST(NoMadeUpResults, AnInfiniteSafetyFactorMeetsALowerBoundAndFailsAnUpperOne) 
   EXPECT_EQ(ConstraintValues(spec, unloaded), (std::vector<double>{-1.0, 1.0}));
   // A failed evaluation has no safety factor at all: violated, as before.
   DesignEvaluation failed;
-  failed.outcome = "ball_lost";
+  failed.outcome = EvaluationOutcome::kBallLost;
   EXPECT_TRUE(std::isnan(ConstraintMetric(failed, "stress_safety_factor")));
   EXPECT_EQ(ConstraintValues(spec, failed), (std::vector<double>{1.0, 1.0}));
 }

@@ -66,7 +66,7 @@ TEST(RankMessages, StartOutcomesRoundTripBitForBit) {
   o.has_best = true;
   o.best.sequence = 17;
   o.best.design = {0.04, std::nextafter(0.00234, 1.0)};
-  o.best.evaluation.outcome = "ok";
+  o.best.evaluation.outcome = EvaluationOutcome::kOk;
   o.best.evaluation.message = "fine";
   o.best.evaluation.metrics = {{"apex_height", 0.827},
                                {"stress_safety_factor", std::numeric_limits<double>::infinity()},
@@ -94,7 +94,7 @@ TEST(RankMessages, StartOutcomesRoundTripBitForBit) {
   EXPECT_TRUE(b.has_best);
   EXPECT_EQ(b.best.sequence, 17);
   EXPECT_EQ(b.best.design, o.best.design);
-  EXPECT_EQ(b.best.evaluation.outcome, "ok");
+  EXPECT_EQ(b.best.evaluation.outcome, EvaluationOutcome::kOk);
   EXPECT_EQ(b.best.evaluation.message, "fine");
   ASSERT_EQ(b.best.evaluation.metrics.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -123,7 +123,7 @@ TEST(RankMessages, RobustnessSamplesRoundTripBitForBitWithTheirIndices) {
   ok.metrics = {{"spectral_radius", std::nextafter(0.7, 1.0)},
                 {"odd", std::numeric_limits<double>::quiet_NaN()}};
   DesignEvaluation lost;
-  lost.outcome = "ball_lost";
+  lost.outcome = EvaluationOutcome::kBallLost;
   lost.message = "the ball fell off";
   const IndexedSamples back = DecodeSamples(EncodeSamples({{3, ok}, {0, lost}}));
   ASSERT_EQ(back.size(), 2u);
@@ -132,7 +132,7 @@ TEST(RankMessages, RobustnessSamplesRoundTripBitForBitWithTheirIndices) {
   ASSERT_EQ(back[0].second.metrics.size(), 2u);
   EXPECT_EQ(back[0].second.metrics[0], ok.metrics[0]);
   EXPECT_TRUE(SameBits(back[0].second.metrics[1].second, ok.metrics[1].second));
-  EXPECT_EQ(back[1].second.outcome, "ball_lost");
+  EXPECT_EQ(back[1].second.outcome, EvaluationOutcome::kBallLost);
   EXPECT_EQ(back[1].second.message, lost.message);
   const std::string bytes = EncodeSamples({{1, ok}});
   EXPECT_THROW(DecodeSamples(bytes + "x"), std::runtime_error);
