@@ -48,6 +48,7 @@ class EventSection {
  public:
   /// Throws std::invalid_argument for PoincareSection::kTime.
   EventSection(const DribbleModel& model, PoincareSection section);
+  EventSection(DribbleModel&&, PoincareSection) = delete;  // keeps a reference
 
   PoincareSection section() const { return section_; }
   /// The crossing that ends the map's run.

@@ -77,6 +77,7 @@ class ImpactApproximation {
   /// `model`: open or closed loop; the ball's lateral coordinates are the
   /// model's locked (set-point) position.
   explicit ImpactApproximation(const DribbleModel& model);
+  ImpactApproximation(DribbleModel&&) = delete;  // keeps a reference
 
   /// Ball centre height at which it touches the finger at time t [m]
   /// (NaN where its vertical line misses the strip), from the model's

@@ -101,6 +101,8 @@ class ReturnMap {
   /// within max_periods_to_section, std::invalid_argument in closed loop.
   ReturnMap(const DribbleModel& model, const SolverParams& solver, const ReturnMapOptions& options,
             const std::vector<double>& reference);
+  ReturnMap(DribbleModel&&, const SolverParams&, const ReturnMapOptions&,
+            const std::vector<double>&) = delete;  // keeps a reference: no temporaries
   ~ReturnMap();
 
   const DribbleModel& model() const { return model_; }

@@ -25,6 +25,7 @@ struct ControllerSample {
 class ClosedLoop final : public SampledSystem {
  public:
   explicit ClosedLoop(const DribbleModel& model);
+  ClosedLoop(DribbleModel&&) = delete;  // keeps a reference: no temporaries
 
   double sample_time() const override { return controller_.params().sample_time; }
   void Sample(double t, const ContactMode& mode, std::vector<double>* x) override;

@@ -42,7 +42,6 @@ class DisturbanceObserver {
                                 const Eigen::Vector3d& model_acceleration) {
     return Update(measured_velocity, model_acceleration, model_acceleration);
   }
-  const Eigen::Vector3d& acceleration_estimate() const { return acceleration_estimate_; }
 
   static constexpr int kStateSize = 3;
   void GetState(double* out) const { Eigen::Map<Eigen::Vector3d>{out} = velocity_estimate_; }

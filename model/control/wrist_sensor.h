@@ -29,6 +29,7 @@ struct ContactWrench {
 class WristSensor {
  public:
   explicit WristSensor(const DribbleModel& model);
+  WristSensor(DribbleModel&&) = delete;  // keeps a reference: no temporaries
 
   /// Measurement at time t of plant state x in `mode`; draws noise.
   ControllerMeasurement Measure(double t, const ContactMode& mode, const double* x);

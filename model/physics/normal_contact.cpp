@@ -9,13 +9,6 @@ std::string ToString(NormalContactLaw law) {
   return law == NormalContactLaw::kKelvinVoigt ? "kelvin_voigt" : "hunt_crossley";
 }
 
-NormalContactLaw NormalContactLawFromString(const std::string& name) {
-  if (name == "hunt_crossley") return NormalContactLaw::kHuntCrossley;
-  if (name == "kelvin_voigt") return NormalContactLaw::kKelvinVoigt;
-  throw std::invalid_argument("unknown contact law '" + name +
-                              "' (expected hunt_crossley or kelvin_voigt)");
-}
-
 namespace {
 
 // Physical ranges: 1e12 N/m is stiffer than a steel anvil under a ball

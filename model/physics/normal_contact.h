@@ -25,8 +25,6 @@ enum class NormalContactLaw {
   kKelvinVoigt,   ///< F = K d + D d_dot: jumps by D v at touch-down
 };
 std::string ToString(NormalContactLaw law);
-/// Throws std::invalid_argument for an unknown name.
-NormalContactLaw NormalContactLawFromString(const std::string& name);
 
 struct NormalContactParams {
   NormalContactLaw law = NormalContactLaw::kHuntCrossley;

@@ -19,6 +19,7 @@ class HybridOde final : public OdeSystem {
  public:
   /// `project_quaternion`: offer CVODES the projection onto |q| = 1 (BDF only).
   HybridOde(const DribbleModel& model, bool energy_quadratures, bool project_quaternion = true);
+  HybridOde(DribbleModel&&, bool, bool = true) = delete;  // keeps a reference
 
   void set_mode(const ContactMode& mode) { mode_ = mode; }
   const ContactMode& mode() const { return mode_; }

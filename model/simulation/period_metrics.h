@@ -41,6 +41,7 @@ struct PeriodMetrics {
 class PeriodMetricsRecorder : public SimulationObserver {
  public:
   explicit PeriodMetricsRecorder(const DribbleModel& model);
+  PeriodMetricsRecorder(DribbleModel&&) = delete;  // keeps a reference
 
   /// Quantities whose peaks are tracked, in contact, at one instant.
   struct ContactSample {

@@ -182,6 +182,7 @@ struct SimulationResult {
 class HybridSimulator {
  public:
   HybridSimulator(const DribbleModel& model, const SolverParams& solver);
+  HybridSimulator(DribbleModel&&, const SolverParams&) = delete;  // keeps a reference
   ~HybridSimulator();
 
   /// Simulates from `start` (its mode is recomputed when `recompute_mode`).

@@ -21,6 +21,7 @@ class TrajectoryRecorder : public SimulationObserver {
  public:
   /// `interval` [s] > 0 between samples, from the start time.
   TrajectoryRecorder(const DribbleModel& model, double interval);
+  TrajectoryRecorder(DribbleModel&&, double) = delete;  // keeps a reference
 
   void OnStep(double t_begin, double t_end, const ContactMode& mode, const double* x_end,
               const StepInterpolant& interpolant, const double* energy) override;
