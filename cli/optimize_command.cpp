@@ -435,6 +435,58 @@ int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
   return r.feasible ? kExitSuccess : kExitComputationFailed;
 }
 
+// One optimisation run of the campaign: start `start` of material
+// candidate `candidate`, journalled as store run `store_run`.
+struct WorkItem {
+  int candidate, start, store_run;
+};
+
+// The work items of this rank: the starts of every candidate, numbered
+// candidate * starts + start, rank k taking those whose number % size == k
+// (all of them when every rank runs every item in lock-step). Start s of
+// candidate c is journalled as store run c + s * candidates (StartRun).
+std::vector<WorkItem> AssignWorkItems(int candidates, int starts, const ProcessGroup& group,
+                                      bool every_item) {
+  std::vector<WorkItem> mine;
+  for (int c = 0; c < candidates; ++c) {
+    for (int s = 0; s < starts; ++s) {
+      if (!every_item && (c * starts + s) % group.size() != group.rank()) continue;
+      mine.push_back({c, s, StartRun(c, s, candidates)});
+    }
+  }
+  return mine;
+}
+
+// A design's evaluation for the study: nominal (continuing from the
+// nearest evaluated design's orbit), or the robust aggregate over the
+// seeded spread (each sample from the study's start: its orbit is the
+// aggregate's, not one sample's), its samples spread over the ranks when
+// `spread_samples`.
+DesignEvaluator StudyEvaluator(const Study& study, const EvaluationSettings& evaluation,
+                               const ProcessGroup& group, bool spread_samples,
+                               int sample_threads) {
+  return [&study, &evaluation, &group, spread_samples, sample_threads](
+             const ModelParams& p, const SectionState* neighbour) {
+    const OptimizeSettings& settings = study.optimize_settings;
+    if (!settings.robust) return EvaluateDesign(p, StudyStart(study), evaluation, neighbour);
+    if (spread_samples) return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
+    return EvaluateRobustness(p, StudyStart(study), evaluation, settings.robustness,
+                              sample_threads)
+        .aggregate;
+  };
+}
+
+// The progress line's note: the candidate's best so far ("[C75S] best
+// -2.07"), or that there is none yet (no objective to show, not "nan").
+std::string BestNote(const std::optional<ProblemEvaluation>& best, const std::string& material,
+                     bool several_candidates) {
+  const std::string prefix = several_candidates ? "[" + material + "] " : "";
+  if (!best) return prefix + "no successful evaluation yet";
+  char value[32];
+  std::snprintf(value, sizeof value, "%.6g", best->objective);
+  return prefix + "best " + (best->feasible ? "" : "(infeasible) ") + value;
+}
+
 }  // namespace
 
 int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err) {
@@ -480,9 +532,7 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   const int candidates = static_cast<int>(materials.size());
   const int starts = NumStarts(settings.optimizer);
   // The work items are the starts of every candidate, each an independent
-  // run (optim/optimizer.h), numbered candidate * starts + start; rank k
-  // takes the items whose number % size == k. Start s of candidate c is
-  // journalled as store run c + s * candidates (StartRun).
+  // run (optim/optimizer.h), shared out over the ranks (AssignWorkItems).
   //
   // A robust study with a single item (one candidate, one start) would leave
   // every rank but 0 idle: there the ranks spread each design's robustness
@@ -491,18 +541,9 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   // the item's stored evaluations), and a stop decided by rank 0 and
   // broadcast at every poll, so that no rank leaves a collective alone.
   const bool spread_samples = spread && settings.robust && candidates * starts == 1;
-  struct WorkItem {
-    int candidate, start, store_run;
-  };
-  std::vector<WorkItem> mine;
+  const std::vector<WorkItem> mine = AssignWorkItems(candidates, starts, group, spread_samples);
   std::vector<int> mine_runs;
-  for (int c = 0; c < candidates; ++c) {
-    for (int s = 0; s < starts; ++s) {
-      if (!spread_samples && (c * starts + s) % group.size() != group.rank()) continue;
-      mine.push_back({c, s, StartRun(c, s, candidates)});
-      mine_runs.push_back(mine.back().store_run);
-    }
-  }
+  for (const WorkItem& item : mine) mine_runs.push_back(item.store_run);
   const int item_count = static_cast<int>(mine.size());
   // The threads go to the work items first; threads the items cannot use
   // (a single start of a single candidate, or Ipopt, which must run alone)
@@ -544,20 +585,8 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
         base.finger.material = *m;
       }
     }
-    // Nominal evaluation (continuing from the nearest evaluated design's
-    // orbit), or the robust aggregate over the seeded spread (each sample
-    // from the study's start: its orbit is the aggregate's, not one sample's).
-    DesignEvaluator evaluator = [&study, &settings, &evaluation, &group, spread_samples,
-                                 sample_threads](const ModelParams& p,
-                                                 const SectionState* neighbour) {
-      if (!settings.robust) return EvaluateDesign(p, StudyStart(study), evaluation, neighbour);
-      if (spread_samples) {
-        return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
-      }
-      return EvaluateRobustness(p, StudyStart(study), evaluation, settings.robustness,
-                                sample_threads)
-          .aggregate;
-    };
+    const DesignEvaluator evaluator =
+        StudyEvaluator(study, evaluation, group, spread_samples, sample_threads);
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
                           settings.objective, journal, store_run);
     // The robust aggregate is a quantile over samples, the closed loop's
@@ -582,18 +611,9 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
         best = pe;
       }
       if (progress) {
-        const char* material = materials[static_cast<std::size_t>(candidate)].c_str();
-        char note[160];
-        if (best) {
-          std::snprintf(note, sizeof note, "%s%s%sbest %s%.6g", candidates > 1 ? "[" : "",
-                        candidates > 1 ? material : "", candidates > 1 ? "] " : "",
-                        best->feasible ? "" : "(infeasible) ", best->objective);
-        } else {  // no successful evaluation yet: no objective to show, not "nan"
-          std::snprintf(note, sizeof note, "%s%s%sno successful evaluation yet",
-                        candidates > 1 ? "[" : "", candidates > 1 ? material : "",
-                        candidates > 1 ? "] " : "");
-        }
-        progress->Update(evaluations_done, note);
+        progress->Update(evaluations_done,
+                         BestNote(best, materials[static_cast<std::size_t>(candidate)],
+                                  candidates > 1));
       }
       if (options.on_evaluation) options.on_evaluation(evaluations_done);
       if (options.on_progress) {
