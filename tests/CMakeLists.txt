@@ -41,6 +41,7 @@ dribble_add_test(gentle_dribble_test SOURCES gentle_dribble_test.cpp LIBS ${cli_
 dribble_add_test(exact_servo_test SOURCES exact_servo_test.cpp LIBS ${cli_libs})
 dribble_add_test(study_store_test SOURCES study_store_test.cpp LIBS dribble_optim dribble_test_support SQLite::SQLite3)
 dribble_add_test(study_test SOURCES study_test.cpp LIBS ${cli_libs})
+dribble_add_test(schema_consistency_test SOURCES schema_consistency_test.cpp LIBS ${cli_libs})
 dribble_add_test(cli_test SOURCES cli_test.cpp LIBS ${cli_libs})
 dribble_add_test(rank_messages_test SOURCES rank_messages_test.cpp LIBS ${cli_libs})
 dribble_add_test(progress_test SOURCES progress_test.cpp LIBS ${cli_libs} SQLite::SQLite3)
