@@ -24,7 +24,7 @@ DesignEvaluation EvaluatePeriodFrom(const ModelParams& params, const Eigen::Vect
   ReturnMapOptions map_options = settings.map;
   map_options.section_time = section.time;
   ReturnMap map(model, settings.solver, map_options, section.state);
-  const MapEvaluation eval = map.Evaluate(y, true, true);
+  const MapEvaluation eval = map.Evaluate(y, MapOutputs::MonodromyAndMetrics());
   if (!eval.ok()) {
     out.outcome = OutcomeOf(eval.status.outcome);
     out.message = eval.status.message;

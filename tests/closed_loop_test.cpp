@@ -398,7 +398,7 @@ TEST(ClosedLoop3Dof, MultipliersOfTheClosedLoopOrbitAreInsideTheUnitCircle) {
   const std::vector<Eigen::VectorXd> transient = map.Iterate(map.Reduce(x0), 30, &status);
   ASSERT_TRUE(status.ok()) << status.message;
   const Eigen::VectorXd y = transient.back();
-  const MapEvaluation eval = map.Evaluate(y, true);
+  const MapEvaluation eval = map.Evaluate(y, MapOutputs::Monodromy());
   ASSERT_TRUE(eval.ok()) << eval.status.message;
   // Close to the orbit: the lateral error is down to its bias, the rest of
   // the state repeats to the transient's remaining decay.

@@ -91,7 +91,7 @@ TEST_P(EventSectionTest, SensitivityMonodromyEqualsFiniteDifferences) {
   fd_options.fd_relative_step = 1e-5;
   ReturnMap fd_map(model_, testing::TightSolver(1e-12), fd_options,
                    model_.MakeState(testing::PaperInitialState()));
-  const MapEvaluation fd = fd_map.Evaluate(event.orbit.fixed_point, true);
+  const MapEvaluation fd = fd_map.Evaluate(event.orbit.fixed_point, MapOutputs::Monodromy());
   ASSERT_TRUE(fd.ok()) << fd.status.message;
   const double relative =
       (fd.monodromy - event.orbit.monodromy).norm() / event.orbit.monodromy.norm();

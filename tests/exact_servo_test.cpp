@@ -47,7 +47,10 @@ std::array<double, 2> IntegrateServo(double frequency, double zeta, double u, do
 // 1e-7 off it (Taylor series), over-damped (cosh/sinh), and zeta 1.01,
 // where the series serves the first millisecond and cosh/sinh the rest.
 TEST(ServoTrack, EqualsAnIndependentIntegrationOfTheServoForEveryDamping) {
-  const StateLayout layout = MakeStateLayout(3, false, true, true, true);  // servo y, beta
+  StateLayoutSpec spec;  // 3-DoF with friction and the servo's y and beta
+  spec.dof = 3;
+  spec.floor_friction = spec.finger_friction = spec.commanded_hand = true;
+  const StateLayout layout = MakeStateLayout(spec);
   for (const double zeta : {0.3, 1.0, 1.0 + 1e-7, 1.01, 1.5, 3.0}) {
     ServoParams servo;
     servo.frequency = 20.0;

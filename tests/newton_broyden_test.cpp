@@ -87,11 +87,11 @@ double SmallestSingularValue(const ReturnMap& map, const Eigen::MatrixXd& monodr
 // change the true monodromy but enough to change CVODES's steps, on which
 // the sensitivities ride without an error test of their own.
 double MonodromyNoise(ReturnMap& map, const Eigen::VectorXd& y) {
-  const MapEvaluation at = map.Evaluate(y, true, true);
+  const MapEvaluation at = map.Evaluate(y, MapOutputs::MonodromyAndMetrics());
   double noise = 0.0;
   for (double h : {1e-10, 1e-9}) {
     const MapEvaluation moved =
-        map.Evaluate(y + Eigen::VectorXd::Constant(y.size(), h), true, true);
+        map.Evaluate(y + Eigen::VectorXd::Constant(y.size(), h), MapOutputs::MonodromyAndMetrics());
     EXPECT_TRUE(at.ok() && moved.ok());
     noise = std::max(noise, (moved.monodromy - at.monodromy).norm() / at.monodromy.norm());
   }
@@ -136,7 +136,7 @@ void ExpectSameOrbit(NewtonCase& c, const Solve& broyden, const Solve& exact,
       << "Broyden " << broyden.orbit.fixed_point.transpose() << "\nexact   "
       << exact.orbit.fixed_point.transpose();
   // The reported monodromy is the true one at the reported fixed point.
-  const MapEvaluation at = c.map().Evaluate(broyden.orbit.fixed_point, true, true);
+  const MapEvaluation at = c.map().Evaluate(broyden.orbit.fixed_point, MapOutputs::MonodromyAndMetrics());
   ASSERT_TRUE(at.ok()) << at.status.message;
   EXPECT_LT((at.monodromy - broyden.orbit.monodromy).norm(), 1e-12 * at.monodromy.norm());
   EXPECT_LT((broyden.orbit.monodromy - exact.orbit.monodromy).norm(),
@@ -249,8 +249,8 @@ TEST(NewtonBroyden, MetricsWithSensitivitiesEqualThoseWithout) {
     NewtonCase c(dof, MonodromyMethod::kSensitivity);
     const Solve s = c.Run(NewtonJacobian::kBroyden);
     ASSERT_TRUE(s.orbit.ok()) << s.orbit.message;
-    const MapEvaluation plain = c.map().Evaluate(s.orbit.fixed_point, false, true);
-    const MapEvaluation with = c.map().Evaluate(s.orbit.fixed_point, true, true);
+    const MapEvaluation plain = c.map().Evaluate(s.orbit.fixed_point, MapOutputs::Metrics());
+    const MapEvaluation with = c.map().Evaluate(s.orbit.fixed_point, MapOutputs::MonodromyAndMetrics());
     ASSERT_TRUE(plain.ok() && with.ok());
     const PeriodMetrics& a = plain.metrics;
     const PeriodMetrics& b = with.metrics;

@@ -80,7 +80,7 @@ void ExpectParameterJacobianAgrees(const ModelParams& params, const InitialState
   // without parameter columns (not the orbit's own, whose map also carried
   // the metrics' energy quadratures, under error control in TightSolver,
   // and so took other steps).
-  const MapEvaluation plain = map.Evaluate(orbit.fixed_point, true);
+  const MapEvaluation plain = map.Evaluate(orbit.fixed_point, MapOutputs::Monodromy());
   ASSERT_TRUE(plain.ok()) << plain.status.message;
   EXPECT_LT((eval.monodromy - plain.monodromy).norm(), 1e-9 * plain.monodromy.norm());
   for (int k = 0; k < family.size(); ++k) {
@@ -93,8 +93,8 @@ void ExpectParameterJacobianAgrees(const ModelParams& params, const InitialState
                        up.MakeState(initial));
       ReturnMap map_down(down, testing::TightSolver(1e-12), ReturnMapOptions{},
                          down.MakeState(initial));
-      const MapEvaluation a = map_up.Evaluate(orbit.fixed_point, false);
-      const MapEvaluation b = map_down.Evaluate(orbit.fixed_point, false);
+      const MapEvaluation a = map_up.Evaluate(orbit.fixed_point);
+      const MapEvaluation b = map_down.Evaluate(orbit.fixed_point);
       EXPECT_TRUE(a.ok() && b.ok()) << d.name;
       ModelParams copy = params;
       return (a.image - b.image) / (2.0 * h * d.value(copy));

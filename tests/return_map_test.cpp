@@ -46,7 +46,7 @@ void ExpectMonodromiesAgree(const OrbitCase& c) {
   fd_options.method = MonodromyMethod::kFiniteDifference;
   ReturnMap fd_map(model, testing::TightSolver(1e-12), fd_options,
                    model.MakeState(c.initial));
-  const MapEvaluation fd = fd_map.Evaluate(orbit.fixed_point, true);
+  const MapEvaluation fd = fd_map.Evaluate(orbit.fixed_point, MapOutputs::Monodromy());
   ASSERT_TRUE(fd.ok()) << fd.status.message;
   const double relative = (fd.monodromy - orbit.monodromy).norm() / orbit.monodromy.norm();
   EXPECT_LT(relative, 1e-6) << "sensitivity:\n" << orbit.monodromy << "\nfd:\n" << fd.monodromy;

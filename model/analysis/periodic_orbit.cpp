@@ -106,7 +106,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
   const int n = map.dimension();
   // `eval` is always the map at y; `exact` says whether its monodromy is the
   // true one at y, `with_metrics` whether it carries the period's metrics.
-  MapEvaluation eval = map.Evaluate(y, true);
+  MapEvaluation eval = map.Evaluate(y, MapOutputs::Monodromy());
   bool exact = true;
   bool with_metrics = false;
   if (!eval.ok()) {
@@ -140,7 +140,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
   SimulationStatus failure;
   auto complete = [&](bool metrics) {
     if (exact && (with_metrics || !metrics)) return true;
-    MapEvaluation fresh = map.Evaluate(y, !exact, metrics);
+    MapEvaluation fresh = map.Evaluate(y, MapOutputs{!exact, metrics});
     if (!fresh.ok()) {
       failure = fresh.status;
       return false;
@@ -189,14 +189,14 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
       // judged on its image alone and the monodromy is computed only once it
       // is accepted (sensitivities come with the trial's own integration).
       const bool trial_monodromy = sensitivity && !update_matrix;
-      MapEvaluation trial_eval = map.Evaluate(trial, trial_monodromy);
+      MapEvaluation trial_eval = map.Evaluate(trial, MapOutputs{trial_monodromy, false});
       if (!trial_eval.ok()) continue;
       const Eigen::VectorXd trial_residual = free_residual(trial_eval.image - trial);
       const double trial_norm = trial_residual.norm();
       const double required = in_noise ? 0.5 : 1.0 - 1e-4 * alpha;
       if (trial_norm < required * out.residual) {
         if (!sensitivity && !update_matrix) {
-          trial_eval = map.Evaluate(trial, true);
+          trial_eval = map.Evaluate(trial, MapOutputs::Monodromy());
           if (!trial_eval.ok()) continue;
         }
         if (!update_matrix) {

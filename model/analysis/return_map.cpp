@@ -296,8 +296,9 @@ void FiniteDifferenceMonodromy(const Eigen::VectorXd& y, double relative, Apply 
 
 }  // namespace
 
-MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
-                                  bool with_metrics) {
+MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, MapOutputs outputs) {
+  const bool with_monodromy = outputs.monodromy;
+  const bool with_metrics = outputs.metrics;
   const bool sensitivities =
       with_monodromy && monodromy_method() == MonodromyMethod::kSensitivity;
   // The event-section maps bend far more than the stroboscopic one while

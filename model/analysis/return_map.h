@@ -90,6 +90,16 @@ struct MapCounts {
   int plain = 0;
 };
 
+/// What a map evaluation computes besides P(y); each costs extra work at
+/// every step.
+struct MapOutputs {
+  bool monodromy = false;  ///< dP/dy (sensitivities or differences, the map's method)
+  bool metrics = false;    ///< the period's metrics (PeriodMetrics)
+  static MapOutputs Monodromy() { return {true, false}; }
+  static MapOutputs Metrics() { return {false, true}; }
+  static MapOutputs MonodromyAndMetrics() { return {true, true}; }
+};
+
 /// Owns a simulator (its CVODES workspace): one ReturnMap per thread.
 class ReturnMap {
  public:
@@ -134,11 +144,9 @@ class ReturnMap {
   /// the reference's first crossing for an event section. Newton's default guess.
   Eigen::VectorXd StartPoint() const;
 
-  /// P(y), optionally with the monodromy and the period's metrics (these cost
-  /// extra work at every step); never throws for a failed run (the status
-  /// says why).
-  MapEvaluation Evaluate(const Eigen::VectorXd& y, bool with_monodromy,
-                         bool with_metrics = false);
+  /// P(y), with the outputs asked for; never throws for a failed run (the
+  /// status says why).
+  MapEvaluation Evaluate(const Eigen::VectorXd& y, MapOutputs outputs = {});
   /// P(y), its monodromy and dP/dp for the parameter directions (built on
   /// this map's model), all by forward sensitivities in one integration.
   /// Throws std::invalid_argument in closed loop, on an event section or with

@@ -18,13 +18,21 @@ const ModelParams& Validated(const ModelParams& params) {
   return params;
 }
 
+StateLayoutSpec LayoutSpec(const ModelParams& params) {
+  StateLayoutSpec spec;
+  spec.dof = params.dof;
+  spec.impedance_hand = params.hand.model == HandModelType::kImpedance;
+  spec.floor_friction = params.floor.friction.enabled;
+  spec.finger_friction = params.finger.friction.enabled;
+  spec.commanded_hand = params.controller.enabled;
+  return spec;
+}
+
 }  // namespace
 
 DribbleModel::DribbleModel(const ModelParams& params, const Eigen::Vector3d& locked_position)
     : params_(Validated(params)),
-      layout_(MakeStateLayout(params.dof, params.hand.model == HandModelType::kImpedance,
-                              params.floor.friction.enabled, params.finger.friction.enabled,
-                              params.controller.enabled)),
+      layout_(MakeStateLayout(LayoutSpec(params))),
       trajectory_(params.hand.trajectory, NominalHandLateralOrigin(params.finger)),
       flexural_rigidity_(FlexuralRigidity(params.finger)),
       area_moment_(StripAreaMoment(params.finger.width, params.finger.thickness)),

@@ -18,8 +18,10 @@ const char* HandCoordinateName(int coordinate) {
   return coordinate >= 0 && coordinate < kNumHandCoordinates ? names[coordinate] : "?";
 }
 
-StateLayout MakeStateLayout(int dof, bool impedance_hand, bool floor_friction,
-                            bool finger_friction, bool commanded_hand) {
+StateLayout MakeStateLayout(const StateLayoutSpec& spec) {
+  const int dof = spec.dof;
+  const bool impedance_hand = spec.impedance_hand, floor_friction = spec.floor_friction,
+             finger_friction = spec.finger_friction, commanded_hand = spec.commanded_hand;
   if (dof != 1 && dof != 3 && dof != 6) {
     throw std::invalid_argument("dof must be 1, 3 or 6, got " + std::to_string(dof));
   }
