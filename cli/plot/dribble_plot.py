@@ -51,6 +51,12 @@ matplotlib.rcParams["axes.formatter.useoffset"] = False
 # Labels, legends and the title kept inside the canvas in one layout pass
 # at draw time (bbox_inches="tight" would draw every figure twice).
 matplotlib.rcParams["figure.constrained_layout.use"] = True
+# Text as <text> elements in the SVG, not as glyph paths: a third of the
+# time of drawing the main job's figures went into glyph outlines.
+matplotlib.rcParams["svg.fonttype"] = "none"
+# Long lines are simplified to what the pixels show (matplotlib's own
+# path simplification, on by default, made a little coarser).
+matplotlib.rcParams["path.simplify_threshold"] = 0.5
 
 HAND_CONTACT_COLOR = "tab:orange"
 FLOOR_CONTACT_COLOR = "tab:blue"
@@ -216,7 +222,9 @@ class Figures:
             os.path.abspath(out_dir)), dir=parent)
         self.written = []
 
-    def save(self, fig, name, title, study, source):
+    def save(self, fig, name, title, study, source, data=None):
+        """`data`: what the figure shows, in numbers (SI units unless the key
+        says otherwise), kept in plots.json for the tests and the report."""
         fig.suptitle("%s: %s" % (shown_name(study), title))
         files = []
         for ext in ("png", "svg"):
@@ -226,13 +234,16 @@ class Figures:
             files.append(filename)
         plt.close(fig)
         self.written += files
-        self.entries.append({"name": name, "title": title, "study": study,
-                             "source": source, "png": files[0], "svg": files[1]})
+        entry = {"name": name, "title": title, "study": study,
+                 "source": source, "png": files[0], "svg": files[1]}
+        if data is not None:
+            entry["data"] = data
+        self.entries.append(entry)
 
     def commit(self):
         """Writes plots.json and moves every file into the output folder."""
         with open(os.path.join(self.stage_dir, "plots.json"), "w", encoding="utf-8") as f:
-            json.dump({"figures": self.entries}, f, indent=2)
+            json.dump({"figures": plain(self.entries)}, f, indent=2, allow_nan=False)
             f.write("\n")
             f.flush()
             os.fsync(f.fileno())
@@ -245,6 +256,35 @@ class Figures:
 
     def discard(self):
         shutil.rmtree(self.stage_dir, ignore_errors=True)
+
+
+def plain(value):
+    """JSON-safe: numpy scalars and arrays as Python numbers and lists, a
+    NaN or infinity as null (strict JSON readers refuse NaN)."""
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [plain(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def equal_span(first, second):
+    """Gives two y axes the same span (each centred on its own data): one
+    millimetre is as tall on both, so a 6 mm hand motion is not drawn as
+    large as a 30 mm ball offset. Returns the common span."""
+    lo1, hi1 = first.get_ylim()
+    lo2, hi2 = second.get_ylim()
+    span = max(hi1 - lo1, hi2 - lo2)
+    for ax, lo, hi in ((first, lo1, hi1), (second, lo2, hi2)):
+        middle = 0.5 * (lo + hi)
+        ax.set_ylim(middle - span / 2, middle + span / 2)
+    return span
 
 
 def note(message):
@@ -327,6 +367,7 @@ def plot_trajectory(directory, prefix, figures):
     fig, axes = plt.subplots(1 + len(lateral), 1, sharex=True,
                              figsize=(9, 3.2 + 2.4 * len(lateral)), squeeze=False)
     rows = ["z"] + lateral
+    spans = {}  # lateral axis -> [ball axis span, hand axis span] [m]
     for ax, axis in zip(axes[:, 0], rows):
         ball = numeric(data, "ball_%s_m" % axis)
         hand_pos = numeric(data, "hand_%s_m" % axis)
@@ -343,16 +384,20 @@ def plot_trajectory(directory, prefix, figures):
         # Sideways the hand origin sits at the clamp, a finger length away
         # from the ball: on one scale the ball's millimetres would vanish.
         ax.set_ylabel("ball centre %s [m]" % axis, color="tab:red")
+        steady_limits(ax, ball if ball is not None else [])
         if hand_pos is not None:
             twin = ax.twinx()
             twin.plot(t, hand_pos, color="black", label="hand frame origin %s" % axis)
-            twin.set_ylabel("hand frame origin %s [m]" % axis)
+            twin.set_ylabel("hand frame origin %s [m], same scale" % axis)
             twin.grid(False)
             steady_limits(twin, hand_pos)
-        steady_limits(ax, ball if ball is not None else [])
+            spans[axis] = [float(np.diff(ax.get_ylim())[0]), float(np.diff(twin.get_ylim())[0])]
+            equal_span(ax, twin)
+            spans[axis] = [float(np.diff(ax.get_ylim())[0]), float(np.diff(twin.get_ylim())[0])]
     axes[-1, 0].set_xlabel("time t [s]")
     figures.save(fig, prefix + "trajectory_positions",
-                 "ball and hand positions, contact phases shaded", study, source)
+                 "ball and hand positions, contact phases shaded", study, source,
+                 data={"twin_axis_spans_m": spans})
 
     # Contact forces: normal forces, then the finger force's world components.
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(9, 6.4))
@@ -368,7 +413,7 @@ def plot_trajectory(directory, prefix, figures):
             top.plot(t, values, linestyle="--", label="floor friction %s" % axis)
     shade(top, hand, HAND_CONTACT_COLOR, 0.1)
     shade(top, floor, FLOOR_CONTACT_COLOR, 0.1)
-    top.set_ylabel("force [N]")
+    top.set_ylabel("normal force F_n [N]")
     legend_with(top, phases)
     plotted = 0
     for axis, color in (("x", "tab:purple"), ("y", "tab:brown"), ("z", "tab:orange")):
@@ -382,9 +427,78 @@ def plot_trajectory(directory, prefix, figures):
     else:
         bottom.legend(loc="best", fontsize="small")
     shade(bottom, hand, HAND_CONTACT_COLOR, 0.1)
-    bottom.set_ylabel("world component [N]")
+    bottom.set_ylabel("finger force on the ball F_h [N]")
     bottom.set_xlabel("time t [s]")
     figures.save(fig, prefix + "trajectory_forces", "contact forces", study, source)
+    plot_contact_zoom(directory, prefix, figures, data, t, modes, hand, study, source)
+
+
+# The zoom's window reaches this fraction of the contact time beyond each
+# edge, so both the rise from zero and the release are seen.
+ZOOM_MARGIN = 0.15
+
+
+def whole_contacts(intervals, times):
+    """The hand contacts that begin and end inside the run (a contact cut by
+    the run's start or end is not whole)."""
+    return [(a, b) for a, b in intervals if a > times[0] and b < times[-1]]
+
+
+def plot_contact_zoom(directory, prefix, figures, data, t, modes, hand, study, source):
+    """The paper's Fig. 11 at the scale of one contact: finger and floor
+    normal force, hand power and finger deflection over the window of the
+    last whole hand contact, against time in ms from its start."""
+    contacts = whole_contacts(hand, t)
+    force = numeric(data, "finger_normal_force_N")
+    if not contacts or force is None:
+        return
+    t0, t1 = contacts[-1]
+    duration = t1 - t0
+    lo, hi = t0 - ZOOM_MARGIN * duration, t1 + ZOOM_MARGIN * duration
+    inside = (t >= lo) & (t <= hi)
+    ms = (t[inside] - t0) * 1e3
+    summary, _ = simulation_study(directory)
+    cycle = next((c for c in summary.get("cycles") or []
+                  if c.get("t_start", -math.inf) <= t0 < c.get("t_end", math.inf)), {})
+    panels = [("force", [("finger_normal_force_N", "finger force F_h", HAND_CONTACT_COLOR, 1.0),
+                         ("floor_normal_force_N", "floor force F_f", FLOOR_CONTACT_COLOR, 1.0)],
+               "normal force F [N]"),
+              ("power", [("hand_power_W", "hand power P_h", "tab:green", 1.0)],
+               "hand power P_h [W]"),
+              ("deflection", [("deflection_m", "finger deflection w(a)", "tab:purple", 1e3)],
+               "finger deflection w(a) [mm]")]
+    panels = [(key, [c for c in cols if numeric(data, c[0]) is not None], label)
+              for key, cols, label in panels]
+    panels = [p for p in panels if p[1]]
+    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(8, 2.3 * len(panels) + 1),
+                             squeeze=False)
+    shown = {"contact_start_s": t0, "contact_end_s": t1, "window_s": [lo, hi],
+             "cycle": cycle.get("cycle"), "samples": int(np.count_nonzero(inside))}
+    for ax, (key, columns, label) in zip(axes[:, 0], panels):
+        for column, name, color, scale in columns:
+            values = numeric(data, column)[inside] * scale
+            ax.plot(ms, values, color=color, marker=".", markersize=3, label=name)
+            shown["sampled_max_" + column] = float(np.max(values)) / scale
+        ax.axvspan(0.0, duration * 1e3, color=HAND_CONTACT_COLOR, alpha=0.12, linewidth=0)
+        ax.set_ylabel(label)
+        ax.legend(loc="upper right", fontsize="small")
+    # The summary's peaks come from the integrator's steps, not the output
+    # samples: drawn as lines so a coarse sampling does not hide the peak.
+    peaks = [("peak_hand_force", 0, 1.0), ("peak_power", 1, 1.0), ("peak_deflection", 2, 1e3)]
+    for name, row, scale in peaks:
+        if name in cycle and row < len(panels):
+            axes[row, 0].axhline(cycle[name] * scale, color="black", linestyle=":", linewidth=1,
+                                 label="%s (summary) %.4g" % (name, cycle[name] * scale))
+            axes[row, 0].legend(loc="upper right", fontsize="small")
+            shown[name] = cycle[name]
+    axes[-1, 0].set_xlabel("time from the contact's start t − t_c [ms]")
+    figures.save(fig, prefix + "trajectory_contact_zoom",
+                 "one hand contact (%.4g ms, from t = %.4g s)" % (duration * 1e3, t0), study,
+                 source, data=shown)
+
+
+# A panel with two metrics is labelled with what they have in common.
+PANEL_QUANTITY = {"contact_time_hand": "contact time", "peak_hand_force": "peak force"}
 
 
 def plot_cycle_metrics(directory, prefix, figures):
@@ -405,11 +519,12 @@ def plot_cycle_metrics(directory, prefix, figures):
             shown += [v for v in values if math.isfinite(v)]
         steady_limits(ax, shown)
         ax.set_ylabel(metric_label(names[0]) if len(names) == 1
-                      else "[%s]" % METRICS[names[0]][1])
+                      else "%s [%s]" % (PANEL_QUANTITY.get(names[0], names[0]),
+                                        METRICS[names[0]][1]))
         if len(names) > 1:
             ax.legend(fontsize="small")
     for ax in axes[-1]:
-        ax.set_xlabel("cycle [1]")
+        ax.set_xlabel("cycle k [1]")
     figures.save(fig, prefix + "cycle_metrics", "metrics per cycle", study,
                  os.path.relpath(os.path.join(directory, "summary.json"), figures.source_root))
 
@@ -466,7 +581,7 @@ def plot_controller(directory, prefix, figures):
                   ("estimated, filtered (PT3)", {"color": "tab:blue", "linestyle": ":"},
                    "est_filtered_ball_%s_m")],
                  "controller_ball_estimate", "estimated and true ball position",
-                 lambda axis: "ball %s [m]" % axis)
+                 lambda axis: "ball position %s [m]" % axis)
     panel_figure([("true contact force", {"color": "black"}, "true_force_%s_N"),
                   ("measured", {"color": "tab:gray", "alpha": 0.7, "linewidth": 0.8},
                    "meas_force_%s_N"),
@@ -474,7 +589,7 @@ def plot_controller(directory, prefix, figures):
                   ("filtered, inertia compensated", {"color": "tab:green", "linestyle": "--"},
                    "comp_force_%s_N")],
                  "controller_forces", "true, measured and filtered forces (hand frame)",
-                 lambda axis: "force %s [N]" % axis)
+                 lambda axis: "hand-frame force F_%s [N]" % axis)
     commands = [(c, unit) for c, unit in (("cmd_hand_x_m", "m"), ("cmd_hand_y_m", "m"),
                                           ("cmd_phi_rad", "rad"), ("cmd_beta_rad", "rad"),
                                           ("cmd_gamma_rad", "rad"))
@@ -485,7 +600,8 @@ def plot_controller(directory, prefix, figures):
             ax = axes[0] if unit == "m" else axes[1]
             ax.plot(t, numeric(data, column), label=column[len("cmd_"):column.rfind("_")])
         for ax, unit in zip(axes, ("m", "rad")):
-            ax.set_ylabel("command [%s]" % unit)
+            ax.set_ylabel(("hand position command [%s]" if unit == "m"
+                           else "hand angle command [%s]") % unit)
             shade(ax, phases, HAND_CONTACT_COLOR)
             if ax.lines:
                 legend_with(ax, handles)
@@ -577,7 +693,7 @@ def plot_poincare(path, prefix, figures):
     if status and status != "completed":
         ax.text(0.02, 0.02, "error evolution: %s" % status, transform=ax.transAxes)
     ax.set_xlabel("period k [1]")
-    ax.set_ylabel("deviation from the fixed point [SI, map coordinates]")
+    ax.set_ylabel("deviation ‖x_k − x*‖ [SI, map coordinates]")
     ax.legend(fontsize="small")
     figures.save(fig, prefix + stem + "_error_evolution",
                  "error evolution against the spectral radius", study, source)
@@ -918,7 +1034,7 @@ def plot_finger(path, prefix, figures):
     side.plot([a], [0], marker="o", color="tab:red")
     side.set_aspect("equal", adjustable="datalim")
     side.set_xlabel("along the strip from the clamp edge x [mm]")
-    side.set_ylabel("z [mm]")
+    side.set_ylabel("height z (deflection) [mm]")
     side.set_title("side view", fontsize="medium")
     side.legend(loc="upper left", fontsize="small")
     if listed:
