@@ -227,10 +227,19 @@ class Figures:
         says otherwise), kept in plots.json for the tests and the report."""
         fig.suptitle("%s: %s" % (shown_name(study), title))
         files = []
+        # The constrained layout is solved once and then frozen: left on, it
+        # is solved again for each format, and it was 40 % of the time.
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            engine.execute(fig)
+            fig.set_layout_engine("none")
         for ext in ("png", "svg"):
             filename = "%s.%s" % (name, ext)
             metadata = {"Date": None} if ext == "svg" else {"Software": None}
-            fig.savefig(os.path.join(self.stage_dir, filename), dpi=120, metadata=metadata)
+            # zlib level 1: a slightly larger PNG, a sixth of the encoding time.
+            extra = {"pil_kwargs": {"compress_level": 1}} if ext == "png" else {}
+            fig.savefig(os.path.join(self.stage_dir, filename), dpi=120, metadata=metadata,
+                        **extra)
             files.append(filename)
         plt.close(fig)
         self.written += files
@@ -391,7 +400,6 @@ def plot_trajectory(directory, prefix, figures):
             twin.set_ylabel("hand frame origin %s [m], same scale" % axis)
             twin.grid(False)
             steady_limits(twin, hand_pos)
-            spans[axis] = [float(np.diff(ax.get_ylim())[0]), float(np.diff(twin.get_ylim())[0])]
             equal_span(ax, twin)
             spans[axis] = [float(np.diff(ax.get_ylim())[0]), float(np.diff(twin.get_ylim())[0])]
     axes[-1, 0].set_xlabel("time t [s]")
@@ -542,7 +550,14 @@ def plot_controller(directory, prefix, figures):
     handles = contact_legend_handles(bool(phases), False)
     source = os.path.relpath(path, figures.source_root)
 
-    def panel_figure(series, name, title, ylabel_of):
+    # The force filters start from rest at t = 0 and ring (about -210 N in
+    # the 6-DoF study) before the first contact; the true force is zero
+    # then. The force axes are scaled on the samples from the first contact
+    # on, so the start-up does not set the scale (it runs off the axis).
+    first_contact = (float(t[np.argmax(contact > 0.5)])
+                     if contact is not None and np.any(contact > 0.5) else float(t[0]))
+
+    def panel_figure(series, name, title, ylabel_of, exclude_startup=False):
         """One row per axis that has any of its columns; skipped if none has."""
         rows = [(axis, [(label, style, numeric(data, column % axis))
                         for label, style, column in series])
@@ -557,25 +572,48 @@ def plot_controller(directory, prefix, figures):
         rows = moving or rows
         fig, axes = plt.subplots(len(rows), 1, sharex=True, figsize=(9, 2.6 * len(rows) + 1),
                                  squeeze=False)
+        shown = {"axes": [axis for axis, _ in rows], "located_samples": {}, "ylim": {},
+                 "autoscale_from_s": first_contact if exclude_startup else float(t[0]),
+                 "min_before_autoscale": {}}
+        late = t >= first_contact if exclude_startup else np.ones_like(t, dtype=bool)
         for ax, (axis, lines) in zip(axes[:, 0], rows):
+            scaled = []
             for label, style, values in lines:
                 style = dict(style)
                 if style.pop("located_only", False) and contact is not None:
                     # The located position is held between locations: show
                     # only the samples where eq. (18) located it (in_contact 2).
                     values = np.where(contact > 1.5, values, np.nan)
+                    shown["located_samples"][axis] = int(np.count_nonzero(np.isfinite(values)))
                 ax.plot(t, values, label=label, **style)
+                finite = values[late & np.isfinite(values)]
+                if finite.size:
+                    scaled.append((float(finite.min()), float(finite.max())))
+                early = values[~late & np.isfinite(values)]
+                if early.size:
+                    shown["min_before_autoscale"][axis] = min(
+                        shown["min_before_autoscale"].get(axis, math.inf), float(early.min()))
+            if exclude_startup and scaled:
+                lo = min(a for a, _ in scaled)
+                hi = max(b for _, b in scaled)
+                pad = 0.05 * (hi - lo) or 1.0
+                ax.set_ylim(lo - pad, hi + pad)
             shade(ax, phases, HAND_CONTACT_COLOR)
             ax.set_ylabel(ylabel_of(axis))
+            shown["ylim"][axis] = list(ax.get_ylim())
             legend_with(ax, handles)
+        if exclude_startup and first_contact > t[0]:
+            axes[0, 0].text(0.01, 0.97, "scaled from the first contact (t ≥ %.3g s): the "
+                            "filter start-up before it runs off the axis" % first_contact,
+                            transform=axes[0, 0].transAxes, va="top", fontsize="small")
         axes[-1, 0].set_xlabel("time t [s]")
-        figures.save(fig, prefix + name, title, study, source)
+        figures.save(fig, prefix + name, title, study, source, data=shown)
 
     # The seed's Fig. 13/15 pair: what the observer believes against the truth.
     panel_figure([("true", {"color": "black"}, "true_ball_%s_m"),
                   ("located from the wrench (eq. 18)",
-                   {"color": "tab:gray", "marker": ".", "linestyle": "none", "markersize": 2,
-                    "located_only": True},
+                   {"color": "tab:green", "marker": "o", "linestyle": "none", "markersize": 3.5,
+                    "markeredgecolor": "darkgreen", "zorder": 4, "located_only": True},
                    "meas_ball_%s_m"),
                   ("estimated", {"color": "tab:red", "linestyle": "--"}, "est_ball_%s_m"),
                   ("estimated, filtered (PT3)", {"color": "tab:blue", "linestyle": ":"},
@@ -589,7 +627,7 @@ def plot_controller(directory, prefix, figures):
                   ("filtered, inertia compensated", {"color": "tab:green", "linestyle": "--"},
                    "comp_force_%s_N")],
                  "controller_forces", "true, measured and filtered forces (hand frame)",
-                 lambda axis: "hand-frame force F_%s [N]" % axis)
+                 lambda axis: "hand-frame force F_%s [N]" % axis, exclude_startup=True)
     commands = [(c, unit) for c, unit in (("cmd_hand_x_m", "m"), ("cmd_hand_y_m", "m"),
                                           ("cmd_phi_rad", "rad"), ("cmd_beta_rad", "rad"),
                                           ("cmd_gamma_rad", "rad"))
@@ -610,12 +648,48 @@ def plot_controller(directory, prefix, figures):
                      study, source)
 
 
+def plot_closed_loop_errors(directory, prefix, figures):
+    """Per cycle of the closed loop (summary.json's closed_loop.cycles): the
+    lateral error at the cycle's start and the observer's estimation error,
+    on a log scale (the paper's Fig. 12 convergence)."""
+    summary, study = simulation_study(directory)
+    cycles = (summary.get("closed_loop") or {}).get("cycles") or []
+    if len(cycles) < 2:
+        return
+    k = [c.get("cycle", i) for i, c in enumerate(cycles)]
+    series = [("lateral_error_start", "lateral error at the cycle's start", "o", "-"),
+              ("max_estimate_error", "observer error, largest in the cycle", "s", "--"),
+              ("estimate_error_end", "observer error at the cycle's end", "^", ":"),
+              ("max_filtered_error_late", "filtered estimate error, late in the cycle", "v",
+               "-.")]
+    fig, ax = plt.subplots(figsize=(8, 5))
+    shown = {"cycle": k}
+    for key, label, marker, style in series:
+        values = np.array([c.get(key, math.nan) if c.get(key) is not None else math.nan
+                           for c in cycles], dtype=float) * 1e3
+        if not np.any(np.isfinite(values) & (values > 0)):
+            continue
+        ax.semilogy(k, np.where(values > 0, values, np.nan), marker=marker, linestyle=style,
+                    label=label)
+        shown[key + "_mm"] = list(values)
+    ax.set_xlabel("cycle k [1]")
+    ax.set_ylabel("position error |e| [mm] (log scale)")
+    ax.set_xticks(k)
+    ax.legend(fontsize="small")
+    figures.save(fig, prefix + "closed_loop_errors",
+                 "closed loop: lateral and observer error per cycle", study,
+                 os.path.relpath(os.path.join(directory, "summary.json"), figures.source_root),
+                 data=shown)
+
+
 def plot_simulation(directory, prefix, figures):
     if os.path.isfile(os.path.join(directory, "trajectory.csv")):
         plot_trajectory(directory, prefix, figures)
         plot_cycle_metrics(directory, prefix, figures)
     if os.path.isfile(os.path.join(directory, "controller.csv")):
         plot_controller(directory, prefix, figures)
+    if os.path.isfile(os.path.join(directory, "summary.json")):
+        plot_closed_loop_errors(directory, prefix, figures)
 
 
 # ---------------------------------------------------------------- poincare
