@@ -474,7 +474,7 @@ def plot_contact_zoom(directory, prefix, figures, data, t, modes, hand, study, s
               ("power", [("hand_power_W", "hand power P_h", "tab:green", 1.0)],
                "hand power P_h [W]"),
               ("deflection", [("deflection_m", "finger deflection w(a)", "tab:purple", 1e3)],
-               "finger deflection w(a) [mm]")]
+               "finger deflection w(a) [mm] (< 0: gap)")]
     panels = [(key, [c for c in cols if numeric(data, c[0]) is not None], label)
               for key, cols, label in panels]
     panels = [p for p in panels if p[1]]
@@ -1119,6 +1119,52 @@ def plot_finger(path, prefix, figures):
     title = "finger %s, %.4g × %.4g mm, a = %.4g mm" % (part.get("material", ""), b, h, a)
     figures.save(fig, prefix + "finger_views", title, study,
                  os.path.relpath(path, figures.source_root))
+    plot_part_margins(part_file, path, prefix, figures, study)
+
+
+def plot_part_margins(part_file, path, prefix, figures, study):
+    """The study's constraints at the designed (optimum) part and at the
+    stock part beside it, as margins to the bound on one shared axis: the
+    rounding to a stock gauge moves every margin, and this shows by how much."""
+    parts = [(key, label, color) for key, label, color in
+             (("designed", "designed (optimum)", "tab:gray"),
+              ("chosen", "stock part (exported)", "tab:blue"))
+             if isinstance(part_file.get(key), dict) and part_file[key].get("constraints")]
+    if not parts:
+        return
+    names = []
+    for key, _, _ in parts:
+        for c in part_file[key]["constraints"]:
+            if c.get("constraint") not in names and c.get("bound") is not None:
+                names.append(c.get("constraint"))
+    if not names:
+        return
+    fig, ax = plt.subplots(figsize=(9, 1.8 + 0.75 * len(names)))
+    height = 0.8 / len(parts)
+    shown = {}
+    for j, (key, label, color) in enumerate(parts):
+        by_name = {c.get("constraint"): c for c in part_file[key]["constraints"]}
+        margins, edges = [], []
+        for name in names:
+            c = by_name.get(name)
+            ok = c is not None and c.get("value") is not None
+            margins.append(constraint_margin(c) if ok else math.nan)
+            edges.append("tab:red" if ok and not c.get("satisfied", True) else "black")
+        y = np.arange(len(names)) + (j - (len(parts) - 1) / 2) * height
+        ax.barh(y, np.nan_to_num(margins), height=height, color=color, edgecolor=edges,
+                linewidth=[2 if e == "tab:red" else 0.5 for e in edges], label=label)
+        shown[key] = {"margins": margins,
+                      "satisfied": [bool(by_name.get(n, {}).get("satisfied", False))
+                                    for n in names]}
+    ax.axvline(0.0, color="black", linewidth=1)
+    ax.set_yticks(np.arange(len(names)), names)
+    ax.invert_yaxis()
+    ax.set_xlabel("margin to the bound m = (allowed side) / |bound| [1], < 0 violated")
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, fontsize="small")
+    shown["constraints"] = names
+    figures.save(fig, prefix + "finger_constraint_margins",
+                 "constraint margins, designed part against stock part", study,
+                 os.path.relpath(path, figures.source_root), data=shown)
 
 
 # ---------------------------------------------------------------- discovery
