@@ -574,20 +574,64 @@ class ReportBuilder {
     doc_.Table({"", "designed", "stock part (the part to make)"}, rows);
   }
 
+  // Distance to the bound relative to it, positive on the allowed side (as
+  // the plot's margins, cli/plot/dribble_plot.py constraint_margin).
+  static double Margin(const json& c) {
+    const double value = c.value("value", 0.0), bound = c.value("bound", 0.0);
+    const double scale = bound != 0.0 ? std::abs(bound) : 1.0;
+    return Str(c, "constraint").find(">=") != std::string::npos ? (value - bound) / scale
+                                                                  : (bound - value) / scale;
+  }
+
   // The study's constraints at the designed finger and at the stock part.
   void AddPartConstraints(const json& designed, const json& chosen) {
     const json d = designed.value("constraints", json::array());
     const json c = chosen.value("constraints", json::array());
+    doc_.Heading(3, "Stock part: constraint check");
+    int met = 0, numbered = 0;
+    std::string tightest;
+    double tightest_margin = 0.0;
+    for (const json& e : c) {
+      if (e.value("satisfied", false)) ++met;
+      if (!e.value("value", json()).is_number() || !e.value("bound", json()).is_number()) continue;
+      const double m = Margin(e);
+      if (numbered++ == 0 || m < tightest_margin) {
+        tightest_margin = m;
+        tightest = Str(e, "constraint");
+      }
+    }
+    Line verdict = {met == static_cast<int>(c.size())
+                        ? Strong("The stock part meets all " + std::to_string(c.size()) +
+                                 " constraints of the study")
+                        : Alert("The stock part violates " +
+                                std::to_string(c.size() - met) + " of " +
+                                std::to_string(c.size()) + " constraints"),
+                    Text(", each evaluated on its own periodic orbit at the stock dimensions.")};
+    if (numbered > 0) {
+      verdict.push_back(Text(" Tightest: "));
+      verdict.push_back(Code(tightest));
+      verdict.push_back(Text(", margin " + FormatShort(tightest_margin, 3) +
+                             " of the bound (figure finger_constraint_margins)."));
+    }
+    doc_.Paragraph(verdict);
     auto status = [](const json& entry) {
       return entry.value("satisfied", false) ? Line{Text("ok")} : Line{Alert("VIOLATED")};
     };
     std::vector<std::vector<Line>> rows;
     for (std::size_t i = 0; i < c.size(); ++i) {
       const json de = i < d.size() ? d[i] : json::object();
+      auto margin = [](const json& e) {
+        return e.value("value", json()).is_number() && e.value("bound", json()).is_number()
+                   ? FormatShort(Margin(e), 3)
+                   : std::string("n/a");
+      };
       rows.push_back({{Code(Str(c[i], "constraint"))}, {Text(Num(de.value("value", json()), 6))},
-                      status(de), {Text(Num(c[i].value("value", json()), 6))}, status(c[i])});
+                      status(de), {Text(Num(c[i].value("value", json()), 6))}, status(c[i]),
+                      {Text(margin(de))}, {Text(margin(c[i]))}});
     }
-    doc_.Table({"constraint", "designed", "", "stock part", ""}, rows);
+    doc_.Table({"constraint", "designed", "", "stock part", "", "margin designed",
+                "margin stock part"},
+               rows);
   }
 
   void AddCandidates(const json& f) {
@@ -631,7 +675,8 @@ class ReportBuilder {
     doc_.Bullets(items);
     std::error_code ec;
     if (fs::is_regular_file(dir / "finger.svg", ec)) {
-      doc_.Figure(Rel(dir / "finger.svg"), {Text("The part to make (finger.svg).")});
+      doc_.Figure(Rel(dir / "finger.svg"), {Text("The part to make (finger.svg).")},
+                  DataUri((dir / "finger.svg").string()));
     }
   }
 
@@ -719,6 +764,53 @@ class ReportBuilder {
       if (last.contains(name)) rows.push_back({{Code(name)}, {Text(Quantity(name, last[name]))}});
     }
     doc_.Table({"metric, cycle " + Num(last.value("cycle", json())), "value"}, rows);
+    AddClosedLoop(s);
+  }
+
+  // A closed-loop run's summary (simulate of a study with a controller):
+  // per cycle the lateral error at its start, the observer's error and the
+  // peak normal forces, true, measured and filtered.
+  void AddClosedLoop(const json& s) {
+    const json loop = s.value("closed_loop", json::object());
+    const json cycles = loop.is_object() ? loop.value("cycles", json::array()) : json::array();
+    if (!cycles.is_array() || cycles.empty()) return;
+    doc_.Heading(3, "Closed loop");
+    auto mm = [](const json& c, const char* key) {
+      const json v = c.value(key, json());
+      return v.is_number() ? FormatShort(v.get<double>() * 1e3, 4) : std::string("n/a");
+    };
+    auto newton = [](const json& c, const char* key) {
+      const json v = c.value(key, json());
+      return v.is_number() ? FormatShort(v.get<double>(), 4) : std::string("n/a");
+    };
+    std::vector<std::vector<Line>> rows;
+    for (const json& c : cycles) {
+      rows.push_back({{Text(Num(c.value("cycle", json())))},
+                      {Text(mm(c, "lateral_error_start"))},
+                      {Text(mm(c, "max_estimate_error"))},
+                      {Text(mm(c, "estimate_error_end"))},
+                      {Text(newton(c, "peak_normal_force"))},
+                      {Text(newton(c, "peak_measured_normal_force"))},
+                      {Text(newton(c, "peak_filtered_normal_force"))}});
+    }
+    const json first = cycles.front().value("lateral_error_start", json());
+    const json last = cycles.back().value("lateral_error_start", json());
+    Line line = {Text("Sample time " + Num(loop.value("sample_time", json())) + " s, " +
+                      Num(loop.value("samples", json())) + " controller samples.")};
+    if (first.is_number() && last.is_number() && first.get<double>() > 0 &&
+        cycles.size() > 1) {
+      const double ratio =
+          std::pow(last.get<double>() / first.get<double>(), 1.0 / (cycles.size() - 1));
+      line.push_back(Text(" The lateral error goes from " +
+                          FormatShort(first.get<double>() * 1e3, 4) + " mm to " +
+                          FormatShort(last.get<double>() * 1e3, 4) + " mm, a factor " +
+                          FormatShort(ratio, 3) + " per cycle."));
+    }
+    doc_.Paragraph(line);
+    doc_.Table({"cycle", "lateral error at start [mm]", "observer error, max [mm]",
+                "observer error at end [mm]", "peak normal force [N]",
+                "peak measured [N]", "peak filtered [N]"},
+               rows);
   }
 
   void AddSweep(const Found& f) {
@@ -813,14 +905,18 @@ class ReportBuilder {
           caption.push_back(Text(", "));
           caption.push_back(Link("SVG", Rel(svg)));
         }
-        doc_.Figure(Rel(png), caption);
+        // Inlined: report.html is one file that can be mailed (the
+        // Markdown page links the PNG).
+        doc_.Figure(Rel(png), caption, DataUri(png.string()));
         ++shown;
       }
     }
     if (shown > 0) return;
     // plots/ without its index (e.g. figures copied by hand): show what is there.
     for (const fs::path& p : SortedEntries(plots)) {
-      if (p.extension() == ".png") doc_.Figure(Rel(p), {Text(p.stem().string())});
+      if (p.extension() == ".png") {
+        doc_.Figure(Rel(p), {Text(p.stem().string())}, DataUri(p.string()));
+      }
     }
   }
 

@@ -1,5 +1,7 @@
 #include "cli/report_document.h"
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace dribble {
@@ -147,10 +149,51 @@ void ReportDocument::Table(const std::vector<std::string>& header,
   blocks_.push_back(b);
 }
 
-void ReportDocument::Figure(const std::string& src, const Line& caption) {
+std::string Base64(const std::string& bytes) {
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    const bool two = i + 1 < bytes.size();
+    if (two) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += two ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string DataUri(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const char* type = ext == ".png" ? "image/png" : ext == ".svg" ? "image/svg+xml" : nullptr;
+  if (type == nullptr) return "";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in && !in.eof()) return "";
+  return std::string("data:") + type + ";base64," + Base64(bytes.str());
+}
+
+void ReportDocument::Figure(const std::string& src, const Line& caption,
+                            const std::string& inline_src) {
   Block b;
   b.kind = Kind::kFigure;
   b.text = src;
+  b.inline_src = inline_src;
   b.lines = {caption};
   blocks_.push_back(b);
 }
@@ -219,7 +262,9 @@ std::string ReportDocument::ToHtml(const std::string& title) const {
         break;
       case Kind::kFigure: {
         const std::string alt = AltText(b.lines[0]);
-        html << "<figure><img src=\"" << HtmlEscape(b.text) << "\" alt=\"" << HtmlEscape(alt)
+        html << "<figure><img src=\""
+             << HtmlEscape(b.inline_src.empty() ? b.text : b.inline_src) << "\" alt=\""
+             << HtmlEscape(alt)
              << "\"><figcaption>" << HtmlLine(b.lines[0]) << "</figcaption></figure>\n";
         break;
       }

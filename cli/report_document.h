@@ -27,6 +27,14 @@ inline Inline Link(std::string text, std::string href) {
   return {Inline::Kind::kLink, std::move(text), std::move(href)};
 }
 
+/// Standard base64 (RFC 4648, section 4, with padding).
+std::string Base64(const std::string& bytes);
+
+/// The file as a data: URI (RFC 2397), "data:image/png;base64,..." for a
+/// .png, "data:image/svg+xml;base64,..." for a .svg; empty when the file
+/// cannot be read or is of another kind.
+std::string DataUri(const std::string& path);
+
 class ReportDocument {
  public:
   /// level 1 (page title) to 3.
@@ -35,8 +43,11 @@ class ReportDocument {
   void Bullets(const std::vector<Line>& items);
   /// Every row has as many cells as `header`.
   void Table(const std::vector<std::string>& header, const std::vector<std::vector<Line>>& rows);
-  /// An image (`src` relative to the page) with its caption below.
-  void Figure(const std::string& src, const Line& caption);
+  /// An image (`src` relative to the page) with its caption below. With
+  /// `inline_src` (a data: URI, see DataUri) the HTML page carries the image
+  /// itself instead of pointing at `src`, so it stands alone; the Markdown
+  /// page still links `src`.
+  void Figure(const std::string& src, const Line& caption, const std::string& inline_src = "");
 
   std::string ToMarkdown() const;
   /// A complete HTML5 page with `title` in <title>.
@@ -51,6 +62,7 @@ class ReportDocument {
     Kind kind = Kind::kParagraph;
     int level = 0;
     std::string text;                     // heading text, figure src
+    std::string inline_src;               // figure: data: URI for the HTML page, or empty
     std::vector<Line> lines;              // paragraph (1), bullets, figure caption (1)
     std::vector<std::string> header;      // table
     std::vector<std::vector<Line>> rows;  // table
