@@ -119,3 +119,14 @@ if(DRIBBLE_MPI AND MPIEXEC_EXECUTABLE)
     PROPERTIES LABELS mpi TIMEOUT 120
                ENVIRONMENT "DRIBBLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};TMPDIR=${DRIBBLE_TEST_TMPDIR}")
 endif()
+
+# Issue 17 items 2 and 4: the figures' data and the self-contained report,
+# from the shipped studies through the built executable (pytest, Debian's
+# python3-pytest, run by the interpreter `dribble plot` uses).
+add_test(NAME figures_pytest
+  COMMAND /usr/bin/python3 -m pytest -q -s -p no:cacheprovider
+          ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_figures.py)
+set_tests_properties(figures_pytest PROPERTIES
+  LABELS python
+  TIMEOUT 300
+  ENVIRONMENT "DRIBBLE_EXE=$<TARGET_FILE:dribble>;DRIBBLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};TMPDIR=${DRIBBLE_TEST_TMPDIR}")

@@ -226,6 +226,12 @@ class Figures:
         """`data`: what the figure shows, in numbers (SI units unless the key
         says otherwise), kept in plots.json for the tests and the report."""
         fig.suptitle("%s: %s" % (shown_name(study), title))
+        # Every axis label drawn, for the check that each names a quantity
+        # and its unit ("finger force F_h [N]", never a bare "[N]").
+        self.labels = [label for ax in fig.get_axes() if ax.get_visible() and ax.axison
+                       for label in (ax.get_xlabel(), ax.get_ylabel()) if label]
+        self.labels += [ax.get_ylabel() for ax in fig.get_axes() if ax.get_label() == "<colorbar>"
+                        and ax.get_ylabel() and ax.get_ylabel() not in self.labels]
         files = []
         # The constrained layout is solved once and then frozen: left on, it
         # is solved again for each format, and it was 40 % of the time.
@@ -244,7 +250,8 @@ class Figures:
         plt.close(fig)
         self.written += files
         entry = {"name": name, "title": title, "study": study,
-                 "source": source, "png": files[0], "svg": files[1]}
+                 "source": source, "png": files[0], "svg": files[1],
+                 "axis_labels": self.labels}
         if data is not None:
             entry["data"] = data
         self.entries.append(entry)

@@ -1,0 +1,241 @@
+"""The figures of issue 17 item 2 and the self-contained report of item 4,
+produced from the shipped studies by the built executable and checked on
+the numbers each figure drew (the `data` that cli/plot/dribble_plot.py
+keeps per figure in plots/plots.json) against the result files.
+
+Run by CTest (tests/CMakeLists.txt: figures_pytest) with DRIBBLE_EXE and
+DRIBBLE_SOURCE_DIR set."""
+import base64
+import csv
+import json
+import math
+import os
+import re
+import subprocess
+import time
+
+import pytest
+
+EXE = os.environ.get("DRIBBLE_EXE", "dribble")
+SOURCE = os.environ.get("DRIBBLE_SOURCE_DIR",
+                        os.path.join(os.path.dirname(__file__), "..", ".."))
+# Summary numbers are printed with %.17g by the C++ side and read back by
+# Python's json: they round-trip exactly, so "the same number" is equality
+# to a few ulps (the plot multiplies by 1e3 for mm and back).
+ROUND_TRIP = 1e-12
+
+
+def run(*args, env=None):
+    done = subprocess.run(args, capture_output=True, text=True, env=env)
+    assert done.returncode == 0, "%s failed:\n%s\n%s" % (args, done.stdout, done.stderr)
+    return done
+
+
+def rows(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def load(path):
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def figures_of(plots):
+    return {f["name"]: f for f in load(os.path.join(plots, "plots.json"))["figures"]}
+
+
+@pytest.fixture(scope="module")
+def main_job(tmp_path_factory):
+    """The main job (scripts/run_default.sh) on the default study, with this
+    build's executable; then `dribble plot` once more, timed."""
+    out = str(tmp_path_factory.mktemp("main_job") / "default")
+    env = dict(os.environ, DRIBBLE=EXE, OUT_DIR=out)
+    run("bash", os.path.join(SOURCE, "scripts", "run_default.sh"), env=env)
+    start = time.monotonic()
+    run(EXE, "plot", out, "--out", os.path.join(out, "plots"))
+    seconds = time.monotonic() - start
+    print("\nmain job: dribble plot drew %d figures in %.2f s"
+          % (len(figures_of(os.path.join(out, "plots"))), seconds))
+    return out
+
+
+@pytest.fixture(scope="module")
+def closed_loop(tmp_path_factory):
+    """The shipped 6-DoF closed-loop study, 5 cycles, plotted and reported."""
+    out = str(tmp_path_factory.mktemp("closed_loop"))
+    sim = os.path.join(out, "simulation")
+    run(EXE, "simulate", os.path.join(SOURCE, "studies", "paper_6dof_closed_loop.json"),
+        "--cycles", "5", "--out", sim)
+    run(EXE, "plot", out)
+    run(EXE, "report", out)
+    return out
+
+
+def last_whole_finger_contact(trajectory):
+    """[t0, t1] of the last hand contact that starts and ends inside the run,
+    from the mode column (the recorder writes a row at each event)."""
+    t = [float(r["time_s"]) for r in trajectory]
+    inside = ["finger" in r["mode"].split("+") for r in trajectory]
+    contacts, start = [], None
+    for i, on in enumerate(inside):
+        if on and start is None:
+            start = t[i]
+        elif not on and start is not None:
+            contacts.append((start, t[i]))
+            start = None
+    contacts = [(a, b) for a, b in contacts if a > t[0] and b < t[-1]]
+    assert contacts, "no whole hand contact in the run"
+    return contacts[-1]
+
+
+@pytest.mark.parametrize("run_name", ["simulation_optimum", "simulation_baseline"])
+def test_contact_zoom_holds_one_whole_contact_and_the_summarys_peak(main_job, run_name):
+    figure = figures_of(os.path.join(main_job, "plots"))[run_name + "_trajectory_contact_zoom"]
+    data = figure["data"]
+    trajectory = rows(os.path.join(main_job, run_name, "trajectory.csv"))
+    t0, t1 = last_whole_finger_contact(trajectory)
+    assert data["contact_start_s"] == t0 and data["contact_end_s"] == t1
+    lo, hi = data["window_s"]
+    assert lo < t0 and t1 < hi, "the window must hold the whole contact"
+    # One contact only: the window is shorter than the flight between contacts.
+    assert hi - lo < 2 * (t1 - t0)
+    summary = load(os.path.join(main_job, run_name, "summary.json"))
+    cycle = next(c for c in summary["cycles"] if c["t_start"] <= t0 < c["t_end"])
+    assert data["cycle"] == cycle["cycle"]
+    assert data["peak_hand_force"] == cycle["peak_hand_force"]
+    assert data["peak_power"] == cycle["peak_power"]
+    # The drawn samples peak at most at the summary's peak (taken over the
+    # integrator's steps) and below it by no more than the sampling of a
+    # half-sine pulse F sin(pi t / T_c) allows: a sample at most dt/2 from
+    # the crest reads 1 - cos(pi dt / (2 T_c)) low.
+    window = [r for r in trajectory if lo <= float(r["time_s"]) <= hi]
+    times = [float(r["time_s"]) for r in window]
+    dt = max(b - a for a, b in zip(times, times[1:]))
+    bound = 1.0 - math.cos(math.pi * dt / (2.0 * (t1 - t0)))
+    sampled = data["sampled_max_finger_normal_force_N"]
+    assert sampled == max(float(r["finger_normal_force_N"]) for r in window)
+    assert sampled <= cycle["peak_hand_force"] * (1 + ROUND_TRIP)
+    assert sampled >= cycle["peak_hand_force"] * (1.0 - bound), (sampled, bound)
+    assert any(label.endswith("[ms]") for label in figure["axis_labels"])
+
+
+def test_six_dof_twin_axes_have_equal_scales(closed_loop):
+    spans = figures_of(os.path.join(closed_loop, "plots"))[
+        "simulation_trajectory_positions"]["data"]["twin_axis_spans_m"]
+    assert set(spans) == {"x", "y"}, "the 6-DoF ball moves along x and y"
+    for axis, (ball, hand) in spans.items():
+        assert ball > 0 and abs(ball - hand) <= ROUND_TRIP * ball, (axis, ball, hand)
+
+
+def test_forces_autoscale_leaves_out_the_filter_start_up(closed_loop):
+    data = figures_of(os.path.join(closed_loop, "plots"))["simulation_controller_forces"]["data"]
+    controller = rows(os.path.join(closed_loop, "simulation", "controller.csv"))
+    first_contact = next(float(r["time_s"]) for r in controller if float(r["in_contact"]) > 0.5)
+    assert data["autoscale_from_s"] == first_contact
+    # The start-up transient (issue 17: about -210 N) lies below the scale ...
+    assert data["min_before_autoscale"]["z"] < data["ylim"]["z"][0]
+    # ... while every true contact force after it is on the axis.
+    for axis in data["axes"]:
+        late = [float(r["true_force_%s_N" % axis]) for r in controller
+                if float(r["time_s"]) >= first_contact]
+        lo, hi = data["ylim"][axis]
+        assert lo <= min(late) and max(late) <= hi, axis
+
+
+def test_estimate_figure_shows_every_wrench_located_sample(closed_loop):
+    data = figures_of(os.path.join(closed_loop, "plots"))[
+        "simulation_controller_ball_estimate"]["data"]
+    controller = rows(os.path.join(closed_loop, "simulation", "controller.csv"))
+    located = sum(1 for r in controller if float(r["in_contact"]) > 1.5)
+    assert located > 0
+    for axis in data["axes"]:
+        assert data["located_samples"][axis] == located, axis
+
+
+def test_closed_loop_errors_are_the_summarys_per_cycle_errors(closed_loop):
+    figure = figures_of(os.path.join(closed_loop, "plots"))["simulation_closed_loop_errors"]
+    cycles = load(os.path.join(closed_loop, "simulation", "summary.json"))["closed_loop"]["cycles"]
+    data = figure["data"]
+    assert data["cycle"] == [c["cycle"] for c in cycles]
+    for key in ("lateral_error_start", "max_estimate_error", "estimate_error_end"):
+        for drawn, c in zip(data[key + "_mm"], cycles):
+            assert drawn == pytest.approx(c[key] * 1e3, rel=ROUND_TRIP)
+    assert "log scale" in figure["axis_labels"][-1]
+    # The controller centres the ball: the lateral error shrinks.
+    assert data["lateral_error_start_mm"][-1] < data["lateral_error_start_mm"][0]
+
+
+def test_stock_part_margins_beside_the_designed_parts(main_job):
+    data = figures_of(os.path.join(main_job, "plots"))["finger_constraint_margins"]["data"]
+    part = load(os.path.join(main_job, "finger.json"))
+    for key in ("designed", "chosen"):
+        constraints = part[key]["constraints"]
+        assert data["constraints"] == [c["constraint"] for c in constraints]
+        for drawn, c in zip(data[key]["margins"], constraints):
+            scale = abs(c["bound"]) or 1.0
+            margin = ((c["value"] - c["bound"]) if ">=" in c["constraint"]
+                      else (c["bound"] - c["value"])) / scale
+            assert drawn == pytest.approx(margin, rel=ROUND_TRIP, abs=1e-15)
+        assert data[key]["satisfied"] == [c["satisfied"] for c in constraints]
+    # The exported part meets every constraint (that is why it was chosen).
+    assert all(data["chosen"]["satisfied"])
+
+
+# A quantity, then its unit in brackets: "finger force F_h [N]".
+QUANTITY_AND_UNIT = re.compile(r"^[^\[\]]*[A-Za-zμρ‖][^\[\]]*\[[^\[\]]+\]")
+
+
+@pytest.mark.parametrize("which", ["main_job", "closed_loop"])
+def test_every_axis_label_names_a_quantity_and_a_unit(which, request):
+    folder = request.getfixturevalue(which)
+    figures = figures_of(os.path.join(folder, "plots"))
+    assert figures
+    for name, figure in figures.items():
+        assert figure["axis_labels"], name
+        for label in figure["axis_labels"]:
+            assert QUANTITY_AND_UNIT.match(label), "%s: %r" % (name, label)
+
+
+def image_sources(html):
+    return re.findall(r'src="([^"]*)"', html)
+
+
+@pytest.mark.parametrize("which", ["main_job", "closed_loop"])
+def test_report_html_stands_alone_with_every_listed_figure(which, request):
+    folder = request.getfixturevalue(which)
+    with open(os.path.join(folder, "report.html"), encoding="utf-8") as f:
+        html = f.read()
+    sources = image_sources(html)
+    assert sources
+    for src in sources:
+        assert src.startswith("data:image/"), "report.html points at a file: " + src[:80]
+    figures = figures_of(os.path.join(folder, "plots"))
+    for name, figure in figures.items():
+        with open(os.path.join(folder, "plots", figure["png"]), "rb") as f:
+            uri = "data:image/png;base64," + base64.b64encode(f.read()).decode("ascii")
+        assert uri in sources, name + " is not inlined in report.html"
+
+
+def test_report_has_the_comparison_and_stock_part_check(main_job):
+    with open(os.path.join(main_job, "report.md"), encoding="utf-8") as f:
+        md = f.read()
+    assert "## Optimum and baseline" in md
+    assert "### Stock part: constraint check" in md
+    assert "The stock part meets all 5 constraints of the study" in md
+
+
+def test_report_has_the_closed_loop_results(closed_loop):
+    with open(os.path.join(closed_loop, "report.md"), encoding="utf-8") as f:
+        md = f.read()
+    assert "### Closed loop" in md
+    cycles = load(os.path.join(closed_loop, "simulation", "summary.json"))["closed_loop"]["cycles"]
+    table = md[md.index("### Closed loop"):]
+    lines = [l for l in table.splitlines() if l.startswith("| ") and l[2].isdigit()]
+    assert len(lines) == len(cycles)
+    for line, c in zip(lines, cycles):
+        cells = [x.strip() for x in line.strip("|").split("|")]
+        assert int(cells[0]) == c["cycle"]
+        # Shown with 4 significant digits (FormatShort(…, 4)).
+        assert float(cells[1]) == pytest.approx(c["lateral_error_start"] * 1e3, rel=5e-4)
+        assert float(cells[4]) == pytest.approx(c["peak_normal_force"], rel=5e-4)
