@@ -47,6 +47,26 @@ TEST(ReportDocument, HtmlIsACompletePageWithEscapedText) {
   EXPECT_NE(html.find("</body>\n</html>\n"), std::string::npos);
 }
 
+TEST(ReportDocument, Base64IsRfc4648) {
+  // RFC 4648, section 10: the test vectors, every padding case.
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(Base64(std::string("\xff\x00\x80", 3)), "/wCA");
+}
+
+TEST(ReportDocument, AnInlinedFigureCarriesItsDataUriInHtmlAndItsPathInMarkdown) {
+  ReportDocument doc;
+  doc.Figure("plots/f.png", {Text("f")}, "data:image/png;base64,AAAA");
+  EXPECT_NE(doc.ToHtml("t").find("<img src=\"data:image/png;base64,AAAA\" alt=\"f\">"),
+            std::string::npos);
+  EXPECT_NE(doc.ToMarkdown().find("![f](plots/f.png)"), std::string::npos);
+}
+
 TEST(ReportDocument, ReferencesListEveryLinkAndImage) {
   const std::vector<std::string> refs = Sample().References();
   const std::vector<std::string> expected = {"plots/a b.png", "finger.stl", "plots/forces.png",

@@ -46,6 +46,8 @@ void ExpectEveryReferenceExists(const std::string& page, const std::regex& patte
   const auto refs = References(text, pattern);
   EXPECT_GE(refs.size(), at_least) << page;
   for (const std::string& ref : refs) {
+    // An inlined image (issue 17: report.html stands alone) is no file.
+    if (ref.rfind("data:image/", 0) == 0) continue;
     EXPECT_TRUE(fs::exists(fs::path(page).parent_path() / ref))
         << page << " links to " << ref << ", which does not exist";
   }
@@ -97,7 +99,17 @@ TEST(Report, OnTheMainJobsResultsLinksOnlyFilesThatExist) {
   }
   const std::string page = ReadFile(html);
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
-  EXPECT_NE(page.find("<img src=\"plots/pareto_front.png\""), std::string::npos);
+  // Every image is inlined, the Pareto front's PNG byte for byte.
+  const std::regex img_src(R"(<img src="([^"]*)")");
+  const auto images = References(page, img_src);
+  EXPECT_GE(images.size(), 8u);
+  for (const std::string& src : images) {
+    EXPECT_EQ(src.rfind("data:image/", 0), 0u) << "report.html points at a file: "
+                                                << src.substr(0, 80);
+  }
+  EXPECT_NE(page.find("<img src=\"" + DataUri(dir + "/plots/pareto_front.png") + "\""),
+            std::string::npos);
+  EXPECT_EQ(page.find("<img src=\"plots/"), std::string::npos);
   EXPECT_NE(page.find("</html>"), std::string::npos);
 }
 
