@@ -106,14 +106,16 @@ TEST(Plot, DrawsTheSimulationAndOrbitOfEveryExampleStudy) {
     std::ifstream(dir + "/poincare.json") >> poincare;
     const std::string name = poincare["study"];
     for (const char* figure : {"simulation_trajectory_positions", "simulation_trajectory_forces",
-                               "poincare_multipliers", "poincare_error_evolution"}) {
+                               "simulation_trajectory_contact_zoom", "poincare_multipliers",
+                               "poincare_error_evolution"}) {
       ExpectFigure(plots, figure, name);
       EXPECT_NE(printed.find("wrote " + plots + "/" + figure + ".png"), std::string::npos)
           << printed;
     }
     const nlohmann::json index = Index(plots);
-    // Two cycles: no per-cycle figure (that needs three, see below).
-    ASSERT_EQ(index["figures"].size(), 4u);
+    // Two cycles: no per-cycle figure (that needs three, see below); the
+    // first hand contact is whole, so there is a contact zoom.
+    ASSERT_EQ(index["figures"].size(), 5u);
     for (const auto& f : index["figures"]) EXPECT_EQ(f["study"], name);
   }
 }
