@@ -290,6 +290,16 @@ def plain(value):
     return value
 
 
+def plain_log_ticks(ax, axis="y"):
+    """Log-axis tick labels as plain numbers ("10", "0.1"): matplotlib's
+    default ones are mathtext ("$\\mathdefault{10^{1}}$"), which is off
+    here (text.parse_math) and would be shown as that source text."""
+    formatter = matplotlib.ticker.FuncFormatter(lambda v, _: "%g" % v)
+    target = ax.yaxis if axis == "y" else ax.xaxis
+    target.set_major_formatter(formatter)
+    target.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
 def equal_span(first, second):
     """Gives two y axes the same span (each centred on its own data): one
     millimetre is as tall on both, so a 6 mm hand motion is not drawn as
@@ -404,7 +414,7 @@ def plot_trajectory(directory, prefix, figures):
         if hand_pos is not None:
             twin = ax.twinx()
             twin.plot(t, hand_pos, color="black", label="hand frame origin %s" % axis)
-            twin.set_ylabel("hand frame origin %s [m], same scale" % axis)
+            twin.set_ylabel("hand origin %s [m], same scale" % axis)
             twin.grid(False)
             steady_limits(twin, hand_pos)
             equal_span(ax, twin)
@@ -681,6 +691,7 @@ def plot_closed_loop_errors(directory, prefix, figures):
         shown[key + "_mm"] = list(values)
     ax.set_xlabel("cycle k [1]")
     ax.set_ylabel("position error |e| [mm] (log scale)")
+    plain_log_ticks(ax)
     ax.set_xticks(k)
     ax.legend(fontsize="small")
     figures.save(fig, prefix + "closed_loop_errors",
@@ -775,6 +786,7 @@ def plot_poincare(path, prefix, figures):
         ax.text(0.02, 0.02, "error evolution: %s" % status, transform=ax.transAxes)
     ax.set_xlabel("period k [1]")
     ax.set_ylabel("deviation ‖x_k − x*‖ [SI, map coordinates]")
+    plain_log_ticks(ax)
     ax.legend(fontsize="small")
     figures.save(fig, prefix + stem + "_error_evolution",
                  "error evolution against the spectral radius", study, source)
@@ -801,6 +813,7 @@ def mark_stability(ax, summary, converged_values):
         ax.axvline(b["value"], color="tab:purple", linestyle="--", linewidth=1)
     if len(converged_values) and log_spaced(converged_values):
         ax.set_xscale("log")
+        plain_log_ticks(ax, "x")
 
 
 def plot_sweep(directory, prefix, figures):
@@ -911,8 +924,10 @@ def plot_stability_map(data, names, ok, rho, summary, study, prefix, figures, so
                    s=80, color="tab:purple", label="bifurcation (bisected)")
     if log_spaced(p1):
         ax.set_xscale("log")
+        plain_log_ticks(ax, "x")
     if log_spaced(p2):
         ax.set_yscale("log")
+        plain_log_ticks(ax, "y")
     ax.plot([], [], color="black", label="ρ = 1")
     ax.legend(fontsize="small", loc="best")
     ax.set_xlabel(parameter_label(names[0]))

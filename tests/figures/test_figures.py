@@ -195,6 +195,10 @@ def test_every_axis_label_names_a_quantity_and_a_unit(which, request):
         assert figure["axis_labels"], name
         for label in figure["axis_labels"]:
             assert QUANTITY_AND_UNIT.match(label), "%s: %r" % (name, label)
+        # Mathtext is off (names are verbatim), so a mathtext tick label
+        # such as matplotlib's default log ticks would show as its source.
+        with open(os.path.join(folder, "plots", figure["svg"]), encoding="utf-8") as f:
+            assert "mathdefault" not in f.read(), name + ": a mathtext tick label"
 
 
 def image_sources(html):
