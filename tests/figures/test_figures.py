@@ -243,3 +243,43 @@ def test_report_has_the_closed_loop_results(closed_loop):
         # Shown with 4 significant digits (FormatShort(…, 4)).
         assert float(cells[1]) == pytest.approx(c["lateral_error_start"] * 1e3, rel=5e-4)
         assert float(cells[4]) == pytest.approx(c["peak_normal_force"], rel=5e-4)
+
+
+CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser")
+                 if os.access(p, os.X_OK)), None)
+HEADLESS = ["--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars"]
+
+# Appended to a copy of the page: after the load event, how many images
+# the browser failed to decode (not complete, or no natural width).
+IMAGE_PROBE = ('<script>window.addEventListener("load",function(){var b=0,n=document.images'
+               '.length;for(var i=0;i<n;i++){var m=document.images[i];if(!m.complete||'
+               'm.naturalWidth===0)b++;}var d=document.createElement("pre");d.id="probe";'
+               'd.textContent="images "+n+" broken "+b;document.body.appendChild(d);});</script>')
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (optional)")
+def test_report_renders_in_headless_chromium(main_job, tmp_path):
+    """The mailed page alone: copied away from its folder (so no relative
+    path could resolve), every image decodes and the screenshot is not blank."""
+    with open(os.path.join(main_job, "report.html"), encoding="utf-8") as f:
+        html = f.read()
+    alone = tmp_path / "report.html"
+    alone.write_text(html.replace("</body>", IMAGE_PROBE + "</body>"), encoding="utf-8")
+    dom = subprocess.run([CHROMIUM] + HEADLESS + ["--virtual-time-budget=10000", "--dump-dom",
+                                                  alone.as_uri()],
+                         capture_output=True, text=True, timeout=180).stdout
+    found = re.search(r"images (\d+) broken (\d+)", dom)
+    assert found, "the probe did not run"
+    images, broken = int(found.group(1)), int(found.group(2))
+    assert images == len(image_sources(html)) and images > 0
+    assert broken == 0, "%d of %d images did not decode" % (broken, images)
+    shot = tmp_path / "shot.png"
+    subprocess.run([CHROMIUM] + HEADLESS + ["--window-size=1200,6000",
+                                            "--screenshot=%s" % shot, alone.as_uri()],
+                   capture_output=True, timeout=180)
+    import matplotlib.image
+    pixels = matplotlib.image.imread(str(shot))[..., :3]
+    # Not blank: a page of text, tables and figures has many distinct
+    # colours; a white or single-colour page has one.
+    assert pixels.std() > 0.05
+    assert len({tuple(p) for p in pixels[::7, ::7].reshape(-1, 3).tolist()}) > 50
