@@ -16,6 +16,7 @@
 #include "cli/export_command.h"
 #include "cli/optimize_command.h"
 #include "cli/report_command.h"
+#include "cli/report_document.h"
 #include "result_fixtures.h"
 
 namespace dribble {
@@ -100,7 +101,7 @@ TEST(Report, OnTheMainJobsResultsLinksOnlyFilesThatExist) {
   const std::string page = ReadFile(html);
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   // Every image is inlined, the Pareto front's PNG byte for byte.
-  const std::regex img_src(R"(<img src="([^"]*)")");
+  const std::regex img_src(R"re(<img src="([^"]*)")re");
   const auto images = References(page, img_src);
   EXPECT_GE(images.size(), 8u);
   for (const std::string& src : images) {
