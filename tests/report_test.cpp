@@ -27,8 +27,7 @@ using testing::ReadFile;
 using testing::StudyFile;
 namespace fs = std::filesystem;
 
-// Link targets and image sources of a page: Markdown's ](target), HTML's
-// href="target" and src="target".
+// Link targets and image sources of a Markdown page: ](target).
 std::vector<std::string> References(const std::string& text, const std::regex& pattern) {
   std::vector<std::string> refs;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
@@ -39,7 +38,34 @@ std::vector<std::string> References(const std::string& text, const std::regex& p
 }
 
 const std::regex kMarkdownLink(R"(\]\(([^)\s]+)\))");
-const std::regex kHtmlLink(R"((?:href|src)="([^"]+)\")");
+// The values of the attribute `name="..."` in an HTML page, by a plain
+// scan: an inlined image is a data: URI of a few hundred kilobytes, and
+// std::regex (libstdc++) recurses per character and overflows the stack.
+std::vector<std::string> Attributes(const std::string& text, const std::string& name) {
+  std::vector<std::string> values;
+  const std::string open = name + "=\"";
+  for (std::size_t at = text.find(open); at != std::string::npos; at = text.find(open, at)) {
+    at += open.size();
+    const std::size_t end = text.find('"', at);
+    if (end == std::string::npos) break;
+    values.push_back(text.substr(at, end - at));
+    at = end;
+  }
+  return values;
+}
+
+void ExpectEveryHtmlReferenceExists(const std::string& page, std::size_t at_least) {
+  const std::string text = ReadFile(page);
+  auto refs = Attributes(text, " href");
+  for (const std::string& src : Attributes(text, " src")) refs.push_back(src);
+  EXPECT_GE(refs.size(), at_least) << page;
+  for (const std::string& ref : refs) {
+    // An inlined image (issue 17: report.html stands alone) is no file.
+    if (ref.rfind("data:image/", 0) == 0) continue;
+    EXPECT_TRUE(fs::exists(fs::path(page).parent_path() / ref))
+        << page << " links to " << ref << ", which does not exist";
+  }
+}
 
 void ExpectEveryReferenceExists(const std::string& page, const std::regex& pattern,
                                 std::size_t at_least) {
@@ -47,8 +73,6 @@ void ExpectEveryReferenceExists(const std::string& page, const std::regex& patte
   const auto refs = References(text, pattern);
   EXPECT_GE(refs.size(), at_least) << page;
   for (const std::string& ref : refs) {
-    // An inlined image (issue 17: report.html stands alone) is no file.
-    if (ref.rfind("data:image/", 0) == 0) continue;
     EXPECT_TRUE(fs::exists(fs::path(page).parent_path() / ref))
         << page << " links to " << ref << ", which does not exist";
   }
@@ -74,7 +98,7 @@ TEST(Report, OnTheMainJobsResultsLinksOnlyFilesThatExist) {
   const std::string md = dir + "/report.md", html = dir + "/report.html";
   // 8+ figures, 5 part files, the result files: dozens of links.
   ExpectEveryReferenceExists(md, kMarkdownLink, 20);
-  ExpectEveryReferenceExists(html, kHtmlLink, 20);
+  ExpectEveryHtmlReferenceExists(html, 20);
 
   nlohmann::json optimum, orbit;
   std::ifstream(dir + "/optimization_result.json") >> optimum;
@@ -101,8 +125,7 @@ TEST(Report, OnTheMainJobsResultsLinksOnlyFilesThatExist) {
   const std::string page = ReadFile(html);
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   // Every image is inlined, the Pareto front's PNG byte for byte.
-  const std::regex img_src(R"re(<img src="([^"]*)")re");
-  const auto images = References(page, img_src);
+  const auto images = Attributes(page, "<img src");
   EXPECT_GE(images.size(), 8u);
   for (const std::string& src : images) {
     EXPECT_EQ(src.rfind("data:image/", 0), 0u) << "report.html points at a file: "
@@ -124,7 +147,7 @@ TEST(Report, WrittenElsewhereLinksRelativeToThePage) {
   const std::string html = fs::path(out).replace_extension(".html").string();
   ASSERT_TRUE(fs::is_regular_file(html));
   ExpectEveryReferenceExists(out, kMarkdownLink, 5);
-  ExpectEveryReferenceExists(html, kHtmlLink, 5);
+  ExpectEveryHtmlReferenceExists(html, 5);
   EXPECT_NE(ReadFile(out).find("../../dribble_report_elsewhere/plots/"), std::string::npos);
   // Without an optimisation the study is known by name only, and said so.
   EXPECT_NE(ReadFile(out).find("`paper_1dof`"), std::string::npos);
