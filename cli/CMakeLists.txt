@@ -29,6 +29,7 @@ add_library(dribble_cli_lib
   model_warnings.cpp
   python_runner.cpp
   plot_command.cpp
+  store_command.cpp
   report_document.cpp
   report_command.cpp
 )
@@ -38,6 +39,7 @@ dribble_warnings(dribble_cli_lib)
 # ../share/dribble/ beside the executable first (cli/plot_command.h).
 target_compile_definitions(dribble_cli_lib PRIVATE
   DRIBBLE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_plot.py"
+  DRIBBLE_STORE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_store_plot.py"
   DRIBBLE_VERSION="${PROJECT_VERSION}")
 
 # The MPI session is the executable's alone: the commands in dribble_cli_lib
@@ -68,4 +70,4 @@ dribble_warnings(dribble)
 
 # Beside the installed executable's ../share/dribble/, where RunPlot looks
 # first (the executable itself is installed with the package rules).
-install(FILES plot/dribble_plot.py DESTINATION share/dribble)
+install(FILES plot/dribble_plot.py plot/dribble_store_plot.py DESTINATION share/dribble)

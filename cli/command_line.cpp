@@ -11,6 +11,7 @@
 #include "cli/poincare_command.h"
 #include "cli/report_command.h"
 #include "cli/simulate_command.h"
+#include "cli/store_command.h"
 #include "cli/sweep_command.h"
 #include "cli/validate_command.h"
 #include "cli/version.h"
@@ -31,11 +32,13 @@ struct CommandOptions {
   ExportCommandOptions export_options;
   PlotOptions plot;
   ReportOptions report;
+  StoreCommandOptions store;
 };
 
 // The subcommands, in the order of `dribble --help`.
 struct Subcommands {
   CLI::App *sim, *val, *poi, *orb, *swp, *opt, *exp, *plt, *rep;
+  CLI::App *sto, *sto_show, *sto_export;
 };
 
 // simulate, validate, poincare: one study, one analysis.
@@ -147,6 +150,22 @@ void AddOutputCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
                   "page goes beside it");
 }
 
+// store show, store export: a study store read without sqlite3.
+void AddStoreCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
+  StoreCommandOptions &store = o->store;
+  CLI::App *sto = c->sto = app.add_subcommand(
+      "store", "browse a study store (optimize --store): summary and CSV export");
+  sto->require_subcommand(1);
+  CLI::App *show = c->sto_show = sto->add_subcommand(
+      "show", "the study, its evaluations by outcome and failure reason, and the best design");
+  show->add_option("store", store.store_path, "study store (.sqlite)")->required();
+  show->add_flag("--json", store.json, "print the summary as JSON on stdout");
+  CLI::App *exp = c->sto_export =
+      sto->add_subcommand("export", "one CSV row per evaluation: design, metrics, constraints");
+  exp->add_option("store", store.store_path, "study store (.sqlite)")->required();
+  exp->add_option("--csv", store.csv_path, "CSV file to write")->required();
+}
+
 // Runs the parsed subcommand. sweep and optimize spread their work over the
 // ranks; every other command runs on rank 0 alone (the others would write
 // the same files).
@@ -168,6 +187,8 @@ int Dispatch(const Subcommands &c, CommandOptions &o, const ProcessGroup &group,
   if (*c.exp) return RunExport(o.export_options, s.out, s.err);
   if (*c.plt) return RunPlot(o.plot, s.out, s.err);
   if (*c.rep) return RunReport(o.report, s.out, s.err);
+  if (*c.sto_show) return RunStoreShow(o.store, s.out, s.err);
+  if (*c.sto_export) return RunStoreExport(o.store, s.out, s.err);
   return kExitBadInput;
 }
 
@@ -185,6 +206,7 @@ int RunCommandLine(int argc, const char *const *argv, const ProcessGroup &group,
   AddAnalysisCommands(app, &options, &commands);
   AddSearchCommands(app, &options, &commands);
   AddOutputCommands(app, &options, &commands);
+  AddStoreCommands(app, &options, &commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

@@ -9,6 +9,7 @@
 #include "cli/exit_codes.h"
 #include "cli/output_directory.h"
 #include "cli/python_runner.h"
+#include "cli/store_command.h"
 
 #ifndef DRIBBLE_PLOT_SCRIPT
 #error "DRIBBLE_PLOT_SCRIPT (path of cli/plot/dribble_plot.py) must be defined by the build"
@@ -63,6 +64,8 @@ int RunPlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {
     err << options.input << ": no such file or folder\n";
     return kExitBadInput;
   }
+  // A study store: its optimisation history, by a script of its own.
+  if (IsStoreInput(options.input)) return RunStorePlot(options, out, err);
   const std::string out_dir =
       options.out_dir.empty() ? DefaultPlotDir(options.input) : options.out_dir;
   if (!CheckOutputDirectory("--out", out_dir, err)) return kExitBadInput;

@@ -383,6 +383,37 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
   transaction.Commit();
 }
 
+StudyStore::StudyStore(const std::string& path, ReadOnlyTag) : path_(path), read_only_(true) {
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+  db_.reset(raw);
+  if (rc != SQLITE_OK) {
+    throw std::runtime_error("study store " + path + ": cannot open: " +
+                             (raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
+  }
+  sqlite3* db = db_.get();
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, kBusyTimeoutMs);
+  Transaction look(db, /*write=*/false);
+  const int version = Identify();
+  if (version == 0) {
+    throw StoreMismatch(StoreName(db) + ": not a study store (an empty database)");
+  }
+  verify_rows_ = version != kChecksumlessVersion;
+  has_orbit_values_ =
+      Scalar(db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND "
+                 "name = 'orbit_values'") != 0;
+  Statement study(db, "SELECT study_json, created_utc FROM study");
+  study.Step();
+  study_json_ = study.Text(0);
+  created_utc_ = study.Text(1);
+  look.Commit();
+}
+
+std::unique_ptr<StudyStore> StudyStore::OpenReadOnly(const std::string& path) {
+  return std::unique_ptr<StudyStore>(new StudyStore(path, ReadOnlyTag{}));
+}
+
 int StudyStore::Identify() {
   sqlite3* db = db_.get();
   if (Scalar(db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'study'") ==
@@ -407,6 +438,7 @@ int StudyStore::Identify() {
   study.Step();
   const std::string stored_hash = study.Text(0);
   created_by_version_ = study.Text(1);
+  if (read_only_) study_hash_ = stored_hash;  // any study's store is read
   if (stored_hash != study_hash_) {
     throw StoreMismatch(StoreName(db) + " was written by study " + stored_hash +
                         ", not by this study " + study_hash_);
@@ -434,6 +466,9 @@ StudyStore::~StudyStore() = default;
 
 void StudyStore::Append(const EvaluationRecord& record) {
   const std::lock_guard<std::mutex> lock(mutex_);
+  if (read_only_) {
+    throw std::runtime_error("study store " + path_ + ": opened read-only, cannot append");
+  }
   CheckRecord(record);
   sqlite3* db = db_.get();
   try {
@@ -453,6 +488,9 @@ void StudyStore::Append(const EvaluationRecord& record) {
 
 long StudyStore::Import(const std::vector<EvaluationRecord>& records) {
   const std::lock_guard<std::mutex> lock(mutex_);
+  if (read_only_) {
+    throw std::runtime_error("study store " + path_ + ": opened read-only, cannot import");
+  }
   for (const EvaluationRecord& record : records) CheckRecord(record);
   sqlite3* db = db_.get();
   long imported = 0;
@@ -572,6 +610,7 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
     stored.push_back({evaluations.Text(10), evaluations.Text(11), evaluations.Text(12)});
   }
   for (const ValueTable& t : kValueTables) {
+    if (!has_orbit_values_ && &t == &kValueTables[2]) continue;  // an older store
     Statement values(db, std::string("SELECT v.evaluation_id, v.name, v.value FROM ") + t.table +
                              " v JOIN evaluations e ON e.id = v.evaluation_id" + filter +
                              ", v.position");
@@ -605,14 +644,14 @@ void StudyStore::VerifyRow(const EvaluationRecord& r,
 
 std::optional<EvaluationRecord> StudyStore::Find(int run, long sequence) const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<EvaluationRecord> found = Read(false, run, false, sequence, true);
+  std::vector<EvaluationRecord> found = Read(false, run, false, sequence, verify_rows_);
   if (found.empty()) return std::nullopt;
   return std::move(found.front());
 }
 
 std::vector<EvaluationRecord> StudyStore::Evaluations(int run) const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return Read(run < 0, run, true, 0, true);
+  return Read(run < 0, run, true, 0, verify_rows_);
 }
 
 long StudyStore::Count() const {

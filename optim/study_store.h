@@ -76,6 +76,16 @@ class StudyStore {
   /// (before checksums) gets the checksum of each row as it stands.
   StudyStore(const std::string& path, const std::string& study_hash, const std::string& study_json,
              const std::string& program_version);
+  /// Opens an existing store to read it, whatever its study: the hash is the
+  /// store's own (study_hash()), and study_json() is what the store recorded.
+  /// Read-only (SQLITE_OPEN_READONLY): the file is never changed, not even
+  /// switched to WAL or migrated, and no writer lock is taken, so it may be
+  /// read while `dribble optimize` writes it. Throws StoreMismatch for a file
+  /// that is not a study store (another SQLite database, an empty one),
+  /// std::runtime_error naming the path when it cannot be opened or read
+  /// (missing, not SQLite, a newer schema). Append and Import then throw.
+  static std::unique_ptr<StudyStore> OpenReadOnly(const std::string& path);
+
   ~StudyStore();  // closes
   StudyStore(const StudyStore&) = delete;
   StudyStore& operator=(const StudyStore&) = delete;
@@ -116,8 +126,17 @@ class StudyStore {
   const std::string& program_version() const { return program_version_; }
   /// The version of the program that created the store.
   const std::string& created_by_version() const { return created_by_version_; }
+  /// The study JSON the store recorded when it was created (dribble optimize
+  /// records the study's "optimize" section); filled by OpenReadOnly only.
+  const std::string& study_json() const { return study_json_; }
+  /// When the store was created (UTC, ISO 8601); filled by OpenReadOnly only.
+  const std::string& created_utc() const { return created_utc_; }
+  bool read_only() const { return read_only_; }
 
  private:
+  struct ReadOnlyTag {};
+  StudyStore(const std::string& path, ReadOnlyTag);
+
   struct DbCloser {
     void operator()(sqlite3* db) const;
   };
@@ -143,6 +162,13 @@ class StudyStore {
   std::string study_hash_;
   std::string program_version_;
   std::string created_by_version_;
+  std::string study_json_;
+  std::string created_utc_;
+  bool read_only_ = false;
+  /// False for a version-1 store opened read-only (no checksum column).
+  bool verify_rows_ = true;
+  /// False for an older store opened read-only (no orbit_values table).
+  bool has_orbit_values_ = true;
   /// Value columns of the evaluations_wide view ("design.NAME", "metric.NAME")
   /// known to this connection; a new name rebuilds the view.
   std::set<std::string> wide_columns_;

@@ -1,0 +1,438 @@
+#include "cli/store_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/atomic_file.h"
+#include "cli/exit_codes.h"
+#include "cli/output_directory.h"
+#include "cli/python_runner.h"
+#include "optim/evaluation_outcome.h"
+
+#ifndef DRIBBLE_STORE_PLOT_SCRIPT
+#error "DRIBBLE_STORE_PLOT_SCRIPT (path of cli/plot/dribble_store_plot.py) must be defined"
+#endif
+
+namespace dribble {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string Number(double value) {
+  if (!std::isfinite(value)) return "";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+// A short number for the text summary.
+std::string Short(double value) {
+  if (std::isnan(value)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(); }
+
+// RFC 4180: quoted when it holds a comma, quote or line break.
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// The study's optimize section inside the stored study JSON: the JSON itself
+// when it is one (what dribble optimize records), or its "optimize" key when
+// a whole study was recorded.
+const json* OptimizeSection(const json& study) {
+  if (!study.is_object()) return nullptr;
+  const auto found = study.find("optimize");
+  if (found != study.end() && found->is_object()) return &*found;
+  if (study.contains("variables") || study.contains("objective") ||
+      study.contains("constraints")) {
+    return &study;
+  }
+  return nullptr;
+}
+
+double NumberIn(const json& item, const char* key, double fallback) {
+  const auto found = item.find(key);
+  return found != item.end() && found->is_number() ? found->get<double>() : fallback;
+}
+
+DesignEvaluation AsEvaluation(const EvaluationRecord& r) {
+  DesignEvaluation e;
+  // An outcome no version wrote is judged as a failure.
+  e.outcome = EvaluationOutcomeNamed(r.outcome).value_or(EvaluationOutcome::kInvalidParameters);
+  e.message = r.message;
+  e.metrics = r.metrics;
+  return e;
+}
+
+bool Ok(const EvaluationRecord& r) { return r.outcome == "ok"; }
+
+// The feasible evaluation of lowest objective among `rows`, or null.
+const JudgedEvaluation* Best(const std::vector<const JudgedEvaluation*>& rows) {
+  const JudgedEvaluation* best = nullptr;
+  for (const JudgedEvaluation* e : rows) {
+    if (e->feasible && (best == nullptr || e->record.objective < best->record.objective)) best = e;
+  }
+  return best;
+}
+
+struct Counts {
+  long total = 0, ok = 0, feasible = 0;
+  std::map<std::string, long> by_outcome;
+  /// (outcome, message) of the failed evaluations -> count.
+  std::map<std::pair<std::string, std::string>, long> by_reason;
+  void Add(const JudgedEvaluation& e) {
+    ++total;
+    ok += Ok(e.record) ? 1 : 0;
+    feasible += e.feasible ? 1 : 0;
+    ++by_outcome[e.record.outcome];
+    if (!Ok(e.record)) ++by_reason[{e.record.outcome, e.record.message}];
+  }
+};
+
+json NamedValuesJson(const std::vector<std::string>& names, const std::vector<double>& values) {
+  json out = json::object();
+  for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) out[names[i]] = values[i];
+  return out;
+}
+
+json EvaluationJson(const StoreContents& c, const JudgedEvaluation& e) {
+  json metrics = json::object();
+  for (const auto& [name, value] : e.record.metrics) metrics[name] = value;
+  json constraints = json::array();
+  for (std::size_t i = 0; i < c.labels.size() && i < e.constraints.size(); ++i) {
+    constraints.push_back({{"constraint", c.labels[i].text}, {"g", NumberOrNull(e.constraints[i])}});
+  }
+  return {{"run", e.record.run},
+          {"sequence", e.record.sequence},
+          {"objective", NumberOrNull(e.record.objective)},
+          {"design", NamedValuesJson(e.record.design_names, e.record.design)},
+          {"metrics", metrics},
+          {"constraints", constraints}};
+}
+
+json CountsJson(const Counts& counts) {
+  json reasons = json::array();
+  for (const auto& [key, n] : counts.by_reason) {
+    reasons.push_back({{"outcome", key.first}, {"message", key.second}, {"count", n}});
+  }
+  return {{"evaluations", counts.total},
+          {"ok", counts.ok},
+          {"feasible", counts.feasible},
+          {"by_outcome", counts.by_outcome},
+          {"by_reason", reasons}};
+}
+
+constexpr const char* kBestMeans =
+    "the feasible evaluation of lowest stored objective: outcome ok, finite objective and every "
+    "constraint of the stored optimize section met (g <= 1e-6)";
+constexpr const char* kBestMeansUnknown =
+    "the stored study JSON has no optimize section: no constraint is judged, so feasible means "
+    "outcome ok with a finite objective";
+
+// Opens and reads a store for a command; false (with the message on `err`)
+// when the path is bad input.
+bool ReadForCommand(const std::string& path, StoreContents* contents, std::ostream& err) {
+  std::error_code ec;
+  if (path.empty() || !fs::exists(path, ec)) {
+    err << path << ": no such file\n";
+    return false;
+  }
+  if (!fs::is_regular_file(path, ec)) {
+    err << path << ": not a study store (not a regular file)\n";
+    return false;
+  }
+  try {
+    *contents = ReadStoreContents(path);
+  } catch (const std::exception& e) {
+    err << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+std::string LocateStorePlotScript() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        self.parent_path() / ".." / "share" / "dribble" / "dribble_store_plot.py";
+    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+  }
+  if (fs::is_regular_file(DRIBBLE_STORE_PLOT_SCRIPT, ec)) return DRIBBLE_STORE_PLOT_SCRIPT;
+  return "";
+}
+
+}  // namespace
+
+StoreContents ReadStoreContents(const std::string& path) {
+  const std::unique_ptr<StudyStore> store = StudyStore::OpenReadOnly(path);
+  StoreContents c;
+  c.path = path;
+  c.study_hash = store->study_hash();
+  c.created_by_version = store->created_by_version();
+  c.created_utc = store->created_utc();
+  const json study = json::parse(store->study_json(), nullptr, /*allow_exceptions=*/false);
+  if (study.is_object()) {
+    const auto name = study.find("name");
+    if (name != study.end() && name->is_string()) c.study_name = name->get<std::string>();
+  }
+  if (const json* optimize = OptimizeSection(study)) {
+    c.constraints_known = true;
+    const auto list = optimize->find("constraints");
+    if (list != optimize->end() && list->is_array()) {
+      for (const json& item : *list) {
+        if (!item.is_object() || !item.contains("metric") || !item["metric"].is_string()) continue;
+        MetricConstraint constraint;
+        constraint.metric = item["metric"].get<std::string>();
+        constraint.lower = NumberIn(item, "lower", constraint.lower);
+        constraint.upper = NumberIn(item, "upper", constraint.upper);
+        constraint.scale = NumberIn(item, "scale", constraint.scale);
+        c.spec.constraints.push_back(constraint);
+      }
+    }
+  }
+  c.labels = ConstraintLabels(c.spec);
+  for (EvaluationRecord& record : store->Evaluations()) {
+    JudgedEvaluation e;
+    e.constraints = ConstraintValues(c.spec, AsEvaluation(record));
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const double g : e.constraints) worst = std::max(worst, g);
+    e.feasible = Ok(record) && std::isfinite(record.objective) &&
+                 (e.constraints.empty() || worst <= kStoreFeasibilityTolerance);
+    e.record = std::move(record);
+    c.evaluations.push_back(std::move(e));
+  }
+  return c;
+}
+
+std::string StoreCsv(const StoreContents& c) {
+  // Value columns in order of first appearance over the whole store.
+  std::vector<std::string> design_names, metric_names;
+  std::set<std::string> seen_design, seen_metric;
+  for (const JudgedEvaluation& e : c.evaluations) {
+    for (const std::string& name : e.record.design_names) {
+      if (seen_design.insert(name).second) design_names.push_back(name);
+    }
+    for (const auto& metric : e.record.metrics) {
+      if (seen_metric.insert(metric.first).second) metric_names.push_back(metric.first);
+    }
+  }
+  std::string out = "run,sequence,outcome,message,objective,feasible";
+  for (const std::string& name : design_names) out += "," + CsvField("design." + name);
+  for (const std::string& name : metric_names) out += "," + CsvField("metric." + name);
+  for (const ConstraintLabel& label : c.labels) out += "," + CsvField("constraint." + label.text);
+  out += "\n";
+  for (const JudgedEvaluation& e : c.evaluations) {
+    const EvaluationRecord& r = e.record;
+    out += std::to_string(r.run) + "," + std::to_string(r.sequence) + "," + CsvField(r.outcome) +
+           "," + CsvField(r.message) + "," + Number(r.objective) + "," +
+           (e.feasible ? "1" : "0");
+    for (const std::string& name : design_names) {
+      const auto at = std::find(r.design_names.begin(), r.design_names.end(), name);
+      out += ",";
+      if (at != r.design_names.end()) out += Number(r.design[at - r.design_names.begin()]);
+    }
+    for (const std::string& name : metric_names) {
+      out += ",";
+      for (const auto& [metric, value] : r.metrics) {
+        if (metric == name) out += Number(value);
+      }
+    }
+    for (const double g : e.constraints) out += "," + Number(g);
+    out += "\n";
+  }
+  return out;
+}
+
+int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ostream& err) {
+  StoreContents c;
+  if (!ReadForCommand(options.store_path, &c, err)) return kExitBadInput;
+  Counts all;
+  std::map<int, Counts> per_run;
+  std::map<int, std::vector<const JudgedEvaluation*>> run_rows;
+  std::vector<const JudgedEvaluation*> rows;
+  for (const JudgedEvaluation& e : c.evaluations) {
+    all.Add(e);
+    per_run[e.record.run].Add(e);
+    run_rows[e.record.run].push_back(&e);
+    rows.push_back(&e);
+  }
+  const JudgedEvaluation* best = Best(rows);
+  const char* best_means = c.constraints_known ? kBestMeans : kBestMeansUnknown;
+  if (options.json) {
+    json runs = json::array();
+    for (const auto& [run, counts] : per_run) {
+      json entry = CountsJson(counts);
+      entry["run"] = run;
+      const JudgedEvaluation* run_best = Best(run_rows[run]);
+      entry["best"] = run_best ? EvaluationJson(c, *run_best) : json();
+      runs.push_back(entry);
+    }
+    json doc = CountsJson(all);
+    doc["store"] = c.path;
+    doc["study"] = c.study_name.empty() ? c.study_hash : c.study_name;
+    doc["study_name"] = c.study_name.empty() ? json() : json(c.study_name);
+    doc["study_hash"] = c.study_hash;
+    doc["created_by_version"] = c.created_by_version;
+    doc["created_utc"] = c.created_utc;
+    json constraints = json::array();
+    for (const ConstraintLabel& label : c.labels) constraints.push_back(label.text);
+    doc["constraints"] = constraints;
+    doc["runs"] = runs;
+    doc["best"] = best ? EvaluationJson(c, *best) : json();
+    doc["best_means"] = best_means;
+    out << doc.dump(2) << "\n";
+    return kExitSuccess;
+  }
+  out << "store        " << c.path << "\n";
+  out << "study        " << (c.study_name.empty() ? c.study_hash : c.study_name) << "\n";
+  out << "study hash   " << c.study_hash << "\n";
+  out << "created      " << c.created_utc << " by dribble " << c.created_by_version << "\n";
+  out << "constraints  ";
+  if (!c.constraints_known) {
+    out << "unknown (the stored study JSON has no optimize section)\n";
+  } else if (c.labels.empty()) {
+    out << "none\n";
+  } else {
+    for (std::size_t i = 0; i < c.labels.size(); ++i) out << (i ? ", " : "") << c.labels[i].text;
+    out << "\n";
+  }
+  out << "evaluations  " << all.total << ": " << all.ok << " ok (" << all.feasible
+      << " feasible), " << (all.total - all.ok) << " failed\n";
+  out << "\nby outcome\n";
+  for (const auto& [outcome, n] : all.by_outcome) out << "  " << outcome << "  " << n << "\n";
+  out << "\nby failure reason\n";
+  if (all.by_reason.empty()) out << "  (no failed evaluation)\n";
+  for (const auto& [key, n] : all.by_reason) {
+    out << "  " << n << "  " << key.first << ": " << (key.second.empty() ? "(no message)" : key.second)
+        << "\n";
+  }
+  out << "\nper run\n";
+  for (const auto& [run, counts] : per_run) {
+    out << "  run " << run << ": " << counts.total << " evaluations, " << counts.ok << " ok, "
+        << counts.feasible << " feasible";
+    if (const JudgedEvaluation* run_best = Best(run_rows[run])) {
+      out << ", best objective " << Short(run_best->record.objective) << " at sequence "
+          << run_best->record.sequence;
+    }
+    out << "\n";
+  }
+  out << "\nbest feasible design (" << best_means << ")\n";
+  if (best == nullptr) {
+    out << "  none\n";
+    return kExitSuccess;
+  }
+  const EvaluationRecord& r = best->record;
+  out << "  run " << r.run << ", sequence " << r.sequence << ", objective " << Short(r.objective)
+      << "\n";
+  for (std::size_t i = 0; i < r.design.size(); ++i) {
+    out << "  design." << r.design_names[i] << " = " << Short(r.design[i]) << "\n";
+  }
+  for (const auto& [name, value] : r.metrics) out << "  metric." << name << " = " << Short(value) << "\n";
+  for (std::size_t i = 0; i < c.labels.size(); ++i) {
+    out << "  constraint " << c.labels[i].text << ": g = " << Short(best->constraints[i]) << "\n";
+  }
+  return kExitSuccess;
+}
+
+int RunStoreExport(const StoreCommandOptions& options, std::ostream& out, std::ostream& err) {
+  StoreContents c;
+  if (!ReadForCommand(options.store_path, &c, err)) return kExitBadInput;
+  const fs::path csv(options.csv_path);
+  const fs::path folder = csv.parent_path().empty() ? fs::path(".") : csv.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    err << "--csv " << options.csv_path << ": no folder " << folder.string() << "\n";
+    return kExitBadInput;
+  }
+  try {
+    WriteFileAtomically(options.csv_path, StoreCsv(c));
+  } catch (const std::exception& e) {
+    err << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  out << "wrote " << options.csv_path << " (" << c.evaluations.size() << " evaluations)\n";
+  return kExitSuccess;
+}
+
+bool IsStoreInput(const std::string& input) {
+  std::error_code ec;
+  if (!fs::is_regular_file(input, ec)) return false;
+  if (fs::path(input).extension() == ".sqlite") return true;
+  std::ifstream file(input, std::ios::binary);
+  char header[16] = {};
+  file.read(header, sizeof header);
+  return file.gcount() == 16 && std::string(header, 16) == std::string("SQLite format 3\0", 16);
+}
+
+int RunStorePlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {
+  StoreContents c;
+  if (!ReadForCommand(options.input, &c, err)) return kExitBadInput;
+  const std::string out_dir =
+      options.out_dir.empty() ? DefaultPlotDir(options.input) : options.out_dir;
+  if (!CheckOutputDirectory("--out", out_dir, err)) return kExitBadInput;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    err << "--out " << out_dir << ": cannot create: " << ec.message() << "\n";
+    return kExitBadInput;
+  }
+  const std::string csv = (fs::path(out_dir) / "optimization_history.csv").string();
+  try {
+    WriteFileAtomically(csv, StoreCsv(c));
+  } catch (const std::exception& e) {
+    err << e.what() << "\n";
+    return kExitComputationFailed;
+  }
+  const std::string script = LocateStorePlotScript();
+  if (script.empty()) {
+    err << "dribble plot: the plotting script dribble_store_plot.py is missing (looked in "
+           "../share/dribble/ beside the executable and "
+        << DRIBBLE_STORE_PLOT_SCRIPT << ")\n";
+    return kExitComputationFailed;
+  }
+  const std::string python = PythonInterpreter();
+  if (::access(python.c_str(), X_OK) != 0) {
+    err << "dribble plot: no Python 3 interpreter at " << python
+        << "; install Debian's python3-matplotlib\n";
+    return kExitComputationFailed;
+  }
+  const ProcessResult run = RunProcess({python, script, "--out=" + out_dir, "--", csv}, out, err);
+  if (!run.exited()) {
+    err << "dribble plot: " << python << " " << script << " did not run to its end\n";
+    return kExitComputationFailed;
+  }
+  if (run.exit_code == 3) {
+    err << "dribble plot: " << python
+        << " cannot import matplotlib; install Debian's python3-matplotlib\n";
+    return kExitComputationFailed;
+  }
+  if (run.exit_code == kExitSuccess || run.exit_code == kExitBadInput) return run.exit_code;
+  return kExitComputationFailed;
+}
+
+}  // namespace dribble
