@@ -30,6 +30,7 @@ add_library(dribble_cli_lib
   python_runner.cpp
   plot_command.cpp
   store_command.cpp
+  animate_command.cpp
   report_document.cpp
   report_command.cpp
 )
@@ -40,6 +41,7 @@ dribble_warnings(dribble_cli_lib)
 target_compile_definitions(dribble_cli_lib PRIVATE
   DRIBBLE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_plot.py"
   DRIBBLE_STORE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_store_plot.py"
+  DRIBBLE_ANIMATE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/dribble_animate.py"
   DRIBBLE_VERSION="${PROJECT_VERSION}")
 
 # The MPI session is the executable's alone: the commands in dribble_cli_lib
@@ -70,4 +72,5 @@ dribble_warnings(dribble)
 
 # Beside the installed executable's ../share/dribble/, where RunPlot looks
 # first (the executable itself is installed with the package rules).
-install(FILES plot/dribble_plot.py plot/dribble_store_plot.py DESTINATION share/dribble)
+install(FILES plot/dribble_plot.py plot/dribble_store_plot.py plot/dribble_animate.py
+  DESTINATION share/dribble)

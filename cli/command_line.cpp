@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "cli/animate_command.h"
 #include "cli/exit_codes.h"
 #include "cli/export_command.h"
 #include "cli/optimize_command.h"
@@ -33,12 +34,13 @@ struct CommandOptions {
   PlotOptions plot;
   ReportOptions report;
   StoreCommandOptions store;
+  AnimateOptions animate;
 };
 
 // The subcommands, in the order of `dribble --help`.
 struct Subcommands {
   CLI::App *sim, *val, *poi, *orb, *swp, *opt, *exp, *plt, *rep;
-  CLI::App *sto, *sto_show, *sto_export;
+  CLI::App *sto, *sto_show, *sto_export, *ani;
 };
 
 // simulate, validate, poincare: one study, one analysis.
@@ -164,6 +166,16 @@ void AddStoreCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
       sto->add_subcommand("export", "one CSV row per evaluation: design, metrics, constraints");
   exp->add_option("store", store.store_path, "study store (.sqlite)")->required();
   exp->add_option("--csv", store.csv_path, "CSV file to write")->required();
+
+  AnimateOptions &animate = o->animate;
+  CLI::App *ani = c->ani = app.add_subcommand(
+      "animate", "GIF of a simulation: ball, hand and bending finger (matplotlib, Pillow)");
+  ani->add_option("result_dir", animate.input,
+                  "folder of dribble simulate --out (or its trajectory.csv)")
+      ->required();
+  ani->add_option("--out", animate.out_file, "GIF file (default: <result_dir>/animation.gif)");
+  ani->add_option("--frames", animate.frames, "number of frames (default 90)")
+      ->check(CLI::Range(50, 2000));
 }
 
 // Runs the parsed subcommand. sweep and optimize spread their work over the
@@ -189,6 +201,7 @@ int Dispatch(const Subcommands &c, CommandOptions &o, const ProcessGroup &group,
   if (*c.rep) return RunReport(o.report, s.out, s.err);
   if (*c.sto_show) return RunStoreShow(o.store, s.out, s.err);
   if (*c.sto_export) return RunStoreExport(o.store, s.out, s.err);
+  if (*c.ani) return RunAnimate(o.animate, s.out, s.err);
   return kExitBadInput;
 }
 

@@ -68,7 +68,7 @@ add_dependencies(main_job_test dribble)
 # Issue 16: hostile input, failing disks and killed processes. These run the
 # executable too (tests/run_dribble.h), to measure its time and memory.
 foreach(reliability_test input_limits_test parameter_ranges_test output_safety_test
-    store_safety_test plot_names_test)
+    store_safety_test plot_names_test store_browse_test animate_test)
   dribble_add_test(${reliability_test} SOURCES ${reliability_test}.cpp LIBS ${cli_libs} SQLite::SQLite3)
   target_compile_definitions(${reliability_test} PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
   add_dependencies(${reliability_test} dribble)
