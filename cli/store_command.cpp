@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -90,6 +91,46 @@ DesignEvaluation AsEvaluation(const EvaluationRecord& r) {
 
 bool Ok(const EvaluationRecord& r) { return r.outcome == "ok"; }
 
+// A failure's reason: its message with every decimal number (one with a
+// point or an exponent: "at most 90.81 % of the speed", "t = 0.31 s")
+// written '#', so that the failures of one cause, which differ in their
+// numbers only, are counted together. Integers ("k <= 4") are kept.
+std::string Reason(const std::string& message) {
+  std::string out;
+  std::size_t i = 0;
+  const auto digit = [&](std::size_t k) {
+    return k < message.size() && message[k] >= '0' && message[k] <= '9';
+  };
+  while (i < message.size()) {
+    const bool starts = digit(i) && (i == 0 || !(std::isalnum(static_cast<unsigned char>(message[i - 1])) ||
+                                                 message[i - 1] == '.'));
+    if (!starts) {
+      out += message[i++];
+      continue;
+    }
+    std::size_t j = i;
+    while (digit(j)) ++j;
+    bool decimal = false;
+    if (j < message.size() && message[j] == '.' && digit(j + 1)) {
+      decimal = true;
+      ++j;
+      while (digit(j)) ++j;
+    }
+    if (j < message.size() && (message[j] == 'e' || message[j] == 'E')) {
+      std::size_t k = j + 1;
+      if (k < message.size() && (message[k] == '-' || message[k] == '+')) ++k;
+      if (digit(k)) {
+        decimal = true;
+        j = k;
+        while (digit(j)) ++j;
+      }
+    }
+    out += decimal ? std::string("#") : message.substr(i, j - i);
+    i = j;
+  }
+  return out;
+}
+
 // The feasible evaluation of lowest objective among `rows`, or null.
 const JudgedEvaluation* Best(const std::vector<const JudgedEvaluation*>& rows) {
   const JudgedEvaluation* best = nullptr;
@@ -102,14 +143,19 @@ const JudgedEvaluation* Best(const std::vector<const JudgedEvaluation*>& rows) {
 struct Counts {
   long total = 0, ok = 0, feasible = 0;
   std::map<std::string, long> by_outcome;
-  /// (outcome, message) of the failed evaluations -> count.
+  /// (outcome, Reason(message)) of the failed evaluations -> count, and
+  /// the first message of each.
   std::map<std::pair<std::string, std::string>, long> by_reason;
+  std::map<std::pair<std::string, std::string>, std::string> example;
   void Add(const JudgedEvaluation& e) {
     ++total;
     ok += Ok(e.record) ? 1 : 0;
     feasible += e.feasible ? 1 : 0;
     ++by_outcome[e.record.outcome];
-    if (!Ok(e.record)) ++by_reason[{e.record.outcome, e.record.message}];
+    if (!Ok(e.record)) {
+      const std::pair<std::string, std::string> key{e.record.outcome, Reason(e.record.message)};
+      if (by_reason[key]++ == 0) example[key] = e.record.message;
+    }
   }
 };
 
@@ -134,10 +180,22 @@ json EvaluationJson(const StoreContents& c, const JudgedEvaluation& e) {
           {"constraints", constraints}};
 }
 
+// The reasons, most frequent first (then by outcome and reason).
+std::vector<std::pair<std::pair<std::string, std::string>, long>> ByFrequency(const Counts& counts) {
+  std::vector<std::pair<std::pair<std::string, std::string>, long>> sorted(
+      counts.by_reason.begin(), counts.by_reason.end());
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  return sorted;
+}
+
 json CountsJson(const Counts& counts) {
   json reasons = json::array();
-  for (const auto& [key, n] : counts.by_reason) {
-    reasons.push_back({{"outcome", key.first}, {"message", key.second}, {"count", n}});
+  for (const auto& [key, n] : ByFrequency(counts)) {
+    reasons.push_back({{"outcome", key.first},
+                       {"reason", key.second},
+                       {"count", n},
+                       {"example", counts.example.at(key)}});
   }
   return {{"evaluations", counts.total},
           {"ok", counts.ok},
@@ -311,7 +369,7 @@ int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ost
   out << "store        " << c.path << "\n";
   out << "study        " << (c.study_name.empty() ? c.study_hash : c.study_name) << "\n";
   out << "study hash   " << c.study_hash << "\n";
-  out << "created      " << c.created_utc << " by dribble " << c.created_by_version << "\n";
+  out << "created      " << c.created_utc << " by " << c.created_by_version << "\n";
   out << "constraints  ";
   if (!c.constraints_known) {
     out << "unknown (the stored study JSON has no optimize section)\n";
@@ -327,7 +385,7 @@ int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ost
   for (const auto& [outcome, n] : all.by_outcome) out << "  " << outcome << "  " << n << "\n";
   out << "\nby failure reason\n";
   if (all.by_reason.empty()) out << "  (no failed evaluation)\n";
-  for (const auto& [key, n] : all.by_reason) {
+  for (const auto& [key, n] : ByFrequency(all)) {
     out << "  " << n << "  " << key.first << ": " << (key.second.empty() ? "(no message)" : key.second)
         << "\n";
   }

@@ -66,6 +66,9 @@ EvaluationRecord Record(int run, long sequence, const std::string& outcome,
 // objective of all), three failed ones with two reasons, one message with a
 // comma and quotes (the CSV must quote it).
 const char* kNoOrbit = "Newton did not converge after 30 iterations";
+// Two failures of one cause that differ in a number only: one reason.
+const char* kWeakA = "the ball comes back with at most 90.8146 % of the speed";
+const char* kWeakB = "the ball comes back with at most 91.2 % of the speed";
 const char* kBallLost = "ball lost at t = 0.31 s, \"no contact\"";
 
 std::string MakeStore(const std::string& name) {
@@ -77,6 +80,8 @@ std::string MakeStore(const std::string& name) {
   store.Append(Record(1, 0, "ball_lost", kBallLost, 0, kNaN));
   store.Append(Record(1, 1, "no_orbit", kNoOrbit, 0, kNaN));
   store.Append(Record(1, 2, "ok", "", 6.0e8, 1.10));  // the best feasible
+  store.Append(Record(1, 3, "no_orbit", kWeakA, 0, kNaN));
+  store.Append(Record(1, 4, "no_orbit", kWeakB, 0, kNaN));
   return path;
 }
 
@@ -98,6 +103,24 @@ std::map<std::pair<std::string, std::string>, long> RowCounts(const std::string&
   sqlite3_finalize(q);
   sqlite3_close(db);
   return counts;
+}
+
+// Rows of `outcome` whose message is LIKE `pattern`, straight from sqlite3.
+long RowsLike(const std::string& path, const std::string& outcome, const std::string& pattern) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db,
+                               "SELECT COUNT(*) FROM evaluations WHERE outcome = ?1 AND "
+                               "message LIKE ?2",
+                               -1, &q, nullptr),
+            SQLITE_OK);
+  sqlite3_bind_text(q, 1, outcome.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 2, pattern.c_str(), -1, SQLITE_TRANSIENT);
+  long n = sqlite3_step(q) == SQLITE_ROW ? sqlite3_column_int(q, 0) : -1;
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  return n;
 }
 
 // A minimal RFC 4180 reader: rows of fields.
@@ -140,27 +163,33 @@ TEST(StoreBrowse, ShowJsonCountsMatchTheRowsAndTheBestIsFeasible) {
   const json doc = json::parse(run.out);
   EXPECT_EQ(doc["study_hash"], kHash);
   EXPECT_EQ(doc["study"], kHash);  // the optimize section carries no name
-  EXPECT_EQ(doc["evaluations"], 6);
+  EXPECT_EQ(doc["evaluations"], 8);
   EXPECT_EQ(doc["ok"], 3);
   EXPECT_EQ(doc["feasible"], 2);
   EXPECT_EQ(doc["by_outcome"]["ok"], 3);
-  EXPECT_EQ(doc["by_outcome"]["no_orbit"], 2);
+  EXPECT_EQ(doc["by_outcome"]["no_orbit"], 4);
   EXPECT_EQ(doc["by_outcome"]["ball_lost"], 1);
-  // Every failure reason, with the count the rows give.
-  const auto rows = RowCounts(store);
-  long failed_rows = 0;
-  for (const auto& [key, n] : rows) {
-    if (key.first != "ok") failed_rows += n;
-  }
-  ASSERT_EQ(doc["by_reason"].size(), 2u);
+  // Every failure reason, with the count the rows give: a reason is the
+  // message with its decimal numbers as '#', counted here with LIKE.
+  ASSERT_EQ(doc["by_reason"].size(), 3u) << doc["by_reason"].dump(1);
   long listed = 0;
   for (const json& reason : doc["by_reason"]) {
-    const std::pair<std::string, std::string> key{reason["outcome"], reason["message"]};
-    ASSERT_TRUE(rows.count(key)) << reason.dump();
-    EXPECT_EQ(reason["count"], rows.at(key)) << reason.dump();
+    std::string pattern = reason["reason"];
+    for (char& c : pattern) c = c == '#' ? '%' : c;
+    EXPECT_EQ(reason["count"].get<long>(),
+              RowsLike(store, reason["outcome"].get<std::string>(), pattern))
+        << reason.dump();
     listed += reason["count"].get<long>();
   }
-  EXPECT_EQ(listed, failed_rows);
+  EXPECT_EQ(listed, RowsLike(store, "no_orbit", "%") + RowsLike(store, "ball_lost", "%"));
+  bool weak_seen = false;
+  for (const json& reason : doc["by_reason"]) {
+    if (reason["reason"] != "the ball comes back with at most # % of the speed") continue;
+    weak_seen = true;
+    EXPECT_EQ(reason["count"], 2);
+    EXPECT_EQ(reason["example"], kWeakA);
+  }
+  EXPECT_TRUE(weak_seen) << doc["by_reason"].dump(1);
   // Per run.
   ASSERT_EQ(doc["runs"].size(), 2u);
   EXPECT_EQ(doc["runs"][0]["run"], 0);
@@ -168,7 +197,8 @@ TEST(StoreBrowse, ShowJsonCountsMatchTheRowsAndTheBestIsFeasible) {
   EXPECT_EQ(doc["runs"][0]["feasible"], 1);
   EXPECT_EQ(doc["runs"][0]["best"]["sequence"], 0);
   EXPECT_EQ(doc["runs"][1]["by_outcome"]["ball_lost"], 1);
-  EXPECT_EQ(doc["runs"][1]["by_outcome"]["no_orbit"], 1);
+  EXPECT_EQ(doc["runs"][1]["by_outcome"]["no_orbit"], 3);
+  EXPECT_EQ(doc["runs"][1]["evaluations"], 5);
   // The best feasible design: run 1, sequence 2 at 1.10, not run 0's 0.90
   // that breaks the stress bound.
   ASSERT_TRUE(doc["best"].is_object()) << run.out;
@@ -185,10 +215,14 @@ TEST(StoreBrowse, ShowTextNamesTheStudyReasonsAndBestDesign) {
   const testing::DribbleRun run = RunDribble({"store", "show", store});
   ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
   EXPECT_NE(run.out.find(std::string("study hash   ") + kHash), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("evaluations  6: 3 ok (2 feasible), 3 failed"), std::string::npos)
+  EXPECT_NE(run.out.find("evaluations  8: 3 ok (2 feasible), 5 failed"), std::string::npos)
       << run.out;
   EXPECT_NE(run.out.find(std::string("2  no_orbit: ") + kNoOrbit), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find(std::string("1  ball_lost: ") + kBallLost), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("1  ball_lost: ball lost at t = # s, \"no contact\"\n"), std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find("2  no_orbit: the ball comes back with at most # % of the speed\n"),
+            std::string::npos)
+      << run.out;
   EXPECT_NE(run.out.find("run 1, sequence 2, objective 1.1\n"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("max_stress <= "), std::string::npos) << run.out;
 }
@@ -199,7 +233,7 @@ TEST(StoreBrowse, ExportWritesOneRowPerEvaluationWithConstraintsAndReasons) {
   const testing::DribbleRun run = RunDribble({"store", "export", store, "--csv", csv});
   ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
   const auto rows = ParseCsv(ReadWholeFile(csv));
-  ASSERT_EQ(rows.size(), 7u);  // header + 6 evaluations
+  ASSERT_EQ(rows.size(), 9u);  // header + 8 evaluations
   const std::vector<std::string>& header = rows[0];
   const auto column = [&](const std::string& name) {
     for (std::size_t i = 0; i < header.size(); ++i) {
@@ -245,9 +279,9 @@ TEST(StoreBrowse, ReadingNeitherChangesNorLocksTheStore) {
   const auto handle = StudyStore::OpenReadOnly(store);
   EXPECT_TRUE(handle->read_only());
   EXPECT_EQ(handle->study_hash(), kHash);
-  EXPECT_EQ(handle->Count(), 6);
+  EXPECT_EQ(handle->Count(), 8);
   EXPECT_THROW(handle->Append(Record(2, 0, "ok", "", 1e8, 1.0)), std::runtime_error);
-  EXPECT_EQ(handle->Count(), 6);
+  EXPECT_EQ(handle->Count(), 8);
 }
 
 TEST(StoreBrowse, BadPathsAreBadInputNamingThePath) {
@@ -293,10 +327,10 @@ TEST(StoreBrowse, PlotOfAStoreDrawsTheHistoryWithPointsClassified) {
   EXPECT_GT(fs::file_size(out + "/optimization_history.png"), 1000u);
   EXPECT_GT(fs::file_size(out + "/optimization_history.svg"), 1000u);
   const json summary = json::parse(ReadWholeFile(out + "/optimization_history.json"));
-  EXPECT_EQ(summary["evaluations"], 6);
+  EXPECT_EQ(summary["evaluations"], 8);
   EXPECT_EQ(summary["feasible"], 2);
   EXPECT_EQ(summary["infeasible"], 1);
-  EXPECT_EQ(summary["failed"], 3);
+  EXPECT_EQ(summary["failed"], 5);
   EXPECT_EQ(summary["best"]["run"], 1);
   EXPECT_EQ(summary["best"]["sequence"], 2);
   EXPECT_EQ(summary["best"]["index"], 5);
