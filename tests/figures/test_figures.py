@@ -257,10 +257,11 @@ IMAGE_PROBE = ('<script>window.addEventListener("load",function(){var b=0,n=docu
                'd.textContent="images "+n+" broken "+b;document.body.appendChild(d);});</script>')
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (optional)")
 def test_report_renders_in_headless_chromium(main_job, tmp_path):
     """The mailed page alone: copied away from its folder (so no relative
-    path could resolve), every image decodes and the screenshot is not blank."""
+    path could resolve), every image decodes and the screenshot is not blank.
+    Debian's chromium comes with scripts/install_deps.sh: without it this fails."""
+    assert CHROMIUM is not None, "chromium is not installed (scripts/install_deps.sh installs it)"
     with open(os.path.join(main_job, "report.html"), encoding="utf-8") as f:
         html = f.read()
     alone = tmp_path / "report.html"
