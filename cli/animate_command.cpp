@@ -25,14 +25,7 @@ constexpr const char* kInstallHint =
     "(or point DRIBBLE_PYTHON at a Python 3 that has them)";
 
 std::string LocateAnimateScript() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = self.parent_path() / ".." / "share" / "dribble" / "dribble_animate.py";
-    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
-  }
-  if (fs::is_regular_file(DRIBBLE_ANIMATE_SCRIPT, ec)) return DRIBBLE_ANIMATE_SCRIPT;
-  return "";
+  return LocateScript(CurrentExecutable(), "dribble_animate.py", DRIBBLE_ANIMATE_SCRIPT);
 }
 
 }  // namespace

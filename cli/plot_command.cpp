@@ -29,12 +29,6 @@ constexpr const char* kInstallHint =
     "install Debian's package: apt-get install python3-matplotlib "
     "(or point DRIBBLE_PYTHON at a Python 3 that has matplotlib and numpy)";
 
-std::string CurrentExecutable() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : self.string();
-}
-
 }  // namespace
 
 std::string DefaultPlotDir(const std::string& input) {
@@ -46,16 +40,7 @@ std::string DefaultPlotDir(const std::string& input) {
 }
 
 std::string LocatePlotScript(const std::string& executable, const std::string& build_tree_script) {
-  std::error_code ec;
-  if (!executable.empty()) {
-    const fs::path installed =
-        fs::path(executable).parent_path() / ".." / "share" / "dribble" / "dribble_plot.py";
-    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
-  }
-  if (!build_tree_script.empty() && fs::is_regular_file(build_tree_script, ec)) {
-    return build_tree_script;
-  }
-  return "";
+  return LocateScript(executable, "dribble_plot.py", build_tree_script);
 }
 
 int RunPlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {

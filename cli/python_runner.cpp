@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -109,6 +110,27 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, std::ostream& out
 std::string PythonInterpreter() {
   const char* env = std::getenv("DRIBBLE_PYTHON");
   return env != nullptr && *env != '\0' ? env : "/usr/bin/python3";
+}
+
+std::string CurrentExecutable() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : self.string();
+}
+
+std::string LocateScript(const std::string& executable, const std::string& file_name,
+                         const std::string& build_tree_script) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!executable.empty()) {
+    const fs::path installed =
+        fs::path(executable).parent_path() / ".." / "share" / "dribble" / file_name;
+    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+  }
+  if (!build_tree_script.empty() && fs::is_regular_file(build_tree_script, ec)) {
+    return build_tree_script;
+  }
+  return "";
 }
 
 }  // namespace dribble

@@ -29,4 +29,14 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, std::ostream& out
 /// installs; a python3 found first on PATH, e.g. pyenv's, may lack it).
 std::string PythonInterpreter();
 
+/// This process's executable (/proc/self/exe), or "" when unknown.
+std::string CurrentExecutable();
+
+/// A script of dribble's: `<executable's folder>/../share/dribble/<file_name>`
+/// when it exists (an installed dribble uses its own copy), else
+/// `build_tree_script` (the source tree's, fixed at build time) when it
+/// exists, else "".
+std::string LocateScript(const std::string& executable, const std::string& file_name,
+                         const std::string& build_tree_script);
+
 }  // namespace dribble

@@ -233,15 +233,7 @@ bool ReadForCommand(const std::string& path, StoreContents* contents, std::ostre
 }
 
 std::string LocateStorePlotScript() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed =
-        self.parent_path() / ".." / "share" / "dribble" / "dribble_store_plot.py";
-    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
-  }
-  if (fs::is_regular_file(DRIBBLE_STORE_PLOT_SCRIPT, ec)) return DRIBBLE_STORE_PLOT_SCRIPT;
-  return "";
+  return LocateScript(CurrentExecutable(), "dribble_store_plot.py", DRIBBLE_STORE_PLOT_SCRIPT);
 }
 
 }  // namespace

@@ -337,20 +337,25 @@ long long Scalar(sqlite3* db, const std::string& sql) {
 
 void StudyStore::DbCloser::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 
+// Opens path_ with `flags` into db_, with extended result codes and the
+// writers' busy timeout; throws std::runtime_error naming the file if not.
+void StudyStore::Open(int flags) {
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path_.c_str(), &raw, flags, nullptr);
+  db_.reset(raw);  // sqlite3_open_v2 returns a handle even on failure
+  if (rc != SQLITE_OK) {
+    throw std::runtime_error("study store " + path_ + ": cannot open: " +
+                             (raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
+  }
+  sqlite3_extended_result_codes(db_.get(), 1);
+  sqlite3_busy_timeout(db_.get(), kBusyTimeoutMs);
+}
+
 StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
                        const std::string& study_json, const std::string& program_version)
     : path_(path), study_hash_(study_hash), program_version_(program_version) {
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
-                                 nullptr);
-  db_.reset(raw);  // sqlite3_open_v2 returns a handle even on failure
-  if (rc != SQLITE_OK) {
-    throw std::runtime_error("study store " + path + ": cannot open: " +
-                             (raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
-  }
+  Open(SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   sqlite3* db = db_.get();
-  sqlite3_extended_result_codes(db, 1);
-  sqlite3_busy_timeout(db, kBusyTimeoutMs);
   {
     // Identified before anything is changed: a file that is not this
     // study's store is refused as it was (not even switched to WAL).
@@ -384,16 +389,8 @@ StudyStore::StudyStore(const std::string& path, const std::string& study_hash,
 }
 
 StudyStore::StudyStore(const std::string& path, ReadOnlyTag) : path_(path), read_only_(true) {
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-  db_.reset(raw);
-  if (rc != SQLITE_OK) {
-    throw std::runtime_error("study store " + path + ": cannot open: " +
-                             (raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
-  }
+  Open(SQLITE_OPEN_READONLY);
   sqlite3* db = db_.get();
-  sqlite3_extended_result_codes(db, 1);
-  sqlite3_busy_timeout(db, kBusyTimeoutMs);
   Transaction look(db, /*write=*/false);
   const int version = Identify();
   if (version == 0) {

@@ -146,6 +146,8 @@ class StudyStore {
   /// Throws StoreCorrupt unless `r` (read from the value tables) matches the
   /// row's stored design_json, metrics_json and checksum.
   void VerifyRow(const EvaluationRecord& r, const std::array<std::string, 3>& stored) const;
+  /// Opens path_ into db_ with sqlite3 `flags`; throws naming the file if not.
+  void Open(int flags);
   /// Checks what the open file is, in the caller's transaction: 0 an empty
   /// database (a new store), else its schema version; throws for anything
   /// but this study's store.
