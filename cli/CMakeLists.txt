@@ -2,6 +2,8 @@
 add_library(dribble_cli_lib
   json_reader.cpp
   study.cpp
+  study_evaluation.cpp
+  design_sweep.cpp
   controller_reader.cpp
   trajectory_csv.cpp
   output_writers.cpp

@@ -15,6 +15,7 @@
 #include "cli/part_writers.h"
 #include "cli/result_readers.h"
 #include "cli/study.h"
+#include "cli/study_evaluation.h"
 #include "optim/design_evaluation.h"
 #include "optim/design_space.h"
 #include "optim/finger_part.h"
@@ -155,12 +156,8 @@ void WidthBounds(const Study& study, StockSearchOptions* options) {
 
 // The optimiser's evaluation of a design: nominal, or the robust aggregate.
 CandidateEvaluator MakeEvaluator(const Study& study) {
-  const EvaluationSettings settings = StudyOrbitSettings(study);
-  const StartingPoint start = StudyStart(study);
-  const OptimizeSettings& o = study.optimize_settings;
-  return [settings, start, &o](const ModelParams& p) {
-    if (!o.robust) return EvaluateDesign(p, start, settings);
-    return EvaluateRobustness(p, start, settings, o.robustness).aggregate;
+  return [&study](const ModelParams& p) {
+    return EvaluateStudyDesign(study, study.optimize_settings.scoring, OptimizeRobustness(study), p);
   };
 }
 

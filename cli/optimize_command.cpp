@@ -21,6 +21,7 @@
 #include "cli/result_readers.h"
 #include "cli/store_lock.h"
 #include "cli/study.h"
+#include "cli/study_evaluation.h"
 #include "cli/version.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
@@ -267,8 +268,8 @@ int OpenStore(const std::string& path, const Study& study, std::unique_ptr<Store
 // step. Collective: the ranks call it for the same designs in the same order
 // (they run one optimisation in lock-step, see RunOptimize).
 DesignEvaluation SpreadRobustEvaluation(const ModelParams& design, const Study& study,
-                                        const EvaluationSettings& evaluation,
                                         const ProcessGroup& group, int threads) {
+  const SampleEvaluator evaluate = StudySampleEvaluator(study, study.optimize_settings.scoring);
   const RobustnessOptions& robustness = study.optimize_settings.robustness;
   const std::vector<ModelParams> perturbed = RobustnessSamples(design, robustness);
   std::vector<int> own;
@@ -279,7 +280,7 @@ DesignEvaluation SpreadRobustEvaluation(const ModelParams& design, const Study& 
   ParallelFor(static_cast<int>(own.size()), threads, [&](int k) {
     const int s = own[static_cast<std::size_t>(k)];
     solved[static_cast<std::size_t>(k)] = {
-        s, EvaluateDesign(perturbed[static_cast<std::size_t>(s)], StudyStart(study), evaluation)};
+        s, evaluate(perturbed[static_cast<std::size_t>(s)])};
   });
   const std::vector<std::string> shares = group.GatherToRoot(EncodeSamples(solved));
   IndexedSamples all;
@@ -457,22 +458,18 @@ std::vector<WorkItem> AssignWorkItems(int candidates, int starts, const ProcessG
   return mine;
 }
 
-// A design's evaluation for the study: nominal (continuing from the
-// nearest evaluated design's orbit), or the robust aggregate over the
-// seeded spread (each sample from the study's start: its orbit is the
-// aggregate's, not one sample's), its samples spread over the ranks when
-// `spread_samples`.
-DesignEvaluator StudyEvaluator(const Study& study, const EvaluationSettings& evaluation,
-                               const ProcessGroup& group, bool spread_samples,
+// A design's evaluation for the study (cli/study_evaluation.h): nominal
+// (an orbit continuing from the nearest evaluated design's), or the robust
+// aggregate over the seeded spread (each sample from the study's start: its
+// orbit is the aggregate's, not one sample's), its samples spread over the
+// ranks when `spread_samples`.
+DesignEvaluator StudyEvaluator(const Study& study, const ProcessGroup& group, bool spread_samples,
                                int sample_threads) {
-  return [&study, &evaluation, &group, spread_samples, sample_threads](
-             const ModelParams& p, const SectionState* neighbour) {
-    const OptimizeSettings& settings = study.optimize_settings;
-    if (!settings.robust) return EvaluateDesign(p, StudyStart(study), evaluation, neighbour);
-    if (spread_samples) return SpreadRobustEvaluation(p, study, evaluation, group, sample_threads);
-    return EvaluateRobustness(p, StudyStart(study), evaluation, settings.robustness,
-                              sample_threads)
-        .aggregate;
+  return [&study, &group, spread_samples, sample_threads](const ModelParams& p,
+                                                          const SectionState* neighbour) {
+    if (spread_samples) return SpreadRobustEvaluation(p, study, group, sample_threads);
+    return EvaluateStudyDesign(study, study.optimize_settings.scoring, OptimizeRobustness(study), p,
+                               neighbour, sample_threads);
   };
 }
 
@@ -586,7 +583,7 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
       }
     }
     const DesignEvaluator evaluator =
-        StudyEvaluator(study, evaluation, group, spread_samples, sample_threads);
+        StudyEvaluator(study, group, spread_samples, sample_threads);
     DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
                           settings.objective, journal, store_run);
     // The robust aggregate is a quantile over samples, the closed loop's

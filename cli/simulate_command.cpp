@@ -13,39 +13,17 @@
 #include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/study.h"
-#include "model/control/closed_loop.h"
+#include "model/control/closed_loop_trial.h"
 #include "model/control/closed_loop_metrics.h"
 #include "model/system/dribble_model.h"
 #include "model/simulation/period_metrics.h"
+#include "model/simulation/observer_fan.h"
 #include "model/simulation/simulator.h"
 #include "model/simulation/trajectory_recorder.h"
 
 namespace dribble {
 
 namespace {
-
-// Forwards every callback to several observers.
-class ObserverFan : public SimulationObserver {
- public:
-  explicit ObserverFan(std::vector<SimulationObserver*> observers) : observers_(observers) {}
-  void OnStep(double t0, double t1, const ContactMode& mode, const double* x_end,
-              const StepInterpolant& interpolant, const double* energy) override {
-    for (auto* o : observers_) o->OnStep(t0, t1, mode, x_end, interpolant, energy);
-  }
-  void OnEvent(const EventRecord& e) override {
-    for (auto* o : observers_) o->OnEvent(e);
-  }
-  void OnPeriodStart(int index, const HybridState& s, const double* energy) override {
-    for (auto* o : observers_) o->OnPeriodStart(index, s, energy);
-  }
-  void OnFinish(const HybridState& s, const SimulationStatus& status,
-                const double* energy) override {
-    for (auto* o : observers_) o->OnFinish(s, status, energy);
-  }
-
- private:
-  std::vector<SimulationObserver*> observers_;
-};
 
 // The cycles in which the finger bent past the range of linear beam theory
 // (PeriodMetrics::linear_theory_exceeded), as one warning line.
@@ -79,14 +57,11 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   }
   const Study& study = parsed.study;
   const DribbleModel model(study.model, study.initial_state.position);
-  HybridSimulator simulator(model, study.solver);
   SimulationOptions sim_options = study.simulate;
   if (options.cycles) sim_options.periods = *options.cycles;
   const double interval = study.simulate_output_interval > 0.0 ? study.simulate_output_interval
                                                                : model.period() / 200.0;
-  PeriodMetricsRecorder metrics(model);
   TrajectoryRecorder trajectory(model, interval);
-  ObserverFan fan({&metrics, &trajectory});
   HybridState start;
   std::string start_note;
   if (!SimulationStart(study, model, &start, &start_note)) {
@@ -96,18 +71,22 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   if (!start_note.empty()) err << start_note << "\n";
   // Closed loop: the controller samples the plant (seed Fig. 6); its log
   // becomes controller.csv.
-  std::unique_ptr<ClosedLoop> closed_loop;
-  std::vector<ControllerSample> controller_log;
-  if (model.params().controller.enabled) {
-    closed_loop = std::make_unique<ClosedLoop>(model);
-    closed_loop->Reset(start.t, start.x, start.mode);
-    closed_loop->set_log(&controller_log);
-    sim_options.sampled = closed_loop.get();
+  const bool closed_loop = model.params().controller.enabled;
+  ClosedLoopTrial run;
+  if (closed_loop) {
+    run = RunClosedLoopTrial(model, study.solver, sim_options, start, &trajectory);
+  } else {
+    PeriodMetricsRecorder recorder(model);
+    ObserverFan fan({&recorder, &trajectory});
+    run.result = HybridSimulator(model, study.solver).Run(start, sim_options, &fan);
+    run.plant = recorder.periods();
   }
-  const SimulationResult result = simulator.Run(start, sim_options, &fan);
+  const SimulationResult& result = run.result;
+  const std::vector<PeriodMetrics>& periods = run.plant;
+  const std::vector<ControllerSample>& controller_log = run.log;
 
   nlohmann::json cycles = nlohmann::json::array();
-  for (const PeriodMetrics& m : metrics.periods()) {
+  for (const PeriodMetrics& m : periods) {
     cycles.push_back(PeriodMetricsToJson(m, model.layout()));
   }
   const auto& st = result.stats;
@@ -125,10 +104,8 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
         {"jacobian_evals", st.jac_evals}, {"error_test_fails", st.error_test_fails},
         {"guard_evals", st.guard_evals}, {"reinits", st.reinits}}},
   };
-  std::vector<ClosedLoopPeriodMetrics> closed_loop_metrics;
+  const std::vector<ClosedLoopPeriodMetrics>& closed_loop_metrics = run.periods;
   if (closed_loop) {
-    closed_loop_metrics = SummariseClosedLoop(controller_log, model.params().controller.setpoint,
-                                              start.t, model.period());
     summary["closed_loop"] = {{"sample_time", model.params().controller.sample_time},
                               {"samples", controller_log.size()},
                               {"cycles", ClosedLoopMetricsToJson(closed_loop_metrics)}};
@@ -156,7 +133,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   } else {
     out << "study '" << study.name << "', dof " << study.model.dof << ", period "
         << model.period() << " s\n";
-    PrintPeriodTable(metrics.periods(), out);
+    PrintPeriodTable(periods, out);
     if (closed_loop) {
       out << "closed loop (controller at " << 1.0 / model.params().controller.sample_time
           << " Hz):\n  cycle  lateral error [mm]  max estimate error [mm]  peak normal force [N]\n";
@@ -174,7 +151,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
           << "}.csv, summary.json\n";
     }
   }
-  WarnLinearTheory(metrics.periods(), study.model.finger, err);
+  WarnLinearTheory(periods, study.model.finger, err);
   return result.status.ok() ? kExitSuccess : kExitComputationFailed;
 }
 

@@ -369,6 +369,64 @@ void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
   r.ReportUnknownKeys();
 }
 
+// A list of a study that is longer than kMaxStudyListItems: reported, and
+// then not read.
+bool TooLong(JsonObjectReader& r, const std::string& key, const json& list) {
+  if (!list.is_array() || list.size() <= kMaxStudyListItems) return false;
+  r.Problem(key, "has " + std::to_string(list.size()) + " items, more than the limit of " +
+                     std::to_string(kMaxStudyListItems));
+  return true;
+}
+
+// A section's "robustness" object (optimize, sweep).
+void ReadRobustness(JsonObjectReader robust, const ModelParams& model, RobustnessSettings* out) {
+  if (!robust.present()) return;
+  out->robust = true;
+  RobustnessOptions& o = out->options;
+  const json* list = robust.Get("spreads");
+  if (list != nullptr && !list->is_array()) {
+    robust.Problem("spreads", "must be an array of {path, relative}, got " + DescribeJson(*list));
+  } else if (list != nullptr && !TooLong(robust, "spreads", *list)) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      JsonObjectReader item(&(*list)[i], robust.PathOf("spreads") + "[" + std::to_string(i) + "]",
+                            robust.report());
+      ParameterSpread spread;
+      item.ReadRequired("path", &spread.path);
+      item.Read("relative", &spread.relative);
+      item.ReportUnknownKeys();
+      o.spreads.push_back(spread);
+    }
+  }
+  JsonObjectReader noise = robust.Object("sensor_noise");
+  if (noise.present()) {
+    o.sensor_noise.enabled = true;
+    noise.ReadRequired("force", &o.sensor_noise.force);
+    noise.ReadRequired("torque", &o.sensor_noise.torque);
+    noise.ReportUnknownKeys();
+  }
+  robust.Read("samples", &o.samples);
+  int robust_seed = static_cast<int>(o.seed);
+  if (robust.Read("seed", &robust_seed)) o.seed = static_cast<unsigned>(robust_seed);
+  robust.Read("quantile", &o.quantile);
+  robust.ReportUnknownKeys();
+  robust.report()->Merge(Validate(o, model), robust.path());
+}
+
+// A section's "evaluation" object: how each design is scored.
+void ReadScoring(JsonObjectReader r, const ModelParams& model, DesignScoring* scoring) {
+  if (!r.present()) return;
+  r.ReadEnum("kind", kEvaluationKindNames, &scoring->kind);
+  r.Read("cycles", &scoring->cycles);
+  r.ReportUnknownKeys();
+  if (scoring->cycles < 2 || scoring->cycles > 10000) {
+    r.Problem("cycles", "must be in [2, 10000] (a trial needs a transient and a steady cycle), got " +
+                            std::to_string(scoring->cycles));
+  }
+  if (scoring->kind == EvaluationKind::kClosedLoopTrial && !model.controller.enabled) {
+    r.Problem("kind", "closed_loop_trial needs the closed loop (model.controller.enabled true)");
+  }
+}
+
 void ReadSweepAxis(JsonObjectReader& r, SweepAxis* axis) {
   r.ReadRequired("param", &axis->path);
   r.ReadRequired("from", &axis->from);
@@ -393,6 +451,11 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   r.Read("chunk_transient_periods", &s->options.chunk_transient_periods);
   r.Read("locate_bifurcations", &s->options.locate_bifurcations);
   r.Read("bisection_steps", &s->options.bisection_steps);
+  ReadScoring(r.Object("evaluation"), model, &s->scoring);
+  ReadRobustness(r.Object("robustness"), model, &s->robustness);
+  if (s->robustness.robust && s->scoring.kind != EvaluationKind::kClosedLoopTrial) {
+    r.Problem("robustness", "is for closed-loop trial sweeps (evaluation.kind \"closed_loop_trial\")");
+  }
   r.ReportUnknownKeys();
   ValidationReport rules = Validate(s->options, model);
   // Validate() names the axes "sweep" and "sweep.second"; the JSON keys are
@@ -400,15 +463,6 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   for (const auto& p : rules.problems()) {
     r.report()->Add(p.path.rfind("sweep", 0) == 0 ? p.path : "sweep." + p.path, p.message);
   }
-}
-
-// A list of a study that is longer than kMaxStudyListItems: reported, and
-// then not read.
-bool TooLong(JsonObjectReader& r, const std::string& key, const json& list) {
-  if (!list.is_array() || list.size() <= kMaxStudyListItems) return false;
-  r.Problem(key, "has " + std::to_string(list.size()) + " items, more than the limit of " +
-                     std::to_string(kMaxStudyListItems));
-  return true;
 }
 
 void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings* s) {
@@ -482,30 +536,11 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
   r.Read("fd_step", &o.fd_step);
   r.Read("ipopt_tolerance", &o.ipopt_tolerance);
   r.Read("gradient", &o.gradient);
-  JsonObjectReader robust = r.Object("robustness");
-  if (robust.present()) {
-    s->robust = true;
-    const json* list = robust.Get("spreads");
-    if (list != nullptr && !list->is_array()) {
-      robust.Problem("spreads", "must be an array of {path, relative}, got " + DescribeJson(*list));
-    } else if (list != nullptr && !TooLong(robust, "spreads", *list)) {
-      for (std::size_t i = 0; i < list->size(); ++i) {
-        JsonObjectReader item(&(*list)[i], robust.PathOf("spreads") + "[" + std::to_string(i) + "]",
-                              r.report());
-        ParameterSpread spread;
-        item.ReadRequired("path", &spread.path);
-        item.Read("relative", &spread.relative);
-        item.ReportUnknownKeys();
-        s->robustness.spreads.push_back(spread);
-      }
-    }
-    robust.Read("samples", &s->robustness.samples);
-    int robust_seed = static_cast<int>(s->robustness.seed);
-    if (robust.Read("seed", &robust_seed)) s->robustness.seed = static_cast<unsigned>(robust_seed);
-    robust.Read("quantile", &s->robustness.quantile);
-    robust.ReportUnknownKeys();
-    r.report()->Merge(Validate(s->robustness, model), robust.path());
-  }
+  RobustnessSettings robustness;
+  ReadRobustness(r.Object("robustness"), model, &robustness);
+  s->robust = robustness.robust;
+  s->robustness = robustness.options;
+  ReadScoring(r.Object("evaluation"), model, &s->scoring);
   JsonObjectReader pareto = r.Object("pareto");
   if (pareto.present()) {
     const json* list = pareto.Get("metrics");
@@ -528,6 +563,9 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     pareto.ReportUnknownKeys();
     const ValidationReport pareto_rules = Validate(s->pareto);
     for (const auto& p : pareto_rules.problems()) r.report()->Add(p.path, p.message);
+  }
+  if (!s->pareto.metrics.empty() && s->scoring.kind != EvaluationKind::kOrbit) {
+    r.Problem("pareto", "scores designs by their orbit: not with evaluation.kind \"closed_loop_trial\"");
   }
   const ValidationReport optimizer_rules = Validate(o);
   for (const auto& p : optimizer_rules.problems()) r.report()->Add(p.path, p.message);
@@ -676,6 +714,15 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
     ReadOptimize(JsonObjectReader(&study.optimize, "optimize", &report), study.model,
                  &study.optimize_settings);
   }
+  // A closed-loop trial starts where the study's initial state puts the
+  // ball and the observer's guess.
+  const auto needs_start = [&](const DesignScoring& scoring, const char* path) {
+    if (scoring.kind == EvaluationKind::kClosedLoopTrial && !study.has_initial_state) {
+      report.Add(path, "closed_loop_trial needs the study's initial_state (the trial's start)");
+    }
+  };
+  needs_start(study.optimize_settings.scoring, "optimize.evaluation.kind");
+  needs_start(study.sweep_settings.scoring, "sweep.evaluation.kind");
   study.export_section = r.RawObject("export");
   r.ReportUnknownKeys();
   return result;

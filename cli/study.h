@@ -23,6 +23,7 @@
 #include "model/analysis/periodic_orbit.h"
 #include "model/analysis/return_map.h"
 #include "model/simulation/simulator.h"
+#include "model/core/enum_names.h"
 #include "model/core/fnv1a.h"  // Fnv1aHex, the content hash
 #include "model/core/validation.h"
 
@@ -62,11 +63,32 @@ struct PoincareSettings {
   std::vector<std::pair<std::string, double>> perturbation;
 };
 
+/// How a design is scored (the "evaluation" object of the optimize and
+/// sweep sections): by its periodic orbit (the default), or by a closed-loop
+/// trial of `cycles` hand periods from the study's initial state (the
+/// co-design of finger and controller; optim/design_evaluation.h).
+enum class EvaluationKind { kOrbit, kClosedLoopTrial };
+inline constexpr EnumName<EvaluationKind> kEvaluationKindNames[] = {
+    {EvaluationKind::kOrbit, "orbit"}, {EvaluationKind::kClosedLoopTrial, "closed_loop_trial"}};
+inline std::string ToString(EvaluationKind k) { return NameOf(kEvaluationKindNames, k); }
+struct DesignScoring {
+  EvaluationKind kind = EvaluationKind::kOrbit;
+  int cycles = 20;  ///< closed-loop trial periods, >= 2
+};
+
+/// A section's optional "robustness" object: `robust` is true when given.
+struct RobustnessSettings {
+  bool robust = false;
+  RobustnessOptions options;
+};
+
 /// The study's "sweep" section (docs/study_format.md); `present` is false
 /// when the study has none.
 struct SweepSettings {
   bool present = false;
   SweepOptions options;
+  DesignScoring scoring;  ///< a closed-loop trial sweep scores each point by its metrics
+  RobustnessSettings robustness;  ///< closed-loop trial sweeps only
 };
 
 /// The study's "optimize" section; `present` is false when the study has none.
@@ -84,6 +106,7 @@ struct OptimizeSettings {
   /// spread of parameters instead of the nominal design; absent = nominal.
   bool robust = false;
   RobustnessOptions robustness;
+  DesignScoring scoring;  ///< "evaluation"
 };
 
 /// A parsed, validated study. The raw sections are the JSON objects as

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/design_sweep.h"
 #include "cli/exit_codes.h"
 #include "cli/output_directory.h"
 #include "cli/output_writers.h"
@@ -184,6 +185,16 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
     return kExitBadInput;
   }
   if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
+  if (study.sweep_settings.scoring.kind == EvaluationKind::kClosedLoopTrial) {
+    if (group.size() > 1) {
+      report_err << options.study_path
+                 << ": sweep.evaluation: closed-loop trial sweeps run in one process (use "
+                    "--threads); got "
+                 << group.size() << " MPI ranks\n";
+      return kExitBadInput;
+    }
+    return RunDesignSweep(options, study, sweep, out, err);
+  }
   ReturnMapOptions map_options = study.poincare_settings.map;
   const InterruptScope interrupt_scope;  // Ctrl-C stops between points
   sweep.stop_requested = [] { return InterruptRequested(); };

@@ -77,6 +77,7 @@ dribble_model_layer(control
     control/wrist_sensor.cpp
     control/closed_loop.cpp
     control/closed_loop_metrics.cpp
+    control/closed_loop_trial.cpp
   DEPENDS dribble_simulation)
 
 dribble_model_layer(analysis

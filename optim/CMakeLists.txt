@@ -3,6 +3,7 @@
 add_library(dribble_optim
   study_store.cpp
   design_space.cpp
+  metric_table.cpp
   design_evaluation.cpp
   evaluation_outcome.cpp
   objective.cpp

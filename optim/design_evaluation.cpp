@@ -1,9 +1,12 @@
 #include "optim/design_evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "model/control/closed_loop_trial.h"
 #include "model/system/dribble_model.h"
+#include "optim/metric_table.h"
 #include "model/physics/finger.h"
 
 namespace dribble {
@@ -15,15 +18,7 @@ double DesignEvaluation::Metric(const std::string& name) const {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-const std::vector<std::string>& DesignMetricNames() {
-  static const std::vector<std::string> names = {
-      "spectral_radius", "contact_time_hand", "contact_time_floor", "peak_power",
-      "energy_per_cycle", "peak_finger_energy", "peak_hand_force", "peak_floor_force",
-      "apex_height", "peak_deflection", "deflection_ratio", "max_stress",
-      "stress_safety_factor", "fatigue_safety_factor", "clamp_moment", "finger_mass",
-      "first_natural_frequency", "stiffness_at_contact"};
-  return names;
-}
+const std::vector<std::string>& DesignMetricNames() { return MetricNames(); }
 
 OrbitSolution SolveDesignOrbit(const DribbleModel& model, const StartingPoint& start,
                                const EvaluationSettings& settings,
@@ -42,13 +37,11 @@ MetricValues FingerMetrics(const FingerParams& f) {
            FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position)}};
 }
 
-void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, MetricValues* out) {
-  const PeriodMetrics& m = orbit.metrics;
+MetricValues PeriodMetricValues(const FingerParams& f, const PeriodMetrics& m) {
   const double fatigue_sf = (f.material.fatigue_strength > 0.0 && m.max_stress > 0.0)
                                 ? f.material.fatigue_strength / m.max_stress
                                 : std::numeric_limits<double>::quiet_NaN();
-  const MetricValues orbit_metrics = {
-      {"spectral_radius", orbit.floquet.spectral_radius},
+  const MetricValues all = {
       {"contact_time_hand", m.contact_time_hand},
       {"contact_time_floor", m.contact_time_floor},
       {"peak_power", m.peak_power},
@@ -65,9 +58,86 @@ void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, Metri
       // Moment the wrist must hold: peak force times the lever arm.
       {"clamp_moment", m.peak_hand_force * f.contact_position},
   };
-  for (const auto& entry : orbit_metrics) {
-    if (std::isfinite(entry.second)) out->push_back(entry);
+  MetricValues out;
+  for (const auto& entry : all) {
+    if (std::isfinite(entry.second)) out.push_back(entry);
   }
+  return out;
+}
+
+MetricValues ClosedLoopMetricValues(const ClosedLoopSummary& s) {
+  const MetricValues all = {
+      {"lateral_convergence_rate", s.lateral_convergence_rate},
+      {"steady_lateral_error", s.steady_lateral_error},
+      {"observer_max_error", s.observer_max_error},
+      {"observer_end_error", s.observer_end_error},
+      {"peak_finger_force", s.peak_finger_force},
+      {"cycles_to_1mm", s.cycles_to_1mm},
+      {"ball_lost", s.ball_lost ? 1.0 : 0.0},
+      {"ball_lost_cycle", s.ball_lost ? static_cast<double>(s.lost_cycle)
+                                      : std::numeric_limits<double>::quiet_NaN()},
+  };
+  MetricValues out;
+  for (const auto& entry : all) {
+    if (std::isfinite(entry.second)) out.push_back(entry);
+  }
+  return out;
+}
+
+void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, MetricValues* out) {
+  if (std::isfinite(orbit.floquet.spectral_radius)) {
+    out->emplace_back("spectral_radius", orbit.floquet.spectral_radius);
+  }
+  for (auto& entry : PeriodMetricValues(f, orbit.metrics)) out->push_back(std::move(entry));
+}
+
+namespace {
+
+// Each period metric at its worst period (the last where neither side is
+// adverse); a metric some period lacks is judged over the periods with it.
+MetricValues WorstPeriodMetrics(const FingerParams& f, const std::vector<PeriodMetrics>& periods) {
+  MetricValues worst;
+  for (const PeriodMetrics& period : periods) {
+    for (const auto& [name, value] : PeriodMetricValues(f, period)) {
+      auto slot = std::find_if(worst.begin(), worst.end(),
+                               [&name = name](const auto& w) { return w.first == name; });
+      if (slot == worst.end()) {
+        worst.emplace_back(name, value);
+        continue;
+      }
+      const AdverseSide side = FindMetric(name)->adverse;
+      if (side == AdverseSide::kNeither || (side == AdverseSide::kLarger) == (value > slot->second)) {
+        slot->second = value;
+      }
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+DesignEvaluation EvaluateClosedLoopDesign(const ModelParams& params, const InitialState& start,
+                                          const ClosedLoopTrialSettings& settings) {
+  DesignEvaluation out;
+  const ValidationReport report = Validate(params);
+  if (!report.ok()) {
+    out.outcome = EvaluationOutcome::kInvalidParameters;
+    out.message = report.problems().front().ToString();
+    return out;
+  }
+  const DribbleModel model(params, start.position);
+  const ClosedLoopTrial trial = RunClosedLoopTrial(model, settings.solver, settings.simulate,
+                                                   MakeHybridState(model, start));
+  const SimulationOutcome ended = trial.result.status.outcome;
+  if (ended != SimulationOutcome::kCompleted && ended != SimulationOutcome::kBallLost) {
+    out.outcome = OutcomeOf(ended);
+    out.message = trial.result.status.message;
+    return out;
+  }
+  out.metrics = FingerMetrics(params.finger);
+  for (auto& entry : WorstPeriodMetrics(params.finger, trial.plant)) out.metrics.push_back(entry);
+  for (auto& entry : ClosedLoopMetricValues(trial.summary)) out.metrics.push_back(entry);
+  return out;
 }
 
 DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& start,

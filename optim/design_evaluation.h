@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include "model/control/closed_loop_metrics.h"
+#include "model/simulation/period_metrics.h"
 #include "model/system/dribble_model.h"
 #include "model/system/model_params.h"
 #include "model/analysis/orbit_solver.h"
@@ -32,7 +34,7 @@ struct DesignEvaluation {
   double Metric(const std::string& name) const;
 };
 
-/// Names of every metric EvaluateDesign can report.
+/// Names of every metric an evaluation can report (optim/metric_table.h).
 const std::vector<std::string>& DesignMetricNames();
 
 /// `start`: the ball's lateral coordinates and, when given, the initial
@@ -50,6 +52,28 @@ MetricValues FingerMetrics(const FingerParams& finger);
 /// appended to `out`; non-finite values are left out.
 void AppendOrbitMetrics(const FingerParams& finger, const PeriodicOrbit& orbit,
                         MetricValues* out);
+
+/// The metrics of one hand period (no spectral radius), non-finite ones
+/// left out.
+MetricValues PeriodMetricValues(const FingerParams& finger, const PeriodMetrics& period);
+/// A closed-loop trial's summary as metrics, NaN ones left out.
+MetricValues ClosedLoopMetricValues(const ClosedLoopSummary& summary);
+
+/// The closed-loop trial of a co-design evaluation: `simulate.periods`
+/// cycles from the study's initial state.
+struct ClosedLoopTrialSettings {
+  SolverParams solver;
+  SimulationOptions simulate;
+};
+
+/// A design scored by a closed-loop trial instead of its periodic orbit
+/// (the controller must be enabled): the finger's static metrics, the
+/// worst period's metrics on each metric's adverse side (the last period's
+/// where neither side is adverse), and the trial's summary. A lost ball is
+/// an outcome kOk with ball_lost 1 and no steady-state metrics; an
+/// integrator failure fails the evaluation.
+DesignEvaluation EvaluateClosedLoopDesign(const ModelParams& params, const InitialState& start,
+                                          const ClosedLoopTrialSettings& settings);
 
 /// The periodic orbit of a design, as EvaluateDesign computes it.
 OrbitSolution SolveDesignOrbit(const DribbleModel& model, const StartingPoint& start,

@@ -1,5 +1,7 @@
 #include "optim/objective.h"
 
+#include "optim/metric_table.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,16 +10,9 @@ namespace dribble {
 
 namespace {
 
-bool KnownMetric(const std::string& name) {
-  const auto& names = DesignMetricNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
+bool KnownMetric(const std::string& name) { return FindMetric(name) != nullptr; }
 
-std::string MetricList() {
-  std::string list;
-  for (const auto& n : DesignMetricNames()) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
+std::string MetricList() { return MetricNameList(); }
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "optim/pareto_front.h"
 
+#include "optim/metric_table.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,8 +15,7 @@ ValidationReport Validate(const ParetoOptions& o) {
   }
   if (o.levels < 2) report.Add("optimize.pareto.levels", "must be >= 2, got " + std::to_string(o.levels));
   for (std::size_t i = 0; i < o.metrics.size(); ++i) {
-    const auto& names = DesignMetricNames();
-    if (std::find(names.begin(), names.end(), o.metrics[i].metric) == names.end()) {
+    if (FindMetric(o.metrics[i].metric) == nullptr) {
       report.Add("optimize.pareto.metrics[" + std::to_string(i) + "].metric",
                  "unknown metric '" + o.metrics[i].metric + "'");
     }

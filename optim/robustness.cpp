@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "model/system/parameter_path.h"
+#include "optim/metric_table.h"
 #include "optim/parallel_for.h"
 
 namespace dribble {
@@ -14,6 +16,13 @@ ValidationReport Validate(const RobustnessOptions& o, const ModelParams& base) {
   if (o.samples < 1) report.Add("samples", "must be >= 1, got " + std::to_string(o.samples));
   if (!(o.quantile >= 0.5 && o.quantile <= 1.0)) {
     report.Add("quantile", "must be in [0.5, 1], got " + FormatNumber(o.quantile));
+  }
+  if (o.sensor_noise.enabled) {
+    if (!base.controller.enabled) {
+      report.Add("sensor_noise", "needs the closed loop (model.controller.enabled true)");
+    }
+    report.RequireInRange("sensor_noise.force", o.sensor_noise.force, {0.0, 1e3, "N"});
+    report.RequireInRange("sensor_noise.torque", o.sensor_noise.torque, {0.0, 1e2, "N m"});
   }
   for (std::size_t i = 0; i < o.spreads.size(); ++i) {
     const std::string p = "spreads[" + std::to_string(i) + "]";
@@ -28,17 +37,53 @@ ValidationReport Validate(const RobustnessOptions& o, const ModelParams& base) {
   return report;
 }
 
-int AdverseDirection(const std::string& m) {
-  if (m == "stress_safety_factor" || m == "fatigue_safety_factor" || m == "contact_time_hand" ||
-      m == "first_natural_frequency") {
-    return -1;
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool LostTheBall(const DesignEvaluation& e) { return e.Metric("ball_lost") == 1.0; }
+
+// The samples' values of `metric` (a lost ball's missing closed-loop metric
+// as the worst), at the quantile on its adverse side; NaN when no sample
+// has one.
+double AdverseQuantile(const std::vector<DesignEvaluation>& samples, const MetricInfo& metric,
+                       double quantile) {
+  const int direction = static_cast<int>(metric.adverse);
+  std::vector<double> values;
+  for (const DesignEvaluation& e : samples) {
+    if (!e.ok()) continue;
+    const double v = e.Metric(metric.name);
+    if (std::isfinite(v)) {
+      values.push_back(v);
+    } else if (metric.source == MetricSource::kClosedLoop && LostTheBall(e) && direction != 0) {
+      values.push_back(direction * kInf);
+    }
   }
-  if (m == "apex_height" || m == "contact_time_floor" || m == "finger_mass" ||
-      m == "stiffness_at_contact") {
-    return 0;
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double q = direction == 0 ? 0.5 : (direction > 0 ? quantile : 1.0 - quantile);
+  const double position = q * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(position));
+  const std::size_t hi = std::min(values.size() - 1, lo + 1);
+  // Between an infinite and a finite value: the adverse one.
+  if (!std::isfinite(values[lo]) || !std::isfinite(values[hi])) {
+    return direction > 0 ? values[hi] : values[lo];
   }
-  return +1;  // spectral radius, power, energy, forces, deflection, stress, moment
+  return values[lo] + (values[hi] - values[lo]) * (position - static_cast<double>(lo));
 }
+
+// The mean of ball_lost over the samples that report it; NaN if none does.
+double LostFraction(const std::vector<DesignEvaluation>& samples) {
+  int with = 0, lost = 0;
+  for (const DesignEvaluation& e : samples) {
+    if (!e.ok() || !std::isfinite(e.Metric("ball_lost"))) continue;
+    ++with;
+    lost += LostTheBall(e);
+  }
+  return with == 0 ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(lost) / with;
+}
+
+}  // namespace
 
 std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
                                            const RobustnessOptions& options) {
@@ -51,22 +96,32 @@ std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
       double* value = FindParameter(&sample, spread.path);
       *value *= 1.0 + spread.relative * unit(rng);
     }
+    // After the spreads, so that a study without noise draws as before.
+    if (options.sensor_noise.enabled) {
+      WristSensorParams& sensor = sample.controller.sensor;
+      sensor.seed = rng();
+      sensor.force_noise = options.sensor_noise.force;
+      sensor.torque_noise = options.sensor_noise.torque;
+    }
   }
   return perturbed;
 }
 
-RobustnessReport EvaluateRobustness(const ModelParams& design, const StartingPoint& start,
-                                    const EvaluationSettings& settings,
+SampleEvaluator OrbitSampleEvaluator(const StartingPoint& start, const EvaluationSettings& settings) {
+  return [start, settings](const ModelParams& p) { return EvaluateDesign(p, start, settings); };
+}
+
+RobustnessReport EvaluateRobustness(const ModelParams& design, const SampleEvaluator& evaluate,
                                     const RobustnessOptions& options, int threads) {
   // Every sample's parameters first, so that sample s is the same whichever
-  // thread solves it. EvaluateDesign builds its own model, return map and
-  // CVODES memory, so the samples share nothing mutable; each writes only
-  // its own slot.
+  // thread solves it. The evaluator builds its own model, return map and
+  // integrator memory, so the samples share nothing mutable; each writes
+  // only its own slot.
   const std::vector<ModelParams> perturbed = RobustnessSamples(design, options);
   std::vector<DesignEvaluation> samples(perturbed.size());
   ParallelFor(static_cast<int>(perturbed.size()), threads, [&](int s) {
     const std::size_t slot = static_cast<std::size_t>(s);
-    samples[slot] = EvaluateDesign(perturbed[slot], start, settings);
+    samples[slot] = evaluate(perturbed[slot]);
   });
   return AggregateRobustness(std::move(samples), options);
 }
@@ -85,22 +140,12 @@ RobustnessReport AggregateRobustness(std::vector<DesignEvaluation> samples,
                                " perturbed designs have no periodic orbit";
     return report;
   }
-  for (const std::string& name : DesignMetricNames()) {
-    std::vector<double> values;
-    for (const DesignEvaluation& e : report.samples) {
-      const double v = e.Metric(name);
-      if (e.ok() && std::isfinite(v)) values.push_back(v);
-    }
-    if (values.empty()) continue;
-    std::sort(values.begin(), values.end());
-    const int direction = AdverseDirection(name);
-    const double q = direction == 0 ? 0.5 : (direction > 0 ? options.quantile : 1.0 - options.quantile);
-    const double position = q * (values.size() - 1);
-    const std::size_t lo = static_cast<std::size_t>(std::floor(position));
-    const std::size_t hi = std::min(values.size() - 1, lo + 1);
-    const double value = values[lo] + (values[hi] - values[lo]) * (position - lo);
-    report.aggregate.metrics.emplace_back(name, value);
+  for (const MetricInfo& metric : MetricTable()) {
+    const double value = AdverseQuantile(report.samples, metric, options.quantile);
+    if (std::isfinite(value)) report.aggregate.metrics.emplace_back(metric.name, value);
   }
+  const double lost = LostFraction(report.samples);
+  if (std::isfinite(lost)) report.aggregate.metrics.emplace_back("ball_lost_fraction", lost);
   return report;
 }
 

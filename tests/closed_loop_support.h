@@ -6,8 +6,7 @@
 #include <vector>
 
 #include "cli/study.h"
-#include "model/control/closed_loop.h"
-#include "model/control/closed_loop_metrics.h"
+#include "model/control/closed_loop_trial.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
 #include "test_support.h"
@@ -21,32 +20,15 @@ inline Study LoadShippedStudy(const std::string& name) {
   return r.study;
 }
 
-struct ClosedLoopRun {
-  SimulationResult result;
-  std::vector<ControllerSample> log;
-  std::vector<ClosedLoopPeriodMetrics> periods;  ///< SummariseClosedLoop, one per cycle
-  std::vector<PeriodMetrics> plant;              ///< PeriodMetricsRecorder, one per cycle
-};
-
 /// `cycles` hand periods of the study's closed loop from its initial state;
 /// `exact_servo` as SimulationOptions::exact_servo.
-inline ClosedLoopRun RunClosedLoop(const Study& study, int cycles, bool exact_servo = true) {
+inline ClosedLoopTrial RunClosedLoop(const Study& study, int cycles, bool exact_servo = true) {
   const DribbleModel model(study.model, study.initial_state.position);
-  HybridSimulator simulator(model, study.solver);
-  ClosedLoopRun run;
-  const HybridState start = MakeHybridState(model, study.initial_state);
-  ClosedLoop loop(model);
-  loop.Reset(start.t, start.x, start.mode);
-  loop.set_log(&run.log);
   SimulationOptions options = study.simulate;
   options.periods = cycles;
-  options.sampled = &loop;
   options.exact_servo = exact_servo;
-  PeriodMetricsRecorder recorder(model);
-  run.result = simulator.Run(start, options, &recorder);
-  run.periods = SummariseClosedLoop(run.log, study.model.controller.setpoint, start.t, model.period());
-  run.plant = recorder.periods();
-  return run;
+  return RunClosedLoopTrial(model, study.solver, options,
+                            MakeHybridState(model, study.initial_state));
 }
 
 }  // namespace dribble::testing

@@ -40,7 +40,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace dribble {
 namespace {
 
-using testing::ClosedLoopRun;
+using ClosedLoopRun = ClosedLoopTrial;
 using testing::LoadShippedStudy;
 using testing::RunClosedLoop;
 

@@ -17,7 +17,7 @@
 namespace dribble {
 namespace {
 
-using testing::ClosedLoopRun;
+using ClosedLoopRun = ClosedLoopTrial;
 using testing::LoadShippedStudy;
 using testing::RunClosedLoop;
 

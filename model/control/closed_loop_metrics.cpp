@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dribble {
 
@@ -36,6 +37,77 @@ std::vector<ClosedLoopPeriodMetrics> SummariseClosedLoop(const std::vector<Contr
     m.max_abs_gamma = std::max(m.max_abs_gamma, std::abs(s.command[kHandGamma]));
   }
   return out;
+}
+
+}  // namespace dribble
+
+namespace dribble {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// exp(slope) of the least-squares line through (k, ln e_k), k < count.
+double LogLinearRate(const std::vector<double>& e, std::size_t count) {
+  double sk = 0, se = 0, skk = 0, ske = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double y = std::log(e[k]);
+    sk += k;
+    se += y;
+    skk += static_cast<double>(k * k);
+    ske += k * y;
+  }
+  const double n = static_cast<double>(count);
+  return std::exp((n * ske - sk * se) / (n * skk - sk * sk));
+}
+
+// The fractional cycle after which e stays below the threshold; NaN if it
+// does not by the run's end.
+double CyclesBelow(const std::vector<double>& e, double threshold) {
+  std::size_t k = e.size();
+  while (k > 0 && e[k - 1] < threshold) --k;
+  if (k == e.size()) return kNaN;
+  if (k == 0) return 0.0;
+  // e[k-1] >= threshold > e[k]: where ln e crosses ln threshold.
+  return static_cast<double>(k - 1) + std::log(e[k - 1] / threshold) / std::log(e[k - 1] / e[k]);
+}
+
+}  // namespace
+
+ClosedLoopSummary SummariseClosedLoopRun(const std::vector<ClosedLoopPeriodMetrics>& periods,
+                                         int completed_cycles, bool ball_lost) {
+  ClosedLoopSummary s;
+  s.completed_cycles = completed_cycles;
+  s.ball_lost = ball_lost;
+  const std::size_t cycles = std::min(periods.size(), static_cast<std::size_t>(completed_cycles));
+  for (std::size_t k = 0; k < cycles; ++k) {
+    s.peak_finger_force = std::max(s.peak_finger_force, periods[k].peak_normal_force);
+  }
+  if (ball_lost || cycles == 0) {
+    s.lost_cycle = ball_lost ? completed_cycles : -1;
+    s.lateral_convergence_rate = s.steady_lateral_error = s.observer_max_error =
+        s.observer_end_error = s.cycles_to_1mm = kNaN;
+    return s;
+  }
+  // The errors at the cycle boundaries, the run's end included (it opens
+  // the period after the last).
+  std::vector<double> e;
+  for (std::size_t k = 0; k < std::min(periods.size(), cycles + 1); ++k) {
+    e.push_back(periods[k].lateral_error_start);
+  }
+  const std::size_t window = std::max<std::size_t>(1, cycles / 4);
+  for (std::size_t k = e.size() - window; k < e.size(); ++k) {
+    s.steady_lateral_error = std::max(s.steady_lateral_error, e[k]);
+  }
+  std::size_t transient = 0;
+  while (transient < e.size() && e[transient] > 2.0 * s.steady_lateral_error) ++transient;
+  s.lateral_convergence_rate = transient >= 2 ? LogLinearRate(e, transient) : kNaN;
+  s.cycles_to_1mm = CyclesBelow(e, kConvergedLateralError);
+  for (std::size_t k = cycles > 1 ? 1 : 0; k < cycles; ++k) {
+    s.observer_max_error = std::max(s.observer_max_error, periods[k].max_estimate_error);
+    s.observer_end_error = std::max(s.observer_end_error, periods[k].estimate_error_end);
+  }
+  return s;
 }
 
 }  // namespace dribble

@@ -33,4 +33,38 @@ std::vector<ClosedLoopPeriodMetrics> SummariseClosedLoop(const std::vector<Contr
                                                          const Eigen::Vector2d& setpoint,
                                                          double t0, double period);
 
+/// The lateral error below which the ball counts as converged [m]
+/// (cycles_to_1mm).
+inline constexpr double kConvergedLateralError = 1e-3;
+
+/// A closed-loop run in a few numbers (the co-design metrics, docs/controller.md
+/// "Closed-loop metrics"). e_k is the lateral error at the start of cycle k
+/// (e_N: at the end of the run); the steady window is the last quarter of
+/// the completed cycles (at least one). A value that does not exist is NaN:
+/// the metric is absent, never a made-up number.
+struct ClosedLoopSummary {
+  int completed_cycles = 0;
+  bool ball_lost = false;
+  int lost_cycle = -1;  ///< the cycle the run ended in, when the ball was lost
+  /// exp of the least-squares slope of ln e_k over the cycles before e_k
+  /// first falls to 2 x steady_lateral_error (the noise floor): the error's
+  /// contraction per cycle; needs two such cycles.
+  double lateral_convergence_rate = 0.0;
+  double steady_lateral_error = 0.0;  ///< max e_k over the steady window's ends [m]
+  /// Largest |estimate - true ball| over a cycle and at a cycle's end, over
+  /// the cycles after the first (the first holds the study's initial guess) [m].
+  double observer_max_error = 0.0, observer_end_error = 0.0;
+  double peak_finger_force = 0.0;  ///< true force along the finger normal, all cycles [N]
+  /// First k after which e stays below kConvergedLateralError, interpolated
+  /// on ln e between the bracketing cycles: a real number, so that an
+  /// optimiser sees progress between whole cycles.
+  double cycles_to_1mm = 0.0;
+};
+
+/// `periods` from SummariseClosedLoop of a run that completed
+/// `completed_cycles` cycles, or lost the ball (the other summaries are then
+/// NaN: a lost run has no steady state).
+ClosedLoopSummary SummariseClosedLoopRun(const std::vector<ClosedLoopPeriodMetrics>& periods,
+                                         int completed_cycles, bool ball_lost);
+
 }  // namespace dribble

@@ -1,0 +1,32 @@
+#pragma once
+/// A closed-loop trial: the sampled closed loop run for a number of hand
+/// periods from a start (the ball off the set-point, the observer's guess
+/// off the ball), with the controller's log, the plant's period metrics and
+/// the run's summary. What `dribble simulate` runs for a closed-loop study,
+/// and what a co-design evaluation scores.
+#include <vector>
+
+#include "model/control/closed_loop.h"
+#include "model/control/closed_loop_metrics.h"
+#include "model/simulation/period_metrics.h"
+#include "model/simulation/simulator.h"
+
+namespace dribble {
+
+struct ClosedLoopTrial {
+  SimulationResult result;
+  std::vector<ControllerSample> log;
+  std::vector<ClosedLoopPeriodMetrics> periods;  ///< SummariseClosedLoop, one per cycle begun
+  std::vector<PeriodMetrics> plant;              ///< completed periods
+  ClosedLoopSummary summary;
+};
+
+/// Runs `options.periods` periods of `model`'s closed loop (its controller
+/// must be enabled) from `start`; `observer` (nullable) sees the run too.
+/// Each call owns its controller, sensor and integrator: trials run
+/// concurrently on separate threads.
+ClosedLoopTrial RunClosedLoopTrial(const DribbleModel& model, const SolverParams& solver,
+                                   const SimulationOptions& options, const HybridState& start,
+                                   SimulationObserver* observer = nullptr);
+
+}  // namespace dribble
