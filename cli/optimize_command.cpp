@@ -22,6 +22,7 @@
 #include "cli/store_lock.h"
 #include "cli/study.h"
 #include "cli/study_evaluation.h"
+#include "optim/metric_table.h"
 #include "cli/version.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
@@ -344,6 +345,23 @@ void AddOptimizedStudy(const OptimizeCommandOptions& options, const Study& study
                         : std::string("of the study: closed loop")) +
                    ")");
 }
+// The optimum's metrics the summary shows: the orbit's main ones, or a
+// closed-loop trial's plant and closed-loop ones (metric_table.h).
+std::vector<std::string> ShownMetrics(const DesignScoring& scoring) {
+  if (scoring.kind == EvaluationKind::kOrbit) {
+    return {"spectral_radius", "contact_time_hand", "peak_power",  "max_stress",
+            "stress_safety_factor", "deflection_ratio", "apex_height", "finger_mass"};
+  }
+  std::vector<std::string> shown = {"max_stress", "stress_safety_factor", "deflection_ratio",
+                                    "finger_mass", "stiffness_at_contact"};
+  for (const MetricInfo& m : MetricTable()) {
+    if (m.source == MetricSource::kClosedLoop || m.source == MetricSource::kAggregate) {
+      shown.emplace_back(m.name);
+    }
+  }
+  return shown;
+}
+
 
 // The best run, its files and its summary; the exit code.
 int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
@@ -418,9 +436,7 @@ int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
       out << "  " << (c.satisfied ? (c.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
           << c.label << "   (value " << ValueText(c.value) << ")\n";
     }
-    for (const char* m : {"spectral_radius", "contact_time_hand", "peak_power", "max_stress",
-                          "stress_safety_factor", "deflection_ratio", "apex_height",
-                          "finger_mass"}) {
+    for (const std::string& m : ShownMetrics(study.optimize_settings.scoring)) {
       if (!HasBestDesign(r)) break;
       out << "  " << m << " = " << ValueText(ConstraintMetric(r.evaluation, m)) << "\n";
     }

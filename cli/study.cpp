@@ -400,8 +400,9 @@ void ReadRobustness(JsonObjectReader robust, const ModelParams& model, Robustnes
   JsonObjectReader noise = robust.Object("sensor_noise");
   if (noise.present()) {
     o.sensor_noise.enabled = true;
-    noise.ReadRequired("force", &o.sensor_noise.force);
-    noise.ReadRequired("torque", &o.sensor_noise.torque);
+    double level = 0.0;
+    if (noise.Read("force", &level)) o.sensor_noise.force = level;
+    if (noise.Read("torque", &level)) o.sensor_noise.torque = level;
     noise.ReportUnknownKeys();
   }
   robust.Read("samples", &o.samples);

@@ -21,8 +21,12 @@ ValidationReport Validate(const RobustnessOptions& o, const ModelParams& base) {
     if (!base.controller.enabled) {
       report.Add("sensor_noise", "needs the closed loop (model.controller.enabled true)");
     }
-    report.RequireInRange("sensor_noise.force", o.sensor_noise.force, {0.0, 1e3, "N"});
-    report.RequireInRange("sensor_noise.torque", o.sensor_noise.torque, {0.0, 1e2, "N m"});
+    if (o.sensor_noise.force) {
+      report.RequireInRange("sensor_noise.force", *o.sensor_noise.force, {0.0, 1e3, "N"});
+    }
+    if (o.sensor_noise.torque) {
+      report.RequireInRange("sensor_noise.torque", *o.sensor_noise.torque, {0.0, 1e2, "N m"});
+    }
   }
   for (std::size_t i = 0; i < o.spreads.size(); ++i) {
     const std::string p = "spreads[" + std::to_string(i) + "]";
@@ -100,8 +104,8 @@ std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
     if (options.sensor_noise.enabled) {
       WristSensorParams& sensor = sample.controller.sensor;
       sensor.seed = rng();
-      sensor.force_noise = options.sensor_noise.force;
-      sensor.torque_noise = options.sensor_noise.torque;
+      sensor.force_noise = options.sensor_noise.force.value_or(sensor.force_noise);
+      sensor.torque_noise = options.sensor_noise.torque.value_or(sensor.torque_noise);
     }
   }
   return perturbed;

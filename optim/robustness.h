@@ -6,6 +6,7 @@
 /// varying finger stiffness". The aggregate can replace the nominal
 /// evaluation in an optimisation.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,9 @@ struct ParameterSpread {
 /// seeds at 0.1 N / 5 mN m").
 struct SensorNoiseSpread {
   bool enabled = false;
-  double force = 0.0;   ///< per force component [N], >= 0
-  double torque = 0.0;  ///< per torque component [N m], >= 0
+  /// Standard deviations per force [N] and torque [N m] component, >= 0;
+  /// absent: the model's own (a sweep of the noise level varies them).
+  std::optional<double> force, torque;
 };
 
 struct RobustnessOptions {

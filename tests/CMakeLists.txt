@@ -38,6 +38,7 @@ dribble_add_test(shipped_studies_test SOURCES shipped_studies_test.cpp LIBS ${cl
 dribble_add_test(hertz_sensitivity_test SOURCES hertz_sensitivity_test.cpp LIBS ${model_libs})
 dribble_add_test(guard_watch_test SOURCES guard_watch_test.cpp LIBS ${cli_libs})
 dribble_add_test(gentle_dribble_test SOURCES gentle_dribble_test.cpp LIBS ${cli_libs})
+dribble_add_test(closed_loop_codesign_test SOURCES closed_loop_codesign_test.cpp LIBS ${cli_libs})
 dribble_add_test(exact_servo_test SOURCES exact_servo_test.cpp LIBS ${cli_libs})
 dribble_add_test(study_store_test SOURCES study_store_test.cpp LIBS dribble_optim dribble_test_support SQLite::SQLite3)
 dribble_add_test(study_test SOURCES study_test.cpp LIBS ${cli_libs})
