@@ -28,6 +28,7 @@ dribble_model_layer(physics
     physics/lugre.cpp
     physics/material.cpp
     physics/finger.cpp
+    physics/pseudo_rigid_body_chain.cpp
     physics/periodic_spline.cpp
     physics/hand.cpp
   DEPENDS dribble_core)
