@@ -15,6 +15,8 @@ add_library(dribble_cli_lib
   command_line.cpp
   controller_csv.cpp
   part_writers.cpp
+  urdf_writer.cpp
+  mjcf_writer.cpp
   simulate_command.cpp
   validate_command.cpp
   poincare_command.cpp

@@ -125,9 +125,13 @@ void AddOutputCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
   PlotOptions &plot = o->plot;
   ReportOptions &report = o->report;
   CLI::App *exp = c->exp =
-      app.add_subcommand("export", "the optimised finger as a part: JSON, CSV, SVG, DXF, STL");
+      app.add_subcommand("export",
+                         "the optimised finger as a part: JSON, CSV, SVG, DXF, STL, URDF, MJCF");
   exp->add_option("result", export_options.result_path, "optimization_result.json")->required();
-  exp->add_option("--format", export_options.formats, "comma-separated: json,csv,svg,dxf,stl");
+  exp->add_option("--format", export_options.formats,
+                  "comma-separated: json,csv,svg,dxf,stl,urdf,mjcf");
+  exp->add_option("--links", export_options.links,
+                  "links of the urdf/mjcf pseudo-rigid-body chain (1..200, default 10)");
   exp->add_option("--out", export_options.out_dir, "output folder (default: the result's)");
   exp->add_option("--gauges", export_options.gauges_mm,
                   "stock thicknesses in mm, e.g. 0.5,1.0,1.5");

@@ -14,7 +14,9 @@
 #include "cli/output_writers.h"
 #include "cli/part_writers.h"
 #include "cli/result_readers.h"
+#include "cli/simulator_writers.h"
 #include "cli/study.h"
+#include "model/physics/pseudo_rigid_body_chain.h"
 #include "optim/design_evaluation.h"
 #include "optim/design_space.h"
 #include "optim/finger_part.h"
@@ -28,7 +30,8 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kFormats[] = {"json", "csv", "svg", "dxf", "stl"};
+constexpr const char* kFormats[] = {"json", "csv", "svg", "dxf", "stl", "urdf", "mjcf"};
+constexpr const char* kFormatList = "json, csv, svg, dxf, stl, urdf, mjcf";
 
 std::vector<std::string> Split(const std::string& text) {
   std::vector<std::string> parts;
@@ -40,18 +43,30 @@ std::vector<std::string> Split(const std::string& text) {
   return parts;
 }
 
-// The options that need no study: formats, gauges, clamp length.
+// --links: a whole number of links in [1, kMaxChainLinks], written as digits.
+bool ParseLinks(const std::string& text, int* links, std::ostream& err) {
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  const bool digits = !text.empty() && text.size() <= 4 && std::all_of(text.begin(), text.end(), digit);
+  *links = digits ? std::stoi(text) : 0;
+  if (*links >= 1 && *links <= kMaxChainLinks) return true;
+  err << "--links: must be a whole number of links from 1 to " << kMaxChainLinks << ", got '"
+      << text << "'\n";
+  return false;
+}
+
+// The options that need no study: formats, links, gauges, clamp length.
 bool CheckOptions(const ExportCommandOptions& options, std::vector<std::string>* formats,
-                  std::vector<double>* gauges, std::ostream& err) {
+                  int* links, std::vector<double>* gauges, std::ostream& err) {
+  if (!ParseLinks(options.links, links, err)) return false;
   *formats = Split(options.formats);
   if (formats->empty()) {
-    err << "--format: expected a comma-separated list of json, csv, svg, dxf, stl, got '"
+    err << "--format: expected a comma-separated list of " << kFormatList << ", got '"
         << options.formats << "'\n";
     return false;
   }
   for (const std::string& f : *formats) {
     if (std::find(std::begin(kFormats), std::end(kFormats), f) == std::end(kFormats)) {
-      err << "--format: unknown format '" << f << "' (expected json, csv, svg, dxf, stl)\n";
+      err << "--format: unknown format '" << f << "' (expected " << kFormatList << ")\n";
       return false;
     }
   }
@@ -254,9 +269,26 @@ void PrintPart(const char* name, const FingerPart& p, const DesignEvaluation& e,
       << " Hz, spectral radius " << FormatShort(e.Metric("spectral_radius")) << "\n";
 }
 
+bool Wants(const std::vector<std::string>& formats, const char* format) {
+  return std::find(formats.begin(), formats.end(), format) != formats.end();
+}
+
+// The simulator chain against the beam it stands for.
+void PrintChain(const PseudoRigidBodyChain& chain, const FingerParams& finger, std::ostream& out) {
+  const double f1 = FirstNaturalFrequency(finger);
+  out << "  simulator chain: " << chain.joints.size() << " links, K at a = "
+      << FormatShort(1.0 / ChainCompliance(chain, chain.contact_position))
+      << " N/m (3EI/a^3 exactly), f1 = " << FormatShort(chain.first_frequency) << " Hz ("
+      << FormatShort(100.0 * (chain.first_frequency / f1 - 1.0), 2) << " % from Euler-Bernoulli "
+      << FormatShort(f1) << " Hz), contact damping " << FormatShort(chain.contact_damping)
+      << " N s/m\n";
+}
+
 std::string FileText(const std::string& format, const FingerPart& part, const json& finger,
-                     const std::string& title) {
+                     const std::string& title, const PseudoRigidBodyChain& chain) {
   if (format == "json") return finger.dump(2) + "\n";
+  if (format == "urdf") return PartToUrdf(part, chain);
+  if (format == "mjcf") return PartToMjcf(part, chain);
   if (format == "csv") return PartToCsv(part);
   if (format == "svg") return PartToSvg(part, title);
   if (format == "dxf") return PartToDxf(part);
@@ -271,7 +303,8 @@ int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostre
   }
   std::vector<std::string> formats;
   std::vector<double> gauges;
-  if (!CheckOptions(options, &formats, &gauges, err)) return kExitBadInput;
+  int links = 0;
+  if (!CheckOptions(options, &formats, &links, &gauges, err)) return kExitBadInput;
   json result;
   const std::string problem =
       ReadResultFile(options.result_path, ResultKind::kOptimization, &result);
@@ -356,8 +389,11 @@ int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostre
   }
   const std::string title = study.name + ": " + part.material + " " + FormatShort(part.width * 1e3) +
                             " x " + FormatShort(part.thickness * 1e3) + " mm stock part";
+  const PseudoRigidBodyChain chain =
+      MakePseudoRigidBodyChain(chosen.params.finger, links, part.deflection_at_peak_force);
+  if (Wants(formats, "urdf") || Wants(formats, "mjcf")) PrintChain(chain, chosen.params.finger, out);
   for (const std::string& f : formats) {
-    WriteTextFile(base + "." + f, FileText(f, part, finger, title));
+    WriteTextFile(base + "." + f, FileText(f, part, finger, title, chain));
     out << "wrote " << base << "." << f << "\n";
   }
   if (!result.value("feasible", true)) {

@@ -18,6 +18,7 @@ packages=(
   python3-matplotlib       # dribble plot / report figures (Debian's /usr/bin/python3)
   python3-pil              # dribble animate: GIF frames through Pillow
   chromium                 # the test that renders report.html in a real browser
+  libmujoco-dev liburdfdom-dev  # the tests that load export's MJCF in MuJoCo and its URDF in urdfdom
   libopenmpi-dev openmpi-bin  # mpirun -np N dribble sweep|optimize (docs/parallel.md)
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python module (docs/python.md)
 )

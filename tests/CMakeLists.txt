@@ -47,6 +47,18 @@ dribble_add_test(rank_messages_test SOURCES rank_messages_test.cpp LIBS ${cli_li
 dribble_add_test(progress_test SOURCES progress_test.cpp LIBS ${cli_libs} SQLite::SQLite3)
 dribble_add_test(finger_part_test SOURCES finger_part_test.cpp LIBS ${cli_libs})
 dribble_add_test(export_test SOURCES export_test.cpp LIBS ${cli_libs})
+dribble_add_test(pseudo_rigid_body_chain_test SOURCES pseudo_rigid_body_chain_test.cpp LIBS ${model_libs})
+# The exported URDF and MJCF read by the simulators' own parsers (Debian's
+# libmujoco-dev and liburdfdom-dev). urdfdom's CMake config is used as
+# shipped; Debian 12's mujocoConfig.cmake names /usr/include/libqhull_r/,
+# which only libqhull-dev installs, so MuJoCo is found by its header and
+# library instead.
+find_package(urdfdom REQUIRED CONFIG)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+dribble_add_test(simulator_export_test SOURCES simulator_export_test.cpp
+  LIBS ${cli_libs} ${MUJOCO_LIBRARY} urdfdom::urdfdom_model)
+target_include_directories(simulator_export_test SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 dribble_add_test(plausibility_test SOURCES plausibility_test.cpp LIBS ${cli_libs})
 dribble_add_test(command_output_test SOURCES command_output_test.cpp LIBS ${cli_libs})
 dribble_add_test(orbit_discovery_test SOURCES orbit_discovery_test.cpp LIBS ${cli_libs})

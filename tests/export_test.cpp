@@ -152,6 +152,37 @@ TEST(Export, WithNoStockPartMeetingTheConstraintsItExitsOneNamingThem) {
   EXPECT_TRUE(finger["chosen"].is_null());
 }
 
+CommandRun ExportSimulators(const std::string& result, const std::string& links) {
+  ExportCommandOptions options;
+  options.result_path = result;
+  options.formats = "urdf,mjcf";
+  options.links = links;
+  return testing::RunCommand(
+      [&options](std::ostream& out, std::ostream& err) { return RunExport(options, out, err); });
+}
+
+TEST(Export, UrdfAndMjcfHoldTheChainOfLinksAndABadLinkCountIsBadInput) {
+  const std::string dir = FreshDir("export_simulators");
+  const std::string result = Optimize(dir);
+  for (const char* links : {"0", "-1", "abc", "1.5", "201", "", "99999999999"}) {
+    const CommandRun run = ExportSimulators(result, links);
+    EXPECT_EQ(run.code, kExitBadInput) << links;
+    const std::string message = "--links: must be a whole number of links from 1 to 200, got '";
+    EXPECT_NE(run.err.find(message + links + "'"), std::string::npos) << run.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out/finger.urdf"));
+  const CommandRun run = ExportSimulators(result, "4");
+  ASSERT_EQ(run.code, kExitSuccess) << run.err;
+  EXPECT_NE(run.out.find("simulator chain: 4 links"), std::string::npos) << run.out;
+  const std::string urdf = ReadFile(dir + "/out/finger.urdf");
+  const std::string mjcf = ReadFile(dir + "/out/finger.mjcf");
+  EXPECT_NE(urdf.find("<joint name=\"joint_4\" type=\"revolute\">"), std::string::npos);
+  EXPECT_EQ(urdf.find("joint_5"), std::string::npos);
+  EXPECT_NE(mjcf.find("<site name=\"contact\""), std::string::npos);
+  EXPECT_NE(mjcf.find("<joint name=\"joint_4\" type=\"hinge\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/out/finger.svg"));  // only the formats asked for
+}
+
 TEST(Export, DimensionsBeyondTheirPhysicalLimitsAreBadInputAndWriteNothing) {
   const std::string dir = FreshDir("export_limits");
   const std::string result = Optimize(dir);
