@@ -15,6 +15,7 @@ add_library(dribble_cli_lib
   command_line.cpp
   controller_csv.cpp
   part_writers.cpp
+  simulator_writers.cpp
   urdf_writer.cpp
   mjcf_writer.cpp
   simulate_command.cpp

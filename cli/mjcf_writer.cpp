@@ -44,17 +44,7 @@ void Body(std::size_t i, const PseudoRigidBodyChain& chain, std::ostream& out) {
 
 void Header(const FingerPart& part, const PseudoRigidBodyChain& chain, std::ostream& out) {
   out << "<mujoco model=\"dribble_finger\">\n"
-      << "  <!-- dribble export: the finger (" << part.material << ", b = "
-      << FormatFull(part.width) << " m, h = " << FormatFull(part.thickness)
-      << " m, L = " << FormatFull(part.free_length) << " m) as a pseudo-rigid-body chain of "
-      << chain.joints.size() << " links (docs/simulator_export.md).\n"
-      << "       Strip frame: x along the strip from the clamp edge (site mount), y across the\n"
-      << "       width, z through the thickness; bending about y. Contact point a = "
-      << FormatFull(chain.contact_position) << " m (site contact): static stiffness\n"
-      << "       3 E I / a^3 = "
-      << FormatFull(CantileverStiffness(chain.flexural_rigidity, chain.contact_position))
-      << " N/m, damping " << FormatFull(chain.contact_damping) << " N s/m, first frequency "
-      << FormatFull(chain.first_frequency) << " Hz. -->\n"
+      << "  <!-- " << ChainDescription(part, chain, "       ") << " -->\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
       << "  <option timestep=\"" << FormatFull(0.1 / chain.highest_frequency) << "\"/>\n"
       << "  <worldbody>\n";

@@ -13,6 +13,11 @@
 
 namespace dribble {
 
+/// The comment both files open with: the part, the frame and the chain's
+/// contact stiffness, damping and f1; lines after the first start with `indent`.
+std::string ChainDescription(const FingerPart& part, const PseudoRigidBodyChain& chain,
+                             const std::string& indent);
+
 /// URDF: link "mount" (the root, no mass), fixed to link_0 (the clamped
 /// stub); revolute joints about y with <limit> (effort: the allowable
 /// moment, lower/upper: the angle at which the strip reaches its

@@ -61,18 +61,7 @@ void Springs(const PseudoRigidBodyChain& chain, std::ostream& out) {
 }
 
 void Header(const FingerPart& part, const PseudoRigidBodyChain& chain, std::ostream& out) {
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<!-- dribble export: the finger (" << part.material << ", b = "
-      << FormatFull(part.width) << " m, h = " << FormatFull(part.thickness)
-      << " m, L = " << FormatFull(part.free_length) << " m) as a pseudo-rigid-body chain of "
-      << chain.joints.size() << " links (docs/simulator_export.md).\n"
-      << "     Strip frame: x along the strip from the clamp edge (frame mount), y across the\n"
-      << "     width, z through the thickness; bending about y. Contact point a = "
-      << FormatFull(chain.contact_position) << " m (frame contact):\n"
-      << "     static stiffness 3 E I / a^3 = "
-      << FormatFull(CantileverStiffness(chain.flexural_rigidity, chain.contact_position))
-      << " N/m, damping " << FormatFull(chain.contact_damping) << " N s/m, first frequency "
-      << FormatFull(chain.first_frequency) << " Hz.\n"
+  out << "<?xml version=\"1.0\"?>\n<!-- " << ChainDescription(part, chain, "     ") << "\n"
       << "     URDF has no springs: each joint's stiffness is in its <gazebo> block. -->\n"
       << "<robot name=\"dribble_finger\">\n  <link name=\"mount\"/>\n";
 }
