@@ -31,7 +31,7 @@ constexpr double kStaticTolerance = 0.02;
 constexpr double kFrequencyTolerance = 0.05;
 constexpr int kDefaultLinks = 10;
 // 1 N bends the default strip by 0.13 mm at a = 0.15 m (d/a ~ 1e-3): the
-// chain's joint angles are ~1e-3 rad, so the small-angle theory it is held
+// chain's joint angles are <= 1e-3 rad, so the small-angle theory it is held
 // to holds to ~1e-6.
 constexpr double kForce = 1.0;
 
