@@ -48,9 +48,11 @@ matplotlib.rcParams["grid.alpha"] = 0.3
 # Nearly constant metrics (a periodic run, a flat sweep) would otherwise get
 # an offset axis that makes 1e-5 wiggles look like the whole signal.
 matplotlib.rcParams["axes.formatter.useoffset"] = False
-# Labels, legends and the title kept inside the canvas in one layout pass
-# at draw time (bbox_inches="tight" would draw every figure twice).
-matplotlib.rcParams["figure.constrained_layout.use"] = True
+# No layout engine: matplotlib's constrained layout measures every tick
+# label by laying the figure out once more before each format is drawn, and
+# that was 30-40 % of the main job's plotting time. fixed_layout() below
+# sets the margins from the label texts instead (bench/plot_bench.py).
+matplotlib.rcParams["figure.constrained_layout.use"] = False
 # Text as <text> elements in the SVG, not as glyph paths: a third of the
 # time of drawing the main job's figures went into glyph outlines.
 matplotlib.rcParams["svg.fonttype"] = "none"
@@ -233,12 +235,7 @@ class Figures:
         self.labels += [ax.get_ylabel() for ax in fig.get_axes() if ax.get_label() == "<colorbar>"
                         and ax.get_ylabel() and ax.get_ylabel() not in self.labels]
         files = []
-        # The constrained layout is solved once and then frozen: left on, it
-        # is solved again for each format, and it was 40 % of the time.
-        engine = fig.get_layout_engine()
-        if engine is not None:
-            engine.execute(fig)
-            fig.set_layout_engine("none")
+        fixed_layout(fig)
         for ext in ("png", "svg"):
             filename = "%s.%s" % (name, ext)
             metadata = {"Date": None} if ext == "svg" else {"Software": None}
@@ -272,6 +269,112 @@ class Figures:
 
     def discard(self):
         shutil.rmtree(self.stage_dir, ignore_errors=True)
+
+
+# ---------------------------------------------------------------- layout
+
+POINT = 1.0 / 72.0  # inch
+# DejaVu Sans, matplotlib's default font: digits and most lower-case letters
+# are 0.55-0.64 em wide; 0.62 em per character bounds a tick label or a
+# name from above without measuring it.
+CHAR_EM = 0.62
+PAD = 6 * POINT  # tick length and label pads, together
+
+
+def _size(fontsize):
+    return matplotlib.font_manager.FontProperties(size=fontsize).get_size_in_points()
+
+
+def _tick_texts(axis):
+    """The major tick labels the axis will show, without drawing it."""
+    if not axis.get_visible():
+        return []
+    locs = [v for v in axis.get_majorticklocs()
+            if min(axis.get_view_interval()) - 1e-12 <= v <= max(axis.get_view_interval()) + 1e-12]
+    try:
+        return [t for t in axis.get_major_formatter().format_ticks(locs) if t]
+    except Exception:  # a formatter that needs a drawn axis: assume 8 characters
+        return ["0" * 8]
+
+
+def _labels_on(axis, side):
+    kw = axis._major_tick_kw  # what tick_params set (label1On: left/bottom)
+    return kw.get("label1On" if side == 1 else "label2On", side == 1)
+
+
+def _needs(ax):
+    """Inches of text beside the axes box: left, right, bottom, top."""
+    tick_size = _size(matplotlib.rcParams["ytick.labelsize"])
+    label_size = _size(matplotlib.rcParams["axes.labelsize"])
+    need = {"left": 0.0, "right": 0.0, "bottom": 0.0, "top": 0.0}
+    if not ax.axison:
+        title = ax.get_title("left") or ax.get_title() or ax.get_title("right")
+        need["top"] = (1.6 * _size(matplotlib.rcParams["axes.titlesize"]) * POINT) if title else 0
+        return need
+    width = max([len(t) for t in _tick_texts(ax.yaxis)] + [0]) * CHAR_EM * tick_size * POINT
+    height = 1.4 * tick_size * POINT
+    side = "right" if ax.yaxis.get_label_position() == "right" else "left"
+    y_ticks = _labels_on(ax.yaxis, 1) or _labels_on(ax.yaxis, 2)
+    need[side] = (PAD + width if y_ticks else 0) + (
+        1.5 * label_size * POINT if ax.get_ylabel() else 0) + 2 * POINT
+    x_ticks = _labels_on(ax.xaxis, 1) and bool(_tick_texts(ax.xaxis))
+    need["bottom"] = (PAD + height if x_ticks else 0) + (
+        1.5 * label_size * POINT if ax.get_xlabel() else 0) + 2 * POINT
+    if any(ax.get_title(loc) for loc in ("left", "center", "right")):
+        need["top"] = 1.8 * _size(matplotlib.rcParams["axes.titlesize"]) * POINT
+    legend = ax.get_legend()
+    if legend is not None and legend.get_bbox_to_anchor().y0 >= ax.bbox.y1 - 1:
+        rows = math.ceil(len(legend.get_texts()) / max(1, legend._ncols))
+        need["top"] += rows * 1.8 * _size(legend.get_texts()[0].get_fontsize()) * POINT
+    return need
+
+
+def fixed_layout(fig):
+    """Margins and gaps between panels from what each axes shows beside it
+    (tick label widths from their characters, label and title heights from
+    the font sizes), in one pass and without drawing: what matplotlib's
+    constrained layout finds by measuring, within a few points."""
+    axes = [ax for ax in fig.get_axes() if ax.get_visible()]
+    specs = [(ax, ax.get_subplotspec()) for ax in axes]
+    specs = [(ax, s) for ax, s in specs if s is not None]
+    if not specs:
+        return
+    gridspec = specs[0][1].get_topmost_subplotspec().get_gridspec()
+    rows, cols = gridspec.get_geometry()
+    w, h = fig.get_size_inches()
+    margin = {"left": 0.1, "right": 0.1, "bottom": 0.1, "top": 0.1}
+    gap_h, gap_w = 0.15, 0.15
+    for ax, spec in specs:
+        top_spec = spec.get_topmost_subplotspec()
+        need = _needs(ax)
+        r0, r1 = top_spec.rowspan.start, top_spec.rowspan.stop
+        c0, c1 = top_spec.colspan.start, top_spec.colspan.stop
+        colorbar = ax.get_label() == "<colorbar>"
+        if c0 == 0 and not colorbar:
+            margin["left"] = max(margin["left"], need["left"] + 0.08)
+        else:
+            gap_w = max(gap_w, need["left"] + 0.1)
+        if c1 == cols:
+            margin["right"] = max(margin["right"], need["right"] + 0.08)
+        else:
+            gap_w = max(gap_w, need["right"] + 0.1)
+        if r1 == rows:
+            margin["bottom"] = max(margin["bottom"], need["bottom"] + 0.06)
+        else:
+            gap_h = max(gap_h, need["bottom"] + 0.1)
+        if r0 == 0:
+            margin["top"] = max(margin["top"], need["top"] + 0.06)
+        else:
+            gap_h = max(gap_h, need["top"] + 0.1)
+    if fig._suptitle is not None and fig._suptitle.get_text():
+        margin["top"] += 1.7 * _size(fig._suptitle.get_fontsize()) * POINT
+    inner_w = max(w - margin["left"] - margin["right"], 0.2 * w)
+    inner_h = max(h - margin["top"] - margin["bottom"], 0.2 * h)
+    panel_w = max((inner_w - (cols - 1) * gap_w) / cols, 0.1)
+    panel_h = max((inner_h - (rows - 1) * gap_h) / rows, 0.1)
+    fig.subplots_adjust(left=margin["left"] / w, right=1 - margin["right"] / w,
+                        bottom=margin["bottom"] / h, top=1 - margin["top"] / h,
+                        wspace=gap_w / panel_w, hspace=gap_h / panel_h)
 
 
 def plain(value):
@@ -1106,6 +1209,8 @@ def plot_finger(path, prefix, figures):
                  arrowprops={"arrowstyle": "<->"})
     top.text(length + 0.06 * length, 0, "b = %.4g mm" % b, va="center")
     top.set_ylim(-b, b)
+    # Room on the right for the width's dimension text.
+    top.set_xlim(-1.1 * clamp, 1.25 * length)
     top.set_aspect("equal", adjustable="datalim")
     top.set_ylabel("across the strip y [mm]")
     top.set_title("top view", fontsize="medium")
