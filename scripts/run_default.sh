@@ -5,7 +5,8 @@
 # optimized_study.json, the study with the optimum applied and its initial
 # state on the optimum's orbit), export the part at the stock gauge that
 # meets every constraint, analyse and simulate the optimum and, beside it,
-# the study's own design as the baseline, then draw the figures and write
+# the study's own design as the baseline, animate the optimum's dribble,
+# then draw the figures and write
 # the report on all of it. Prints where the results and the report are.
 # DRIBBLE=path/to/dribble uses that executable and skips the installation
 # and the build (the test of the main job runs it so).
@@ -36,9 +37,12 @@ store="$out/store-${hash:-unknown}.sqlite"
 "$dribble" simulate "$out/optimized_study.json" --cycles "$cycles" --out "$out/simulation_optimum"
 "$dribble" simulate "$study" --cycles "$cycles" --out "$out/simulation_baseline" ||
   echo "warning: the study's own design does not dribble for $cycles cycles" >&2
+# The optimum's dribble as a GIF (the report embeds it); --study gives the
+# finger's true length and width (and a closed loop's set-point).
+"$dribble" animate "$out/simulation_optimum" --study "$out/optimized_study.json"
 # Redrawn on every run; the report shows what plots/plots.json lists, so a
 # figure left from an older run is not shown.
 "$dribble" plot "$out" --out "$out/plots"
 "$dribble" report "$out"
-echo "results written to $out: optimization_result.json, optimized_study.json, $(basename "$store"), finger.{json,csv,svg,dxf,stl}, poincare_{optimum,baseline}.json, simulation_{optimum,baseline}/, plots/"
+echo "results written to $out: optimization_result.json, optimized_study.json, $(basename "$store"), finger.{json,csv,svg,dxf,stl}, poincare_{optimum,baseline}.json, simulation_{optimum,baseline}/, simulation_optimum/animation.gif, plots/"
 echo "report: $out/report.html (Markdown: $out/report.md)"

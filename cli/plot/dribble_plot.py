@@ -131,6 +131,33 @@ def steady_limits(ax, values, axis="y"):
         (ax.set_ylim if axis == "y" else ax.set_xlim)(middle - half, middle + half)
 
 
+# A time series longer than this many points per axis is cut down before it
+# is drawn: a 9 in axis at 120 dpi is about 1000 pixel columns wide.
+PIXEL_COLUMNS = 1000
+
+
+def decimated(t, y, columns=PIXEL_COLUMNS):
+    """(t, y) cut down to what `columns` pixel columns show: in each column
+    the first and last sample and the smallest and largest, in time order,
+    so every peak and every step survives (a contact force's crest is a
+    maximum of its column). Short series and series with gaps (NaN: drawn
+    as markers) are returned as they are."""
+    n = len(t)
+    if n <= 4 * columns or not np.all(np.isfinite(y)):
+        return t, y
+    edges = np.linspace(t[0], t[-1], columns + 1)
+    column = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, columns - 1)
+    starts = np.flatnonzero(np.r_[True, column[1:] != column[:-1]])
+    ends = np.r_[starts[1:], n]
+    keep = np.zeros(n, dtype=bool)
+    keep[starts] = True
+    keep[ends - 1] = True
+    for a, b in zip(starts, ends):
+        keep[a + np.argmin(y[a:b])] = True
+        keep[a + np.argmax(y[a:b])] = True
+    return t[keep], y[keep]
+
+
 def varies(values):
     return values is not None and len(values) > 0 and np.ptp(values) > 1e-12
 
@@ -501,12 +528,12 @@ def plot_trajectory(directory, prefix, figures):
         ball = numeric(data, "ball_%s_m" % axis)
         hand_pos = numeric(data, "hand_%s_m" % axis)
         if ball is not None:
-            ax.plot(t, ball, color="tab:red", label="ball centre %s" % axis)
+            ax.plot(*decimated(t, ball), color="tab:red", label="ball centre %s" % axis)
         shade(ax, hand, HAND_CONTACT_COLOR)
         shade(ax, floor, FLOOR_CONTACT_COLOR)
         if axis == "z":
             if hand_pos is not None:
-                ax.plot(t, hand_pos, color="black", label="hand frame origin z")
+                ax.plot(*decimated(t, hand_pos), color="black", label="hand frame origin z")
             ax.set_ylabel("height z [m]")
             legend_with(ax, phases)
             continue
@@ -516,7 +543,7 @@ def plot_trajectory(directory, prefix, figures):
         steady_limits(ax, ball if ball is not None else [])
         if hand_pos is not None:
             twin = ax.twinx()
-            twin.plot(t, hand_pos, color="black", label="hand frame origin %s" % axis)
+            twin.plot(*decimated(t, hand_pos), color="black", label="hand frame origin %s" % axis)
             twin.set_ylabel("hand origin %s [m], same scale" % axis)
             twin.grid(False)
             steady_limits(twin, hand_pos)
@@ -534,11 +561,11 @@ def plot_trajectory(directory, prefix, figures):
                                 HAND_CONTACT_COLOR)):
         values = numeric(data, name)
         if values is not None:
-            top.plot(t, values, color=color, label=label)
+            top.plot(*decimated(t, values), color=color, label=label)
     for axis in ("x", "y"):
         values = numeric(data, "floor_tangential_%s_N" % axis)
         if varies(values):
-            top.plot(t, values, linestyle="--", label="floor friction %s" % axis)
+            top.plot(*decimated(t, values), linestyle="--", label="floor friction %s" % axis)
     shade(top, hand, HAND_CONTACT_COLOR, 0.1)
     shade(top, floor, FLOOR_CONTACT_COLOR, 0.1)
     top.set_ylabel("normal force F_n [N]")
@@ -547,7 +574,8 @@ def plot_trajectory(directory, prefix, figures):
     for axis, color in (("x", "tab:purple"), ("y", "tab:brown"), ("z", "tab:orange")):
         values = numeric(data, "finger_force_%s_N" % axis)
         if varies(values):
-            bottom.plot(t, values, color=color, label="finger force on ball, %s" % axis)
+            bottom.plot(*decimated(t, values), color=color,
+                        label="finger force on ball, %s" % axis)
             plotted += 1
     if plotted == 0:
         bottom.text(0.5, 0.5, "no finger force in this run", transform=bottom.transAxes,
@@ -705,7 +733,7 @@ def plot_controller(directory, prefix, figures):
                     # only the samples where eq. (18) located it (in_contact 2).
                     values = np.where(contact > 1.5, values, np.nan)
                     shown["located_samples"][axis] = int(np.count_nonzero(np.isfinite(values)))
-                ax.plot(t, values, label=label, **style)
+                ax.plot(*decimated(t, values), label=label, **style)
                 finite = values[late & np.isfinite(values)]
                 if finite.size:
                     scaled.append((float(finite.min()), float(finite.max())))
@@ -756,7 +784,8 @@ def plot_controller(directory, prefix, figures):
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5))
         for column, unit in commands:
             ax = axes[0] if unit == "m" else axes[1]
-            ax.plot(t, numeric(data, column), label=column[len("cmd_"):column.rfind("_")])
+            ax.plot(*decimated(t, numeric(data, column)),
+                    label=column[len("cmd_"):column.rfind("_")])
         for ax, unit in zip(axes, ("m", "rad")):
             ax.set_ylabel(("hand position command [%s]" if unit == "m"
                            else "hand angle command [%s]") % unit)

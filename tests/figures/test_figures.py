@@ -60,13 +60,20 @@ def main_job(tmp_path_factory):
     return out
 
 
+CLOSED_LOOP_STUDY = os.path.join(SOURCE, "studies", "paper_6dof_closed_loop.json")
+
+
 @pytest.fixture(scope="module")
 def closed_loop(tmp_path_factory):
-    """The shipped 6-DoF closed-loop study, 5 cycles, plotted and reported."""
+    """The shipped 6-DoF closed-loop study, 5 cycles and its periodic orbit,
+    animated, plotted and reported."""
     out = str(tmp_path_factory.mktemp("closed_loop"))
     sim = os.path.join(out, "simulation")
-    run(EXE, "simulate", os.path.join(SOURCE, "studies", "paper_6dof_closed_loop.json"),
-        "--cycles", "5", "--out", sim)
+    run(EXE, "simulate", CLOSED_LOOP_STUDY, "--cycles", "5", "--out", sim)
+    orbit = run(EXE, "poincare", CLOSED_LOOP_STUDY, "--json")
+    with open(os.path.join(out, "poincare_closed_loop.json"), "w", encoding="utf-8") as f:
+        f.write(orbit.stdout)
+    run(EXE, "animate", sim, "--frames", "50", "--study", CLOSED_LOOP_STUDY)
     run(EXE, "plot", out)
     run(EXE, "report", out)
     return out
@@ -234,15 +241,76 @@ def test_report_has_the_closed_loop_results(closed_loop):
         md = f.read()
     assert "### Closed loop" in md
     cycles = load(os.path.join(closed_loop, "simulation", "summary.json"))["closed_loop"]["cycles"]
-    table = md[md.index("### Closed loop"):]
-    lines = [l for l in table.splitlines() if l.startswith("| ") and l[2].isdigit()]
+    lines = table_rows(section(md, "### Closed loop"))
     assert len(lines) == len(cycles)
-    for line, c in zip(lines, cycles):
-        cells = [x.strip() for x in line.strip("|").split("|")]
+    columns = [("lateral_error_start", 1e3), ("max_estimate_error", 1e3),
+               ("estimate_error_end", 1e3), ("peak_normal_force", 1.0),
+               ("peak_measured_normal_force", 1.0), ("peak_filtered_normal_force", 1.0)]
+    for cells, c in zip(lines, cycles):
         assert int(cells[0]) == c["cycle"]
-        # Shown with 4 significant digits (FormatShort(…, 4)).
-        assert float(cells[1]) == pytest.approx(c["lateral_error_start"] * 1e3, rel=5e-4)
-        assert float(cells[4]) == pytest.approx(c["peak_normal_force"], rel=5e-4)
+        # Shown with 4 significant digits (FormatShort(…, 4)): half a unit
+        # of the 4th digit is at most 5e-4 of the value.
+        for cell, (key, scale) in zip(cells[1:], columns):
+            assert float(cell) == pytest.approx(c[key] * scale, rel=5e-4), key
+
+
+def section(md, heading):
+    """The Markdown from `heading` to the next heading."""
+    start = md.index(heading + "\n")
+    rest = md[start + len(heading) + 1:]
+    end = re.search(r"^#{1,3} ", rest, re.M)
+    return rest[:end.start()] if end else rest
+
+
+def table_rows(text):
+    """The cells of each table row after the header's separator line."""
+    rows, body = [], False
+    for line in text.splitlines():
+        if line.startswith("|---"):
+            body = True
+        elif body and line.startswith("| "):
+            rows.append([x.strip() for x in line.strip().strip("|").split("|")])
+        elif body:
+            body = False
+    return rows
+
+
+def test_report_has_the_closed_loop_multipliers_of_the_poincare_output(closed_loop):
+    with open(os.path.join(closed_loop, "report.md"), encoding="utf-8") as f:
+        md = f.read()
+    orbit = load(os.path.join(closed_loop, "poincare_closed_loop.json"))
+    assert orbit["status"] == "converged"
+    text = section(md, "### Closed-loop multipliers (poincare\\_closed\\_loop.json)")
+    # The CLI's rule (cli/multiplier_output.h kZeroMultiplier): below 1e-10
+    # a multiplier is a restarted state's zero, counted, not listed.
+    listed = sorted((m for m in orbit["multipliers"] if math.hypot(*m) >= 1e-10),
+                    key=lambda m: -math.hypot(*m))
+    rows = table_rows(text)
+    assert len(rows) == len(listed) and len(rows) < len(orbit["multipliers"])
+    for cells, (re_, im) in zip(rows, listed):
+        # 6 significant digits (FormatShort(…, 6)): within 5e-6 of each value.
+        assert float(cells[0]) == pytest.approx(re_, rel=5e-6, abs=1e-300)
+        assert float(cells[1]) == pytest.approx(im, rel=5e-6, abs=1e-300)
+        assert float(cells[2]) == pytest.approx(math.hypot(re_, im), rel=5e-6)
+    assert ("%d below it" % (len(orbit["multipliers"]) - len(listed))) in text
+    radius = re.search(r"spectral radius ([0-9.eE+-]+)", text)
+    assert float(radius.group(1)) == pytest.approx(orbit["spectral_radius"], rel=5e-6)
+    assert ("**stable**" if orbit["stable"] else "**UNSTABLE**") in text
+    for n in orbit["neutral"]:
+        assert "neutral: " + n["meaning"] in text.replace("\\", "")
+
+
+@pytest.mark.parametrize("which,folder", [("main_job", "simulation_optimum"),
+                                          ("closed_loop", "simulation")])
+def test_report_html_inlines_the_animation(which, folder, request):
+    root = request.getfixturevalue(which)
+    with open(os.path.join(root, folder, "animation.gif"), "rb") as f:
+        uri = "data:image/gif;base64," + base64.b64encode(f.read()).decode("ascii")
+    with open(os.path.join(root, "report.html"), encoding="utf-8") as f:
+        assert uri in image_sources(f.read()), "the animation is not inlined in report.html"
+    frames = load(os.path.join(root, folder, "animation.frames.json"))
+    # 3- and 6-DoF get the top view beside the side view; 1-DoF does not.
+    assert frames["views"] == (["side", "top"] if which == "closed_loop" else ["side"])
 
 
 CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser")
@@ -284,3 +352,36 @@ def test_report_renders_in_headless_chromium(main_job, tmp_path):
     # colours; a white or single-colour page has one.
     assert pixels.std() > 0.05
     assert len({tuple(p) for p in pixels[::7, ::7].reshape(-1, 3).tolist()}) > 50
+
+
+def plot_module():
+    import importlib.util
+    path = os.path.join(SOURCE, "cli", "plot", "dribble_plot.py")
+    spec = importlib.util.spec_from_file_location("dribble_plot", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_long_traces_are_cut_to_pixel_columns_keeping_every_peak():
+    """decimated(): at most 4 points per pixel column (first, last, min, max),
+    the series' extremes and ends kept exactly, time still increasing."""
+    import numpy as np
+    plot = plot_module()
+    t = np.linspace(0.0, 10.0, 200001)
+    y = np.sin(50.0 * t)
+    y[123457] = 7.0   # a one-sample spike, as a contact force at full time scale
+    y[98765] = -3.0
+    td, yd = plot.decimated(t, y, columns=500)
+    assert len(td) <= 4 * 500 and len(td) == len(yd)
+    assert yd.max() == 7.0 and yd.min() == -3.0
+    assert td[0] == t[0] and td[-1] == t[-1] and np.all(np.diff(td) > 0)
+    # Within every column the drawn range is the data's range.
+    edges = np.linspace(t[0], t[-1], 501)
+    for k in (0, 123, 308, 499):
+        last = k == 499  # the last column holds the series' end
+        inside = (t >= edges[k]) & ((t <= edges[k + 1]) if last else (t < edges[k + 1]))
+        drawn = (td >= edges[k]) & ((td <= edges[k + 1]) if last else (td < edges[k + 1]))
+        assert yd[drawn].max() == y[inside].max() and yd[drawn].min() == y[inside].min()
+    short = np.arange(100.0)
+    assert plot.decimated(short, short, columns=500)[0] is short
