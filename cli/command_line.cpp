@@ -169,11 +169,14 @@ void AddStoreCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
 
   AnimateOptions &animate = o->animate;
   CLI::App *ani = c->ani = app.add_subcommand(
-      "animate", "GIF of a simulation: ball, hand and bending finger (matplotlib, Pillow)");
+      "animate", "GIF or MP4 of a simulation: ball, hand and bending finger (matplotlib, Pillow)");
   ani->add_option("result_dir", animate.input,
                   "folder of dribble simulate --out (or its trajectory.csv)")
       ->required();
-  ani->add_option("--out", animate.out_file, "GIF file (default: <result_dir>/animation.gif)");
+  ani->add_option("--out", animate.out_file,
+                  "FILE.gif, or FILE.mp4 with ffmpeg on PATH (default: <result_dir>/animation.gif)");
+  ani->add_option("--study", animate.study_path,
+                  "the study simulated: finger length and width, closed-loop set-point");
   ani->add_option("--frames", animate.frames, "number of frames (default 90)")
       ->check(CLI::Range(50, 2000));
 }

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
+#include "cli/multiplier_output.h"
 #include "cli/output_writers.h"
 #include "cli/plot_command.h"
 #include "cli/report_document.h"
@@ -81,6 +82,16 @@ json ReadJson(const fs::path& path) {
   json content = json::parse(file, nullptr, false);
   if (content.is_discarded()) throw BadResult(path.string() + ": not JSON");
   return content;
+}
+
+// A poincare output of a closed-loop study: its map coordinates include the
+// controller's states (cli/poincare_command.cpp names them "controller.*").
+bool IsClosedLoopOrbit(const json& j) {
+  if (!j.contains("coordinates") || !j["coordinates"].is_array()) return false;
+  for (const json& c : j["coordinates"]) {
+    if (c.is_string() && c.get<std::string>().rfind("controller.", 0) == 0) return true;
+  }
+  return false;
 }
 
 bool IsPoincare(const json& j) {
@@ -248,6 +259,18 @@ std::string BoundNote(const Study& study, std::size_t i, double value) {
   const double tolerance = 10.0 * study.optimize_settings.optimizer.xtol_rel;
   if (u <= tolerance) return "at lower bound";
   if (u >= 1.0 - tolerance) return "at upper bound";
+  return "";
+}
+
+// "neutral: <meaning>" when re + i im is one of a poincare output's neutral
+// multipliers (its `neutral` list), else "".
+std::string NeutralNote(const json& neutral, double re, double im) {
+  for (const json& n : neutral) {
+    const json& nm = n["multiplier"];
+    if (std::abs(nm[0].get<double>() - re) < 1e-9 && std::abs(nm[1].get<double>() - im) < 1e-9) {
+      return "neutral: " + Str(n, "meaning");
+    }
+  }
   return "";
 }
 
@@ -706,16 +729,9 @@ class ReportBuilder {
     int k = 0;
     for (const json& m : p["multipliers"]) {
       const double re = m[0].get<double>(), im = m[1].get<double>();
-      std::string meaning;
-      for (const json& n : neutral) {
-        const json& nm = n["multiplier"];
-        if (std::abs(nm[0].get<double>() - re) < 1e-9 && std::abs(nm[1].get<double>() - im) < 1e-9) {
-          meaning = "neutral: " + Str(n, "meaning");
-        }
-      }
       rows.push_back({{Text(std::to_string(k++))}, {Text(FormatShort(re, 6))},
                       {Text(FormatShort(im, 6))}, {Text(FormatShort(std::hypot(re, im), 6))},
-                      {Text(meaning)}});
+                      {Text(NeutralNote(neutral, re, im))}});
     }
     doc_.Table({"multiplier", "Re", "Im", "|μ|", "note"}, rows);
     const json ev = p.value("error_evolution", json::object());
@@ -764,7 +780,37 @@ class ReportBuilder {
       if (last.contains(name)) rows.push_back({{Code(name)}, {Text(Quantity(name, last[name]))}});
     }
     doc_.Table({"metric, cycle " + Num(last.value("cycle", json())), "value"}, rows);
+    AddAnimation(dir);
     AddClosedLoop(s);
+  }
+
+  // The animation `dribble animate` wrote into the simulation's folder: the
+  // GIF inlined (report.html stays one file), an MP4 linked.
+  void AddAnimation(const fs::path& dir) {
+    std::error_code ec;
+    const fs::path gif = dir / "animation.gif";
+    const fs::path mp4 = dir / "animation.mp4";
+    if (fs::is_regular_file(gif, ec)) {
+      Listed(gif, "animation of the simulation (dribble animate)");
+      std::string views = "side view";
+      std::ifstream in(dir / "animation.frames.json");
+      const json meta = json::parse(in, nullptr, false);
+      if (meta.is_object() && meta.contains("views") && meta["views"].is_array() &&
+          meta["views"].size() == 2) {
+        views = "side view along the finger and top view";
+      }
+      std::string frames;
+      if (meta.is_object() && meta.contains("frames") && meta["frames"].is_number()) {
+        frames = ", " + Num(meta["frames"]) + " frames";
+      }
+      doc_.Figure(Rel(gif), {Text("Animation of the simulation (" + views + frames + "), "),
+                             Link("GIF", Rel(gif))},
+                  DataUri(gif.string()));
+    }
+    if (fs::is_regular_file(mp4, ec)) {
+      Listed(mp4, "animation of the simulation (dribble animate, MP4)");
+      doc_.Paragraph({Text("Animation as MP4: "), FileLink(mp4)});
+    }
   }
 
   // A closed-loop run's summary (simulate of a study with a controller):
@@ -811,6 +857,53 @@ class ReportBuilder {
                 "observer error at end [mm]", "peak normal force [N]",
                 "peak measured [N]", "peak filtered [N]"},
                rows);
+    for (const Found& p : r_.poincare) {
+      if (Str(p.content, "study_hash") == Str(s, "study_hash") && IsClosedLoopOrbit(p.content)) {
+        AddClosedLoopMultipliers(p);
+      }
+    }
+  }
+
+  // The closed loop's periodic orbit (a poincare output of the same study
+  // content): its verdict and the multipliers that are not zero, largest
+  // first; the zero ones (a controller state the map restarts) are counted.
+  void AddClosedLoopMultipliers(const Found& f) {
+    const json& p = f.content;
+    doc_.Heading(3, "Closed-loop multipliers (" + Rel(f.path) + ")");
+    if (!p.contains("multipliers") || !p["multipliers"].is_array()) {
+      doc_.Paragraph({Text("Status "), Code(Str(p, "status", "?")),
+                      Text(": no periodic orbit, so no multipliers. " + Str(p, "message"))});
+      return;
+    }
+    std::vector<std::pair<double, std::pair<double, double>>> shown;
+    std::size_t zero = 0;
+    for (const json& m : p["multipliers"]) {
+      const double re = m[0].get<double>(), im = m[1].get<double>();
+      const double modulus = std::hypot(re, im);
+      if (modulus < kZeroMultiplier) {
+        ++zero;
+      } else {
+        shown.push_back({modulus, {re, im}});
+      }
+    }
+    std::stable_sort(shown.begin(), shown.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    const json neutral = p.value("neutral", json::array());
+    std::vector<std::vector<Line>> rows;
+    for (const auto& [modulus, z] : shown) {
+      rows.push_back({{Text(FormatShort(z.first, 6))}, {Text(FormatShort(z.second, 6))},
+                      {Text(FormatShort(modulus, 6))},
+                      {Text(NeutralNote(neutral, z.first, z.second))}});
+    }
+    doc_.Paragraph({Text("The closed loop's orbit (" + std::to_string(p["coordinates"].size()) +
+                         " map coordinates: ball, hand servo, set-points and controller "
+                         "states; Jacobian " + Str(p, "jacobian", "?") + "): "),
+                    Strong(p.value("stable", false) ? "stable" : "UNSTABLE"),
+                    Text(", spectral radius " + Num(p.value("spectral_radius", json()), 6) +
+                         " (neutral multipliers left out). " + std::to_string(shown.size()) +
+                         " multiplier(s) with |μ| ≥ " + FormatShort(kZeroMultiplier) + ", " +
+                         std::to_string(zero) + " below it (states the map restarts).")});
+    doc_.Table({"Re μ", "Im μ", "|μ|", "note"}, rows);
   }
 
   void AddSweep(const Found& f) {

@@ -178,7 +178,10 @@ std::string Base64(const std::string& bytes) {
 
 std::string DataUri(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  const char* type = ext == ".png" ? "image/png" : ext == ".svg" ? "image/svg+xml" : nullptr;
+  const char* type = ext == ".png"   ? "image/png"
+                     : ext == ".svg" ? "image/svg+xml"
+                     : ext == ".gif" ? "image/gif"
+                                     : nullptr;
   if (type == nullptr) return "";
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";

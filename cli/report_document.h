@@ -31,7 +31,8 @@ inline Inline Link(std::string text, std::string href) {
 std::string Base64(const std::string& bytes);
 
 /// The file as a data: URI (RFC 2397), "data:image/png;base64,..." for a
-/// .png, "data:image/svg+xml;base64,..." for a .svg; empty when the file
+/// .png, "data:image/svg+xml;base64,..." for a .svg,
+/// "data:image/gif;base64,..." for a .gif (the animation); empty when the file
 /// cannot be read or is of another kind.
 std::string DataUri(const std::string& path);
 

@@ -74,6 +74,14 @@ foreach(reliability_test input_limits_test parameter_ranges_test output_safety_t
   target_compile_definitions(${reliability_test} PRIVATE DRIBBLE_EXECUTABLE="$<TARGET_FILE:dribble>")
   add_dependencies(${reliability_test} dribble)
 endforeach()
+# The MP4 test of `dribble animate` exists only where ffmpeg (which writes
+# it) and ffprobe (which counts its frames) are found: dribble does not
+# depend on ffmpeg, and a test that cannot run is not registered.
+find_program(DRIBBLE_FFMPEG ffmpeg)
+find_program(DRIBBLE_FFPROBE ffprobe)
+if(DRIBBLE_FFMPEG AND DRIBBLE_FFPROBE)
+  target_compile_definitions(animate_test PRIVATE DRIBBLE_FFPROBE="${DRIBBLE_FFPROBE}")
+endif()
 
 # The study fuzzer's entry point over its kept crash inputs (docs/fuzzing.md).
 dribble_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cpp fuzz/study_fuzz_target.cpp

@@ -1,11 +1,15 @@
 // Issue 17 item 3: `dribble animate` writes a GIF of at least 50 frames of a
 // simulation, whose first frame shows the ball at its initial height
 // (asserted on the frame data and on the pixels of the first frame), and
-// whose finger bends in some frame (the contact is shown).
+// whose finger bends in some frame (the contact is shown); in 6-DoF closed
+// loop a top view beside it with the study's set-point; an MP4 through
+// ffmpeg (that test is built only where CMake found ffmpeg and ffprobe).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -69,10 +73,6 @@ TEST(Animate, GifHasFiftyFramesAndTheFirstShowsTheBallAtItsInitialHeight) {
       RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "2", "--out", dir});
   ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
   run = RunDribble({"animate", dir, "--frames", "50"});
-  if (run.exit_code == kExitComputationFailed &&
-      run.err.find("cannot import") != std::string::npos) {
-    GTEST_SKIP() << run.err;
-  }
   ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
   const std::string gif = dir + "/animation.gif";
   EXPECT_EQ(GifFrames(ReadWholeFile(gif)), 50);
@@ -118,7 +118,147 @@ TEST(Animate, GifHasFiftyFramesAndTheFirstShowsTheBallAtItsInitialHeight) {
   EXPECT_LT(g, 170);
   EXPECT_LT(b, 70);
   EXPECT_FALSE(r2 > 200 && g2 > 90 && g2 < 170 && b2 < 70) << "above the ball is orange too";
+  EXPECT_EQ(meta["views"], json::array({"side"})) << "a 1-DoF ball never moves sideways";
 }
+
+// The pixels (R G B per line) of frame 0 of `gif` at the given points.
+std::vector<std::vector<int>> FirstFramePixels(const std::string& gif,
+                                               const std::vector<std::pair<int, int>>& points) {
+  std::string probe =
+      "import sys\nfrom PIL import Image\nim = Image.open(sys.argv[1]); im.seek(0)\n"
+      "rgb = im.convert('RGB')\nfor i in range(2, len(sys.argv), 2):\n"
+      "    print(*rgb.getpixel((int(sys.argv[i]), int(sys.argv[i + 1]))))\n";
+  std::vector<std::string> argv = {PythonInterpreter(), "-c", probe, gif};
+  for (const auto& [x, y] : points) {
+    argv.push_back(std::to_string(x));
+    argv.push_back(std::to_string(y));
+  }
+  std::ostringstream out, err;
+  const ProcessResult probed = RunProcess(argv, out, err);
+  EXPECT_TRUE(probed.exited() && probed.exit_code == 0) << err.str();
+  std::istringstream in(out.str());
+  std::vector<std::vector<int>> pixels;
+  int r = 0, g = 0, b = 0;
+  while (in >> r >> g >> b) pixels.push_back({r, g, b});
+  return pixels;
+}
+
+// tab:orange (255 127 14) after the GIF's palette and antialiasing.
+bool Orange(const std::vector<int>& p) { return p[0] > 200 && p[1] > 90 && p[1] < 170 && p[2] < 70; }
+
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  return fields;
+}
+
+TEST(Animate, SixDofClosedLoopHasATopViewWithTheStudysSetPoint) {
+  const std::string dir = testing::FreshTempDir("animate_6dof");
+  const std::string study = testing::SourceDir() + "/studies/paper_6dof_closed_loop.json";
+  testing::DribbleRun run = RunDribble({"simulate", study, "--cycles", "1", "--out", dir});
+  ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
+  run = RunDribble({"animate", dir, "--frames", "50", "--study", study});
+  ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
+  const std::string gif = dir + "/animation.gif";
+  EXPECT_EQ(GifFrames(ReadWholeFile(gif)), 50);
+  const json meta = json::parse(ReadWholeFile(dir + "/animation.frames.json"));
+  EXPECT_EQ(meta["views"], json::array({"side", "top"}));
+  // The study's model.controller.setpoint.
+  const json setpoint = json::parse(ReadWholeFile(study))["model"]["controller"]["setpoint"];
+  EXPECT_EQ(meta["setpoint_m"], setpoint);
+  // The first frame's ball is the first sample's (3 cm, 4 cm off the set-point).
+  const std::vector<std::string> first = CsvFields(FirstDataLine(ReadWholeFile(dir + "/trajectory.csv")));
+  const std::vector<std::string> header = CsvFields(ReadWholeFile(dir + "/trajectory.csv").substr(
+      0, ReadWholeFile(dir + "/trajectory.csv").find('\n')));
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(at, header.end()) << name;
+    return std::stod(first.at(static_cast<std::size_t>(at - header.begin())));
+  };
+  const json& frame0 = meta["frame_data"][0];
+  EXPECT_DOUBLE_EQ(frame0["ball_x_m"].get<double>(), column("ball_x_m"));
+  EXPECT_DOUBLE_EQ(frame0["ball_y_m"].get<double>(), column("ball_y_m"));
+  EXPECT_GT(std::hypot(column("ball_x_m") - setpoint[0].get<double>(),
+                       column("ball_y_m") - setpoint[1].get<double>()), 0.04);
+  // The top view draws the ball's outline: orange on the circle of its
+  // radius (within the 2-pixel line, so one of five pixels across it), white
+  // half-way between the centre and the outline on the side away from the
+  // finger, which lies along +y at the hand's x.
+  const std::vector<double> c = frame0["ball_top_px"].get<std::vector<double>>();
+  const double r = frame0["ball_top_radius_px"].get<double>();
+  ASSERT_GT(r, 10.0);
+  std::vector<std::pair<int, int>> points;
+  const int cy = static_cast<int>(std::lround(c[1]));
+  for (int dx = -2; dx <= 2; ++dx) points.push_back({static_cast<int>(std::lround(c[0] + r)) + dx, cy});
+  points.push_back({static_cast<int>(std::lround(c[0] + r / 2)), cy});
+  const std::vector<std::vector<int>> pixels = FirstFramePixels(gif, points);
+  ASSERT_EQ(pixels.size(), points.size());
+  EXPECT_TRUE(std::any_of(pixels.begin(), pixels.begin() + 5, Orange)) << "no outline at radius";
+  EXPECT_FALSE(Orange(pixels[5])) << "the top view's ball is filled";
+}
+
+TEST(Animate, AStudyOtherThanTheSimulatedOneIsBadInput) {
+  const std::string dir = testing::FreshTempDir("animate_other_study");
+  testing::DribbleRun run =
+      RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir});
+  ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
+  const std::string other = testing::SourceDir() + "/studies/paper_6dof.json";
+  run = RunDribble({"animate", dir, "--study", other});
+  EXPECT_EQ(run.exit_code, kExitBadInput);
+  EXPECT_NE(run.err.find("is not the one simulated"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir + "/animation.gif"));
+}
+
+TEST(Animate, AnOtherExtensionIsBadInputAndAnMp4WithoutFfmpegFailsNamingIt) {
+  const std::string dir = testing::FreshTempDir("animate_formats");
+  testing::DribbleRun run =
+      RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir});
+  ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
+  run = RunDribble({"animate", dir, "--out", dir + "/a.avi"});
+  EXPECT_EQ(run.exit_code, kExitBadInput);
+  EXPECT_NE(run.err.find("must end in .gif or .mp4"), std::string::npos) << run.err;
+  // A PATH with no ffmpeg on it (the test's own PATH is restored after).
+  const char* saved = std::getenv("PATH");
+  const std::string path = saved == nullptr ? "" : saved;
+  const std::string empty = testing::FreshTempDir("animate_no_ffmpeg_path");
+  ::setenv("PATH", empty.c_str(), 1);
+  run = RunDribble({"animate", dir, "--out", dir + "/a.mp4"});
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(run.exit_code, kExitComputationFailed);
+  EXPECT_NE(run.err.find("an MP4 needs ffmpeg on PATH"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir + "/a.mp4"));
+}
+
+#ifdef DRIBBLE_FFPROBE
+// Built only where CMake found ffmpeg and ffprobe (tests/CMakeLists.txt).
+TEST(Animate, Mp4HasTheFramesAsked) {
+  const std::string dir = testing::FreshTempDir("animate_mp4");
+  testing::DribbleRun run =
+      RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "2", "--out", dir});
+  ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
+  const std::string mp4 = dir + "/animation.mp4";
+  run = RunDribble({"animate", dir, "--frames", "50", "--out", mp4});
+  ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
+  std::ostringstream out, err;
+  const ProcessResult probed =
+      RunProcess({DRIBBLE_FFPROBE, "-v", "error", "-count_frames", "-select_streams", "v:0",
+                  "-show_entries", "stream=codec_name,width,height,nb_read_frames", "-of", "json",
+                  mp4},
+                 out, err);
+  ASSERT_TRUE(probed.exited() && probed.exit_code == 0) << err.str();
+  const json stream = json::parse(out.str())["streams"][0];
+  EXPECT_EQ(stream["codec_name"], "h264");
+  EXPECT_EQ(std::stol(stream["nb_read_frames"].get<std::string>()), 50);
+  // One view of 5 x 6 in at 80 dpi (cli/plot/dribble_animate.py VIEW_SIZE, FRAME_DPI).
+  EXPECT_EQ(stream["width"], 400);
+  EXPECT_EQ(stream["height"], 480);
+  const json meta = json::parse(ReadWholeFile(dir + "/animation.frames.json"));
+  EXPECT_EQ(meta["format"], "mp4");
+  EXPECT_EQ(meta["frames"], 50);
+}
+#endif
 
 TEST(Animate, AFolderWithoutTrajectoryIsBadInputNamingThePath) {
   const std::string dir = testing::FreshTempDir("animate_empty");
