@@ -18,6 +18,7 @@
 #include "cli/report_document.h"
 #include "cli/result_readers.h"
 #include "cli/study.h"
+#include "optim/metric_table.h"
 
 namespace dribble {
 
@@ -227,10 +228,14 @@ Unit MetricUnit(const std::string& metric) {
       {"first_natural_frequency", {"Hz", 1.0}}, {"stiffness_at_contact", {"N/m", 1.0}},
       {"clamp_moment", {"N m", 1.0}},         {"hand_contacts", {"1", 1.0}},
       {"floor_contacts", {"1", 1.0}},
+      {"steady_lateral_error", {"mm", 1e3}},  {"observer_max_error", {"mm", 1e3}},
+      {"observer_end_error", {"mm", 1e3}},
   };
   for (const auto& [name, unit] : units) {
     if (name == metric) return unit;
   }
+  // Any other design metric in its SI unit, as the metric table states it.
+  if (const MetricInfo* info = FindMetric(metric)) return {info->unit, 1.0};
   return {"SI", 1.0};
 }
 
