@@ -11,6 +11,7 @@ EvaluationOutcome OutcomeOf(SimulationOutcome failure) {
     case SimulationOutcome::kGrazing: return EvaluationOutcome::kGrazing;
     case SimulationOutcome::kSectionModeMismatch: return EvaluationOutcome::kSectionModeMismatch;
     case SimulationOutcome::kInvalidStart: return EvaluationOutcome::kInvalidStart;
+    case SimulationOutcome::kInterrupted: return EvaluationOutcome::kInterrupted;
     case SimulationOutcome::kIntegratorFailure:
     case SimulationOutcome::kCompleted:  // a failed map that reports none
       break;

@@ -27,6 +27,7 @@ enum class EvaluationOutcome {
   kGrazing,
   kSectionModeMismatch,
   kInvalidStart,
+  kInterrupted,  ///< the run was asked to stop (Ctrl-C) before it ended
 };
 
 inline constexpr EnumName<EvaluationOutcome> kEvaluationOutcomeNames[] = {
@@ -43,7 +44,8 @@ inline constexpr EnumName<EvaluationOutcome> kEvaluationOutcomeNames[] = {
     {EvaluationOutcome::kSectionNotReached, "section_not_reached"},
     {EvaluationOutcome::kGrazing, "grazing"},
     {EvaluationOutcome::kSectionModeMismatch, "section_mode_mismatch"},
-    {EvaluationOutcome::kInvalidStart, "invalid_start"}};
+    {EvaluationOutcome::kInvalidStart, "invalid_start"},
+    {EvaluationOutcome::kInterrupted, "interrupted"}};
 
 inline std::string ToString(EvaluationOutcome o) { return NameOf(kEvaluationOutcomeNames, o); }
 /// The outcome named `name`; nullopt for a name no version wrote.

@@ -95,10 +95,17 @@ py::object FindOrbit(const PyStudy& py_study, const std::string& jacobian) {
   request.initial = study.has_initial_state ? &study.initial_state : nullptr;
   const DribbleModel model(study.model, study.initial_state.position);
   OrbitSolution solution;
+  bool interrupted = false;
   {
     const py::gil_scoped_release release;
+    // Ctrl-C ends the map's simulations within a step (the project's
+    // handler, as in sweep), so the search stops instead of finishing.
+    const InterruptScope interrupt_scope;
+    request.settings.map.stop_requested = [] { return InterruptRequested(); };
     solution = SolveOrbit(model, request);
+    interrupted = InterruptRequested();
   }
+  if (interrupted) RaiseKeyboardInterrupt();
   return OrbitObject(solution, model);
 }
 

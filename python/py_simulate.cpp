@@ -1,4 +1,5 @@
 // dribble.simulate: the simulation `dribble simulate` runs, as arrays.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,7 +10,9 @@
 
 #include "cli/orbit_command.h"
 #include "cli/output_writers.h"
+#include "cli/progress_reporter.h"
 #include "model/control/closed_loop.h"
+#include "model/simulation/observer_fan.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
 #include "model/simulation/trajectory_recorder.h"
@@ -19,34 +22,6 @@
 namespace dribble::python {
 
 namespace {
-
-// Forwards every callback to the two recorders (as RunSimulate does).
-class Fan : public SimulationObserver {
- public:
-  Fan(SimulationObserver* a, SimulationObserver* b) : a_(a), b_(b) {}
-  void OnStep(double t0, double t1, const ContactMode& mode, const double* x_end,
-              const StepInterpolant& interpolant, const double* energy) override {
-    a_->OnStep(t0, t1, mode, x_end, interpolant, energy);
-    b_->OnStep(t0, t1, mode, x_end, interpolant, energy);
-  }
-  void OnEvent(const EventRecord& e) override {
-    a_->OnEvent(e);
-    b_->OnEvent(e);
-  }
-  void OnPeriodStart(int index, const HybridState& s, const double* energy) override {
-    a_->OnPeriodStart(index, s, energy);
-    b_->OnPeriodStart(index, s, energy);
-  }
-  void OnFinish(const HybridState& s, const SimulationStatus& status,
-                const double* energy) override {
-    a_->OnFinish(s, status, energy);
-    b_->OnFinish(s, status, energy);
-  }
-
- private:
-  SimulationObserver* a_;
-  SimulationObserver* b_;
-};
 
 // Everything a run gives, computed without the GIL.
 struct SimulationRun {
@@ -61,17 +36,19 @@ struct SimulationRun {
   bool started = false;
 };
 
-SimulationRun Run(const Study& study, std::optional<int> cycles) {
+SimulationRun Run(const Study& study, std::optional<int> cycles,
+                  std::function<bool()> stop_requested) {
   SimulationRun run;
   const DribbleModel model(study.model, study.initial_state.position);
   HybridSimulator simulator(model, study.solver);
   SimulationOptions options = study.simulate;
   if (cycles) options.periods = *cycles;
+  options.stop_requested = std::move(stop_requested);
   const double interval = study.simulate_output_interval > 0.0 ? study.simulate_output_interval
                                                                : model.period() / 200.0;
   PeriodMetricsRecorder metrics(model);
   TrajectoryRecorder trajectory(model, interval);
-  Fan fan(&metrics, &trajectory);
+  ObserverFan fan({&metrics, &trajectory});
   HybridState start;
   run.period = model.period();
   run.started = SimulationStart(study, model, &start, &run.start_note);
@@ -184,8 +161,12 @@ py::object Simulate(const PyStudy& py_study, std::optional<int> cycles) {
   SimulationRun run;
   {
     const py::gil_scoped_release release;
-    run = Run(study, cycles);
+    // Ctrl-C ends the run within one integrator step (the project's
+    // handler, as in sweep; Python's own is restored after).
+    const InterruptScope interrupt_scope;
+    run = Run(study, cycles, [] { return InterruptRequested(); });
   }
+  if (run.status.outcome == SimulationOutcome::kInterrupted) RaiseKeyboardInterrupt();
   if (!run.started) throw std::runtime_error(run.start_note);
   return ResultObject(run);
 }

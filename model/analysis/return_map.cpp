@@ -214,6 +214,7 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     return out;
   }
   SimulationOptions options;
+  options.stop_requested = options_.stop_requested;
   if (closed_loop_) {
     closed_loop_->controller().SetState(y.data() + coordinates_.size());
     closed_loop_->controller().set_mode(reference_controller_mode_);
@@ -333,6 +334,7 @@ SimulationOptions ReturnMap::SectionRunOptions() const {
   options.energy_quadratures = false;
   options.max_periods_without_hand_contact = options.periods + 1;
   options.stop_at_section = event_section_->stop();
+  options.stop_requested = options_.stop_requested;
   return options;
 }
 
@@ -394,6 +396,7 @@ PeriodMetrics ReturnMap::MetricsOfPeriodFrom(const Eigen::VectorXd& y, Simulatio
   options.periods = 1;
   options.profile = options_.profile;
   options.max_periods_without_hand_contact = 2;
+  options.stop_requested = options_.stop_requested;
   PeriodMetricsRecorder recorder(model_);
   ++counts_.plain;
   const SimulationResult r = simulator_.Run(start, options, &recorder, false);

@@ -67,6 +67,10 @@ struct ReturnMapOptions {
   /// simulations: 114 in the 3-DoF closed loop); empty: not called. For a
   /// caller's progress report; called on the thread evaluating the map.
   std::function<void(int done, int total)> fd_progress;
+  /// Polled before every integrator step of the map's simulations (empty:
+  /// never); true ends them as kInterrupted, so a caller's Ctrl-C stops an
+  /// orbit search within one step.
+  std::function<bool()> stop_requested;
 };
 
 /// Result of one application of the map.

@@ -224,6 +224,10 @@ double SimulationRun::StopTime() const {
 }
 
 void SimulationRun::Advance() {
+  if (options_.stop_requested && options_.stop_requested()) {
+    Finish(SimulationOutcome::kInterrupted, "interrupted");
+    return;
+  }
   if (WallSeconds() - wall_start_ > options_.max_wall_time_s) {
     Finish(SimulationOutcome::kTimeLimit,
            "wall-clock limit of " + FormatNumber(options_.max_wall_time_s) + " s reached");

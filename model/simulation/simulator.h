@@ -3,6 +3,7 @@
 /// between events, the loop's own watch of the guards, mode switches and
 /// resets at events, per-period bookkeeping, typed outcome. The loop itself
 /// is SimulationRun (simulation_run.h).
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -45,6 +46,8 @@ enum class SimulationOutcome {
   /// The start lies outside the model: the ball pressed into the hand at the
   /// finger clamp, or deep in the floor.
   kInvalidStart,
+  /// SimulationOptions::stop_requested asked the run to stop (Ctrl-C).
+  kInterrupted,
 };
 inline constexpr EnumName<SimulationOutcome> kSimulationOutcomeNames[] = {
     {SimulationOutcome::kCompleted, "completed"},
@@ -55,7 +58,8 @@ inline constexpr EnumName<SimulationOutcome> kSimulationOutcomeNames[] = {
     {SimulationOutcome::kSectionNotReached, "section_not_reached"},
     {SimulationOutcome::kGrazing, "grazing"},
     {SimulationOutcome::kSectionModeMismatch, "section_mode_mismatch"},
-    {SimulationOutcome::kInvalidStart, "invalid_start"}};
+    {SimulationOutcome::kInvalidStart, "invalid_start"},
+    {SimulationOutcome::kInterrupted, "interrupted"}};
 inline std::string ToString(SimulationOutcome o) { return NameOf(kSimulationOutcomeNames, o); }
 
 struct SimulationStatus {
@@ -119,6 +123,9 @@ struct SimulationOptions {
   /// that event's reset and saltation; kSectionNotReached when `periods`
   /// periods pass without one.
   std::optional<SectionStop> stop_at_section;
+  /// Polled before every integrator step (empty: never); true ends the run
+  /// as kInterrupted. How a caller's Ctrl-C reaches a long run.
+  std::function<bool()> stop_requested;
 };
 
 /// Field names as in the study's "simulate" section ("cycles" = periods).

@@ -1,9 +1,14 @@
 """dribble.find_orbit: the orbit and multipliers of `dribble poincare`."""
+import os
+import signal
+import threading
+import time
+
 import numpy as np
 import pytest
 
 import dribble
-from conftest import cli_json
+from conftest import SOURCE_DIR, cli_json
 
 
 @pytest.fixture(scope="module")
@@ -66,3 +71,20 @@ def test_without_initial_state_the_orbit_is_discovered(default_study):
 def test_bad_jacobian_is_refused(default_study):
     with pytest.raises(ValueError):
         dribble.find_orbit(default_study, jacobian="magic")
+
+
+def test_ctrl_c_stops_an_orbit_search():
+    # The 6-DoF closed loop's orbit: Newton with finite-difference
+    # monodromies over its controller states, each column two period
+    # simulations (seconds in all); the signal at 0.3 s ends the map's
+    # simulations within one integrator step.
+    study = dribble.Study.load(str(SOURCE_DIR / "studies" / "paper_6dof_closed_loop.json"))
+    start = time.monotonic()
+    orbit = None
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        orbit = dribble.find_orbit(study)
+    timer.join()
+    assert orbit is None
+    assert time.monotonic() - start < 2.0

@@ -1,6 +1,10 @@
 """dribble.simulate: the run of `dribble simulate` as numpy arrays."""
 import csv
 import math
+import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -91,3 +95,18 @@ def test_cycles_out_of_range(default_study):
     with pytest.raises(dribble.StudyError) as raised:
         dribble.simulate(default_study, cycles=0)
     assert raised.value.problems[0][0] == "cycles"
+
+
+def test_ctrl_c_stops_a_long_simulation(default_study):
+    # A million cycles would take about half an hour (1.8 ms per period of
+    # this 1-DoF model); the project's handler ends the run within one
+    # integrator step of the signal at 0.3 s, with the GIL released.
+    start = time.monotonic()
+    run = None
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        run = dribble.simulate(default_study, cycles=1000000)
+    timer.join()
+    assert run is None
+    assert time.monotonic() - start < 2.0
