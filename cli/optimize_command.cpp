@@ -500,176 +500,255 @@ std::string BestNote(const std::optional<ProblemEvaluation>& best, const std::st
   return prefix + "best " + (best->feasible ? "" : "(infeasible) ") + value;
 }
 
+// How the study's optimisation is shared out: the work items are the starts
+// of every material candidate, each an independent run (optim/optimizer.h),
+// spread over the ranks (AssignWorkItems) and this rank's threads.
+struct ItemPlan {
+  std::vector<std::string> materials;
+  int candidates = 0, starts = 0;
+  /// A robust study with a single item (one candidate, one start) would
+  /// leave every rank but 0 idle: there the ranks spread each design's
+  /// robustness samples instead. Every rank then runs the one item in
+  /// lock-step: the same optimiser, the same replays (every rank's journal
+  /// is seeded with the item's stored evaluations), and a stop decided by
+  /// rank 0 and broadcast at every poll, so that no rank leaves a
+  /// collective alone.
+  bool spread_samples = false;
+  std::vector<WorkItem> mine;
+  /// The threads go to the work items first; threads the items cannot use
+  /// (a single start of a single candidate, or Ipopt, which must run alone)
+  /// solve each design's robustness samples in parallel instead.
+  int item_threads = 1, sample_threads = 1;
+};
+
+ItemPlan PlanItems(const Study& study, const ProcessGroup& group, int threads) {
+  const OptimizeSettings& settings = study.optimize_settings;
+  ItemPlan plan;
+  plan.materials = settings.materials;
+  if (plan.materials.empty()) plan.materials.push_back(study.model.finger.material.name);
+  plan.candidates = static_cast<int>(plan.materials.size());
+  plan.starts = NumStarts(settings.optimizer);
+  plan.spread_samples = group.size() > 1 && settings.robust && plan.candidates * plan.starts == 1;
+  plan.mine = AssignWorkItems(plan.candidates, plan.starts, group, plan.spread_samples);
+  const int items = static_cast<int>(plan.mine.size());
+  plan.item_threads =
+      UsesIpopt(settings.optimizer) ? 1 : std::max(1, std::min(threads, items));
+  plan.sample_threads = std::max(1, threads / plan.item_threads);
+  return plan;
+}
+
+// Progress over every work item of this rank: the evaluation count, each
+// candidate's best so far over all its starts (a start's own problem knows
+// only its own evaluations), the stderr line and the caller's hooks.
+// Thread-safe: the items' problems report from their threads.
+class OptimizeProgress {
+ public:
+  OptimizeProgress(const OptimizeCommandOptions& options, const ItemPlan& plan,
+                   const OptimizerOptions& optimizer, bool root, std::ostream& err)
+      : options_(options), plan_(plan), best_(plan.materials.size()) {
+    // The budget is an upper bound (a solver may converge earlier), so is
+    // the ETA. Rank 0 reports its own share: the others are heard at the end.
+    if (options.progress && root) {
+      const long budget = static_cast<long>(optimizer.max_evaluations) *
+                          static_cast<long>(plan.mine.size());
+      reporter_ = std::make_unique<ProgressReporter>(err, "optimize", std::max(1L, budget),
+                                                     StderrIsTerminal());
+    }
+  }
+
+  void Record(int candidate, const ProblemEvaluation& pe) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    std::optional<ProblemEvaluation>& best = best_[static_cast<std::size_t>(candidate)];
+    if (pe.evaluation.ok() && std::isfinite(pe.objective) && (!best || IsBetter(pe, *best))) {
+      best = pe;
+    }
+    if (reporter_) {
+      reporter_->Update(done_, BestNote(best, plan_.materials[static_cast<std::size_t>(candidate)],
+                                        plan_.candidates > 1));
+    }
+    if (options_.on_evaluation) options_.on_evaluation(done_);
+    if (options_.on_progress) {
+      options_.on_progress(done_, best ? best->objective : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+
+  void Finish(bool completed) {
+    if (reporter_) reporter_->Finish("", completed);
+  }
+
+ private:
+  const OptimizeCommandOptions& options_;
+  const ItemPlan& plan_;
+  std::mutex mutex_;
+  long done_ = 0;
+  std::vector<std::optional<ProblemEvaluation>> best_;
+  std::unique_ptr<ProgressReporter> reporter_;
+};
+
+// What every candidate's problem shares: the study, the plan, the journal,
+// the progress and the stop flags.
+struct ProblemContext {
+  const Study& study;
+  const ProcessGroup& group;
+  const ItemPlan& plan;
+  StudyStore* journal;
+  OptimizeProgress& progress;
+  /// A work item that throws (a store that does not match) stops the
+  /// others at their next evaluation.
+  std::atomic<bool>& item_failed;
+};
+
+// The problem of candidate `candidate`, journalled as store run `store_run`.
+DesignProblem CandidateProblem(const ProblemContext& c, int candidate, int store_run) {
+  const OptimizeSettings& settings = c.study.optimize_settings;
+  ModelParams base = c.study.model;
+  // Candidates come from the catalogue; without a list the study's own
+  // material is kept with its overrides.
+  if (!settings.materials.empty()) {
+    if (const Material* m = FindMaterial(c.plan.materials[static_cast<std::size_t>(candidate)])) {
+      base.finger.material = *m;
+    }
+  }
+  DesignProblem problem(base,
+                        StudyEvaluator(c.study, c.group, c.plan.spread_samples,
+                                       c.plan.sample_threads),
+                        DesignSpace(settings.variables, base), settings.objective, c.journal,
+                        store_run);
+  // The robust aggregate is a quantile over samples, the closed loop's
+  // controller step is not differentiated, and parameter columns exist on
+  // the time section only: no sensitivity gradients there.
+  const EvaluationSettings evaluation = StudyOrbitSettings(c.study);
+  if (!settings.robust && !base.controller.enabled &&
+      evaluation.map.section == PoincareSection::kTime) {
+    problem.set_tangent_evaluator(MakeTangentEvaluator(StudyStart(c.study), evaluation));
+  }
+  std::atomic<bool>& item_failed = c.item_failed;
+  problem.stop_requested = [&item_failed] { return item_failed || InterruptRequested(); };
+  if (c.plan.spread_samples) {
+    // Collective: rank 0's Ctrl-C, the same answer on every rank.
+    const ProcessGroup& group = c.group;
+    problem.stop_requested = [&group] {
+      return group.Broadcast(InterruptRequested() ? "1" : "0") == "1";
+    };
+  }
+  OptimizeProgress& progress = c.progress;
+  problem.on_evaluation = [&progress, candidate](const DesignProblem&,
+                                                 const ProblemEvaluation& pe) {
+    progress.Record(candidate, pe);
+  };
+  return problem;
+}
+
+// Rank 0 gathers every rank's start outcomes and merges the rank journals
+// into the one store; false on the other ranks (they only wait for the
+// exit code).
+bool GatherOnRoot(const OptimizeCommandOptions& options, const Study& study,
+                  const ProcessGroup& group, StudyStore* store, IndexedStarts* done) {
+  const std::vector<std::string> shares = group.GatherToRoot(EncodeStartOutcomes(*done));
+  if (!group.root()) return false;
+  for (std::size_t r = 1; r < shares.size(); ++r) {
+    for (auto& entry : DecodeStartOutcomes(shares[r])) done->push_back(std::move(entry));
+  }
+  if (store) MergeRankStores(options.store_path, study, store);
+  return true;
+}
+
+// Each candidate's starts combined: the same for any split of the items.
+std::vector<OptimizationResult> CombineCandidates(const ProblemContext& c, IndexedStarts done) {
+  std::vector<std::vector<StartOutcome>> by_candidate(c.plan.materials.size());
+  for (auto& [candidate, outcome] : done) {
+    by_candidate.at(static_cast<std::size_t>(candidate)).push_back(std::move(outcome));
+  }
+  std::vector<OptimizationResult> runs;
+  for (int k = 0; k < c.plan.candidates; ++k) {
+    runs.push_back(CombineStarts(CandidateProblem(c, k, k), c.study.optimize_settings.optimizer,
+                                 std::move(by_candidate[static_cast<std::size_t>(k)])));
+  }
+  return runs;
+}
+
+// The study of `options`, checked, with its store opened on rank 0 (every
+// rank learns the outcome); kExitSuccess or the code to leave with.
+int LoadOptimizeStudy(const OptimizeCommandOptions& options, const ProcessGroup& group,
+                      std::ostream& err, StudyParseResult* parsed,
+                      std::unique_ptr<StoreLock>* store_lock, std::unique_ptr<StudyStore>* store) {
+  // Every rank reads the same study and leaves alike on bad input (before
+  // any collective); rank 0 alone says why.
+  std::ostream silent(nullptr);  // no stream buffer: output is dropped
+  std::ostream& report_err = group.root() ? err : silent;
+  if (!LoadStudyOrReport(options.study_path, report_err, parsed)) return kExitBadInput;
+  if (!parsed->study.optimize_settings.present) {
+    report_err << options.study_path << ": optimize: the study has no optimize section\n";
+    return kExitBadInput;
+  }
+  if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
+  int code = kExitSuccess;
+  if (!options.store_path.empty() && group.root()) {
+    code = OpenStore(options.store_path, parsed->study, store_lock, store, err);
+  }
+  if (group.size() > 1) code = std::stoi(group.Broadcast(std::to_string(code)));
+  return code;
+}
+
 }  // namespace
 
 int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::ostream& err) {
   const SingleProcess single{};
   const ProcessGroup& group = options.group ? *options.group : single;
   const bool spread = group.size() > 1;
-  // Every rank reads the same study and leaves alike on bad input (before
-  // any collective); rank 0 alone says why.
-  std::ostream silent(nullptr);  // no stream buffer: output is dropped
-  std::ostream& report_err = group.root() ? err : silent;
   StudyParseResult parsed;
-  if (!LoadStudyOrReport(options.study_path, report_err, &parsed)) return kExitBadInput;
-  const Study& study = parsed.study;
-  const OptimizeSettings& settings = study.optimize_settings;
-  if (!settings.present) {
-    report_err << options.study_path << ": optimize: the study has no optimize section\n";
-    return kExitBadInput;
-  }
-  if (!OutputDirectoryReady(options.out_dir, group, err)) return kExitBadInput;
-  // Rank 0 opens (or creates) the one store and checks it belongs to the
-  // study; the other ranks learn the outcome and stop with it.
   std::unique_ptr<StoreLock> store_lock;
   std::unique_ptr<StudyStore> store;
-  int store_code = kExitSuccess;
-  if (!options.store_path.empty() && group.root()) {
-    store_code = OpenStore(options.store_path, study, &store_lock, &store, err);
-  }
-  if (spread) store_code = std::stoi(group.Broadcast(std::to_string(store_code)));
-  if (store_code != kExitSuccess) return store_code;
-  const EvaluationSettings evaluation = StudyOrbitSettings(study);
-
+  const int load_code = LoadOptimizeStudy(options, group, err, &parsed, &store_lock, &store);
+  if (load_code != kExitSuccess) return load_code;
+  const Study& study = parsed.study;
   const InterruptScope interrupt_scope;  // Ctrl-C stops between evaluations
   if (options.pareto) {
     // The front's sweeps chain their starts: rank 0 computes it alone.
     if (!group.root()) return std::stoi(group.Broadcast(""));
-    const int code = RunParetoFront(options, study, evaluation, store.get(), out, err);
+    const int code =
+        RunParetoFront(options, study, StudyOrbitSettings(study), store.get(), out, err);
     if (spread) group.Broadcast(std::to_string(code));
     return code;
   }
-  std::vector<std::string> materials = settings.materials;
-  if (materials.empty()) materials.push_back(study.model.finger.material.name);
   const auto t0 = std::chrono::steady_clock::now();
-  const int candidates = static_cast<int>(materials.size());
-  const int starts = NumStarts(settings.optimizer);
-  // The work items are the starts of every candidate, each an independent
-  // run (optim/optimizer.h), shared out over the ranks (AssignWorkItems).
-  //
-  // A robust study with a single item (one candidate, one start) would leave
-  // every rank but 0 idle: there the ranks spread each design's robustness
-  // samples instead. Every rank then runs the one item in lock-step: the
-  // same optimiser, the same replays (every rank's journal is seeded with
-  // the item's stored evaluations), and a stop decided by rank 0 and
-  // broadcast at every poll, so that no rank leaves a collective alone.
-  const bool spread_samples = spread && settings.robust && candidates * starts == 1;
-  const std::vector<WorkItem> mine = AssignWorkItems(candidates, starts, group, spread_samples);
-  std::vector<int> mine_runs;
-  for (const WorkItem& item : mine) mine_runs.push_back(item.store_run);
-  const int item_count = static_cast<int>(mine.size());
-  // The threads go to the work items first; threads the items cannot use
-  // (a single start of a single candidate, or Ipopt, which must run alone)
-  // solve each design's robustness samples in parallel instead.
-  const int item_threads = UsesIpopt(settings.optimizer)
-                               ? 1
-                               : std::max(1, std::min(options.threads, item_count));
-  const int sample_threads = std::max(1, options.threads / item_threads);
+  const ItemPlan plan = PlanItems(study, group, options.threads);
   // SQLite has one writer at a time: a spread run journals each rank's
   // evaluations in its own file, merged into the one store at the end.
   std::unique_ptr<StudyStore> rank_store;
   if (spread && !options.store_path.empty()) {
-    rank_store = OpenRankStore(options.store_path, group.rank(), study, mine_runs, store.get());
+    std::vector<int> runs;
+    for (const WorkItem& item : plan.mine) runs.push_back(item.store_run);
+    rank_store = OpenRankStore(options.store_path, group.rank(), study, runs, store.get());
   }
-  StudyStore* journal = spread ? rank_store.get() : store.get();
-  std::mutex progress_mutex;
-  long evaluations_done = 0;
-  // Each candidate's best so far over all its starts, for the progress note
-  // (a start's own problem knows only its own evaluations).
-  std::vector<std::optional<ProblemEvaluation>> best_so_far(materials.size());
-  // The budget is an upper bound (a solver may converge earlier), so is the
-  // ETA. Rank 0 reports its own share: the others are heard at the end.
-  std::unique_ptr<ProgressReporter> progress;
-  if (options.progress && group.root()) {
-    const long budget = static_cast<long>(settings.optimizer.max_evaluations) * item_count;
-    progress = std::make_unique<ProgressReporter>(err, "optimize", std::max(1L, budget),
-                                                  StderrIsTerminal());
-  }
-  // A work item that throws (a store that does not match) stops the others
-  // at their next evaluation.
+  OptimizeProgress progress(options, plan, study.optimize_settings.optimizer, group.root(), err);
   std::atomic<bool> item_failed{false};
-  // The problem of candidate `candidate`, journalled as store run `store_run`.
-  auto make_problem = [&](int candidate, int store_run) {
-    ModelParams base = study.model;
-    // Candidates come from the catalogue; without a list the study's own
-    // material is kept with its overrides.
-    if (!settings.materials.empty()) {
-      if (const Material* m = FindMaterial(materials[static_cast<std::size_t>(candidate)])) {
-        base.finger.material = *m;
-      }
-    }
-    const DesignEvaluator evaluator =
-        StudyEvaluator(study, group, spread_samples, sample_threads);
-    DesignProblem problem(base, evaluator, DesignSpace(settings.variables, base),
-                          settings.objective, journal, store_run);
-    // The robust aggregate is a quantile over samples, the closed loop's
-    // controller step is not differentiated, and parameter columns exist on
-    // the time section only: no sensitivity gradients there.
-    if (!settings.robust && !base.controller.enabled &&
-        evaluation.map.section == PoincareSection::kTime) {
-      problem.set_tangent_evaluator(MakeTangentEvaluator(StudyStart(study), evaluation));
-    }
-    problem.stop_requested = [&item_failed] { return item_failed || InterruptRequested(); };
-    if (spread_samples) {
-      // Collective: rank 0's Ctrl-C, the same answer on every rank.
-      problem.stop_requested = [&group] {
-        return group.Broadcast(InterruptRequested() ? "1" : "0") == "1";
-      };
-    }
-    problem.on_evaluation = [&, candidate](const DesignProblem&, const ProblemEvaluation& pe) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      ++evaluations_done;
-      std::optional<ProblemEvaluation>& best = best_so_far[static_cast<std::size_t>(candidate)];
-      if (pe.evaluation.ok() && std::isfinite(pe.objective) && (!best || IsBetter(pe, *best))) {
-        best = pe;
-      }
-      if (progress) {
-        progress->Update(evaluations_done,
-                         BestNote(best, materials[static_cast<std::size_t>(candidate)],
-                                  candidates > 1));
-      }
-      if (options.on_evaluation) options.on_evaluation(evaluations_done);
-      if (options.on_progress) {
-        options.on_progress(evaluations_done,
-                            best ? best->objective : std::numeric_limits<double>::quiet_NaN());
-      }
-    };
-    return problem;
-  };
+  const ProblemContext context{study, group, plan, spread ? rank_store.get() : store.get(),
+                               progress, item_failed};
   // Each item its own problem and solver memory (the store serialises).
-  IndexedStarts done(mine.size());
-  ParallelFor(item_count, item_threads, [&](int k) {
-    const WorkItem& item = mine[static_cast<std::size_t>(k)];
-    DesignProblem problem = make_problem(item.candidate, item.store_run);
+  IndexedStarts done(plan.mine.size());
+  ParallelFor(static_cast<int>(plan.mine.size()), plan.item_threads, [&](int k) {
+    const WorkItem& item = plan.mine[static_cast<std::size_t>(k)];
+    DesignProblem problem = CandidateProblem(context, item.candidate, item.store_run);
     done[static_cast<std::size_t>(k)] = {
-        item.candidate, RunStart(problem, settings.optimizer, study.solver.rtol, item.start)};
+        item.candidate, RunStart(problem, study.optimize_settings.optimizer, study.solver.rtol,
+                                 item.start)};
   }, &item_failed);
   // In lock-step every rank found the same outcome: rank 0's is the one.
-  if (spread_samples && !group.root()) done.clear();
+  if (plan.spread_samples && !group.root()) done.clear();
   if (spread) {
     rank_store.reset();  // closed before rank 0 reads it
-    const std::vector<std::string> shares = group.GatherToRoot(EncodeStartOutcomes(done));
-    if (!group.root()) return std::stoi(group.Broadcast(""));
-    for (std::size_t r = 1; r < shares.size(); ++r) {
-      for (auto& entry : DecodeStartOutcomes(shares[r])) done.push_back(std::move(entry));
+    if (!GatherOnRoot(options, study, group, store.get(), &done)) {
+      return std::stoi(group.Broadcast(""));
     }
-    if (store) MergeRankStores(options.store_path, study, store.get());
   }
-  // Each candidate's starts combined: the same for any split of the items.
-  std::vector<std::vector<StartOutcome>> by_candidate(materials.size());
-  for (auto& [candidate, outcome] : done) {
-    by_candidate.at(static_cast<std::size_t>(candidate)).push_back(std::move(outcome));
-  }
-  std::vector<OptimizationResult> runs;
-  for (int c = 0; c < candidates; ++c) {
-    runs.push_back(CombineStarts(make_problem(c, c), settings.optimizer,
-                                 std::move(by_candidate[static_cast<std::size_t>(c)])));
-  }
+  const std::vector<OptimizationResult> runs = CombineCandidates(context, std::move(done));
   bool interrupted = InterruptRequested();
   for (const auto& r : runs) interrupted = interrupted || r.interrupted;
-  if (progress) progress->Finish("", !interrupted);
+  progress.Finish(!interrupted);
   const int code = interrupted ? ReportInterruption(runs, store != nullptr, err)
-                               : ReportRuns(options, study, materials, runs, t0, out, err);
+                               : ReportRuns(options, study, plan.materials, runs, t0, out, err);
   if (spread) group.Broadcast(std::to_string(code));
   return code;
 }
