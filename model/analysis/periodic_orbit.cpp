@@ -86,6 +86,203 @@ Eigen::JacobiSVD<Eigen::MatrixXd> LeastSquaresSvd(const Eigen::MatrixXd& a) {
   return svd;
 }
 
+// Newton shooting from a start whose map succeeded: the iterate y, the map
+// `eval_` at it, the Newton matrix on the free coordinates, and the orbit
+// being filled.
+class NewtonShooting {
+ public:
+  NewtonShooting(ReturnMap& map, const OrbitOptions& options, Eigen::VectorXd y,
+                 MapEvaluation eval)
+      : map_(map),
+        options_(options),
+        free_(FreeCoordinates(map, options)),
+        sensitivity_(map.monodromy_method() == MonodromyMethod::kSensitivity),
+        update_matrix_(options.jacobian != NewtonJacobian::kExact),
+        y_(std::move(y)),
+        eval_(std::move(eval)) {
+    residual_ = FreeResidual(eval_.image - y_);
+    // The Newton matrix M_ff - I: true at the last map with a monodromy,
+    // then (kBroyden) corrected by each accepted step.
+    newton_matrix_ = NewtonMatrix(eval_.monodromy, free_);
+  }
+
+  PeriodicOrbit Solve() {
+    while (out_.newton_iterations < options_.max_iterations) {
+      out_.residual = residual_.norm();
+      if (out_.residual < options_.tolerance) break;
+      const double floor = AccuracyFloor(map_, y_, options_);
+      // Below the accuracy floor the residual is integration noise: a step
+      // can only reduce it by chance, backtracking cannot help, and a
+      // secant update on noise would spoil the matrix. One full step, kept
+      // if it halves the residual; otherwise Newton has converged to the
+      // accuracy.
+      const bool accepted = Step(update_matrix_ && out_.residual < floor);
+      ++out_.newton_iterations;
+      if (!accepted && residual_.norm() < floor) break;
+      if (!accepted && !exact_) {
+        // The line search failed on a stale matrix: retry with a true one
+        // before giving up (the iteration still counts, so this terminates).
+        if (!Complete(false)) return Lost("monodromy at the iterate");
+        continue;
+      }
+      if (!accepted) {
+        out_.fixed_point = y_;
+        out_.residual = residual_.norm();
+        CheckPeriodK(map_, y_, options_, &out_);
+        return out_;
+      }
+    }
+    // The reported monodromy is the true one at the fixed point and the
+    // metrics are of that point's period: one map with both unless the last
+    // one already had them.
+    if (!Complete(true)) return Lost("monodromy and metrics at the last iterate");
+    return Converged();
+  }
+
+ private:
+  Eigen::VectorXd FreeResidual(const Eigen::VectorXd& r) const {
+    Eigen::VectorXd out(static_cast<Eigen::Index>(free_.size()));
+    for (std::size_t k = 0; k < free_.size(); ++k) out[static_cast<Eigen::Index>(k)] = r[free_[k]];
+    return out;
+  }
+
+  // Makes `eval_` the map at y with its true monodromy (and, `metrics`, the
+  // period's metrics); false, `eval_` unchanged and `failure_` saying why,
+  // if that map fails (a map with sensitivities can fail where the plain
+  // one did not: a grazing event has no saltation matrix). The residual
+  // stays that of the map Newton iterates on: with sensitivities CVODES
+  // takes other steps (its corrector refreshes the Jacobian at other
+  // times), and the images differ by about the integration error (2e-8 in
+  // 6-DoF at rtol 1e-10, more than the 4e-9 floor), so the two maps'
+  // residuals do not compare; the matrices agree to that relative accuracy.
+  bool Complete(bool metrics) {
+    if (exact_ && (with_metrics_ || !metrics)) return true;
+    MapEvaluation fresh = map_.Evaluate(y_, MapOutputs{!exact_, metrics});
+    if (!fresh.ok()) {
+      failure_ = fresh.status;
+      return false;
+    }
+    if (exact_) {
+      eval_.metrics = fresh.metrics;  // the metrics alone: keep the monodromy
+    } else {
+      eval_ = std::move(fresh);
+      newton_matrix_ = NewtonMatrix(eval_.monodromy, free_);
+      exact_ = true;
+    }
+    with_metrics_ = metrics;
+    return true;
+  }
+
+  PeriodicOrbit Lost(const std::string& what) {
+    out_.status = OrbitStatus::kSimulationFailed;
+    out_.failure = failure_.outcome;
+    out_.message = what + ": " + failure_.message;
+    out_.fixed_point = y_;
+    out_.residual = residual_.norm();
+    return out_;
+  }
+
+  // One least-squares Newton step, (M - I) dy = -r on the free coordinates,
+  // with a backtracking line search (one full step `in_noise`); true when a
+  // trial was accepted (y, the map, the residual and the matrix moved
+  // there). Singular values below 1e-9 of the largest (neutral directions)
+  // are dropped. A Broyden update changes the matrix only along the step,
+  // which is orthogonal to the dropped directions, so they stay dropped.
+  bool Step(bool in_noise) {
+    const Eigen::VectorXd free_step = -LeastSquaresSvd(newton_matrix_).solve(residual_);
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(map_.dimension());
+    for (std::size_t k = 0; k < free_.size(); ++k) {
+      step[free_[k]] = free_step[static_cast<Eigen::Index>(k)];
+    }
+    double alpha = 1.0;
+    for (int ls = 0; ls < (in_noise ? 1 : 12); ++ls, alpha *= 0.5) {
+      const Eigen::VectorXd trial = y_ + alpha * step;
+      // kExact: a finite-difference monodromy costs 2n maps, so a trial is
+      // judged on its image alone and the monodromy is computed only once
+      // it is accepted (sensitivities come with the trial's own integration).
+      const bool trial_monodromy = sensitivity_ && !update_matrix_;
+      MapEvaluation trial_eval = map_.Evaluate(trial, MapOutputs{trial_monodromy, false});
+      if (!trial_eval.ok()) continue;
+      const Eigen::VectorXd trial_residual = FreeResidual(trial_eval.image - trial);
+      const double trial_norm = trial_residual.norm();
+      const double required = in_noise ? 0.5 : 1.0 - 1e-4 * alpha;
+      if (!(trial_norm < required * out_.residual)) continue;
+      if (!sensitivity_ && !update_matrix_) {
+        trial_eval = map_.Evaluate(trial, MapOutputs::Monodromy());
+        if (!trial_eval.ok()) continue;
+      }
+      if (!update_matrix_) {
+        newton_matrix_ = NewtonMatrix(trial_eval.monodromy, free_);
+      } else if (options_.jacobian == NewtonJacobian::kBroyden && !in_noise) {
+        // Good Broyden: the secant condition B s = r(y + s) - r(y) on the
+        // step taken, B unchanged orthogonal to it.
+        const Eigen::VectorXd s_free = alpha * free_step;
+        newton_matrix_ += (trial_residual - residual_ - newton_matrix_ * s_free) *
+                          s_free.transpose() / s_free.squaredNorm();
+      }
+      Accept(trial, std::move(trial_eval), trial_residual, trial_norm);
+      return true;
+    }
+    return false;
+  }
+
+  void Accept(const Eigen::VectorXd& trial, MapEvaluation trial_eval,
+              const Eigen::VectorXd& trial_residual, double trial_norm) {
+    const double ratio = trial_norm / out_.residual;
+    y_ = trial;
+    eval_ = std::move(trial_eval);
+    residual_ = trial_residual;
+    exact_ = !update_matrix_;
+    with_metrics_ = false;
+    // Slow progress on a stale matrix: a true one for the next step (above
+    // the floor; below it the ratio measures noise). If that map fails the
+    // stale matrix goes on.
+    if (update_matrix_ && ratio > options_.refresh_ratio && trial_norm >= options_.tolerance &&
+        trial_norm >= AccuracyFloor(map_, y_, options_)) {
+      Complete(false);
+    }
+  }
+
+  PeriodicOrbit Converged() {
+    out_.residual = residual_.norm();
+    out_.fixed_point = y_;
+    out_.monodromy = eval_.monodromy;
+    out_.metrics = eval_.metrics;
+    out_.floquet =
+        AnalyseMonodromy(eval_.monodromy, map_.coordinate_names(), options_.neutral_tolerance);
+    const double floor = AccuracyFloor(map_, y_, options_);
+    if (out_.residual < options_.tolerance) {
+      out_.status = OrbitStatus::kConverged;
+    } else if (out_.residual < floor) {
+      // Newton cannot go below the integration error of the map.
+      out_.status = OrbitStatus::kConverged;
+      out_.message = "converged to the integration accuracy: residual " +
+                     FormatNumber(out_.residual) + " (tolerance " +
+                     FormatNumber(options_.tolerance) + ", 10 rtol |y| = " + FormatNumber(floor) +
+                     ")";
+    } else {
+      out_.status = OrbitStatus::kNotConverged;
+      out_.message = "residual " + FormatNumber(out_.residual) + " after " +
+                     std::to_string(out_.newton_iterations) + " Newton iterations";
+    }
+    return out_;
+  }
+
+  ReturnMap& map_;
+  const OrbitOptions& options_;
+  const std::vector<int> free_;
+  const bool sensitivity_, update_matrix_;
+  Eigen::VectorXd y_;
+  // Always the map at y_; `exact_` says whether its monodromy is the true
+  // one at y_, `with_metrics_` whether it carries the period's metrics.
+  MapEvaluation eval_;
+  bool exact_ = true, with_metrics_ = false;
+  Eigen::VectorXd residual_;
+  Eigen::MatrixXd newton_matrix_;
+  SimulationStatus failure_;
+  PeriodicOrbit out_;
+};
+
 }  // namespace
 
 PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
@@ -103,12 +300,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
     }
     y = states.back();
   }
-  const int n = map.dimension();
-  // `eval` is always the map at y; `exact` says whether its monodromy is the
-  // true one at y, `with_metrics` whether it carries the period's metrics.
   MapEvaluation eval = map.Evaluate(y, MapOutputs::Monodromy());
-  bool exact = true;
-  bool with_metrics = false;
   if (!eval.ok()) {
     out.status = OrbitStatus::kSimulationFailed;
     out.failure = eval.status.outcome;
@@ -116,153 +308,7 @@ PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
     out.fixed_point = y;
     return out;
   }
-  // Newton runs on the free coordinates only.
-  const std::vector<int> free = FreeCoordinates(map, options);
-  const int nf = static_cast<int>(free.size());
-  auto free_residual = [&](const Eigen::VectorXd& r) {
-    Eigen::VectorXd out_r(nf);
-    for (int k = 0; k < nf; ++k) out_r[k] = r[free[k]];
-    return out_r;
-  };
-  Eigen::VectorXd residual = free_residual(eval.image - y);
-  // The Newton matrix M_ff - I: true at the last map with a monodromy, then
-  // (kBroyden) corrected by each accepted step.
-  Eigen::MatrixXd newton_matrix = NewtonMatrix(eval.monodromy, free);
-  // Makes `eval` the map at y with its true monodromy (and, `metrics`, the
-  // period's metrics); false, `eval` unchanged and `failure` saying why, if
-  // that map fails (a map with sensitivities can fail where the plain one
-  // did not: a grazing event has no saltation matrix). The residual stays
-  // that of the map Newton iterates on: with sensitivities CVODES takes
-  // other steps (its corrector refreshes the Jacobian at other times), and
-  // the images differ by about the integration error (2e-8 in 6-DoF at rtol
-  // 1e-10, more than the 4e-9 floor), so the two maps' residuals do not
-  // compare; the matrices agree to that relative accuracy.
-  SimulationStatus failure;
-  auto complete = [&](bool metrics) {
-    if (exact && (with_metrics || !metrics)) return true;
-    MapEvaluation fresh = map.Evaluate(y, MapOutputs{!exact, metrics});
-    if (!fresh.ok()) {
-      failure = fresh.status;
-      return false;
-    }
-    if (exact) {
-      eval.metrics = fresh.metrics;  // the metrics alone: keep the monodromy
-    } else {
-      eval = std::move(fresh);
-      newton_matrix = NewtonMatrix(eval.monodromy, free);
-      exact = true;
-    }
-    with_metrics = metrics;
-    return true;
-  };
-  auto lost = [&](const std::string& what) {
-    out.status = OrbitStatus::kSimulationFailed;
-    out.failure = failure.outcome;
-    out.message = what + ": " + failure.message;
-    out.fixed_point = y;
-    out.residual = residual.norm();
-    return out;
-  };
-  const bool sensitivity = map.monodromy_method() == MonodromyMethod::kSensitivity;
-  const bool update_matrix = options.jacobian != NewtonJacobian::kExact;
-  while (out.newton_iterations < options.max_iterations) {
-    out.residual = residual.norm();
-    if (out.residual < options.tolerance) break;
-    const double floor = AccuracyFloor(map, y, options);
-    // Below the accuracy floor the residual is integration noise: a step
-    // can only reduce it by chance, backtracking cannot help, and a secant
-    // update on noise would spoil the matrix. One full step, kept if it
-    // halves the residual; otherwise Newton has converged to the accuracy.
-    const bool in_noise = update_matrix && out.residual < floor;
-    // Least-squares Newton step: (M - I) dy = -r on the free coordinates;
-    // singular values below 1e-9 of the largest (neutral directions) are
-    // dropped. A Broyden update changes the matrix only along the step,
-    // which is orthogonal to the dropped directions, so they stay dropped.
-    const Eigen::VectorXd free_step = -LeastSquaresSvd(newton_matrix).solve(residual);
-    Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
-    for (int k = 0; k < nf; ++k) step[free[k]] = free_step[k];
-    double alpha = 1.0;
-    bool accepted = false;
-    for (int ls = 0; ls < (in_noise ? 1 : 12); ++ls, alpha *= 0.5) {
-      const Eigen::VectorXd trial = y + alpha * step;
-      // kExact: a finite-difference monodromy costs 2n maps, so a trial is
-      // judged on its image alone and the monodromy is computed only once it
-      // is accepted (sensitivities come with the trial's own integration).
-      const bool trial_monodromy = sensitivity && !update_matrix;
-      MapEvaluation trial_eval = map.Evaluate(trial, MapOutputs{trial_monodromy, false});
-      if (!trial_eval.ok()) continue;
-      const Eigen::VectorXd trial_residual = free_residual(trial_eval.image - trial);
-      const double trial_norm = trial_residual.norm();
-      const double required = in_noise ? 0.5 : 1.0 - 1e-4 * alpha;
-      if (trial_norm < required * out.residual) {
-        if (!sensitivity && !update_matrix) {
-          trial_eval = map.Evaluate(trial, MapOutputs::Monodromy());
-          if (!trial_eval.ok()) continue;
-        }
-        if (!update_matrix) {
-          newton_matrix = NewtonMatrix(trial_eval.monodromy, free);
-        } else if (options.jacobian == NewtonJacobian::kBroyden && !in_noise) {
-          // Good Broyden: the secant condition B s = r(y + s) - r(y) on the
-          // step taken, B unchanged orthogonal to it.
-          const Eigen::VectorXd s_free = alpha * free_step;
-          newton_matrix += (trial_residual - residual - newton_matrix * s_free) *
-                           s_free.transpose() / s_free.squaredNorm();
-        }
-        const double ratio = trial_norm / out.residual;
-        y = trial;
-        eval = std::move(trial_eval);
-        residual = trial_residual;
-        exact = !update_matrix;
-        with_metrics = false;
-        accepted = true;
-        // Slow progress on a stale matrix: a true one for the next step
-        // (above the floor; below it the ratio measures noise). If that map
-        // fails the stale matrix goes on.
-        if (update_matrix && ratio > options.refresh_ratio && trial_norm >= options.tolerance &&
-            trial_norm >= AccuracyFloor(map, y, options)) {
-          complete(false);
-        }
-        break;
-      }
-    }
-    ++out.newton_iterations;
-    if (!accepted && residual.norm() < floor) break;
-    if (!accepted && !exact) {
-      // The line search failed on a stale matrix: retry with a true one
-      // before giving up (the iteration still counts, so this terminates).
-      if (!complete(false)) return lost("monodromy at the iterate");
-      continue;
-    }
-    if (!accepted) {
-      out.fixed_point = y;
-      out.residual = residual.norm();
-      CheckPeriodK(map, y, options, &out);
-      return out;
-    }
-  }
-  // The reported monodromy is the true one at the fixed point and the
-  // metrics are of that point's period: one map with both unless the last
-  // one already had them.
-  if (!complete(true)) return lost("monodromy and metrics at the last iterate");
-  out.residual = residual.norm();
-  out.fixed_point = y;
-  out.monodromy = eval.monodromy;
-  out.metrics = eval.metrics;
-  out.floquet = AnalyseMonodromy(eval.monodromy, map.coordinate_names(), options.neutral_tolerance);
-  if (out.residual < options.tolerance) {
-    out.status = OrbitStatus::kConverged;
-  } else if (out.residual < AccuracyFloor(map, y, options)) {
-    // Newton cannot go below the integration error of the map.
-    out.status = OrbitStatus::kConverged;
-    out.message = "converged to the integration accuracy: residual " +
-                  FormatNumber(out.residual) + " (tolerance " + FormatNumber(options.tolerance) +
-                  ", 10 rtol |y| = " + FormatNumber(AccuracyFloor(map, y, options)) + ")";
-  } else {
-    out.status = OrbitStatus::kNotConverged;
-    out.message = "residual " + FormatNumber(out.residual) + " after " +
-                  std::to_string(out.newton_iterations) + " Newton iterations";
-  }
-  return out;
+  return NewtonShooting(map, options, std::move(y), std::move(eval)).Solve();
 }
 
 Eigen::MatrixXd OrbitParameterTangent(const ReturnMap& map, const Eigen::MatrixXd& monodromy,
