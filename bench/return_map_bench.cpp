@@ -98,8 +98,8 @@ void StiffnessPeriodSweep(benchmark::State& state, NewtonJacobian jacobian) {
   const Study study = Load("paper_1dof.json");
   SweepOptions options;
   const int n = static_cast<int>(state.range(0));
-  options.first = {"model.finger.youngs_modulus", 1e11, 4e11, n, true};
-  options.second = SweepAxis{"model.hand.trajectory.period", 0.42, 0.48, n, false};
+  options.first = {"model.finger.youngs_modulus", 1e11, 4e11, n, true, {}};
+  options.second = SweepAxis{"model.hand.trajectory.period", 0.42, 0.48, n, false, {}};
   options.threads = static_cast<int>(state.range(1));
   options.locate_bifurcations = false;
   OrbitOptions orbit_options;

@@ -169,7 +169,7 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
   SweepOptions sweep = study.sweep_settings.options;
   if (!options.param.empty()) {
     sweep.first = {options.param, options.from, options.to,
-                   options.steps > 0 ? options.steps : 11, options.log_scale};
+                   options.steps > 0 ? options.steps : 11, options.log_scale, {}};
     sweep.second.reset();
   } else if (!study.sweep_settings.present) {
     report_err << options.study_path

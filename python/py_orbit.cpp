@@ -109,16 +109,16 @@ py::object FindOrbit(const PyStudy& py_study, const std::string& jacobian) {
   return OrbitObject(solution, model);
 }
 
-// A sweep axis whose values are `values`: evenly spaced, or evenly spaced
-// in the logarithm. The sweep solves SweepAxis::Value(i) (continuation and
-// bisection work on that grid), so other value lists are refused rather
-// than approximated. 1e-9 relative: numpy's linspace/geomspace and
-// SweepAxis::Value round differently, by a few ulps.
+// A sweep axis whose values are `values`: a grid (evenly spaced, or evenly
+// spaced in the logarithm; 1e-9 relative, as numpy's linspace/geomspace and
+// SweepAxis::Value round differently by a few ulps), so that the summary
+// states it as `dribble sweep` would; any other list as given (the sweep
+// checks it is strictly monotone).
 SweepAxis AxisOf(const std::string& path, const std::vector<double>& values) {
   if (values.empty()) throw py::value_error(path + ": values must not be empty");
   const int steps = static_cast<int>(values.size());
   for (bool log_scale : {false, true}) {
-    const SweepAxis axis{path, values.front(), values.back(), steps, log_scale};
+    const SweepAxis axis{path, values.front(), values.back(), steps, log_scale, {}};
     bool matches = true;
     for (int i = 0; i < steps && matches; ++i) {
       const double v = axis.Value(i);
@@ -126,8 +126,8 @@ SweepAxis AxisOf(const std::string& path, const std::vector<double>& values) {
     }
     if (matches) return axis;
   }
-  throw py::value_error(path + ": values must be evenly spaced (numpy.linspace) or evenly "
-                        "spaced in log (numpy.geomspace), as `dribble sweep` grids are");
+  // Any other list is swept as given (strictly monotone: Validate says so).
+  return {path, values.front(), values.back(), steps, false, values};
 }
 
 // The CSV's status column: what failed a simulation, else the orbit status.
@@ -287,8 +287,8 @@ class SweepResult(_types.SimpleNamespace):
   m.def("sweep", &Sweep, py::arg("study"), py::arg("param") = py::none(),
         py::arg("values") = std::vector<double>{}, py::arg("second") = py::none(),
         py::arg("threads") = 0, py::arg("bifurcations") = true,
-        "The periodic orbit at every value of `param` (an evenly spaced or log-spaced "
-        "grid), and with second=(param2, values2) over a 2-D grid; without param the "
+        "The periodic orbit at every value of `param` (any strictly monotone list, "
+        "continuing along it), and with second=(param2, values2) over a 2-D grid; without param the "
         "study's sweep section. Ctrl-C stops between points (KeyboardInterrupt).");
 }
 

@@ -17,7 +17,7 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 TEST(RankMessages, TwoSweepSharesMergeIntoTheSingleProcessPoints) {
   SweepOptions options;
-  options.first = {"model.hand.trajectory.amplitude", 0.10, 0.13, 5, false};
+  options.first = {"model.hand.trajectory.amplitude", 0.10, 0.13, 5, false, {}};
   options.chunk_size = 2;  // chunks {0, 1}, {2, 3}, {4}: rank 0 gets 0 and 2
   SweepProblem problem;
   problem.base = testing::PaperModel(1);

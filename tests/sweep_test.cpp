@@ -20,8 +20,8 @@ SweepResult Sweep(const SweepOptions& options) {
 
 TEST(ParameterSweep, ParallelSweepIsBitIdenticalToTheSerialSweep) {
   SweepOptions options;
-  options.first = {"model.finger.youngs_modulus", 5e10, 3e11, 6, true};
-  options.second = SweepAxis{"model.hand.trajectory.period", 0.43, 0.47, 3, false};
+  options.first = {"model.finger.youngs_modulus", 5e10, 3e11, 6, true, {}};
+  options.second = SweepAxis{"model.hand.trajectory.period", 0.43, 0.47, 3, false, {}};
   options.chunk_size = 2;
   options.threads = 1;
   const SweepResult serial = Sweep(options);
@@ -69,7 +69,7 @@ std::vector<Eigen::Vector2d> PeriodStarts(double amplitude, int transient, int p
 
 TEST(ParameterSweep, AReportedPeriodDoublingIsSeenInTheForwardSimulation) {
   SweepOptions options;
-  options.first = {"model.hand.trajectory.amplitude", 0.10, 0.16, 7, false};
+  options.first = {"model.hand.trajectory.amplitude", 0.10, 0.16, 7, false, {}};
   const SweepResult sweep = Sweep(options);
   ASSERT_EQ(sweep.bifurcations.size(), 1u);
   const Bifurcation& pd = sweep.bifurcations.front();
@@ -96,7 +96,7 @@ TEST(ParameterSweep, AReportedPeriodDoublingIsSeenInTheForwardSimulation) {
 
 TEST(ParameterSweep, UnknownParameterPathIsRejectedWithTheKnownOnes) {
   SweepOptions options;
-  options.first = {"model.finger.stiffnes", 1.0, 2.0, 3, false};
+  options.first = {"model.finger.stiffnes", 1.0, 2.0, 3, false, {}};
   const ValidationReport report = Validate(options, testing::PaperModel(1));
   ASSERT_FALSE(report.ok());
   EXPECT_EQ(report.problems().front().path, "sweep.param");

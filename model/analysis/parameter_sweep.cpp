@@ -11,6 +11,7 @@
 namespace dribble {
 
 double SweepAxis::Value(int index) const {
+  if (!values.empty()) return values[static_cast<std::size_t>(index)];
   if (steps <= 1) return from;
   const double s = static_cast<double>(index) / (steps - 1);
   if (log_scale) return from * std::pow(to / from, s);
@@ -18,6 +19,29 @@ double SweepAxis::Value(int index) const {
 }
 
 namespace {
+
+// An explicit list: finite, strictly monotone, `steps` its count.
+void ValidateAxisValues(const SweepAxis& axis, const std::string& prefix,
+                        ValidationReport* report) {
+  const std::vector<double>& v = axis.values;
+  if (axis.steps != static_cast<int>(v.size())) {
+    report->Add(prefix + ".steps", "must equal the " + std::to_string(v.size()) +
+                                       " values given, got " + std::to_string(axis.steps));
+  }
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    report->RequireFinite(prefix + ".values[" + std::to_string(i) + "]", v[i]);
+  }
+  const bool rising = v.size() < 2 || v[1] > v[0];
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (rising ? !(v[i] > v[i - 1]) : !(v[i] < v[i - 1])) {
+      report->Add(prefix + ".values[" + std::to_string(i) + "]",
+                  "must be strictly " + std::string(rising ? "increasing" : "decreasing") +
+                      " (neighbours on the list are neighbours in the parameter), got " +
+                      FormatNumber(v[i]) + " after " + FormatNumber(v[i - 1]));
+      return;
+    }
+  }
+}
 
 void ValidateAxis(const SweepAxis& axis, const std::string& prefix, const ModelParams& base,
                   ValidationReport* report) {
@@ -27,6 +51,10 @@ void ValidateAxis(const SweepAxis& axis, const std::string& prefix, const ModelP
     for (const auto& p : ParameterPaths()) list += (list.empty() ? "" : ", ") + p;
     report->Add(prefix + ".param", "unknown parameter '" + axis.path + "' (expected one of: " +
                                        list + ")");
+  }
+  if (!axis.values.empty()) {
+    ValidateAxisValues(axis, prefix, report);
+    return;
   }
   report->RequireFinite(prefix + ".from", axis.from);
   report->RequireFinite(prefix + ".to", axis.to);

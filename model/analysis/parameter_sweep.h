@@ -34,6 +34,11 @@ struct SweepAxis {
   double from = 0.0, to = 0.0;
   int steps = 11;    ///< number of values, >= 1
   bool log_scale = false;
+  /// Explicit values, in sweep order (a library caller's list): when not
+  /// empty they are the axis, `steps` must be their count and from, to and
+  /// log_scale are not used. Strictly monotone, so that neighbours on the
+  /// list are neighbours in the parameter (continuation, bisection).
+  std::vector<double> values;
   double Value(int index) const;
 };
 

@@ -91,12 +91,24 @@ def test_map_points_agree_with_with_values_and_find_orbit(stability_map, default
         assert orbit.spectral_radius == pytest.approx(result.spectral_radius[i, j], rel=1e-7)
 
 
-def test_values_must_be_a_grid(default_study):
-    with pytest.raises(ValueError):
-        dribble.sweep(default_study, AMPLITUDE, [0.08, 0.09, 0.11])
+def test_any_monotone_list_of_values_is_swept_as_given(default_study):
+    values = [0.08, 0.09, 0.11, 0.115]  # neither evenly spaced nor in log
+    swept = dribble.sweep(default_study, AMPLITUDE, values, bifurcations=False)
+    assert list(swept.values) == values
+    for value, rho in zip(values, swept.spectral_radius):
+        orbit = dribble.find_orbit(default_study.with_values({AMPLITUDE: value}))
+        # As in the stability map's check: another start moves the
+        # multipliers by ~1e-9 of them; 1e-7 relative leaves the margin.
+        assert orbit.spectral_radius == pytest.approx(rho, rel=1e-7)
     logs = dribble.sweep(default_study, "model.finger.youngs_modulus",
                          np.geomspace(1.5e11, 2.5e11, 3), bifurcations=False)
-    assert logs.values[-1] == 2.5e11  # accepted as a log-spaced axis
+    assert logs.values[-1] == 2.5e11  # recognised as a log-spaced axis
+
+
+def test_a_list_out_of_order_is_a_study_error_naming_the_value(default_study):
+    with pytest.raises(dribble.StudyError) as raised:
+        dribble.sweep(default_study, AMPLITUDE, [0.08, 0.11, 0.09])
+    assert "values[2]" in str(raised.value) and "increasing" in str(raised.value)
 
 
 def test_bad_parameter_is_a_study_error(default_study):
