@@ -13,6 +13,7 @@
 #include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/study.h"
+#include "optim/design_evaluation.h"
 #include "model/control/closed_loop_trial.h"
 #include "model/control/closed_loop_metrics.h"
 #include "model/system/dribble_model.h"
@@ -44,51 +45,39 @@ void WarnLinearTheory(const std::vector<PeriodMetrics>& periods, const FingerPar
 
 }  // namespace
 
-int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
-  StudyParseResult parsed;
-  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
-  if (options.cycles && !(*options.cycles >= 1 && *options.cycles <= kMaxStudyPeriods)) {
-    err << "--cycles: must be in [1, " << kMaxStudyPeriods << "], got " << *options.cycles
-        << "\n";
-    return kExitBadInput;
-  }
-  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
-    return kExitBadInput;
-  }
-  const Study& study = parsed.study;
-  const DribbleModel model(study.model, study.initial_state.position);
-  SimulationOptions sim_options = study.simulate;
-  if (options.cycles) sim_options.periods = *options.cycles;
-  const double interval = study.simulate_output_interval > 0.0 ? study.simulate_output_interval
-                                                               : model.period() / 200.0;
-  TrajectoryRecorder trajectory(model, interval);
-  HybridState start;
-  std::string start_note;
-  if (!SimulationStart(study, model, &start, &start_note)) {
-    err << options.study_path << ": " << start_note << "\n";
-    return kExitComputationFailed;
-  }
-  if (!start_note.empty()) err << start_note << "\n";
+ClosedLoopTrial SimulateStudy(const DribbleModel& model, const SolverParams& solver,
+                              const SimulationOptions& options, const HybridState& start,
+                              TrajectoryRecorder* trajectory) {
   // Closed loop: the controller samples the plant (seed Fig. 6); its log
   // becomes controller.csv.
-  const bool closed_loop = model.params().controller.enabled;
+  if (model.params().controller.enabled) {
+    return RunClosedLoopTrial(model, solver, options, start, trajectory);
+  }
   ClosedLoopTrial run;
-  if (closed_loop) {
-    run = RunClosedLoopTrial(model, study.solver, sim_options, start, &trajectory);
-  } else {
-    PeriodMetricsRecorder recorder(model);
-    ObserverFan fan({&recorder, &trajectory});
-    run.result = HybridSimulator(model, study.solver).Run(start, sim_options, &fan);
-    run.plant = recorder.periods();
-  }
-  const SimulationResult& result = run.result;
-  const std::vector<PeriodMetrics>& periods = run.plant;
-  const std::vector<ControllerSample>& controller_log = run.log;
+  PeriodMetricsRecorder recorder(model);
+  ObserverFan fan({&recorder, trajectory});
+  run.result = HybridSimulator(model, solver).Run(start, options, &fan);
+  run.plant = recorder.periods();
+  return run;
+}
 
+double OutputInterval(const Study& study, const DribbleModel& model) {
+  return study.simulate_output_interval > 0.0 ? study.simulate_output_interval
+                                              : model.period() / 200.0;
+}
+
+namespace {
+
+bool IsClosedLoop(const DribbleModel& model) { return model.params().controller.enabled; }
+
+// summary.json (and --json): the outcome, the per-cycle metrics, the
+// solver's statistics and, in closed loop, the controller's per-cycle
+// figures and the run's closed-loop metrics (optim/metric_table.h names).
+nlohmann::json SimulationSummary(const Study& study, const DribbleModel& model,
+                                 const ClosedLoopTrial& run) {
+  const SimulationResult& result = run.result;
   nlohmann::json cycles = nlohmann::json::array();
-  for (const PeriodMetrics& m : periods) {
-    cycles.push_back(PeriodMetricsToJson(m, model.layout()));
-  }
+  for (const PeriodMetrics& m : run.plant) cycles.push_back(PeriodMetricsToJson(m, model.layout()));
   const auto& st = result.stats;
   nlohmann::json summary = {
       {"study", study.name},
@@ -104,55 +93,98 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
         {"jacobian_evals", st.jac_evals}, {"error_test_fails", st.error_test_fails},
         {"guard_evals", st.guard_evals}, {"reinits", st.reinits}}},
   };
-  const std::vector<ClosedLoopPeriodMetrics>& closed_loop_metrics = run.periods;
-  if (closed_loop) {
+  if (IsClosedLoop(model)) {
+    nlohmann::json metrics = nlohmann::json::object();
+    for (const auto& [name, value] : ClosedLoopMetricValues(run.summary)) metrics[name] = value;
     summary["closed_loop"] = {{"sample_time", model.params().controller.sample_time},
-                              {"samples", controller_log.size()},
-                              {"cycles", ClosedLoopMetricsToJson(closed_loop_metrics)}};
+                              {"samples", run.log.size()},
+                              {"cycles", ClosedLoopMetricsToJson(run.periods)},
+                              {"metrics", metrics}};
   }
-  if (!options.out_dir.empty()) {
-    std::ostringstream csv, events;
-    WriteTrajectoryCsv(trajectory.samples(), csv);
-    WriteEventsCsv(model, trajectory.events(), events);
-    WriteTextFile(options.out_dir + "/trajectory.csv", csv.str());
-    WriteTextFile(options.out_dir + "/events.csv", events.str());
-    WriteTextFile(options.out_dir + "/summary.json", summary.dump(2) + "\n");
-    summary["files"] = {options.out_dir + "/trajectory.csv", options.out_dir + "/events.csv",
-                        options.out_dir + "/summary.json"};
-    if (closed_loop) {
-      std::ostringstream controller_csv;
-      WriteControllerCsv(controller_log, controller_csv);
-      WriteTextFile(options.out_dir + "/controller.csv", controller_csv.str());
-      summary["files"].push_back(options.out_dir + "/controller.csv");
-      // summary.json was written before: rewrite it with the full list.
-      WriteTextFile(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+// trajectory.csv, events.csv, controller.csv (closed loop) and
+// summary.json, whose "files" lists them all.
+void WriteSimulationFiles(const std::string& dir, const DribbleModel& model,
+                          const TrajectoryRecorder& trajectory, const ClosedLoopTrial& run,
+                          nlohmann::json* summary) {
+  std::ostringstream csv, events;
+  WriteTrajectoryCsv(trajectory.samples(), csv);
+  WriteEventsCsv(model, trajectory.events(), events);
+  WriteTextFile(dir + "/trajectory.csv", csv.str());
+  WriteTextFile(dir + "/events.csv", events.str());
+  (*summary)["files"] = {dir + "/trajectory.csv", dir + "/events.csv", dir + "/summary.json"};
+  if (IsClosedLoop(model)) {
+    std::ostringstream controller_csv;
+    WriteControllerCsv(run.log, controller_csv);
+    WriteTextFile(dir + "/controller.csv", controller_csv.str());
+    (*summary)["files"].push_back(dir + "/controller.csv");
+  }
+  WriteTextFile(dir + "/summary.json", summary->dump(2) + "\n");
+}
+
+void PrintSimulation(const Study& study, const DribbleModel& model, const ClosedLoopTrial& run,
+                     const std::string& out_dir, std::ostream& out) {
+  const SimulationResult& result = run.result;
+  out << "study '" << study.name << "', dof " << study.model.dof << ", period " << model.period()
+      << " s\n";
+  PrintPeriodTable(run.plant, out);
+  if (IsClosedLoop(model)) {
+    out << "closed loop (controller at " << 1.0 / model.params().controller.sample_time
+        << " Hz):\n  cycle  lateral error [mm]  max estimate error [mm]  peak normal force [N]\n";
+    for (const ClosedLoopPeriodMetrics& m : run.periods) {
+      out << "  " << m.cycle << "      " << FormatShort(1e3 * m.lateral_error_start) << "      "
+          << FormatShort(1e3 * m.max_estimate_error) << "      "
+          << FormatShort(m.peak_normal_force) << "\n";
     }
+  }
+  out << "outcome: " << ToString(result.status.outcome);
+  if (!result.status.message.empty()) out << " (" << result.status.message << ")";
+  out << ", " << result.periods_completed << " period(s), " << result.stats.steps << " steps\n";
+  if (!out_dir.empty()) {
+    out << "wrote " << out_dir << "/{trajectory,events" << (IsClosedLoop(model) ? ",controller" : "")
+        << "}.csv, summary.json\n";
+  }
+}
+
+}  // namespace
+
+int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
+  StudyParseResult parsed;
+  if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
+  if (options.cycles && !(*options.cycles >= 1 && *options.cycles <= kMaxStudyPeriods)) {
+    err << "--cycles: must be in [1, " << kMaxStudyPeriods << "], got " << *options.cycles
+        << "\n";
+    return kExitBadInput;
+  }
+  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
+    return kExitBadInput;
+  }
+  const Study& study = parsed.study;
+  const DribbleModel model(study.model, study.initial_state.position);
+  SimulationOptions sim_options = study.simulate;
+  if (options.cycles) sim_options.periods = *options.cycles;
+  HybridState start;
+  std::string start_note;
+  if (!SimulationStart(study, model, &start, &start_note)) {
+    err << options.study_path << ": " << start_note << "\n";
+    return kExitComputationFailed;
+  }
+  if (!start_note.empty()) err << start_note << "\n";
+  TrajectoryRecorder trajectory(model, OutputInterval(study, model));
+  const ClosedLoopTrial run = SimulateStudy(model, study.solver, sim_options, start, &trajectory);
+  nlohmann::json summary = SimulationSummary(study, model, run);
+  if (!options.out_dir.empty()) {
+    WriteSimulationFiles(options.out_dir, model, trajectory, run, &summary);
   }
   if (options.json) {
     out << summary.dump(2) << "\n";
   } else {
-    out << "study '" << study.name << "', dof " << study.model.dof << ", period "
-        << model.period() << " s\n";
-    PrintPeriodTable(periods, out);
-    if (closed_loop) {
-      out << "closed loop (controller at " << 1.0 / model.params().controller.sample_time
-          << " Hz):\n  cycle  lateral error [mm]  max estimate error [mm]  peak normal force [N]\n";
-      for (const ClosedLoopPeriodMetrics& m : closed_loop_metrics) {
-        out << "  " << m.cycle << "      " << FormatShort(1e3 * m.lateral_error_start) << "      "
-            << FormatShort(1e3 * m.max_estimate_error) << "      "
-            << FormatShort(m.peak_normal_force) << "\n";
-      }
-    }
-    out << "outcome: " << ToString(result.status.outcome);
-    if (!result.status.message.empty()) out << " (" << result.status.message << ")";
-    out << ", " << result.periods_completed << " period(s), " << st.steps << " steps\n";
-    if (!options.out_dir.empty()) {
-      out << "wrote " << options.out_dir << "/{trajectory,events" << (closed_loop ? ",controller" : "")
-          << "}.csv, summary.json\n";
-    }
+    PrintSimulation(study, model, run, options.out_dir, out);
   }
-  WarnLinearTheory(periods, study.model.finger, err);
-  return result.status.ok() ? kExitSuccess : kExitComputationFailed;
+  WarnLinearTheory(run.plant, study.model.finger, err);
+  return run.result.status.ok() ? kExitSuccess : kExitComputationFailed;
 }
 
 }  // namespace dribble

@@ -428,6 +428,31 @@ void ReadScoring(JsonObjectReader r, const ModelParams& model, DesignScoring* sc
   }
 }
 
+// A sensor_noise level would override, in every sample, the level a sweep
+// axis varies: the sweep would repeat one point.
+void RejectNoiseLevelsTheAxesSweep(JsonObjectReader& r, const SweepOptions& sweep,
+                                   const SensorNoiseSpread& noise) {
+  const auto swept = [&](const std::string& param) {
+    for (const SweepAxis* axis : {&sweep.first, sweep.second ? &*sweep.second : nullptr}) {
+      if (axis && (axis->path == "model.controller.sensor." + param ||
+                   axis->path == "controller.sensor." + param)) {
+        return true;
+      }
+    }
+    return false;
+  };
+  if (noise.force && swept("force_noise")) {
+    r.Problem("robustness.sensor_noise.force",
+              "sets every sample's force noise, which the sweep axis "
+              "model.controller.sensor.force_noise varies: give one of them");
+  }
+  if (noise.torque && swept("torque_noise")) {
+    r.Problem("robustness.sensor_noise.torque",
+              "sets every sample's torque noise, which the sweep axis "
+              "model.controller.sensor.torque_noise varies: give one of them");
+  }
+}
+
 void ReadSweepAxis(JsonObjectReader& r, SweepAxis* axis) {
   r.ReadRequired("param", &axis->path);
   r.ReadRequired("from", &axis->from);
@@ -457,6 +482,7 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   if (s->robustness.robust && s->scoring.kind != EvaluationKind::kClosedLoopTrial) {
     r.Problem("robustness", "is for closed-loop trial sweeps (evaluation.kind \"closed_loop_trial\")");
   }
+  RejectNoiseLevelsTheAxesSweep(r, s->options, s->robustness.options.sensor_noise);
   r.ReportUnknownKeys();
   ValidationReport rules = Validate(s->options, model);
   // Validate() names the axes "sweep" and "sweep.second"; the JSON keys are

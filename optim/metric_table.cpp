@@ -31,7 +31,7 @@ const std::vector<MetricInfo>& MetricTable() {
       {"peak_finger_force", "N", S::kClosedLoop, A::kLarger},
       {"cycles_to_1mm", "1", S::kClosedLoop, A::kLarger},
       {"ball_lost", "1", S::kClosedLoop, A::kLarger},
-      {"ball_lost_cycle", "1", S::kClosedLoop, A::kSmaller},
+      {"ball_lost_cycle", "1", S::kClosedLoop, A::kNeither},
       {"ball_lost_fraction", "1", S::kAggregate, A::kLarger},
   };
   return table;

@@ -47,9 +47,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool LostTheBall(const DesignEvaluation& e) { return e.Metric("ball_lost") == 1.0; }
 
-// The samples' values of `metric` (a lost ball's missing closed-loop metric
-// as the worst), at the quantile on its adverse side; NaN when no sample
-// has one.
+// The samples' values of `metric` (a closed-loop metric a trial lacks as the
+// worst), at the quantile on its adverse side; NaN when no sample has one.
 double AdverseQuantile(const std::vector<DesignEvaluation>& samples, const MetricInfo& metric,
                        double quantile) {
   const int direction = static_cast<int>(metric.adverse);
@@ -59,7 +58,9 @@ double AdverseQuantile(const std::vector<DesignEvaluation>& samples, const Metri
     const double v = e.Metric(metric.name);
     if (std::isfinite(v)) {
       values.push_back(v);
-    } else if (metric.source == MetricSource::kClosedLoop && LostTheBall(e) && direction != 0) {
+    } else if (metric.source == MetricSource::kClosedLoop && direction != 0) {
+      // A trial without it never got there (a lost ball has no steady
+      // state, a run that ends above 1 mm no cycles_to_1mm): the worst.
       values.push_back(direction * kInf);
     }
   }
@@ -69,6 +70,7 @@ double AdverseQuantile(const std::vector<DesignEvaluation>& samples, const Metri
   const double position = q * static_cast<double>(values.size() - 1);
   const std::size_t lo = static_cast<std::size_t>(std::floor(position));
   const std::size_t hi = std::min(values.size() - 1, lo + 1);
+  if (position == static_cast<double>(lo)) return values[lo];
   // Between an infinite and a finite value: the adverse one.
   if (!std::isfinite(values[lo]) || !std::isfinite(values[hi])) {
     return direction > 0 ? values[hi] : values[lo];
@@ -76,15 +78,22 @@ double AdverseQuantile(const std::vector<DesignEvaluation>& samples, const Metri
   return values[lo] + (values[hi] - values[lo]) * (position - static_cast<double>(lo));
 }
 
-// The mean of ball_lost over the samples that report it; NaN if none does.
+// The share of the samples that did not keep the ball: lost, or failed (a
+// trial that fails has not shown it keeps the ball); NaN when no sample is
+// a closed-loop trial.
 double LostFraction(const std::vector<DesignEvaluation>& samples) {
-  int with = 0, lost = 0;
+  int trials = 0, failed = 0, lost = 0;
   for (const DesignEvaluation& e : samples) {
-    if (!e.ok() || !std::isfinite(e.Metric("ball_lost"))) continue;
-    ++with;
+    if (!e.ok()) {
+      ++failed;
+      continue;
+    }
+    if (!std::isfinite(e.Metric("ball_lost"))) continue;
+    ++trials;
     lost += LostTheBall(e);
   }
-  return with == 0 ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(lost) / with;
+  if (trials == 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(lost + failed) / static_cast<double>(trials + failed);
 }
 
 }  // namespace
@@ -141,7 +150,7 @@ RobustnessReport AggregateRobustness(std::vector<DesignEvaluation> samples,
     report.aggregate.outcome = EvaluationOutcome::kNotRobust;
     report.aggregate.message = std::to_string(report.failed) + " of " +
                                std::to_string(options.samples) +
-                               " perturbed designs have no periodic orbit";
+                               " perturbed designs failed (no periodic orbit, or a failed trial)";
     return report;
   }
   for (const MetricInfo& metric : MetricTable()) {

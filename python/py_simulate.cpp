@@ -10,9 +10,8 @@
 
 #include "cli/orbit_command.h"
 #include "cli/output_writers.h"
+#include "cli/simulate_command.h"
 #include "cli/progress_reporter.h"
-#include "model/control/closed_loop.h"
-#include "model/simulation/observer_fan.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
 #include "model/simulation/trajectory_recorder.h"
@@ -40,27 +39,18 @@ SimulationRun Run(const Study& study, std::optional<int> cycles,
                   std::function<bool()> stop_requested) {
   SimulationRun run;
   const DribbleModel model(study.model, study.initial_state.position);
-  HybridSimulator simulator(model, study.solver);
   SimulationOptions options = study.simulate;
   if (cycles) options.periods = *cycles;
   options.stop_requested = std::move(stop_requested);
-  const double interval = study.simulate_output_interval > 0.0 ? study.simulate_output_interval
-                                                               : model.period() / 200.0;
-  PeriodMetricsRecorder metrics(model);
-  TrajectoryRecorder trajectory(model, interval);
-  ObserverFan fan({&metrics, &trajectory});
+  TrajectoryRecorder trajectory(model, OutputInterval(study, model));
   HybridState start;
   run.period = model.period();
   run.started = SimulationStart(study, model, &start, &run.start_note);
   if (!run.started) return run;
-  std::unique_ptr<ClosedLoop> closed_loop;
-  if (model.params().controller.enabled) {
-    closed_loop = std::make_unique<ClosedLoop>(model);
-    closed_loop->Reset(start.t, start.x, start.mode);
-    options.sampled = closed_loop.get();
-  }
-  const SimulationResult result = simulator.Run(start, options, &fan);
-  for (const PeriodMetrics& m : metrics.periods()) {
+  // The run of `dribble simulate` (cli/simulate_command.h).
+  const ClosedLoopTrial simulated = SimulateStudy(model, study.solver, options, start, &trajectory);
+  const SimulationResult& result = simulated.result;
+  for (const PeriodMetrics& m : simulated.plant) {
     run.metrics.push_back(PeriodMetricsToJson(m, model.layout()));
   }
   run.samples = trajectory.samples();
@@ -159,14 +149,19 @@ py::object Simulate(const PyStudy& py_study, std::optional<int> cycles) {
     RaiseStudyError("cycles: " + report.problems()[0].message, report);
   }
   SimulationRun run;
+  bool interrupted = false;
   {
     const py::gil_scoped_release release;
     // Ctrl-C ends the run within one integrator step (the project's
-    // handler, as in sweep; Python's own is restored after).
+    // handler, as in sweep; Python's own is restored after). A signal
+    // after the run's last step still counts.
     const InterruptScope interrupt_scope;
     run = Run(study, cycles, [] { return InterruptRequested(); });
+    interrupted = InterruptRequested();
   }
-  if (run.status.outcome == SimulationOutcome::kInterrupted) RaiseKeyboardInterrupt();
+  if (interrupted || run.status.outcome == SimulationOutcome::kInterrupted) {
+    RaiseKeyboardInterrupt();
+  }
   if (!run.started) throw std::runtime_error(run.start_note);
   return ResultObject(run);
 }

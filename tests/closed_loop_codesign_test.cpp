@@ -85,10 +85,12 @@ CsvCycles CyclesFromCsv(const std::map<std::string, std::vector<double>>& c, dou
 }
 
 // The rate by a least-squares solve of [1 k] [a b]^T = ln e_k (Eigen's QR),
-// over the cycles before the error first reaches twice its steady level.
+// over the cycles before the error first reaches twice its steady level
+// (and at least the first two).
 double FittedRate(const std::vector<double>& e, double steady) {
   int n = 0;
   while (n < static_cast<int>(e.size()) && e[static_cast<std::size_t>(n)] > 2.0 * steady) ++n;
+  n = std::max(n, 2);
   Eigen::MatrixXd a(n, 2);
   Eigen::VectorXd y(n);
   for (int k = 0; k < n; ++k) {
@@ -130,7 +132,11 @@ void ExpectMetricsMatchTheControllerLog(const std::string& name) {
   for (std::size_t k = e_k.size() - window; k < e_k.size(); ++k) steady = std::max(steady, e_k[k]);
   EXPECT_NEAR(e.Metric("steady_lateral_error"), steady, round_off * steady);
   const double rate = FittedRate(e_k, steady);
-  EXPECT_NEAR(e.Metric("lateral_convergence_rate"), rate, 1e-9 * rate);
+  // Normal equations (the code) against QR (here) on an ill-conditioned
+  // k-ln e fit of <= 20 points: cond ~ 1e3, so ~1e-13 relative in the slope;
+  // exp() keeps that; 1e-9 leaves four orders of margin.
+  const double fit_tolerance = 1e-9;
+  EXPECT_NEAR(e.Metric("lateral_convergence_rate"), rate, fit_tolerance * rate);
   double observer_max = 0, observer_end = 0, peak = 0;
   for (int k = 0; k < cycles; ++k) {
     peak = std::max(peak, log.peak_force[static_cast<std::size_t>(k)]);
@@ -149,7 +155,10 @@ void ExpectMetricsMatchTheControllerLog(const std::string& name) {
   }
   ASSERT_LT(last_above + 1, e_k.size()) << "the shipped study converges below 1 mm";
   const double x = std::log(e_k[last_above] / 1e-3) / std::log(e_k[last_above] / e_k[last_above + 1]);
-  EXPECT_NEAR(e.Metric("cycles_to_1mm"), static_cast<double>(last_above) + x, 1e-9 * (last_above + 1));
+  // Two logs and a division of values read exactly: round-off only (the
+  // same fit_tolerance of margin).
+  EXPECT_NEAR(e.Metric("cycles_to_1mm"), static_cast<double>(last_above) + x,
+              fit_tolerance * static_cast<double>(last_above + 1));
   EXPECT_GT(x, 0.0);
   EXPECT_LE(x, 1.0);
 }
@@ -197,10 +206,16 @@ TEST(NoiseRobustness, OneSeedLostAndOneKeptGiveABallLostFractionOfOneHalf) {
   EXPECT_TRUE(std::isnan(r.aggregate.Metric("steady_lateral_error")));
   EXPECT_EQ(r.aggregate.Metric("peak_finger_force"),
             std::max(lost.Metric("peak_finger_force"), kept.Metric("peak_finger_force")));
-  // The median (quantile 0.5) of two: halfway, between the kept value and
-  // the lost seed's infinity, is the adverse one.
+  // The median (quantile 0.5) of two: halfway between the kept value and
+  // the lost seed's infinity, the adverse one.
   options.quantile = 0.5;
-  EXPECT_TRUE(std::isnan(AggregateRobustness({lost, kept}, options).aggregate.Metric("cycles_to_1mm")));
+  EXPECT_TRUE(std::isnan(AggregateRobustness({lost, kept}, options)
+                             .aggregate.Metric("steady_lateral_error")));
+  // The kept seed ends above 1 mm in these 12 cycles: it has no
+  // cycles_to_1mm, which counts as the worst value too.
+  EXPECT_TRUE(std::isnan(kept.Metric("cycles_to_1mm")));
+  EXPECT_TRUE(std::isnan(AggregateRobustness({kept, kept}, options)
+                             .aggregate.Metric("cycles_to_1mm")));
 }
 
 TEST(NoiseRobustness, SamplesDrawTheirOwnSeedAtTheGivenLevels) {
@@ -274,6 +289,19 @@ TEST(CoDesign, ClosedLoopTrialNeedsTheClosedLoopAndAnInitialState) {
   EXPECT_NE(text.find("optimize.evaluation.kind"), std::string::npos) << text;
   EXPECT_NE(text.find("needs the closed loop"), std::string::npos) << text;
   EXPECT_NE(text.find("needs the study's initial_state"), std::string::npos) << text;
+}
+
+// A sweep axis on the force noise with a force level in sensor_noise would
+// run every point at the one level: refused, naming the field.
+TEST(CoDesign, ASweptNoiseLevelCannotAlsoBeFixedBySensorNoise) {
+  std::ifstream in(testing::SourceDir() + "/studies/closed_loop_stiffness_sweep.json");
+  nlohmann::json study = nlohmann::json::parse(in);
+  ASSERT_TRUE(ParseStudy(study, "").ok());
+  study["sweep"]["robustness"]["sensor_noise"]["force"] = 0.1;
+  const StudyParseResult r = ParseStudy(study, "");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.report.ToString().find("sweep.robustness.sensor_noise.force"), std::string::npos)
+      << r.report.ToString();
 }
 
 }  // namespace

@@ -101,7 +101,10 @@ ClosedLoopSummary SummariseClosedLoopRun(const std::vector<ClosedLoopPeriodMetri
   }
   std::size_t transient = 0;
   while (transient < e.size() && e[transient] > 2.0 * s.steady_lateral_error) ++transient;
-  s.lateral_convergence_rate = transient >= 2 ? LogLinearRate(e, transient) : kNaN;
+  // At least e_0 and e_1: a loop that reaches its floor in one cycle has
+  // contracted by e_1 / e_0.
+  transient = std::max<std::size_t>(transient, 2);
+  s.lateral_convergence_rate = e.size() >= transient ? LogLinearRate(e, transient) : kNaN;
   s.cycles_to_1mm = CyclesBelow(e, kConvergedLateralError);
   for (std::size_t k = cycles > 1 ? 1 : 0; k < cycles; ++k) {
     s.observer_max_error = std::max(s.observer_max_error, periods[k].max_estimate_error);

@@ -47,8 +47,8 @@ struct ClosedLoopSummary {
   bool ball_lost = false;
   int lost_cycle = -1;  ///< the cycle the run ended in, when the ball was lost
   /// exp of the least-squares slope of ln e_k over the cycles before e_k
-  /// first falls to 2 x steady_lateral_error (the noise floor): the error's
-  /// contraction per cycle; needs two such cycles.
+  /// first falls to 2 x steady_lateral_error (the noise floor), and at
+  /// least e_0 and e_1: the error's contraction per cycle.
   double lateral_convergence_rate = 0.0;
   double steady_lateral_error = 0.0;  ///< max e_k over the steady window's ends [m]
   /// Largest |estimate - true ball| over a cycle and at a cycle's end, over
