@@ -115,7 +115,10 @@ void ExpectRediscovered(const std::string& name, bool same_vertical_spin = false
   const FoundOrbit* preferred = catalogue.Preferred();
   ASSERT_NE(preferred, nullptr) << catalogue.Explain();
   EXPECT_TRUE(preferred->orbit.floquet.stable);
-  const double spin = reference.on_orbit.state[model.layout().angular_velocity[2]];
+  // Only a 6-DoF state has the vertical spin (the 1- and 3-DoF layouts have
+  // no such coordinate: its index is not in the state).
+  double spin = 0.0;
+  if (same_vertical_spin) spin = reference.on_orbit.state[model.layout().angular_velocity[2]];
   const PeriodicOrbit moved = OnSection(bare_model, settings, *preferred, reference.on_orbit.time,
                                         same_vertical_spin ? &spin : nullptr);
   ASSERT_TRUE(moved.ok()) << moved.message;
