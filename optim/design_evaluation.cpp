@@ -37,6 +37,19 @@ MetricValues FingerMetrics(const FingerParams& f) {
            FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position)}};
 }
 
+namespace {
+
+// A metric that does not exist (NaN, or infinite) is left out, never made up.
+MetricValues FiniteOnly(const MetricValues& all) {
+  MetricValues out;
+  for (const auto& entry : all) {
+    if (std::isfinite(entry.second)) out.push_back(entry);
+  }
+  return out;
+}
+
+}  // namespace
+
 MetricValues PeriodMetricValues(const FingerParams& f, const PeriodMetrics& m) {
   const double fatigue_sf = (f.material.fatigue_strength > 0.0 && m.max_stress > 0.0)
                                 ? f.material.fatigue_strength / m.max_stress
@@ -58,11 +71,7 @@ MetricValues PeriodMetricValues(const FingerParams& f, const PeriodMetrics& m) {
       // Moment the wrist must hold: peak force times the lever arm.
       {"clamp_moment", m.peak_hand_force * f.contact_position},
   };
-  MetricValues out;
-  for (const auto& entry : all) {
-    if (std::isfinite(entry.second)) out.push_back(entry);
-  }
-  return out;
+  return FiniteOnly(all);
 }
 
 MetricValues ClosedLoopMetricValues(const ClosedLoopSummary& s) {
@@ -77,11 +86,7 @@ MetricValues ClosedLoopMetricValues(const ClosedLoopSummary& s) {
       {"ball_lost_cycle", s.ball_lost ? static_cast<double>(s.lost_cycle)
                                       : std::numeric_limits<double>::quiet_NaN()},
   };
-  MetricValues out;
-  for (const auto& entry : all) {
-    if (std::isfinite(entry.second)) out.push_back(entry);
-  }
-  return out;
+  return FiniteOnly(all);
 }
 
 void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, MetricValues* out) {
