@@ -148,7 +148,8 @@ TEST(Report, WrittenElsewhereLinksRelativeToThePage) {
   ASSERT_TRUE(fs::is_regular_file(html));
   ExpectEveryReferenceExists(out, kMarkdownLink, 5);
   ExpectEveryHtmlReferenceExists(html, 5);
-  EXPECT_NE(ReadFile(out).find("../../dribble_report_elsewhere/plots/"), std::string::npos);
+  const std::string plots_from_page = "../../" + fs::path(dir).filename().string() + "/plots/";
+  EXPECT_NE(ReadFile(out).find(plots_from_page), std::string::npos);
   // Without an optimisation the study is known by name only, and said so.
   EXPECT_NE(ReadFile(out).find("`paper_1dof`"), std::string::npos);
 }

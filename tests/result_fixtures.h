@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
@@ -25,9 +27,19 @@ namespace dribble::testing {
 
 inline std::string StudyFile(const std::string& name) { return SourceDir() + "/studies/" + name; }
 
-/// An empty folder of its own under the system's temporary folder.
+/// An empty folder of its own under the system's temporary folder. CTest
+/// runs every test case as its own process, two at a time, so the folder is
+/// named after the running test too (after the process, in a suite's
+/// set-up): two cases of one file never share it.
 inline std::string FreshDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("dribble_" + name);
+  std::string owner = "_" + std::to_string(::getpid());
+  if (const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    owner = std::string("_") + test->test_suite_name() + "." + test->name();
+    for (char& c : owner) {
+      if (c == '/') c = '_';  // parameterised names
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / ("dribble_" + name + owner);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
