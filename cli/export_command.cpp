@@ -292,50 +292,55 @@ std::string FileText(const std::string& format, const FingerPart& part, const js
   return PartToStl(part);
 }
 
-}  // namespace
-
-int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostream& err) {
-  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
-    return kExitBadInput;
-  }
+// What export works from: the checked options, the result, its study and
+// the designed finger's parameters, and the stock gauges to choose from.
+struct ExportInputs {
   std::vector<std::string> formats;
-  std::vector<double> gauges;
+  std::vector<double> gauges;  // --gauges [m]; empty: the catalogue's
   int links = 0;
-  if (!CheckOptions(options, &formats, &links, &gauges, err)) return kExitBadInput;
   json result;
+  StudyParseResult parsed;
+  ModelParams params;                  // the designed finger
+  const StockGauges* stock = nullptr;  // the material's catalogue list, if any
+  std::string product() const { return gauges.empty() ? stock->product : "--gauges"; }
+};
+
+// Reads and checks everything export needs; false (the reason on `err`) on bad input.
+bool LoadExportInputs(const ExportCommandOptions& options, ExportInputs* in, std::ostream& err) {
+  if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {
+    return false;
+  }
+  if (!CheckOptions(options, &in->formats, &in->links, &in->gauges, err)) return false;
   const std::string problem =
-      ReadResultFile(options.result_path, ResultKind::kOptimization, &result);
+      ReadResultFile(options.result_path, ResultKind::kOptimization, &in->result);
   if (!problem.empty()) {
     err << problem << " (write it with `dribble optimize --out`)\n";
-    return kExitBadInput;
+    return false;
   }
-  StudyParseResult parsed;
-  if (!LoadResultStudy(options.result_path, result, err, &parsed)) return kExitBadInput;
-  const Study& study = parsed.study;
-  ModelParams params;
-  if (!DesignedParams(options.result_path, result, study, options.clamp_length, &params, err)) return kExitBadInput;
-  const Material& material = params.finger.material;
-  const StockGauges* stock = FindStockGauges(material.name);
-  if (gauges.empty() && stock == nullptr) {
-    err << "export: material '" << material.name
+  if (!LoadResultStudy(options.result_path, in->result, err, &in->parsed)) return false;
+  if (!DesignedParams(options.result_path, in->result, in->parsed.study, options.clamp_length,
+                      &in->params, err)) {
+    return false;
+  }
+  const std::string& material = in->params.finger.material.name;
+  in->stock = FindStockGauges(material);
+  if (in->gauges.empty() && in->stock == nullptr) {
+    err << "export: material '" << material
         << "' has no stock-gauge list in the catalogue; give its thicknesses with --gauges\n";
-    return kExitBadInput;
+    return false;
   }
-  StockSearchOptions search;
-  search.gauges = gauges.empty() ? stock->thicknesses : gauges;
-  WidthBounds(study, &search);
+  return true;
+}
+
+// finger.json without its chosen part: the design, the candidates and where
+// the gauges came from.
+json FingerRecord(const ExportInputs& in, const StockSearchOptions& search,
+                  const StockChoice& choice, const FingerPart& designed_part,
+                  const DesignEvaluation& designed) {
+  const Study& study = in.parsed.study;
   const ObjectiveSpec& spec = study.optimize_settings.objective;
-  const CandidateEvaluator evaluate = MakeEvaluator(study);
-  const DesignEvaluation designed = evaluate(params);
-  if (!designed.ok()) {
-    err << "export: the designed finger (" << FormatShort(params.finger.width * 1e3) << " x "
-        << FormatShort(params.finger.thickness * 1e3) << " mm) has no periodic orbit: "
-        << designed.message << "\n";
-    return kExitComputationFailed;
-  }
-  const StockChoice choice = ChooseStockPart(params, spec, search, evaluate);
-  const FingerPart designed_part = PartOf(params, designed, spec, options.clamp_length);
-  json finger = {
+  const bool given = !in.gauges.empty();
+  return {
       {"study", study.name},
       {"study_hash", study.content_hash},
       {"status", choice.ok() ? "ok" : "no_stock_part"},
@@ -343,58 +348,104 @@ int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostre
       {"chosen", json()},
       {"candidates", CandidatesJson(choice, spec)},
       {"gauges",
-       {{"product", gauges.empty() ? stock->product : std::string("--gauges")},
-        {"source", gauges.empty() ? stock->source : std::string("given on the command line")},
+       {{"product", in.product()},
+        {"source", given ? std::string("given on the command line") : in.stock->source},
         {"thicknesses_m", search.gauges}}},
       {"width_grid_m", search.width_grid},
       {"feasibility_tolerance", search.feasibility_tolerance},
   };
-  out << "finger for '" << study.name << "': " << material.name << " ("
-      << (gauges.empty() ? stock->product : "gauges from --gauges") << "), designed "
-      << FormatShort(params.finger.width * 1e3) << " x " << FormatShort(params.finger.thickness * 1e3)
-      << " mm at a = " << FormatShort(params.finger.contact_position * 1e3) << " mm\n"
+}
+
+void PrintDesignAndCandidates(const ExportInputs& in, const StockSearchOptions& search,
+                              const StockChoice& choice, std::ostream& out) {
+  const FingerParams& f = in.params.finger;
+  out << "finger for '" << in.parsed.study.name << "': " << f.material.name << " ("
+      << (in.gauges.empty() ? in.stock->product : "gauges from --gauges") << "), designed "
+      << FormatShort(f.width * 1e3) << " x " << FormatShort(f.thickness * 1e3)
+      << " mm at a = " << FormatShort(f.contact_position * 1e3) << " mm\n"
       << "stock candidates (nearby gauges, widths on a " << FormatShort(search.width_grid * 1e3)
       << " mm grid), each with its own periodic orbit:\n";
-  PrintCandidates(choice, spec, out);
+  PrintCandidates(choice, in.parsed.study.optimize_settings.objective, out);
+}
+
+// No candidate meets the constraints: finger.json records why, no drawing.
+int ReportNoStockPart(const StockChoice& choice, const ObjectiveSpec& spec, const json& finger,
+                      const std::string& base, std::ostream& err) {
+  WriteTextFile(base + ".json", finger.dump(2) + "\n");
+  err << "export: no stock part meets every constraint of the study:\n";
+  for (const StockCandidate& c : choice.candidates) {
+    std::string list;
+    for (const std::string& v : Violated(StockConstraints(spec, c.evaluation))) {
+      list += (list.empty() ? "" : "; ") + v;
+    }
+    err << "  " << FormatShort(c.width * 1e3) << " x " << FormatShort(c.thickness * 1e3)
+        << " mm: " << (c.evaluation.ok() ? list : "no periodic orbit: " + c.evaluation.message)
+        << "\n";
+  }
+  err << "wrote " << base << ".json (the candidates; no drawing)\n";
+  return kExitComputationFailed;
+}
+
+// The chosen stock part in every requested format.
+void WriteChosenPart(const ExportInputs& in, const StockCandidate& chosen, const FingerPart& part,
+                     const json& finger, const std::string& base, std::ostream& out) {
+  for (const PartConstraint& c : part.constraints) {
+    out << "    ok  " << c.label << "   (value " << FormatShort(c.value, 6) << ")\n";
+  }
+  const std::string title = in.parsed.study.name + ": " + part.material + " " +
+                            FormatShort(part.width * 1e3) + " x " +
+                            FormatShort(part.thickness * 1e3) + " mm stock part";
+  const PseudoRigidBodyChain chain =
+      MakePseudoRigidBodyChain(chosen.params.finger, in.links, part.deflection_at_peak_force);
+  if (Wants(in.formats, "urdf") || Wants(in.formats, "mjcf")) {
+    PrintChain(chain, chosen.params.finger, out);
+  }
+  for (const std::string& f : in.formats) {
+    WriteTextFile(base + "." + f, FileText(f, part, finger, title, chain));
+    out << "wrote " << base << "." << f << "\n";
+  }
+}
+
+// The files' common path without extension: <out or the result's folder>/finger.
+std::string OutputBase(const ExportCommandOptions& options) {
   const std::string dir = options.out_dir.empty()
                               ? std::filesystem::path(options.result_path).parent_path().string()
                               : options.out_dir;
-  const std::string base = (dir.empty() ? std::string(".") : dir) + "/finger";
-  if (!choice.ok()) {
-    // A record of why, for the report; no part to make is written.
-    WriteTextFile(base + ".json", finger.dump(2) + "\n");
-    err << "export: no stock part meets every constraint of the study:\n";
-    for (const StockCandidate& c : choice.candidates) {
-      std::string list;
-      for (const std::string& v : Violated(StockConstraints(spec, c.evaluation))) {
-        list += (list.empty() ? "" : "; ") + v;
-      }
-      err << "  " << FormatShort(c.width * 1e3) << " x " << FormatShort(c.thickness * 1e3)
-          << " mm: " << (c.evaluation.ok() ? list : "no periodic orbit: " + c.evaluation.message)
-          << "\n";
-    }
-    err << "wrote " << base << ".json (the candidates; no drawing)\n";
+  return (dir.empty() ? std::string(".") : dir) + "/finger";
+}
+
+}  // namespace
+
+int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostream& err) {
+  ExportInputs in;
+  if (!LoadExportInputs(options, &in, err)) return kExitBadInput;
+  const Study& study = in.parsed.study;
+  StockSearchOptions search;
+  search.gauges = in.gauges.empty() ? in.stock->thicknesses : in.gauges;
+  WidthBounds(study, &search);
+  const ObjectiveSpec& spec = study.optimize_settings.objective;
+  const CandidateEvaluator evaluate = MakeEvaluator(study);
+  const DesignEvaluation designed = evaluate(in.params);
+  if (!designed.ok()) {
+    err << "export: the designed finger (" << FormatShort(in.params.finger.width * 1e3) << " x "
+        << FormatShort(in.params.finger.thickness * 1e3) << " mm) has no periodic orbit: "
+        << designed.message << "\n";
     return kExitComputationFailed;
   }
+  const StockChoice choice = ChooseStockPart(in.params, spec, search, evaluate);
+  const FingerPart designed_part = PartOf(in.params, designed, spec, options.clamp_length);
+  json finger = FingerRecord(in, search, choice, designed_part, designed);
+  PrintDesignAndCandidates(in, search, choice, out);
+  const std::string base = OutputBase(options);
+  if (!choice.ok()) return ReportNoStockPart(choice, spec, finger, base, err);
   const StockCandidate& chosen = choice.candidates[static_cast<std::size_t>(choice.chosen)];
   const FingerPart part = PartOf(chosen.params, chosen.evaluation, spec, options.clamp_length);
   finger["chosen"] = PartJson(part, chosen.evaluation, spec);
   PrintPart("designed", designed_part, designed, out);
   PrintPart("chosen", part, chosen.evaluation, out);
-  for (const PartConstraint& c : part.constraints) {
-    out << "    ok  " << c.label << "   (value " << FormatShort(c.value, 6) << ")\n";
-  }
-  const std::string title = study.name + ": " + part.material + " " + FormatShort(part.width * 1e3) +
-                            " x " + FormatShort(part.thickness * 1e3) + " mm stock part";
-  const PseudoRigidBodyChain chain =
-      MakePseudoRigidBodyChain(chosen.params.finger, links, part.deflection_at_peak_force);
-  if (Wants(formats, "urdf") || Wants(formats, "mjcf")) PrintChain(chain, chosen.params.finger, out);
-  for (const std::string& f : formats) {
-    WriteTextFile(base + "." + f, FileText(f, part, finger, title, chain));
-    out << "wrote " << base << "." << f << "\n";
-  }
-  if (!result.value("feasible", true)) {
-    err << "warning: the optimisation result is infeasible (" << result.value("message", "")
+  WriteChosenPart(in, chosen, part, finger, base, out);
+  if (!in.result.value("feasible", true)) {
+    err << "warning: the optimisation result is infeasible (" << in.result.value("message", "")
         << "); the stock part meets every constraint\n";
   }
   return kExitSuccess;

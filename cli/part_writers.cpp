@@ -391,102 +391,136 @@ std::string PartToCsv(const FingerPart& part) {
 
 // ---------------------------------------------------------------- SVG
 
-std::string PartToSvg(const FingerPart& part, const std::string& title) {
-  const double lc = part.clamp_length * 1e3, lf = part.free_length * 1e3;
-  const double lt = lc + lf, b = part.width * 1e3, h = part.thickness * 1e3;
-  const double a = part.contact_position * 1e3;
-  const int k = ThicknessExaggeration(h);
-  const double hd = h * k;  // drawn thickness
-  constexpr double kMargin = 15.0, kJaw = 6.0, kT = SvgCanvas::kTextSize;
-  const double x0 = kMargin, x_clamp = x0 + lc, x_tip = x0 + lt, x_contact = x_clamp + a;
+namespace {
 
-  SvgCanvas c;
-  double y = kMargin;
+/// The part's lengths in drawing millimetres and where they fall on the sheet.
+struct SvgLayout {
+  explicit SvgLayout(const FingerPart& part)
+      : clamp(part.clamp_length * 1e3),
+        total(clamp + part.free_length * 1e3),
+        width(part.width * 1e3),
+        exaggeration(ThicknessExaggeration(part.thickness * 1e3)),
+        drawn_thickness(part.thickness * 1e3 * exaggeration),
+        x0(kMargin),
+        x_clamp(x0 + clamp),
+        x_tip(x0 + total),
+        x_contact(x_clamp + part.contact_position * 1e3) {}
 
-  // Side view.
+  static constexpr double kMargin = 15.0, kJaw = 6.0, kT = SvgCanvas::kTextSize;
+  static constexpr double kRow = 4.5, kSmall = 3.0, kColumn = 95.0;  // title block [mm]
+  double clamp, total, width;  // clamp and strip lengths, width [mm]
+  int exaggeration;        // thickness drawn this many times thicker
+  double drawn_thickness;  // [mm]
+  double x0, x_clamp, x_tip, x_contact;
+  double block_width() const { return std::max(x_tip + 40.0 - x0, 2.0 * kColumn); }
+};
+
+// The side view (thickness exaggerated) from height y; returns the y of its
+// lowest dimension line.
+double DrawSideView(SvgCanvas& c, const FingerPart& part, const SvgLayout& l, double y) {
+  constexpr double kT = SvgLayout::kT, kJaw = SvgLayout::kJaw;
+  const double hd = l.drawn_thickness;
   y += kT;
-  c.Text(x0, y, "SIDE VIEW (thickness drawn \u00d7" + std::to_string(k) + ")", kT, "start",
-         " font-weight=\"bold\"");
+  c.Text(l.x0, y, "SIDE VIEW (thickness drawn \u00d7" + std::to_string(l.exaggeration) + ")", kT,
+         "start", " font-weight=\"bold\"");
   y += 4.0 + kT;
-  c.Text(x0 + 0.5 * lc, y, "CLAMP", kT, "middle");
+  c.Text(l.x0 + 0.5 * l.clamp, y, "CLAMP", kT, "middle");
   y += 2.0;
   const double ys = y + kJaw;  // top face of the strip
-  c.Rect(x0, y, lc, kJaw, "url(#hatch)", SvgCanvas::kThin, "side-clamp-upper");
-  c.Rect(x0, ys + hd, lc, kJaw, "url(#hatch)", SvgCanvas::kThin, "side-clamp-lower");
-  c.Rect(x0, ys, lt, hd, "#cfd8e3", SvgCanvas::kOutline, "side-outline");
-  c.Circle(x_contact, ys + hd, 1.5, "side-contact");
-  c.SmallVerticalDimension(ys, ys + hd, x_tip + 8.0, x_tip, "h = " + Mm(part.thickness) + " mm");
-  double y_side_dims = ys + hd + kJaw + 4.0 + kT + 1.0;
-  c.HorizontalDimension(x_clamp, x_tip, y_side_dims, ys + hd,
-                        "L = " + Mm(part.free_length) + " mm");
-  y_side_dims += kT + 6.0;
-  c.HorizontalDimension(x0, x_clamp, y_side_dims, ys + hd + kJaw,
-                        "clamp " + Mm(part.clamp_length) + " mm");
-
-  // Top view, to scale.
-  y = y_side_dims + 10.0 + kT;
-  c.Text(x0, y, "TOP VIEW (to scale)", kT, "start", " font-weight=\"bold\"");
-  y += 4.0 + kT;
-  c.Text(x0 + 0.5 * lc, y, "CLAMP", kT, "middle");
-  const std::string contact_label = "contact a = " + Mm(part.contact_position) + " mm";
-  const double label_length = 0.6 * kT * static_cast<double>(contact_label.size());
-  const bool label_left = x_contact + label_length > x_tip + 30.0;
-  c.Text(x_contact + (label_left ? -1.0 : 1.0), y, contact_label, kT, label_left ? "end" : "start",
-         " fill=\"red\"");
-  const double yt = y + 5.0;  // top edge of the strip
-  c.Rect(x0, yt, lt, b, "#cfd8e3", SvgCanvas::kOutline, "top-outline");
-  c.Rect(x0, yt, lc, b, "url(#hatch)", SvgCanvas::kThin, "top-clamp");
-  const double yc = yt + 0.5 * b, r = std::min(2.0, 0.25 * b);
-  c.Line(x_contact, y + 1.0, x_contact, yc - r, SvgCanvas::kThin, " stroke-dasharray=\"1,1\"");
-  c.Circle(x_contact, yc, r, "top-contact");
-  c.Line(x_contact - 1.5 * r, yc, x_contact + 1.5 * r, yc, 0.35, "", "red");
-  c.Line(x_contact, yc - 1.5 * r, x_contact, yc + 1.5 * r, 0.35, "", "red");
-  c.VerticalDimension(yt, yt + b, x_tip + 8.0, x_tip, "b = " + Mm(part.width) + " mm");
-  double y_dims = yt + b + 4.0 + kT + 1.0;
-  c.HorizontalDimension(x_clamp, x_contact, y_dims, yt + b,
-                        "a = " + Mm(part.contact_position) + " mm");
+  c.Rect(l.x0, y, l.clamp, kJaw, "url(#hatch)", SvgCanvas::kThin, "side-clamp-upper");
+  c.Rect(l.x0, ys + hd, l.clamp, kJaw, "url(#hatch)", SvgCanvas::kThin, "side-clamp-lower");
+  c.Rect(l.x0, ys, l.total, hd, "#cfd8e3", SvgCanvas::kOutline, "side-outline");
+  c.Circle(l.x_contact, ys + hd, 1.5, "side-contact");
+  c.SmallVerticalDimension(ys, ys + hd, l.x_tip + 8.0, l.x_tip,
+                           "h = " + Mm(part.thickness) + " mm");
+  double y_dims = ys + hd + kJaw + 4.0 + kT + 1.0;
+  c.HorizontalDimension(l.x_clamp, l.x_tip, y_dims, ys + hd, "L = " + Mm(part.free_length) + " mm");
   y_dims += kT + 6.0;
-  c.HorizontalDimension(x0, x_tip, y_dims, yt + b,
-                        "total " + Mm(part.clamp_length + part.free_length) + " mm");
+  c.HorizontalDimension(l.x0, l.x_clamp, y_dims, ys + hd + kJaw,
+                        "clamp " + Mm(part.clamp_length) + " mm");
+  return y_dims;
+}
 
-  // Title block: two columns.
+// The contact point's label above the top view, left of the point when it
+// would run far past the tip.
+void DrawContactLabel(SvgCanvas& c, const FingerPart& part, const SvgLayout& l, double y) {
+  const std::string label = "contact a = " + Mm(part.contact_position) + " mm";
+  const double label_length = 0.6 * SvgLayout::kT * static_cast<double>(label.size());
+  const bool left = l.x_contact + label_length > l.x_tip + 30.0;
+  c.Text(l.x_contact + (left ? -1.0 : 1.0), y, label, SvgLayout::kT, left ? "end" : "start",
+         " fill=\"red\"");
+}
+
+// The top view (to scale) from height y; returns the y of its lowest dimension line.
+double DrawTopView(SvgCanvas& c, const FingerPart& part, const SvgLayout& l, double y) {
+  constexpr double kT = SvgLayout::kT;
+  const double b = l.width, xc = l.x_contact;
+  c.Text(l.x0, y, "TOP VIEW (to scale)", kT, "start", " font-weight=\"bold\"");
+  y += 4.0 + kT;
+  c.Text(l.x0 + 0.5 * l.clamp, y, "CLAMP", kT, "middle");
+  DrawContactLabel(c, part, l, y);
+  const double yt = y + 5.0;  // top edge of the strip
+  c.Rect(l.x0, yt, l.total, b, "#cfd8e3", SvgCanvas::kOutline, "top-outline");
+  c.Rect(l.x0, yt, l.clamp, b, "url(#hatch)", SvgCanvas::kThin, "top-clamp");
+  const double yc = yt + 0.5 * b, r = std::min(2.0, 0.25 * b);
+  c.Line(xc, y + 1.0, xc, yc - r, SvgCanvas::kThin, " stroke-dasharray=\"1,1\"");
+  c.Circle(xc, yc, r, "top-contact");
+  c.Line(xc - 1.5 * r, yc, xc + 1.5 * r, yc, 0.35, "", "red");
+  c.Line(xc, yc - 1.5 * r, xc, yc + 1.5 * r, 0.35, "", "red");
+  c.VerticalDimension(yt, yt + b, l.x_tip + 8.0, l.x_tip, "b = " + Mm(part.width) + " mm");
+  double y_dims = yt + b + 4.0 + kT + 1.0;
+  c.HorizontalDimension(l.x_clamp, xc, y_dims, yt + b, "a = " + Mm(part.contact_position) + " mm");
+  y_dims += kT + 6.0;
+  c.HorizontalDimension(l.x0, l.x_tip, y_dims, yt + b,
+                        "total " + Mm(part.clamp_length + part.free_length) + " mm");
+  return y_dims;
+}
+
+// The title block (two columns of numbers) from its top; returns its bottom.
+double DrawTitleBlock(SvgCanvas& c, const FingerPart& part, const SvgLayout& l,
+                      const std::string& title, double top) {
+  constexpr double kRow = SvgLayout::kRow;
   const PartSummary s = Summarise(part, "\u00d7", "\u03c3", "\u03c1");
-  constexpr double kRow = 4.5, kSmall = 3.0, kColumn = 95.0;
-  const double block_width = std::max(x_tip + 40.0 - x0, 2.0 * kColumn);
-  const double block_top = y_dims + 10.0;
+  const double width = l.block_width();
   const size_t rows = std::max(s.design.size(), s.derived.size());
-  const double block_height = 3.0 + 5.0 + kRow * static_cast<double>(rows) + 2.0;
-  c.Rect(x0, block_top, block_width, block_height, "none", SvgCanvas::kOutline, "title-block");
-  c.Text(x0 + 2.0, block_top + 3.0 + 3.5, title, 4.0, "start", " font-weight=\"bold\"");
-  const double rows_top = block_top + 3.0 + 5.0 + kRow;
+  const double height = 3.0 + 5.0 + kRow * static_cast<double>(rows) + 2.0;
+  c.Rect(l.x0, top, width, height, "none", SvgCanvas::kOutline, "title-block");
+  c.Text(l.x0 + 2.0, top + 3.0 + 3.5, title, 4.0, "start", " font-weight=\"bold\"");
+  const double rows_top = top + 3.0 + 5.0 + kRow;
   for (size_t i = 0; i < s.design.size(); ++i) {
-    c.Text(x0 + 2.0, rows_top + kRow * static_cast<double>(i), s.design[i], kSmall);
+    c.Text(l.x0 + 2.0, rows_top + kRow * static_cast<double>(i), s.design[i], SvgLayout::kSmall);
   }
   for (size_t i = 0; i < s.derived.size(); ++i) {
-    c.Text(x0 + 2.0 + 0.5 * block_width, rows_top + kRow * static_cast<double>(i), s.derived[i],
-           kSmall);
+    c.Text(l.x0 + 2.0 + 0.5 * width, rows_top + kRow * static_cast<double>(i), s.derived[i],
+           SvgLayout::kSmall);
   }
+  return top + height;
+}
 
-  // The study's constraints at this part, a violated one in red.
-  double bottom = block_top + block_height;
-  if (!part.constraints.empty()) {
-    const double top = bottom + 4.0;
-    const double lines = static_cast<double>(part.constraints.size());
-    const double block = 3.0 + 5.0 + kRow * lines + 2.0;
-    c.Rect(x0, top, block_width, block, "none", SvgCanvas::kOutline, "constraints-block");
-    c.Text(x0 + 2.0, top + 3.0 + 3.5, "constraints of the study at this part (its own orbit)",
-           4.0, "start", " font-weight=\"bold\"");
-    for (std::size_t i = 0; i < part.constraints.size(); ++i) {
-      const PartConstraint& pc = part.constraints[i];
-      c.Text(x0 + 2.0, top + 3.0 + 5.0 + kRow * static_cast<double>(i + 1), ConstraintLine(pc),
-             kSmall, "start",
-             pc.satisfied ? " class=\"constraint-ok\""
-                          : " class=\"constraint-violated\" fill=\"red\" font-weight=\"bold\"");
-    }
-    bottom = top + block;
+// The study's constraints at this part, a violated one in red, below `bottom`;
+// returns the new bottom (unchanged when the part has none).
+double DrawConstraintsBlock(SvgCanvas& c, const FingerPart& part, const SvgLayout& l,
+                            double bottom) {
+  if (part.constraints.empty()) return bottom;
+  constexpr double kRow = SvgLayout::kRow;
+  const double top = bottom + 4.0;
+  const double block = 3.0 + 5.0 + kRow * static_cast<double>(part.constraints.size()) + 2.0;
+  c.Rect(l.x0, top, l.block_width(), block, "none", SvgCanvas::kOutline, "constraints-block");
+  c.Text(l.x0 + 2.0, top + 3.0 + 3.5, "constraints of the study at this part (its own orbit)", 4.0,
+         "start", " font-weight=\"bold\"");
+  for (std::size_t i = 0; i < part.constraints.size(); ++i) {
+    const PartConstraint& pc = part.constraints[i];
+    c.Text(l.x0 + 2.0, top + 3.0 + 5.0 + kRow * static_cast<double>(i + 1), ConstraintLine(pc),
+           SvgLayout::kSmall, "start",
+           pc.satisfied ? " class=\"constraint-ok\""
+                        : " class=\"constraint-violated\" fill=\"red\" font-weight=\"bold\"");
   }
-  const double width = x0 + block_width + kMargin;
-  const double height = bottom + kMargin;
+  return top + block;
+}
+
+// The SVG document around a drawn body of `width` x `height` mm.
+std::string SvgDocument(const SvgCanvas& c, double width, double height,
+                        const std::string& title) {
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << SvgCanvas::N(width)
@@ -499,21 +533,31 @@ std::string PartToSvg(const FingerPart& part, const std::string& title) {
   return svg.str();
 }
 
+}  // namespace
+
+std::string PartToSvg(const FingerPart& part, const std::string& title) {
+  const SvgLayout layout(part);
+  SvgCanvas c;
+  const double side_bottom = DrawSideView(c, part, layout, SvgLayout::kMargin);
+  const double top_bottom = DrawTopView(c, part, layout, side_bottom + 10.0 + SvgLayout::kT);
+  double bottom = DrawTitleBlock(c, part, layout, title, top_bottom + 10.0);
+  bottom = DrawConstraintsBlock(c, part, layout, bottom);
+  return SvgDocument(c, layout.x0 + layout.block_width() + SvgLayout::kMargin,
+                     bottom + SvgLayout::kMargin, title);
+}
+
 // ---------------------------------------------------------------- DXF
 
-std::string PartToDxf(const FingerPart& part) {
-  const double lc = part.clamp_length * 1e3, lf = part.free_length * 1e3;
-  const double lt = lc + lf, b = part.width * 1e3;
-  const double a = part.contact_position * 1e3;
-  const double kH = DxfEntities::kTextHeight;
+namespace {
 
-  DxfEntities e;
-  // Cutting outline of the strip.
+// The strip's cutting outline and its clamp region, hatched at 45 degrees
+// (R12 has no HATCH entity); lengths in mm.
+void DrawDxfStrip(DxfEntities& e, double clamp, double total, double width) {
+  const double lc = clamp, lt = total, b = width;
   e.Line("OUTLINE", 0, 0, lt, 0);
   e.Line("OUTLINE", lt, 0, lt, b);
   e.Line("OUTLINE", lt, b, 0, b);
   e.Line("OUTLINE", 0, b, 0, 0);
-  // Clamp region with 45-degree hatching (R12 has no HATCH entity).
   e.Line("CLAMP", 0, 0, lc, 0);
   e.Line("CLAMP", lc, 0, lc, b);
   e.Line("CLAMP", lc, b, 0, b);
@@ -524,21 +568,31 @@ std::string PartToDxf(const FingerPart& part) {
     const double x_start = std::max(0.0, s - b), x_end = std::min(lc, s);
     if (x_end - x_start > 1e-9) e.Line("CLAMP", x_start, s - x_start, x_end, s - x_end);
   }
-  e.CenteredText(0.5 * lc, b + 3.0, kH, "CLAMP");
-  // Contact point.
-  const double xc = lc + a, yc = 0.5 * b, r = std::min(2.0, 0.25 * b);
+  e.CenteredText(0.5 * lc, b + 3.0, DxfEntities::kTextHeight, "CLAMP");
+}
+
+// The top view of the part: strip, contact point and dimensions.
+void DrawDxfTopView(DxfEntities& e, const FingerPart& part) {
+  const double lc = part.clamp_length * 1e3, lf = part.free_length * 1e3;
+  const double lt = lc + lf, b = part.width * 1e3;
+  DrawDxfStrip(e, lc, lt, b);
+  const double xc = lc + part.contact_position * 1e3, yc = 0.5 * b, r = std::min(2.0, 0.25 * b);
   e.Circle("CONTACT", xc, yc, r);
   e.Line("CONTACT", xc - 1.5 * r, yc, xc + 1.5 * r, yc);
   e.Line("CONTACT", xc, yc - 1.5 * r, xc, yc + 1.5 * r);
-  e.Text(xc, b + 3.0, kH, "contact a = " + Mm(part.contact_position) + " mm");
-  // Dimensions.
+  e.Text(xc, b + 3.0, DxfEntities::kTextHeight,
+         "contact a = " + Mm(part.contact_position) + " mm");
   e.HorizontalDimension(lc, lt, -8.0, 0.0, "L = " + Mm(part.free_length) + " mm");
   e.HorizontalDimension(0, lc, -16.0, 0.0, "clamp " + Mm(part.clamp_length) + " mm");
   e.HorizontalDimension(lc, xc, -24.0, 0.0, "a = " + Mm(part.contact_position) + " mm");
   e.HorizontalDimension(0, lt, -32.0, 0.0,
                         "total " + Mm(part.clamp_length + part.free_length) + " mm");
   e.VerticalDimension(0, b, lt + 8.0, lt, "b = " + Mm(part.width) + " mm");
-  // Notes.
+}
+
+// The notes below the view: the title-block numbers and the constraints.
+void DrawDxfNotes(DxfEntities& e, const FingerPart& part) {
+  const double kH = DxfEntities::kTextHeight;
   const PartSummary s = Summarise(part, "x", "sigma", "rho");
   double y = -42.0;
   e.Text(0, y, kH, "TOP VIEW, units mm; thickness h = " + Mm(part.thickness) + " mm (strip gauge)");
@@ -552,18 +606,23 @@ std::string PartToDxf(const FingerPart& part) {
     y -= 1.6 * kH;
     e.Text(0, y, kH, ConstraintLine(pc), pc.satisfied ? "TEXT" : "VIOLATION");
   }
+}
 
-  std::string dxf;
-  dxf += DxfPair(0, "SECTION") + DxfPair(2, "HEADER");
+// The R12 HEADER section: version, millimetre units and the extents.
+std::string DxfHeader(const DxfEntities& e) {
+  std::string dxf = DxfPair(0, "SECTION") + DxfPair(2, "HEADER");
   dxf += DxfPair(9, "$ACADVER") + DxfPair(1, "AC1009");
   dxf += DxfPair(9, "$INSUNITS") + DxfPair(70, "4");
   dxf += DxfPair(9, "$EXTMIN") + DxfPair(10, DxfEntities::Num(e.min_x())) +
          DxfPair(20, DxfEntities::Num(e.min_y())) + DxfPair(30, "0");
   dxf += DxfPair(9, "$EXTMAX") + DxfPair(10, DxfEntities::Num(e.max_x())) +
          DxfPair(20, DxfEntities::Num(e.max_y())) + DxfPair(30, "0");
-  dxf += DxfPair(0, "ENDSEC");
+  return dxf + DxfPair(0, "ENDSEC");
+}
 
-  dxf += DxfPair(0, "SECTION") + DxfPair(2, "TABLES");
+// The TABLES section: one line type and the drawing's layers.
+std::string DxfTables() {
+  std::string dxf = DxfPair(0, "SECTION") + DxfPair(2, "TABLES");
   dxf += DxfPair(0, "TABLE") + DxfPair(2, "LTYPE") + DxfPair(70, "1");
   dxf += DxfPair(0, "LTYPE") + DxfPair(2, "CONTINUOUS") + DxfPair(70, "0") +
          DxfPair(3, "Solid line") + DxfPair(72, "65") + DxfPair(73, "0") + DxfPair(40, "0.0");
@@ -580,11 +639,17 @@ std::string PartToDxf(const FingerPart& part) {
     dxf += DxfPair(0, "LAYER") + DxfPair(2, name) + DxfPair(70, "0") +
            DxfPair(62, std::to_string(color)) + DxfPair(6, "CONTINUOUS");
   }
-  dxf += DxfPair(0, "ENDTAB") + DxfPair(0, "ENDSEC");
+  return dxf + DxfPair(0, "ENDTAB") + DxfPair(0, "ENDSEC");
+}
 
-  dxf += DxfPair(0, "SECTION") + DxfPair(2, "ENTITIES") + e.text() + DxfPair(0, "ENDSEC");
-  dxf += DxfPair(0, "EOF");
-  return dxf;
+}  // namespace
+
+std::string PartToDxf(const FingerPart& part) {
+  DxfEntities e;
+  DrawDxfTopView(e, part);
+  DrawDxfNotes(e, part);
+  return DxfHeader(e) + DxfTables() + DxfPair(0, "SECTION") + DxfPair(2, "ENTITIES") + e.text() +
+         DxfPair(0, "ENDSEC") + DxfPair(0, "EOF");
 }
 
 // ---------------------------------------------------------------- STL

@@ -318,46 +318,58 @@ std::string StoreCsv(const StoreContents& c) {
   return out;
 }
 
-int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ostream& err) {
-  StoreContents c;
-  if (!ReadForCommand(options.store_path, &c, err)) return kExitBadInput;
+namespace {
+
+// The store's evaluations counted as a whole and run by run.
+struct StoreSummary {
   Counts all;
   std::map<int, Counts> per_run;
   std::map<int, std::vector<const JudgedEvaluation*>> run_rows;
+  const JudgedEvaluation* best = nullptr;  // over every run
+  const char* best_means = nullptr;
+};
+
+StoreSummary Summarise(const StoreContents& c) {
+  StoreSummary s;
   std::vector<const JudgedEvaluation*> rows;
   for (const JudgedEvaluation& e : c.evaluations) {
-    all.Add(e);
-    per_run[e.record.run].Add(e);
-    run_rows[e.record.run].push_back(&e);
+    s.all.Add(e);
+    s.per_run[e.record.run].Add(e);
+    s.run_rows[e.record.run].push_back(&e);
     rows.push_back(&e);
   }
-  const JudgedEvaluation* best = Best(rows);
-  const char* best_means = c.constraints_known ? kBestMeans : kBestMeansUnknown;
-  if (options.json) {
-    json runs = json::array();
-    for (const auto& [run, counts] : per_run) {
-      json entry = CountsJson(counts);
-      entry["run"] = run;
-      const JudgedEvaluation* run_best = Best(run_rows[run]);
-      entry["best"] = run_best ? EvaluationJson(c, *run_best) : json();
-      runs.push_back(entry);
-    }
-    json doc = CountsJson(all);
-    doc["store"] = c.path;
-    doc["study"] = c.study_name.empty() ? c.study_hash : c.study_name;
-    doc["study_name"] = c.study_name.empty() ? json() : json(c.study_name);
-    doc["study_hash"] = c.study_hash;
-    doc["created_by_version"] = c.created_by_version;
-    doc["created_utc"] = c.created_utc;
-    json constraints = json::array();
-    for (const ConstraintLabel& label : c.labels) constraints.push_back(label.text);
-    doc["constraints"] = constraints;
-    doc["runs"] = runs;
-    doc["best"] = best ? EvaluationJson(c, *best) : json();
-    doc["best_means"] = best_means;
-    out << doc.dump(2) << "\n";
-    return kExitSuccess;
+  s.best = Best(rows);
+  s.best_means = c.constraints_known ? kBestMeans : kBestMeansUnknown;
+  return s;
+}
+
+json StoreShowJson(const StoreContents& c, const StoreSummary& s) {
+  json runs = json::array();
+  for (const auto& [run, counts] : s.per_run) {
+    json entry = CountsJson(counts);
+    entry["run"] = run;
+    const JudgedEvaluation* run_best = Best(s.run_rows.at(run));
+    entry["best"] = run_best ? EvaluationJson(c, *run_best) : json();
+    runs.push_back(entry);
   }
+  json doc = CountsJson(s.all);
+  doc["store"] = c.path;
+  doc["study"] = c.study_name.empty() ? c.study_hash : c.study_name;
+  doc["study_name"] = c.study_name.empty() ? json() : json(c.study_name);
+  doc["study_hash"] = c.study_hash;
+  doc["created_by_version"] = c.created_by_version;
+  doc["created_utc"] = c.created_utc;
+  json constraints = json::array();
+  for (const ConstraintLabel& label : c.labels) constraints.push_back(label.text);
+  doc["constraints"] = constraints;
+  doc["runs"] = runs;
+  doc["best"] = s.best ? EvaluationJson(c, *s.best) : json();
+  doc["best_means"] = s.best_means;
+  return doc;
+}
+
+// The store's identity and its constraint list.
+void PrintStoreHeader(const StoreContents& c, std::ostream& out) {
   out << "store        " << c.path << "\n";
   out << "study        " << (c.study_name.empty() ? c.study_hash : c.study_name) << "\n";
   out << "study hash   " << c.study_hash << "\n";
@@ -371,6 +383,11 @@ int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ost
     for (std::size_t i = 0; i < c.labels.size(); ++i) out << (i ? ", " : "") << c.labels[i].text;
     out << "\n";
   }
+}
+
+// Totals, outcomes, failure reasons and the runs.
+void PrintStoreCounts(const StoreSummary& s, std::ostream& out) {
+  const Counts& all = s.all;
   out << "evaluations  " << all.total << ": " << all.ok << " ok (" << all.feasible
       << " feasible), " << (all.total - all.ok) << " failed\n";
   out << "\nby outcome\n";
@@ -382,21 +399,25 @@ int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ost
         << "\n";
   }
   out << "\nper run\n";
-  for (const auto& [run, counts] : per_run) {
+  for (const auto& [run, counts] : s.per_run) {
     out << "  run " << run << ": " << counts.total << " evaluations, " << counts.ok << " ok, "
         << counts.feasible << " feasible";
-    if (const JudgedEvaluation* run_best = Best(run_rows[run])) {
+    if (const JudgedEvaluation* run_best = Best(s.run_rows.at(run))) {
       out << ", best objective " << Short(run_best->record.objective) << " at sequence "
           << run_best->record.sequence;
     }
     out << "\n";
   }
-  out << "\nbest feasible design (" << best_means << ")\n";
-  if (best == nullptr) {
+}
+
+// The best feasible design: its design variables, metrics and constraint values.
+void PrintBestDesign(const StoreContents& c, const StoreSummary& s, std::ostream& out) {
+  out << "\nbest feasible design (" << s.best_means << ")\n";
+  if (s.best == nullptr) {
     out << "  none\n";
-    return kExitSuccess;
+    return;
   }
-  const EvaluationRecord& r = best->record;
+  const EvaluationRecord& r = s.best->record;
   out << "  run " << r.run << ", sequence " << r.sequence << ", objective " << Short(r.objective)
       << "\n";
   for (std::size_t i = 0; i < r.design.size(); ++i) {
@@ -404,8 +425,23 @@ int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ost
   }
   for (const auto& [name, value] : r.metrics) out << "  metric." << name << " = " << Short(value) << "\n";
   for (std::size_t i = 0; i < c.labels.size(); ++i) {
-    out << "  constraint " << c.labels[i].text << ": g = " << Short(best->constraints[i]) << "\n";
+    out << "  constraint " << c.labels[i].text << ": g = " << Short(s.best->constraints[i]) << "\n";
   }
+}
+
+}  // namespace
+
+int RunStoreShow(const StoreCommandOptions& options, std::ostream& out, std::ostream& err) {
+  StoreContents c;
+  if (!ReadForCommand(options.store_path, &c, err)) return kExitBadInput;
+  const StoreSummary summary = Summarise(c);
+  if (options.json) {
+    out << StoreShowJson(c, summary).dump(2) << "\n";
+    return kExitSuccess;
+  }
+  PrintStoreHeader(c, out);
+  PrintStoreCounts(summary, out);
+  PrintBestDesign(c, summary, out);
   return kExitSuccess;
 }
 

@@ -673,6 +673,43 @@ std::vector<NamedRange> StudyRanges() {
   return rows;
 }
 
+namespace {
+
+// The Poincare section a study may use: time only in closed loop, and the
+// initial state's time (mod T), which becomes the section time.
+void CheckPoincareSection(Study* study_out, ValidationReport* report_out) {
+  Study& study = *study_out;
+  ValidationReport& report = *report_out;
+  if (study.poincare_settings.map.section != PoincareSection::kTime &&
+      study.model.controller.enabled) {
+    // The sampled controller's grid and observer mode are not coordinates of
+    // an event section (model/return_map.h).
+    report.Add("poincare.section",
+               "'" + ToString(study.poincare_settings.map.section) +
+                   "' is for the open loop; with model.controller.enabled use \"time\"");
+  }
+  // The map's first point is the initial state, so the section is its time
+  // (mod T); another section time would need a state there.
+  double& section = study.poincare_settings.map.section_time;
+  const double t0 = study.initial_state.time;
+  const double period = study.model.hand.trajectory.type == TrajectoryType::kSine
+                            ? study.model.hand.trajectory.sine.period
+                            : 0.0;
+  if (study.poincare.contains("section_time") && period > 0.0) {
+    const double k = std::round((section - t0) / period);
+    if (std::abs(section - t0 - k * period) > 1e-12 * std::max(1.0, std::abs(t0))) {
+      report.Add("poincare.section_time",
+                 "must equal initial_state.time (" + FormatNumber(t0) +
+                     ") modulo the hand period " + FormatNumber(period) +
+                     ": the section is where the initial state lies; got " +
+                     FormatNumber(section));
+    }
+  }
+  section = t0;
+}
+
+}  // namespace
+
 StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   StudyParseResult result;
   Study& study = result.study;
@@ -704,34 +741,7 @@ StudyParseResult ParseStudy(const json& root, const std::string& base_dir) {
   study.poincare = r.RawObject("poincare");
   // Parsed from the raw copy, so a non-object is reported once (above).
   ReadPoincare(JsonObjectReader(&study.poincare, "poincare", &report), &study.poincare_settings);
-  if (study.poincare_settings.map.section != PoincareSection::kTime &&
-      study.model.controller.enabled) {
-    // The sampled controller's grid and observer mode are not coordinates of
-    // an event section (model/return_map.h).
-    report.Add("poincare.section",
-               "'" + ToString(study.poincare_settings.map.section) +
-                   "' is for the open loop; with model.controller.enabled use \"time\"");
-  }
-  {
-    // The map's first point is the initial state, so the section is its time
-    // (mod T); another section time would need a state there.
-    double& section = study.poincare_settings.map.section_time;
-    const double t0 = study.initial_state.time;
-    const double period = study.model.hand.trajectory.type == TrajectoryType::kSine
-                              ? study.model.hand.trajectory.sine.period
-                              : 0.0;
-    if (study.poincare.contains("section_time") && period > 0.0) {
-      const double k = std::round((section - t0) / period);
-      if (std::abs(section - t0 - k * period) > 1e-12 * std::max(1.0, std::abs(t0))) {
-        report.Add("poincare.section_time",
-                   "must equal initial_state.time (" + FormatNumber(t0) +
-                       ") modulo the hand period " + FormatNumber(period) +
-                       ": the section is where the initial state lies; got " +
-                       FormatNumber(section));
-      }
-    }
-    section = t0;
-  }
+  CheckPoincareSection(&study, &report);
   study.sweep = r.RawObject("sweep");
   if (study.sweep.is_object() && !study.sweep.empty()) {
     ReadSweep(JsonObjectReader(&study.sweep, "sweep", &report), study.model, &study.sweep_settings);

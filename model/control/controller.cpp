@@ -79,6 +79,16 @@ double Controller::Pid(const PidGains& gains, double error, double error_rate,
 }
 
 const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
+  const Mat3<double> rotation = HandRotation(Vec3<double>(m.hand_angles));
+  const Eigen::Vector3d raw_contact_force = CompensateWrench(m, rotation);
+  const bool was_locating = signals_.locating;
+  DetectContact();
+  EstimateBall(m, rotation, raw_contact_force, was_locating);
+  return Command();
+}
+
+Eigen::Vector3d Controller::CompensateWrench(const ControllerMeasurement& m,
+                                             const Mat3<double>& rotation) {
   ControllerSignals& s = signals_;
   Vector6d raw;
   raw << m.force, m.torque;
@@ -88,7 +98,6 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   ahead.t += params_.sample_time;
   s.hand_acceleration_estimate = disturbance_observer_.Update(
       m.hand_velocity, ModelHandAcceleration(m), ModelHandAcceleration(ahead));
-  const Mat3<double> rotation = HandRotation(Vec3<double>(m.hand_angles));
   const Eigen::Vector3d gravity(0.0, 0.0, -plant_.ball.gravity);
   const Eigen::Vector3d load_force =
       params_.sensor.load_mass * (rotation.transpose() * (gravity - s.hand_acceleration_estimate));
@@ -103,15 +112,14 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   compensated << m.force - load_force,
       m.torque - params_.sensor.load_center.cross(load_force);
   s.compensated_wrench = wrench_filter_.Update(compensated);
+  return compensated.head<3>();
+}
+
+void Controller::DetectContact() {
+  ControllerSignals& s = signals_;
   const Eigen::Vector3d contact_force = s.compensated_wrench.head<3>();
-  // The observer's dynamics take the unfiltered (compensated) force: the
-  // PT2's lag would otherwise add an impulse F(t) * 2 tau at every lift-off,
-  // which becomes a velocity error of the whole flight; its white noise only
-  // random-walks the velocity by sigma T sqrt(n) / m (mm/s).
-  const Eigen::Vector3d raw_contact_force = compensated.head<3>();
   // Hand contact when the finger is pressed harder than the threshold; the
   // wrench locates the ball only well above it.
-  const bool was_locating = s.locating;
   const double normal_force = -contact_force.x();
   s.in_contact = normal_force > params_.contact_force_threshold;
   s.locating = false;
@@ -119,6 +127,15 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
     s.location = locator_.Locate(contact_force, s.compensated_wrench.tail<3>());
     s.locating = s.location.valid;
   }
+}
+
+void Controller::EstimateBall(const ControllerMeasurement& m, const Mat3<double>& rotation,
+                              const Eigen::Vector3d& raw_contact_force, bool was_locating) {
+  ControllerSignals& s = signals_;
+  // The observer's dynamics take the unfiltered (compensated) force: the
+  // PT2's lag would otherwise add an impulse F(t) * 2 tau at every lift-off,
+  // which becomes a velocity error of the whole flight; its white noise only
+  // random-walks the velocity by sigma T sqrt(n) / m (mm/s).
   const Eigen::Vector3d force_on_ball =
       s.in_contact ? Eigen::Vector3d(-(rotation * raw_contact_force)) : Eigen::Vector3d::Zero();
   if (s.locating) {
@@ -141,11 +158,14 @@ const ControllerCommand& Controller::Step(const ControllerMeasurement& m) {
   }
   Vector6d estimate;
   estimate << s.ball_estimate, s.ball_velocity_estimate;
-  const Vector6d& filtered = estimate_filter_.Update(estimate);
-  s.filtered_ball_estimate = filtered.head<3>();
+  s.filtered_ball_estimate = estimate_filter_.Update(estimate).head<3>();
+}
 
+const ControllerCommand& Controller::Command() {
+  ControllerSignals& s = signals_;
   // Eq. (19): cylindrical coordinates of the ball about the nominal hand
   // origin (phi from +y_W toward -x_W, the sense of the yaw phi).
+  const Vector6d& filtered = estimate_filter_.output();
   const Eigen::Vector2d rel = filtered.head<2>() - plant_.base;
   const Eigen::Vector2d rel_velocity = filtered.segment<2>(3);
   const double d = std::max(rel.norm(), 1e-9);

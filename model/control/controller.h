@@ -93,6 +93,17 @@ class Controller {
  private:
   // Nominal hand acceleration a_model of the disturbance observer.
   Eigen::Vector3d ModelHandAcceleration(const ControllerMeasurement& m) const;
+  // The steps of one sample, in order (seed Section III):
+  // load compensation and PT2 of the wrench (eqs. 15-17); returns the
+  // compensated contact force before the PT2, in hand axes.
+  Eigen::Vector3d CompensateWrench(const ControllerMeasurement& m, const Mat3<double>& rotation);
+  // Contact detection and, well above the threshold, the wrench's ball location (eq. 18).
+  void DetectContact();
+  // The super-twisting observer and the PT3 on its estimate.
+  void EstimateBall(const ControllerMeasurement& m, const Mat3<double>& rotation,
+                    const Eigen::Vector3d& raw_contact_force, bool was_locating);
+  // The hand's set-points from the filtered estimate (eqs. 19-21).
+  const ControllerCommand& Command();
   // PID with conditional integration (anti-windup at max_tilt).
   double Pid(const PidGains& gains, double error, double error_rate, double* integral) const;
 
