@@ -20,9 +20,12 @@
 #include "cli/exit_codes.h"
 #include "cli/python_runner.h"
 #include "tests/run_dribble.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
+
+using testing::kRoundOff;
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -89,7 +92,9 @@ TEST(Animate, GifHasFiftyFramesAndTheFirstShowsTheBallAtItsInitialHeight) {
   EXPECT_DOUBLE_EQ(frame0["t"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(frame0["ball_z_m"].get<double>(), z0);
   const json summary = json::parse(ReadWholeFile(dir + "/summary.json"));
-  EXPECT_NEAR(z0, summary["cycles"][0]["ball_height_start"].get<double>(), 1e-12);
+  // The same double in both files ("%.17g" in the CSV, nlohmann's round-trip
+  // dump in the JSON): equal; kRoundOff is looser than the round trip needs.
+  EXPECT_NEAR(z0, summary["cycles"][0]["ball_height_start"].get<double>(), kRoundOff);
   // The finger bends while the ball presses on it, in some frame.
   double deepest = 0.0;
   for (const json& f : meta["frame_data"]) deepest = std::max(deepest, f["tip_deflection_m"].get<double>());

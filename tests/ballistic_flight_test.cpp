@@ -10,10 +10,11 @@ namespace dribble {
 namespace {
 
 using testing::EventLog;
+using testing::kRoundOff;
 
-// 1e-8 relative is 100x the solver's rtol of 1e-10; event times are located
+// 1e-8 relative is the global error of TightSolver()'s rtol 1e-10; event times are located
 // by CVODES to ~1e-13 s, far below this.
-constexpr double kRelTol = 1e-8;
+constexpr double kRelTol = testing::IntegrationTolerance(testing::kTightSolverRtol);
 
 TEST(BallisticFlight, ApexHeightAndFlightTimeMatchTheClosedForm) {
   ModelParams p = testing::PaperModel(1);
@@ -60,13 +61,17 @@ TEST(BallisticFlight, SixDofFlightWithSpinKeepsAParabolaAndConstantSpin) {
   EXPECT_NEAR(t, 1.0 / p.gravity, kRelTol);
   EXPECT_NEAR(s.position.x(), 0.2 * t, kRelTol);
   EXPECT_NEAR(s.position.y(), -0.1 * t, kRelTol);
-  EXPECT_NEAR(s.angular_velocity.x(), 3.0, 1e-12);
-  EXPECT_NEAR(s.angular_velocity.z(), 5.0, 1e-12);
+  // The spin has no torque in flight: its derivative is exactly 0.
+  EXPECT_NEAR(s.angular_velocity.x(), 3.0, kRoundOff);
+  EXPECT_NEAR(s.angular_velocity.z(), 5.0, kRoundOff);
   // Attitude after time t: rotation by |w| t about w (torque-free sphere).
+  // 1 - |q . q_exact| ~ e^2 / 8 is second order in the attitude error e:
+  // 1e-9 holds e to ~1e-4 rad (the global error of rtol 1e-10 is far below).
+  constexpr double kAttitudeTolerance = 1e-9;
   const Eigen::Vector3d w(3.0, -2.0, 5.0);
   const Eigen::Quaterniond expected(Eigen::AngleAxisd(w.norm() * t, w.normalized()));
   const Eigen::Quaterniond q(s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]);
-  EXPECT_NEAR(std::abs(q.dot(expected)), 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(q.dot(expected)), 1.0, kAttitudeTolerance);
 }
 
 }  // namespace

@@ -71,13 +71,16 @@ TEST(Cli, SimulateWritesTrajectoryEventsAndAPerCycleSummary) {
   const nlohmann::json summary = nlohmann::json::parse(out.str());
   EXPECT_EQ(summary["outcome"], "completed");
   ASSERT_EQ(summary["cycles"].size(), 3u);
+  // Rough sizes of the default orbit's contacts, not derived bounds: the
+  // hand contact within ~20 % of 28 ms, the floor's within ~20 % of 12 ms.
+  constexpr double kHandContactSpread_s = 0.005, kFloorContactSpread_s = 0.002;
   for (const auto& cycle : summary["cycles"]) {
     // One hand contact of roughly 28 ms (pi sqrt(m / K_eff)) and one floor
     // contact of ~12 ms per period on the default orbit.
     EXPECT_EQ(cycle["hand_contacts"], 1);
     EXPECT_EQ(cycle["floor_contacts"], 1);
-    EXPECT_NEAR(cycle["contact_time_hand"].get<double>(), 0.028, 0.005);
-    EXPECT_NEAR(cycle["contact_time_floor"].get<double>(), 0.012, 0.002);
+    EXPECT_NEAR(cycle["contact_time_hand"].get<double>(), 0.028, kHandContactSpread_s);
+    EXPECT_NEAR(cycle["contact_time_floor"].get<double>(), 0.012, kFloorContactSpread_s);
   }
   std::ifstream csv(sim.out_dir + "/trajectory.csv");
   std::string header, row;
@@ -127,8 +130,8 @@ TEST(Cli, PoincarePrintsTheOrbitMultipliersAndMetricsAsJson) {
   ASSERT_EQ(r["multipliers"].size(), 2u);
   // |multiplier| of the pair = spectral radius.
   const double re = r["multipliers"][0][0], im = r["multipliers"][0][1];
-  EXPECT_NEAR(std::hypot(re, im), r["spectral_radius"].get<double>(), 1e-12);
-  EXPECT_NEAR(r["error_evolution"]["errors"][0].get<double>(), 0.002, 1e-15);
+  EXPECT_NEAR(std::hypot(re, im), r["spectral_radius"].get<double>(), testing::kRoundOff);
+  EXPECT_NEAR(r["error_evolution"]["errors"][0].get<double>(), 0.002, testing::kSeventeenDigitText);
 }
 
 TEST(Cli, PoincareOnTheApexSectionSaysSoAndFindsTheStroboscopicMultipliers) {
@@ -175,7 +178,10 @@ TEST(Cli, PoincareOnTheApexSectionSaysSoAndFindsTheStroboscopicMultipliers) {
   EXPECT_EQ(apex_fd["jacobian"], "fd");
   ASSERT_EQ(apex_fd["multipliers"].size(), 2u);
   EXPECT_LT(mismatch(apex_fd["multipliers"], apex["multipliers"]), 2e-5);
-  EXPECT_NEAR(apex["fixed_point"]["ball_z"].get<double>(), time["apex_height"].get<double>(), 1e-7);
+  // The apex section's fixed point and the stroboscopic orbit's apex_height
+  // at the study's rtol: within 10 rtol (docs/model.md: ~1e-7 at most).
+  EXPECT_NEAR(apex["fixed_point"]["ball_z"].get<double>(), time["apex_height"].get<double>(),
+              10.0 * testing::kStudyRtol);
 }
 
 TEST(Cli, PoincareRejectsAnUnknownPerturbationCoordinate) {
@@ -435,14 +441,14 @@ TEST(Cli, OptimizeThenExportWritesTheStockPartInEveryFormat) {
   std::ifstream part_file(optimize.out_dir + "/finger.json");
   const nlohmann::json part = nlohmann::json::parse(part_file);
   EXPECT_NEAR(part["designed"]["thickness"].get<double>(),
-              result["design"]["thickness"].get<double>(), 1e-15);
+              result["design"]["thickness"].get<double>(), testing::kSeventeenDigitText);
   // One of the given gauges, and the chosen part has its own orbit.
   const double chosen = part["chosen"]["thickness"];
   double nearest = 1e9;
   for (double g : {1.0e-3, 1.5e-3, 2.0e-3, 2.5e-3, 3.0e-3}) {
     if (std::abs(g - chosen) < std::abs(nearest - chosen)) nearest = g;
   }
-  EXPECT_NEAR(chosen, nearest, 1e-15);
+  EXPECT_NEAR(chosen, nearest, testing::kSeventeenDigitText);
   EXPECT_NE(part["chosen"]["max_stress"], part["designed"]["max_stress"]);
 }
 

@@ -20,6 +20,7 @@
 #include "closed_loop_support.h"
 #include "optim/robustness.h"
 #include "optim/study_store.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -124,7 +125,7 @@ void ExpectMetricsMatchTheControllerLog(const std::string& name) {
   ASSERT_TRUE(e.ok()) << e.message;
   // The same run: the CSV's 17 significant digits carry every double
   // exactly, so the only difference is the last bit of a log/exp.
-  const double round_off = 1e-12;
+  const double round_off = testing::kRelativeRoundOff;
   std::vector<double> e_k(log.lateral_start.begin(),
                           log.lateral_start.begin() + std::min<std::size_t>(cycles + 1, log.lateral_start.size()));
   const std::size_t window = std::max(1, cycles / 4);

@@ -40,11 +40,22 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace dribble {
 namespace {
 
+using testing::kRoundOff;
+using testing::kUlpRoundOff;
+
 using ClosedLoopRun = ClosedLoopTrial;
 using testing::LoadShippedStudy;
 using testing::RunClosedLoop;
 
 // ---------------------------------------------------------------- eqs. 17-18
+// The ball located from a wrench (ContactLocator): its fixed-point iteration
+// stops at 1e-15 relative (model/control/contact_locator.cpp); the positions
+// rebuilt from force and moment are held to 1 nm, a bound with margin, not
+// derived.
+constexpr double kLocatedPosition_m = 1e-9;
+// The closed-loop studies start 5 cm off the set-point (their initial_state):
+// the first period's lateral error is that offset, held to 1 nm (not derived).
+constexpr double kStartOffsetAgreement_m = 1e-9;
 
 // A contact built by hand: ball centre b in the hand frame, deflection d,
 // K(a) from the cantilever formula, friction and slope force that tilt the
@@ -68,10 +79,12 @@ TEST(ContactLocator, RecoversContactPointAndBallCentreFromAnExactWrench) {
       const Eigen::Vector3d moment = contact.cross(force);
       const ContactLocation loc = locator.Locate(force, moment);
       ASSERT_TRUE(loc.valid);
-      EXPECT_NEAR((loc.contact_point - contact).norm(), 0.0, 1e-9) << "a " << a << " y " << y;
-      EXPECT_NEAR((loc.ball_center - centre).norm(), 0.0, 1e-9) << "a " << a << " y " << y;
-      EXPECT_NEAR(loc.arc_length, a, 1e-9);
-      EXPECT_NEAR(loc.deflection, d, 1e-12);
+      EXPECT_NEAR((loc.contact_point - contact).norm(), 0.0, kLocatedPosition_m)
+          << "a " << a << " y " << y;
+      EXPECT_NEAR((loc.ball_center - centre).norm(), 0.0, kLocatedPosition_m)
+          << "a " << a << " y " << y;
+      EXPECT_NEAR(loc.arc_length, a, kLocatedPosition_m);
+      EXPECT_NEAR(loc.deflection, d, kRoundOff);
     }
   }
 }
@@ -89,7 +102,7 @@ TEST(ContactLocator, AgreesWithSeedEquation18ForANormalContact) {
   const Eigen::Vector3d seed =
       undeflected_point + force / force.norm() * (-r + force.norm() / k);
   const ContactLocation loc = ContactLocator(finger, ei, r).Locate(force, moment);
-  EXPECT_NEAR((loc.ball_center - seed).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((loc.ball_center - seed).norm(), 0.0, kRoundOff);
 }
 
 // The plant's sensor model produces exactly such a wrench (load, noise off).
@@ -126,9 +139,9 @@ TEST(ContactLocator, LocatesTheSimulatedBallFromThePlantsSensorWrench) {
   const ContactLocation loc = locator.Locate(m.force, m.torque);
   ASSERT_TRUE(loc.valid);
   EXPECT_GT(std::abs(m.force.z()), 1.0);  // friction does tilt the force
-  EXPECT_NEAR((loc.ball_center - in_hand).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((loc.ball_center - in_hand).norm(), 0.0, kLocatedPosition_m);
   const Eigen::Vector3d world = m.hand_position + HandRotation(Vec3<double>(m.hand_angles)) * loc.ball_center;
-  EXPECT_NEAR((world - centre).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((world - centre).norm(), 0.0, kLocatedPosition_m);
 }
 
 // ------------------------------------------------------------ eqs. 14-16
@@ -146,11 +159,14 @@ TEST(DisturbanceObserver, ConvergesWithTheDesignedTimeConstant) {
     const Eigen::Vector3d v = a0 * (k * dt);  // measured velocity of the hand
     const Eigen::Vector3d a_hat = dob.Update(v, Eigen::Vector3d::Zero());
     const double expected_error = std::pow(1.0 - dt / tau, k);
-    EXPECT_NEAR((a_hat - a0).norm() / a0.norm(), expected_error, 1e-12) << k;
+    EXPECT_NEAR((a_hat - a0).norm() / a0.norm(), expected_error, kRoundOff) << k;
     if (first_below_e < 0.0 && (a_hat - a0).norm() < a0.norm() / M_E) first_below_e = k * dt;
   }
+  // The sampled lag's time constant -T / ln(1 - T/tau) is 4.48 ms for
+  // tau = 5 ms at T = 1 ms: 10.4 % short of tau.
+  constexpr double kSampledLagDeviation = 0.11;
   const double time_constant = -dt / std::log(1.0 - dt / tau);
-  EXPECT_NEAR(time_constant, tau, 0.11 * tau);
+  EXPECT_NEAR(time_constant, tau, kSampledLagDeviation * tau);
   EXPECT_NEAR(first_below_e, tau, dt);
 }
 
@@ -176,14 +192,15 @@ TEST(DisturbanceObserver, KnownModelAccelerationIsReproduced) {
 TEST(LagFilter, FirstOrderStageIsTheExactSampledLag) {
   const double dt = 1e-3, tau = 2.5e-3;
   LagFilter<1, 1> pt1(tau, dt);
+  // 20 recursions of one multiply-add against exp(): ~10 ulps.
   for (int k = 1; k <= 20; ++k) {
     const double y = pt1.Update(Eigen::Matrix<double, 1, 1>(1.0))[0];
-    EXPECT_NEAR(y, 1.0 - std::exp(-k * dt / tau), 1e-14);
+    EXPECT_NEAR(y, 1.0 - std::exp(-k * dt / tau), 10.0 * kUlpRoundOff);
   }
   LagFilter<2, 3> pt3(tau, dt);
   for (int k = 0; k < 400; ++k) pt3.Update(Eigen::Vector2d(2.0, -1.0));
-  EXPECT_NEAR(pt3.output()[0], 2.0, 1e-12);  // unit DC gain
-  EXPECT_NEAR(pt3.output()[1], -1.0, 1e-12);
+  EXPECT_NEAR(pt3.output()[0], 2.0, kRoundOff);  // unit DC gain
+  EXPECT_NEAR(pt3.output()[1], -1.0, kRoundOff);
 }
 
 // ------------------------------------------------- load compensation (10.3)
@@ -269,8 +286,12 @@ TEST(LoadCompensation, CompensatedWrenchInFreeFlightIsTheFilteredNoise) {
     torque_square += w.tail<3>().squaredNorm();
   }
   const double samples = 3.0 * run.log.size();
-  EXPECT_NEAR(std::sqrt(force_square / samples), force_noise * gain, 0.1 * force_noise * gain);
-  EXPECT_NEAR(std::sqrt(torque_square / samples), torque_noise * gain, 0.1 * torque_noise * gain);
+  // Five times the ~2 % sampling error of the RMS over ~1000 independent samples.
+  constexpr double kNoiseSampling = 0.1;
+  EXPECT_NEAR(std::sqrt(force_square / samples), force_noise * gain,
+              kNoiseSampling * force_noise * gain);
+  EXPECT_NEAR(std::sqrt(torque_square / samples), torque_noise * gain,
+              kNoiseSampling * torque_noise * gain);
 }
 
 // ---------------------------------------------------------------- the paper
@@ -283,7 +304,7 @@ TEST(ClosedLoop3Dof, BallConvergesToTheSetPointAndTheObserverInTwoCycles) {
   const ClosedLoopRun run = RunClosedLoop(study, 16);
   ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
   ASSERT_EQ(run.periods.size(), 16u);
-  EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, 1e-9);
+  EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, kStartOffsetAgreement_m);
   // Below 1 mm from cycle 10 on (measured 0.29 mm at cycle 8, 0.065 mm at
   // 10; the steady error is asserted by SettlesWithinATenthOfAMillimetre).
   EXPECT_GT(run.periods[2].lateral_error_start, 5e-3);  // it does start far off
@@ -297,11 +318,14 @@ TEST(ClosedLoop3Dof, BallConvergesToTheSetPointAndTheObserverInTwoCycles) {
     if (s.t < 2 * 0.45) continue;
     ASSERT_LT(std::abs(s.signals.ball_estimate.y() - s.true_ball.y()), 3e-3) << s.t;
   }
-  // Vertical cycle periodic: the last cycles' apex heights agree.
+  // Vertical cycle periodic: the last cycles' apex heights agree, to 0.1 mm
+  // and 0.1 ms (a bound, not derived).
+  constexpr double kPeriodicAgreement = 1e-4;
   const std::size_t n = run.plant.size();
   ASSERT_GE(n, 16u);
-  EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-4);
-  EXPECT_NEAR(run.plant[n - 1].contact_time_hand, run.plant[n - 2].contact_time_hand, 1e-4);
+  EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, kPeriodicAgreement);
+  EXPECT_NEAR(run.plant[n - 1].contact_time_hand, run.plant[n - 2].contact_time_hand,
+              kPeriodicAgreement);
 }
 
 // Seed Fig. 11: "the ball is stabilized at zero". From the 50 mm start the
@@ -335,11 +359,13 @@ TEST(ClosedLoop6Dof, StableInAllAxesWithThePeakNormalForceReported) {
   const Study study = LoadShippedStudy("paper_6dof_closed_loop.json");
   const ClosedLoopRun run = RunClosedLoop(study, 16);
   ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
-  EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, 1e-9);
+  EXPECT_NEAR(run.periods[0].lateral_error_start, 0.05, kStartOffsetAgreement_m);
   for (int c = 11; c < 16; ++c) EXPECT_LT(run.periods[c].lateral_error_start, 1.5e-3) << c;
   for (std::size_t c = 2; c < 16; ++c) EXPECT_LT(run.periods[c].max_estimate_error, 0.012) << c;
+  // Periodic to 1 mm in apex height (a bound, not derived).
+  constexpr double kPeriodicAgreement6Dof_m = 1e-3;
   const std::size_t n = run.plant.size();
-  EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, 1e-3);
+  EXPECT_NEAR(run.plant[n - 1].apex_height, run.plant[n - 2].apex_height, kPeriodicAgreement6Dof_m);
   // The study's 8 kN/m finger (K = 3 E I / a^3) meets the ball at ~3 m/s
   // relative speed: F ~ v sqrt(K m) = 3 sqrt(8e3 * 0.6) ~ 200 N; the seed's
   // 20 N needs a softer finger and a gentler cycle
@@ -349,7 +375,8 @@ TEST(ClosedLoop6Dof, StableInAllAxesWithThePeakNormalForceReported) {
   EXPECT_LT(peak, 250.0);
   // The raw sensor sees the load's weight and inertia on top; after the
   // PT2 and the compensation the peak is within 5 % of the true one.
-  EXPECT_NEAR(run.periods[n - 1].peak_filtered_normal_force, peak, 0.05 * peak);
+  constexpr double kCompensatedPeak = 0.05;
+  EXPECT_NEAR(run.periods[n - 1].peak_filtered_normal_force, peak, kCompensatedPeak * peak);
 }
 
 TEST(ClosedLoop3Dof, StaysStableFor200CyclesWithSensorNoise) {

@@ -10,13 +10,16 @@
 namespace dribble {
 namespace {
 
+constexpr double kRtol = 1e-12;
+// 100x each run's own global error at kRtol.
+constexpr double kAgreement = 100.0 * testing::IntegrationTolerance(kRtol);
 // Ball height and vertical velocity at the start of every period.
 std::vector<std::pair<double, double>> VerticalSamples(int dof, int periods) {
   const ModelParams p = testing::PaperModel(dof);
   const DribbleModel model(p, Eigen::Vector3d(0, 0, 0));
-  // 1e-12: the three models have different state sizes and so different
-  // error norms; their integration errors must stay well below 1e-8.
-  HybridSimulator sim(model, testing::TightSolver(1e-12));
+  // kRtol: the three models have different state sizes and so different
+  // error norms; their integration errors must stay well below kAgreement.
+  HybridSimulator sim(model, testing::TightSolver(kRtol));
   PeriodMetricsRecorder recorder(model);
   SimulationOptions options;
   options.periods = periods;
@@ -39,10 +42,10 @@ TEST(DofConsistency, ThreeAndSixDofWithoutOffsetReproduceOneDof) {
   ASSERT_EQ(three.size(), one.size());
   ASSERT_EQ(six.size(), one.size());
   for (std::size_t k = 0; k < one.size(); ++k) {
-    EXPECT_NEAR(three[k].first, one[k].first, 1e-8) << "period " << k;
-    EXPECT_NEAR(three[k].second, one[k].second, 1e-8) << "period " << k;
-    EXPECT_NEAR(six[k].first, one[k].first, 1e-8) << "period " << k;
-    EXPECT_NEAR(six[k].second, one[k].second, 1e-8) << "period " << k;
+    EXPECT_NEAR(three[k].first, one[k].first, kAgreement) << "period " << k;
+    EXPECT_NEAR(three[k].second, one[k].second, kAgreement) << "period " << k;
+    EXPECT_NEAR(six[k].first, one[k].first, kAgreement) << "period " << k;
+    EXPECT_NEAR(six[k].second, one[k].second, kAgreement) << "period " << k;
   }
 }
 

@@ -18,10 +18,17 @@ void PrintTo(PoincareSection section, std::ostream* os) { *os << ToString(sectio
 
 namespace {
 
+using testing::IntegrationTolerance;
+using testing::kTightSolverRtol;
+
 struct SolvedOrbit {
   std::unique_ptr<ReturnMap> map;  // owns its solver; the orbit's coordinates are its
   PeriodicOrbit orbit;
 };
+
+// Multipliers of two monodromies, each from sensitivities at rtol 1e-10
+// (kTightSolverRtol): held to 1e4 rtol, a bound with margin, not derived.
+constexpr double kMultiplierAgreement = 1e-6;
 
 SolvedOrbit Solve(const DribbleModel& model, PoincareSection section, double rtol,
                   MonodromyMethod method = MonodromyMethod::kSensitivity) {
@@ -68,9 +75,11 @@ TEST_P(EventSectionTest, NonTrivialMultipliersEqualTheStroboscopicMapsMultiplier
   ASSERT_EQ(event.orbit.floquet.multipliers.size(), 2u);
   const double mismatch = MultiplierMismatch(event.orbit.floquet.multipliers,
                                              time.orbit.floquet.multipliers);
-  EXPECT_LT(mismatch, 1e-6) << ::testing::PrintToString(event.orbit.floquet.multipliers) << " vs "
-                            << ::testing::PrintToString(time.orbit.floquet.multipliers);
-  EXPECT_NEAR(event.orbit.floquet.spectral_radius, time.orbit.floquet.spectral_radius, 1e-6);
+  EXPECT_LT(mismatch, kMultiplierAgreement)
+      << ::testing::PrintToString(event.orbit.floquet.multipliers) << " vs "
+      << ::testing::PrintToString(time.orbit.floquet.multipliers);
+  EXPECT_NEAR(event.orbit.floquet.spectral_radius, time.orbit.floquet.spectral_radius,
+              kMultiplierAgreement);
   EXPECT_TRUE(event.orbit.floquet.neutral.empty());
   std::printf("[ measured ] %s: multipliers differ by %.3g from the stroboscopic map's\n",
               ToString(GetParam()).c_str(), mismatch);
@@ -116,12 +125,14 @@ TEST(EventSection, ApexFixedPointHasZeroVerticalVelocityAndTheStroboscopicOrbits
   EXPECT_EQ(x[L.velocity[2]], 0.0);  // set by the section, exactly
   // The stroboscopic orbit's apex_height is the largest z over its period
   // (located in each step by a parabola through the dense output): the
-  // same point to the integration accuracy.
+  // same point to the integration accuracy (10 rtol).
   const double z_apex = apex.orbit.fixed_point[0];
-  EXPECT_NEAR(z_apex, time.orbit.metrics.apex_height, 1e-9);
+  EXPECT_NEAR(z_apex, time.orbit.metrics.apex_height, 10.0 * kTightSolverRtol);
   // And the section orbit's own metrics are those of the same cycle.
-  EXPECT_NEAR(apex.orbit.metrics.apex_height, time.orbit.metrics.apex_height, 1e-8);
-  EXPECT_NEAR(apex.orbit.metrics.contact_time_hand, time.orbit.metrics.contact_time_hand, 1e-8);
+  EXPECT_NEAR(apex.orbit.metrics.apex_height, time.orbit.metrics.apex_height,
+              IntegrationTolerance(kTightSolverRtol));
+  EXPECT_NEAR(apex.orbit.metrics.contact_time_hand, time.orbit.metrics.contact_time_hand,
+              IntegrationTolerance(kTightSolverRtol));
   std::printf("[ measured ] apex z %.12f, stroboscopic apex_height %.12f (difference %.3g m)\n",
               z_apex, time.orbit.metrics.apex_height, z_apex - time.orbit.metrics.apex_height);
 }
@@ -146,14 +157,18 @@ TEST(EventSection, TouchdownFixedPointIsTheStroboscopicOrbitsTouchdown) {
   const StateLayout& L = model.layout();
   const double period = model.period();
   const double phase = touchdown.orbit.fixed_point[1];
-  EXPECT_NEAR(std::remainder(phase - event->t, period), 0.0, 1e-8);
-  EXPECT_NEAR(touchdown.orbit.fixed_point[0], event->state[L.velocity[2]], 1e-7);
+  EXPECT_NEAR(std::remainder(phase - event->t, period), 0.0,
+              IntegrationTolerance(kTightSolverRtol));
+  // The touch-down speed: 10x the bound of the times and heights.
+  EXPECT_NEAR(touchdown.orbit.fixed_point[0], event->state[L.velocity[2]],
+              10.0 * IntegrationTolerance(kTightSolverRtol));
   // On the section d_H = 0: the eliminated ball_z puts the ball on the strip.
   const std::vector<double> x = touchdown.map->Expand(touchdown.orbit.fixed_point);
   std::vector<double> g(kNumGuards);
   EvaluateGuards(model, ContactMode{false, true}, phase, x.data(), g.data());
   EXPECT_LT(std::abs(g[static_cast<int>(Guard::kFingerDeflection)]), 1e-15);
-  EXPECT_NEAR(x[L.position[2]], event->state[L.position[2]], 1e-8);
+  EXPECT_NEAR(x[L.position[2]], event->state[L.position[2]],
+              IntegrationTolerance(kTightSolverRtol));
   std::printf("[ measured ] touch-down phase %.3g s, v_z %.3g m/s, z %.3g m from the "
               "stroboscopic orbit's touch-down\n",
               std::remainder(phase - event->t, period),
@@ -181,8 +196,9 @@ TEST(EventSection, SixDofApexSectionKeepsTheNeutralDirectionsAndTheStroboscopicM
   // ten times more damped bristles).
   ASSERT_EQ(nonzero.size(), 9u) << ::testing::PrintToString(apex.orbit.floquet.multipliers);
   const double mismatch = MultiplierMismatch(nonzero, time.orbit.floquet.multipliers);
-  EXPECT_LT(mismatch, 1e-6);
-  EXPECT_NEAR(apex.orbit.floquet.spectral_radius, time.orbit.floquet.spectral_radius, 1e-6);
+  EXPECT_LT(mismatch, kMultiplierAgreement);
+  EXPECT_NEAR(apex.orbit.floquet.spectral_radius, time.orbit.floquet.spectral_radius,
+              kMultiplierAgreement);
   std::printf("[ measured ] 6-DoF apex: non-zero multipliers differ by %.3g\n", mismatch);
 }
 

@@ -74,9 +74,11 @@ TEST(ServoTrack, EqualsAnIndependentIntegrationOfTheServoForEveryDamping) {
             tau == 0.0 ? std::array<double, 2>{x[layout.servo_position[k]], x[layout.servo_rate[k]]}
                        : IntegrateServo(20.0, zeta, x[layout.setpoint[k]],
                                         x[layout.servo_position[k]], x[layout.servo_rate[k]], tau);
-        EXPECT_NEAR(filled[layout.servo_position[k]], ref[0], 1e-12)
+        // The RK4 reference's 1e-7 s steps: round-off only.
+        EXPECT_NEAR(filled[layout.servo_position[k]], ref[0], testing::kRoundOff)
             << "zeta " << zeta << " tau " << tau << " coordinate " << k;
-        EXPECT_NEAR(filled[layout.servo_rate[k]], ref[1], 1e-10)  // rates ~ w larger
+        EXPECT_NEAR(filled[layout.servo_rate[k]], ref[1],
+                    100.0 * testing::kRoundOff)  // rates ~ w = 126 /s larger
             << "zeta " << zeta << " tau " << tau << " coordinate " << k;
         EXPECT_EQ(filled[layout.setpoint[k]], x[layout.setpoint[k]]);
       }

@@ -16,6 +16,7 @@
 #include "cli/optimize_command.h"
 #include "model/physics/material.h"
 #include "result_fixtures.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -83,14 +84,17 @@ TEST(Export, TheChosenPartMeetsEveryConstraintAtItsOwnOrbitOnAStockGauge) {
   // with a rigid ball d = F / K at the peak, so d/a = F / (K a), K = 3EI/a^3.
   const double a = chosen["contact_position"], force = chosen["peak_force"];
   const double e = chosen["youngs_modulus"], b = chosen["width"], h = chosen["thickness"];
+  // Recomputed from the JSON's round-trip numbers: round-off alone would meet
+  // testing::kRelativeRoundOff; 1e-9 relative is kept (not derived).
+  constexpr double kRecomputed = 1e-9;
   const double k = 3.0 * e * (b * h * h * h / 12.0) / (a * a * a);
-  EXPECT_NEAR(chosen["stiffness_at_contact"].get<double>(), k, 1e-9 * k);
+  EXPECT_NEAR(chosen["stiffness_at_contact"].get<double>(), k, kRecomputed * k);
   double ratio = NAN;
   for (const json& c : chosen["constraints"]) {
     if (c["metric"] == "deflection_ratio") ratio = c["value"];
   }
   // Force and deflection are the same sample of the orbit: equal to rounding.
-  EXPECT_NEAR(ratio, force / (k * a), 1e-9 * ratio);
+  EXPECT_NEAR(ratio, force / (k * a), kRecomputed * ratio);
   // The designed part is the optimum, evaluated again: the same orbit. The
   // optimiser continued from a neighbour's orbit, export starts from the
   // study's initial state: two Newton solutions within the orbit tolerance
@@ -98,7 +102,7 @@ TEST(Export, TheChosenPartMeetsEveryConstraintAtItsOwnOrbitOnAStockGauge) {
   // accuracy at the study's rtol 1e-8 (docs/model.md: ~1e-7 at most).
   const json optimum = ReadJsonFile(result);
   EXPECT_NEAR(finger["designed"]["spectral_radius"].get<double>(),
-              optimum["metrics"]["spectral_radius"].get<double>(), 1e-7);
+              optimum["metrics"]["spectral_radius"].get<double>(), 10.0 * testing::kStudyRtol);
   // The drawing lists the constraints, none in red.
   const std::string svg = ReadFile(dir + "/out/finger.svg");
   EXPECT_NE(svg.find("deflection_ratio &lt;= 0.15"), std::string::npos);

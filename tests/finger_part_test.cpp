@@ -21,9 +21,14 @@
 #include "cli/part_writers.h"
 #include "model/physics/material.h"
 #include "optim/finger_part.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
+
+using testing::kRoundOff;
+using testing::kSvgThreeDecimals_mm;
+using testing::UnitInLastDigit;
 
 // ------------------------------------------------------------ fixtures
 
@@ -74,20 +79,25 @@ TEST(FingerPart, DerivedValuesMatchHandCalculations) {
   EXPECT_DOUBLE_EQ(p.mount_dz, -0.02);
   EXPECT_DOUBLE_EQ(p.clamp_length, 0.03);
   // I = b h^3 / 12 = 0.04 * 2.34e-3^3 / 12 = 4.27097e-11 m^4 (§8: 4.27e-11).
-  EXPECT_NEAR(p.area_moment, 4.27097e-11, 1e-16);
+  EXPECT_NEAR(p.area_moment, 4.27097e-11, UnitInLastDigit(4.27097e-11, 6));
   // K = 3 E I / a^3 = 3 * 210e9 * 4.27097e-11 / 0.15^3 = 7972.5 N/m (§8: 7.97 kN/m).
-  EXPECT_NEAR(p.stiffness_at_contact, 7972.47, 0.01);
+  EXPECT_NEAR(p.stiffness_at_contact, 7972.47, UnitInLastDigit(7972.47, 6));
   // f1 = 1.8751^2 / (2 pi) sqrt(E I / (rho b h L^4)) = 67.65 Hz (§8: 68 Hz).
-  EXPECT_NEAR(p.first_natural_frequency, 67.65, 0.01);
-  EXPECT_NEAR(p.first_natural_frequency, 68.0, 0.5);
+  EXPECT_NEAR(p.first_natural_frequency, 67.65, UnitInLastDigit(67.65, 4));
+  EXPECT_NEAR(p.first_natural_frequency, 68.0, 0.5 * UnitInLastDigit(68.0, 2));
   // m = rho b h L = 7850 * 0.04 * 2.34e-3 * 0.17 = 0.124909 kg.
-  EXPECT_NEAR(p.mass, 0.124909, 1e-6);
+  EXPECT_NEAR(p.mass, 0.124909, UnitInLastDigit(0.124909, 6));
   // From the metrics: 200 N, sigma = 6 F a / (b h^2) = 821.8 MPa, SF = 1100 / 821.8.
   EXPECT_DOUBLE_EQ(p.peak_force, 200.0);
-  EXPECT_NEAR(p.max_stress, 6 * 200.0 * 0.15 / (0.04 * 2.34e-3 * 2.34e-3), 1.0);
-  EXPECT_NEAR(p.stress_safety_factor, 1100e6 / p.max_stress, 1e-12);
+  // The closed form in another order: kept at 1 Pa of 822 MPa (1.2e-9 relative;
+  // round-off would meet kRelativeRoundOff).
+  constexpr double kStress_Pa = 1.0;
+  EXPECT_NEAR(p.max_stress, 6 * 200.0 * 0.15 / (0.04 * 2.34e-3 * 2.34e-3), kStress_Pa);
+  EXPECT_NEAR(p.stress_safety_factor, 1100e6 / p.max_stress, kRoundOff);
+  // K quoted to 6 digits moves d by < 1e-10 m; 0.1 um kept (not derived).
+  constexpr double kDeflectionFromQuotedK_m = 1e-7;
   // d = F / K = 200 / 7972.47 = 25.09 mm.
-  EXPECT_NEAR(p.deflection_at_peak_force, 200.0 / 7972.47, 1e-7);
+  EXPECT_NEAR(p.deflection_at_peak_force, 200.0 / 7972.47, kDeflectionFromQuotedK_m);
 }
 
 TEST(FingerPart, RejectsAnInvalidFingerAndClamp) {
@@ -194,13 +204,13 @@ TEST(FingerPart, StockDesignIsReEvaluated) {
   ASSERT_DOUBLE_EQ(f.thickness, 2.25e-3);
   const FingerPart rounded = MakeFingerPart(f, m);
   const double ratio = 2.25 / 2.34;
-  EXPECT_NEAR(rounded.area_moment / design.area_moment, std::pow(ratio, 3), 1e-12);
+  EXPECT_NEAR(rounded.area_moment / design.area_moment, std::pow(ratio, 3), kRoundOff);
   EXPECT_NEAR(rounded.stiffness_at_contact / design.stiffness_at_contact, std::pow(ratio, 3),
-              1e-12);
-  EXPECT_NEAR(rounded.first_natural_frequency / design.first_natural_frequency, ratio, 1e-12);
-  EXPECT_NEAR(rounded.mass / design.mass, ratio, 1e-12);
+              kRoundOff);
+  EXPECT_NEAR(rounded.first_natural_frequency / design.first_natural_frequency, ratio, kRoundOff);
+  EXPECT_NEAR(rounded.mass / design.mass, ratio, kRoundOff);
   EXPECT_NEAR(rounded.deflection_at_peak_force / design.deflection_at_peak_force,
-              std::pow(ratio, -3), 1e-12);
+              std::pow(ratio, -3), kRoundOff);
 }
 
 // ------------------------------------------------------------ JSON, CSV
@@ -447,6 +457,9 @@ void ExpectSvgCarriesDesign(const FingerPart& p, const std::string& expected_mm_
   ASSERT_TRUE(svg.attributes.count("height"));
   ASSERT_TRUE(svg.attributes.count("viewBox"));
   EXPECT_EQ(svg.attributes.at("xmlns"), "http://www.w3.org/2000/svg");
+  // Both sides are the same SvgCanvas::N text of the same value: equal;
+  // 1e-9 mm only absorbs the parse.
+  constexpr double kSameText_mm = 1e-9;
   // 1 user unit = 1 mm: width/height in mm equal the viewBox size.
   std::istringstream view_box(svg.attributes.at("viewBox"));
   double vx, vy, vw, vh;
@@ -457,8 +470,8 @@ void ExpectSvgCarriesDesign(const FingerPart& p, const std::string& expected_mm_
   const std::string& height = svg.attributes.at("height");
   EXPECT_EQ(width.substr(width.size() - 2), "mm");
   EXPECT_EQ(height.substr(height.size() - 2), "mm");
-  EXPECT_NEAR(std::stod(width), vw, 1e-9);
-  EXPECT_NEAR(std::stod(height), vh, 1e-9);
+  EXPECT_NEAR(std::stod(width), vw, kSameText_mm);
+  EXPECT_NEAR(std::stod(height), vh, kSameText_mm);
 
   // Dimension texts in mm.
   std::istringstream expected(expected_mm_texts);
@@ -476,21 +489,23 @@ void ExpectSvgCarriesDesign(const FingerPart& p, const std::string& expected_mm_
   const double lc = p.clamp_length * 1e3, lt = (p.clamp_length + p.free_length) * 1e3;
   const double b = p.width * 1e3, h = p.thickness * 1e3;
   const XmlElement& top = *doc.by_id.at("top-outline");
-  EXPECT_NEAR(Attribute(top, "width"), lt, 1e-3);
-  EXPECT_NEAR(Attribute(top, "height"), b, 1e-3);
+  EXPECT_NEAR(Attribute(top, "width"), lt, kSvgThreeDecimals_mm);
+  EXPECT_NEAR(Attribute(top, "height"), b, kSvgThreeDecimals_mm);
   const XmlElement& clamp = *doc.by_id.at("top-clamp");
-  EXPECT_NEAR(Attribute(clamp, "x"), Attribute(top, "x"), 1e-9);
-  EXPECT_NEAR(Attribute(clamp, "width"), lc, 1e-3);
+  EXPECT_NEAR(Attribute(clamp, "x"), Attribute(top, "x"), kSameText_mm);
+  EXPECT_NEAR(Attribute(clamp, "width"), lc, kSvgThreeDecimals_mm);
   EXPECT_EQ(clamp.attributes.at("fill"), "url(#hatch)");
   const XmlElement& contact = *doc.by_id.at("top-contact");
   EXPECT_NEAR(Attribute(contact, "cx") - Attribute(top, "x"), lc + p.contact_position * 1e3,
-              1e-3);
-  EXPECT_NEAR(Attribute(contact, "cy") - Attribute(top, "y"), 0.5 * b, 1e-3);
+              kSvgThreeDecimals_mm);
+  EXPECT_NEAR(Attribute(contact, "cy") - Attribute(top, "y"), 0.5 * b, kSvgThreeDecimals_mm);
   const XmlElement& side = *doc.by_id.at("side-outline");
-  EXPECT_NEAR(Attribute(side, "width"), lt, 1e-3);
+  EXPECT_NEAR(Attribute(side, "width"), lt, kSvgThreeDecimals_mm);
+  // The drawn height's 3 decimals over h = 2.34 mm: < 3e-4 of the scale.
+  constexpr double kDrawnScale = 1e-3;
   const double exaggeration = Attribute(side, "height") / h;
   EXPECT_GE(exaggeration, 1.0 - 1e-6);
-  EXPECT_NEAR(exaggeration, std::round(exaggeration), 1e-3);
+  EXPECT_NEAR(exaggeration, std::round(exaggeration), kDrawnScale);
   EXPECT_NE(doc.all_text.find("thickness drawn \u00d7" +
                               std::to_string(static_cast<int>(std::round(exaggeration)))),
             std::string::npos);
@@ -641,6 +656,11 @@ void ExpectDxfCarriesDesign(const FingerPart& p) {
                                    "VIOLATION"}));
 
   const double lc = p.clamp_length * 1e3, lt = (p.clamp_length + p.free_length) * 1e3;
+  // The paper part's DXF values (30, 180, 20 mm) are short decimals that
+  // "%.10g" (cli/part_writers.cpp) writes exactly: only the mm conversion's
+  // round-off is left. Not a bound for any part: 10 digits of 180 mm allow
+  // 5e-8 mm.
+  constexpr double kDxfShortDecimals_mm = 1e-9;
   const double b = p.width * 1e3, a = p.contact_position * 1e3;
   std::vector<const DxfEntity*> outline, clamp, circles;
   std::string texts;
@@ -681,12 +701,12 @@ void ExpectDxfCarriesDesign(const FingerPart& p) {
     }
   }
   EXPECT_GT(clamp.size(), 4u);
-  EXPECT_NEAR(clamp_max_x, lc, 1e-9);
+  EXPECT_NEAR(clamp_max_x, lc, kDxfShortDecimals_mm);
   // Contact point.
   ASSERT_EQ(circles.size(), 1u);
   EXPECT_EQ(circles[0]->Str(8), "CONTACT");
-  EXPECT_NEAR(circles[0]->Get(10), lc + a, 1e-9);
-  EXPECT_NEAR(circles[0]->Get(20), 0.5 * b, 1e-9);
+  EXPECT_NEAR(circles[0]->Get(10), lc + a, kDxfShortDecimals_mm);
+  EXPECT_NEAR(circles[0]->Get(20), 0.5 * b, kDxfShortDecimals_mm);
   EXPECT_GT(circles[0]->Get(40), 0.0);
   // Dimension values as text, in mm.
   for (const std::string& wanted :
@@ -777,6 +797,10 @@ double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 
 void ExpectStlIsTheStrip(const FingerPart& p) {
   std::vector<StlFacet> facets;
+  // STL numbers have 10 significant digits ("%.9e", cli/part_writers.cpp):
+  // 5e-10 relative. Unit normals and areas are held to 1e-9, the bounding
+  // box to 1e-6 of its size (kept, not derived).
+  constexpr double kStlDigits = 1e-9, kStlBoundingBox = 1e-6;
   ASSERT_NO_THROW(facets = ParseAsciiStl(PartToStl(p)));
   ASSERT_EQ(facets.size(), 12u);
   const Vec3 size = {(p.clamp_length + p.free_length) * 1e3, p.width * 1e3, p.thickness * 1e3};
@@ -790,13 +814,13 @@ void ExpectStlIsTheStrip(const FingerPart& p) {
       }
     }
   }
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(hi[i] - lo[i], size[i], 1e-6 * size[i]) << i;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(hi[i] - lo[i], size[i], kStlBoundingBox * size[i]) << i;
   const Vec3 centre = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
 
   std::map<std::array<double, 6>, int> directed_edges;
   double area = 0.0;
   for (const StlFacet& f : facets) {
-    EXPECT_NEAR(std::sqrt(Dot(f.normal, f.normal)), 1.0, 1e-9);
+    EXPECT_NEAR(std::sqrt(Dot(f.normal, f.normal)), 1.0, kStlDigits);
     Vec3 centroid{};
     for (const Vec3& v : f.vertices) {
       for (int i = 0; i < 3; ++i) centroid[i] += v[i] / 3.0;
@@ -806,7 +830,7 @@ void ExpectStlIsTheStrip(const FingerPart& p) {
     const Vec3 n = Cross(Sub(f.vertices[1], f.vertices[0]), Sub(f.vertices[2], f.vertices[0]));
     const double twice_area = std::sqrt(Dot(n, n));
     ASSERT_GT(twice_area, 0.0) << "degenerate facet";
-    EXPECT_NEAR(Dot(n, f.normal) / twice_area, 1.0, 1e-9) << "winding disagrees with normal";
+    EXPECT_NEAR(Dot(n, f.normal) / twice_area, 1.0, kStlDigits) << "winding disagrees with normal";
     area += 0.5 * twice_area;
     for (int i = 0; i < 3; ++i) {
       const Vec3& a = f.vertices[i];
@@ -822,7 +846,7 @@ void ExpectStlIsTheStrip(const FingerPart& p) {
     EXPECT_EQ(directed_edges.count(reverse), 1u) << "edge without its opposite";
   }
   EXPECT_NEAR(area, 2.0 * (size[0] * size[1] + size[1] * size[2] + size[0] * size[2]),
-              1e-9 * size[0] * size[1]);
+              kStlDigits * size[0] * size[1]);
 }
 
 TEST(FingerPart, ConstraintsAreShownAndAViolationIsRed) {

@@ -13,6 +13,9 @@
 namespace dribble {
 namespace {
 
+using testing::IntegrationTolerance;
+using testing::kStudyRtol;
+
 // The paper-like 1-DoF orbit at t = 0, in flight with the ball falling.
 struct Orbit {
   ModelParams params = testing::PaperModel(1);
@@ -76,7 +79,7 @@ TEST(FlightSection, TooCloseAStartMovesToTheMiddleOfTheLongestFlight) {
   // The middle of that phase, half of it from either end. The two runs
   // start from different states of the orbit, so their event times agree
   // to the integration error: rtol 1e-8 on times of order T = 0.45 s.
-  constexpr double kEventTimeTol = 1e-8 * 0.45;
+  constexpr double kEventTimeTol = kStudyRtol * 0.45;
   EXPECT_NEAR(s.state.time, 0.5 * (begin->t + end), kEventTimeTol);
   EXPECT_NEAR(s.event_distance_s, 0.5 * (end - begin->t), kEventTimeTol);
   // Ballistic flight back to that lift-off: z(t) = z_m + v_m dt - g dt^2 / 2
@@ -92,7 +95,7 @@ TEST(FlightSection, TooCloseAStartMovesToTheMiddleOfTheLongestFlight) {
                                    o.params.finger.mount_dx - r;
   // Event location and the interpolant are good to the solver's tolerances
   // (atol 1e-10 m); 1e-6 m leaves room for the dense output's error.
-  EXPECT_NEAR(z, contact, 1e-6);
+  EXPECT_NEAR(z, contact, IntegrationTolerance(kStudyRtol));
 }
 
 TEST(FlightSection, NoFlightPhaseLongEnoughIsReported) {

@@ -12,6 +12,8 @@ namespace dribble {
 namespace {
 
 using testing::EventLog;
+using testing::kRoundOff;
+using testing::UnitInLastDigit;
 
 // One vertical drop (gravity off) at speed v onto the floor; returns the
 // rebound speed over the impact speed, measured at lift-off.
@@ -59,15 +61,19 @@ TEST(FloorContact, UndampedBouncesConserveEnergyOverOneHundredBounces) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// The restitution measured at rtol 1e-11 against the Hunt-Crossley
+// calibration's target: 1e-3, a bound kept as it was (not derived).
+constexpr double kCalibratedRestitution = 1e-3;
+
 TEST(FloorContact, CalibratedDampingGivesTheTargetRestitution) {
   NormalContactParams c;
   c.stiffness = 4.1e4;
   c.damping = HuntCrossleyDampingForRestitution(c.stiffness, 0.8, 5.94);
-  EXPECT_NEAR(MeasuredRestitution(c, 5.94), 0.8, 1e-3);
+  EXPECT_NEAR(MeasuredRestitution(c, 5.94), 0.8, kCalibratedRestitution);
   // The relation holds for any exponent n (docs/theory.md section 2).
   c.exponent = 1.5;
   c.damping = HuntCrossleyDampingForRestitution(c.stiffness, 0.8, 5.94);
-  EXPECT_NEAR(MeasuredRestitution(c, 5.94), 0.8, 1e-3);
+  EXPECT_NEAR(MeasuredRestitution(c, 5.94), 0.8, kCalibratedRestitution);
 }
 
 TEST(FloorContact, RestitutionFallsMonotonicallyAsDampingRises) {
@@ -84,13 +90,13 @@ TEST(FloorContact, RestitutionFallsMonotonicallyAsDampingRises) {
 
 TEST(FloorContact, HuntCrossleyChiMatchesTheExactRelationTable) {
   // docs/theory.md section 2: exact chi for e = 0.9, 0.8, 0.6 is 0.167, 0.373, 0.975 (3 digits).
-  EXPECT_NEAR(HuntCrossleyChiForRestitution(0.9), 0.167, 1e-3);
-  EXPECT_NEAR(HuntCrossleyChiForRestitution(0.8), 0.373, 1e-3);
-  EXPECT_NEAR(HuntCrossleyChiForRestitution(0.6), 0.975, 1e-3);
+  EXPECT_NEAR(HuntCrossleyChiForRestitution(0.9), 0.167, UnitInLastDigit(0.167, 3));
+  EXPECT_NEAR(HuntCrossleyChiForRestitution(0.8), 0.373, UnitInLastDigit(0.373, 3));
+  EXPECT_NEAR(HuntCrossleyChiForRestitution(0.6), 0.975, UnitInLastDigit(0.975, 3));
   for (double e : {0.3, 0.55, 0.78, 0.95}) {
     const double chi = HuntCrossleyChiForRestitution(e);
-    EXPECT_NEAR(std::log((1 + chi) / (1 - chi * e)), chi * (1 + e), 1e-12);
-    EXPECT_NEAR(HuntCrossleyRestitutionForChi(chi), e, 1e-12);
+    EXPECT_NEAR(std::log((1 + chi) / (1 - chi * e)), chi * (1 + e), kRoundOff);
+    EXPECT_NEAR(HuntCrossleyRestitutionForChi(chi), e, kRoundOff);
   }
 }
 
@@ -118,7 +124,10 @@ TEST(FloorContact, GravityChangesTheCalibratedRestitutionOnlyThroughTheDamping) 
     }
   }
   const double contact_time = t_up - t_down;
-  EXPECT_NEAR(contact_time, M_PI * std::sqrt(p.ball.mass / 4.1e4), 0.15 * contact_time);
+  // The Hertzian contact against the linear spring's half period: 15 %.
+  constexpr double kLinearSpringEstimate = 0.15;
+  EXPECT_NEAR(contact_time, M_PI * std::sqrt(p.ball.mass / 4.1e4),
+              kLinearSpringEstimate * contact_time);
   const double bound = (1.0 - 0.8) * p.gravity * contact_time / 5.94;
   EXPECT_LT(v_up / 5.94, 0.8);  // deeper, longer contact: a little more loss
   EXPECT_GT(v_up / 5.94, 0.8 - bound);
@@ -129,13 +138,15 @@ TEST(FloorContact, KelvinVoigtRestitutionIsConstantAndMatchesTheClosedForm) {
   c.law = NormalContactLaw::kKelvinVoigt;
   c.stiffness = 4.1e4;
   c.damping = 40.0;
+  // The run at rtol 1e-11 against the closed form: 1e-6 kept (not derived).
+  constexpr double kKelvinVoigtClosedForm = 1e-6;
   const double expected = KelvinVoigtRestitution(c.stiffness, c.damping, 0.6);
-  EXPECT_NEAR(MeasuredRestitution(c, 2.0), expected, 1e-6);
-  EXPECT_NEAR(MeasuredRestitution(c, 6.0), expected, 1e-6);
+  EXPECT_NEAR(MeasuredRestitution(c, 2.0), expected, kKelvinVoigtClosedForm);
+  EXPECT_NEAR(MeasuredRestitution(c, 6.0), expected, kKelvinVoigtClosedForm);
   // Overdamped contact still lets go when the force vanishes.
   c.damping = 2.5 * 2.0 * std::sqrt(c.stiffness * 0.6);
   EXPECT_NEAR(MeasuredRestitution(c, 3.0), KelvinVoigtRestitution(c.stiffness, c.damping, 0.6),
-              1e-6);
+              kKelvinVoigtClosedForm);
 }
 
 }  // namespace

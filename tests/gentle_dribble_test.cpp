@@ -10,6 +10,7 @@
 
 #include "closed_loop_support.h"
 #include "model/physics/finger.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -52,19 +53,27 @@ class GentleDribble6Dof : public ::testing::Test {
 Study* GentleDribble6Dof::study_ = nullptr;
 ClosedLoopRun* GentleDribble6Dof::run_ = nullptr;
 
+// The study starts 5 cm off the set-point (its initial_state): the first
+// period's lateral error is that offset, held to 1 nm (not derived).
+constexpr double kStartOffsetAgreement_m = 1e-9;
+// Periodic to 1 mm and 1 ms over the last two cycles (a bound, not derived).
+constexpr double kPeriodicAgreement = 1e-3;
+
 TEST_F(GentleDribble6Dof, RunCompletesFromThePerturbedStart) {
   ASSERT_TRUE(run_->result.status.ok()) << run_->result.status.message;
   ASSERT_EQ(run_->periods.size(), static_cast<std::size_t>(kCycles));
   // The same perturbed start as paper_6dof_closed_loop.json: 5 cm off the
   // set-point, the observer 5 cm off the ball.
-  EXPECT_NEAR(run_->periods[0].lateral_error_start, 0.05, 1e-9);
+  EXPECT_NEAR(run_->periods[0].lateral_error_start, 0.05, kStartOffsetAgreement_m);
   EXPECT_GT(run_->periods[0].max_estimate_error, 0.049);
   // The finger of the study: K = 3 E I / a^3 = 1.215 kN/m, in the range
   // where a 20 N peak needs a relative speed below 1 m/s, and linear beam
   // theory holds at 20 N (d/a = 0.11, limit 0.15).
   const FingerParams& f = study_->model.finger;
   const double k = CantileverStiffness(FlexuralRigidity(f), f.contact_position);
-  EXPECT_NEAR(k, 1215.0, 5.0);
+  // The study's K = 3 E I / a^3 = 1.215 kN/m quoted to 3 digits (+-5 N/m).
+  constexpr double kQuotedStiffness_N_per_m = 5.0;
+  EXPECT_NEAR(k, 1215.0, kQuotedStiffness_N_per_m);
   for (const PeriodMetrics& p : run_->plant) {
     EXPECT_FALSE(p.linear_theory_exceeded) << "deflection ratio " << p.deflection_ratio;
   }
@@ -91,11 +100,15 @@ TEST_F(GentleDribble6Dof, PeakNormalForceIsAboutTwentyNewtons) {
   const double m = study_->model.ball.mass;
   const double period = study_->model.hand.trajectory.sine.period;
   for (int c = 10; c < kCycles; ++c) {
+    // Measured 0.74 m/s at touch-down; F ~ v sqrt(K m) to 10 % (linear
+    // spring, rigid ball). Bounds, not derived.
+    constexpr double kTouchDownSpeedSpread_mps = 0.05, kPeakForceEstimate = 0.10;
     const double v_rel = TouchDownSpeed(*run_, c, period);
     ASSERT_TRUE(std::isfinite(v_rel)) << "no touch-down in cycle " << c;
-    EXPECT_NEAR(v_rel, 0.74, 0.05) << "cycle " << c;
+    EXPECT_NEAR(v_rel, 0.74, kTouchDownSpeedSpread_mps) << "cycle " << c;
     const double estimate = v_rel * std::sqrt(k * m);
-    EXPECT_NEAR(run_->periods[c].peak_normal_force, estimate, 0.10 * estimate) << "cycle " << c;
+    EXPECT_NEAR(run_->periods[c].peak_normal_force, estimate, kPeakForceEstimate * estimate)
+        << "cycle " << c;
   }
 }
 
@@ -110,8 +123,9 @@ TEST_F(GentleDribble6Dof, LateralErrorBelowOneMillimetreFromCycleEight) {
   for (int c = 15; c < kCycles; ++c) EXPECT_LT(run_->periods[c].lateral_error_start, 0.2e-3) << c;
   const std::size_t n = run_->plant.size();
   ASSERT_GE(n, 3u);
-  EXPECT_NEAR(run_->plant[n - 1].apex_height, run_->plant[n - 2].apex_height, 1e-3);
-  EXPECT_NEAR(run_->plant[n - 1].contact_time_hand, run_->plant[n - 2].contact_time_hand, 1e-3);
+  EXPECT_NEAR(run_->plant[n - 1].apex_height, run_->plant[n - 2].apex_height, kPeriodicAgreement);
+  EXPECT_NEAR(run_->plant[n - 1].contact_time_hand, run_->plant[n - 2].contact_time_hand,
+              kPeriodicAgreement);
   for (const ClosedLoopPeriodMetrics& p : run_->periods) {
     EXPECT_LT(p.max_abs_beta, study_->model.controller.max_tilt);
     EXPECT_LT(p.max_abs_gamma, study_->model.controller.max_tilt);

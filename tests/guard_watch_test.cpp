@@ -16,9 +16,12 @@
 #include "model/system/dynamics.h"
 #include "model/system/guards.h"
 #include "tests/closed_loop_support.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
+
+using testing::UnitInLastDigit;
 
 // A hybrid trajectory by fixed-step RK4: steps of h, guards checked at
 // every step end, a crossing located by bisection on re-steps from the
@@ -161,11 +164,13 @@ TEST(GuardWatch, AFingerContactInsideOneBallisticStepIsFound) {
     Rk4Reference reference(model, kReferenceStep);
     const std::vector<double> x = reference.MapOnePeriod(0.0, x0, &touchdowns);
     ASSERT_EQ(touchdowns.size(), 1u);
-    EXPECT_NEAR(touchdowns[0], 0.13105, 1e-5);  // the independent DOP853 run, to its 5 digits
+    EXPECT_NEAR(touchdowns[0], 0.13105,
+                UnitInLastDigit(0.13105, 5));  // the independent DOP853 run, to its 5 digits
     EXPECT_NEAR(image[0], x[0], kAgreement) << ToString(method);
     EXPECT_NEAR(image[1], x[1], kAgreement) << ToString(method);
-    EXPECT_NEAR(image[0], 0.113369, 1e-6) << ToString(method);  // DOP853, to its 6 digits
-    EXPECT_NEAR(image[1], 2.444757, 1e-6) << ToString(method);
+    EXPECT_NEAR(image[0], 0.113369, UnitInLastDigit(0.113369, 6))
+        << ToString(method);  // DOP853, to its 6 digits
+    EXPECT_NEAR(image[1], 2.444757, UnitInLastDigit(2.444757, 7)) << ToString(method);
   }
 }
 

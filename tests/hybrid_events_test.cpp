@@ -34,12 +34,15 @@ TEST(HybridEvents, BallRollingTowardTheTipRunsOffIt) {
   SimulationOptions options;
   options.periods = 2;
   sim.Run(MakeHybridState(model, init), options, &log);
+  // The tip-exit event at the default rtol: the contact point on the tip to
+  // 1 nm (a bound, not derived).
+  constexpr double kTipExitArc_m = 1e-9;
   ASSERT_TRUE(HasAction(log.events, EventAction::kTipExit));
   for (const EventRecord& e : log.events) {
     if (e.action != EventAction::kTipExit) continue;
     const ContactState<double> c =
         EvaluateContacts(model, ContactMode{}, Unpack(model, e.t, e.state.data()));
-    EXPECT_NEAR(c.arc_length, p.finger.length, 1e-9);
+    EXPECT_NEAR(c.arc_length, p.finger.length, kTipExitArc_m);
     EXPECT_GT(c.deflection, 0.0);  // the contact ends with the strip still bent
     EXPECT_FALSE(e.mode_after.finger);
   }
@@ -71,7 +74,8 @@ TEST(HybridEvents, ConstantRestitutionBouncingOnTheFloorIsReportedAsChatter) {
   p.floor.contact.law = NormalContactLaw::kKelvinVoigt;
   p.floor.contact.stiffness = 1e7;
   p.floor.contact.damping = 80.0;
-  ASSERT_NEAR(KelvinVoigtRestitution(1e7, 80.0, p.ball.mass), 0.95, 0.01);
+  ASSERT_NEAR(KelvinVoigtRestitution(1e7, 80.0, p.ball.mass), 0.95,
+              testing::UnitInLastDigit(0.95, 2));
   InitialState init;
   init.position = {0, 0, 0.5};
   const DribbleModel model(p, init.position);
@@ -118,7 +122,8 @@ TEST(HybridEvents, BallStiffnessInSeriesLengthensTheHandContact) {
   const double k = 3 * FlexuralRigidity(FingerParams{}) / std::pow(0.15, 3);
   const double ratio = std::sqrt(k / (k * 4.1e4 / (k + 4.1e4)));
   // The hand moves during contact, so the ratio holds to a few percent only.
-  EXPECT_NEAR(soft / rigid, ratio, 0.03);
+  constexpr double kMovingHand = 0.03;
+  EXPECT_NEAR(soft / rigid, ratio, kMovingHand);
   EXPECT_GT(soft, rigid);
 }
 

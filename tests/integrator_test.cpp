@@ -105,21 +105,25 @@ class Oscillator final : public OdeSystem {
   static constexpr double kOmega = 2.0 * M_PI;
 };
 
+constexpr double kRtol = 1e-10;
+
 TEST(CvodesIntegrator, BdfAndAdamsReturnAnOscillatorToItsStartAfterOnePeriod) {
   for (const bool bdf : {true, false}) {
     Oscillator ode;
     IntegratorOptions o;
     o.kind = bdf ? IntegratorKind::kBdf : IntegratorKind::kAdams;
-    o.rtol = 1e-10;
+    o.rtol = kRtol;
     o.atol = {1e-12, 1e-12};
     o.profile = true;
     const double x0[2] = {1.0, 0.0};
     CvodesIntegrator integrator(ode, o, 0.0, x0);
     while (!integrator.Step(1.0)) {
     }
+    // (100 steps of local error kRtol, with margin: 10x in the position,
+    // 100x in the rate, which carries omega = 2 pi.)
     // The global error of a 1e-10 local tolerance over ~100 steps.
-    EXPECT_NEAR(integrator.state()[0], 1.0, 1e-7) << (bdf ? "bdf" : "adams");
-    EXPECT_NEAR(integrator.state()[1], 0.0, 1e-6) << (bdf ? "bdf" : "adams");
+    EXPECT_NEAR(integrator.state()[0], 1.0, 1e3 * kRtol) << (bdf ? "bdf" : "adams");
+    EXPECT_NEAR(integrator.state()[1], 0.0, 1e4 * kRtol) << (bdf ? "bdf" : "adams");
     const IntegratorStats stats = integrator.stats();
     const IntegratorProfile& p = *integrator.profile();
     EXPECT_EQ(p.linear_setup.calls, stats.lin_setups);

@@ -25,8 +25,11 @@ void ExpectJacobianMatchesFiniteDifferences(const DribbleModel& model, const Con
     ode.Rhs(t, xm.data(), fm.data());
     for (int i = 0; i < n; ++i) {
       const double fd = (fp[i] - fm[i]) / (2 * h);
+      // With h = 1e-6 relative that is ~2e-10 relative; 1e-5 is kept
+      // (the contact forces' third derivatives are large; not derived).
+      constexpr double kCentralDifference = 1e-5;
       // Central differences: error ~ h^2 f''' + eps f / h.
-      EXPECT_NEAR(jac[j * n + i], fd, 1e-5 * std::max(1.0, std::abs(fd)))
+      EXPECT_NEAR(jac[j * n + i], fd, kCentralDifference * std::max(1.0, std::abs(fd)))
           << "d f[" << model.layout().names[i] << "] / d " << model.layout().names[j];
     }
   }

@@ -12,6 +12,9 @@
 namespace dribble {
 namespace {
 
+using testing::kRoundOff;
+using testing::kUlpRoundOff;
+
 // The friction coefficient after sliding at constant slip v_r from s = 0:
 // the bristle law (seed eq. 5) by classic RK4 with `steps` steps per
 // relaxation time g / (sigma0 |v_r|), over `relaxation_times` of them.
@@ -44,10 +47,11 @@ TEST(LuGre, SteadySlidingCoefficientIsStribeckPlusViscous) {
     // The friction opposes the slip: mu = -(g sgn v + sigma2 v). The slip
     // regularisation shifts the steady bristle by eps / |v| relative (eps =
     // 1e-9 m/s); RK4 adds < 1e-12.
-    const double tolerance = 2.0 * kSlipSpeedRegularisation / std::abs(v) + 1e-12;
+    constexpr double kRk4Error = 1e-12;  // the bound of the comment above
+    const double tolerance = 2.0 * kSlipSpeedRegularisation / std::abs(v) + kRk4Error;
     EXPECT_NEAR(mu.x(), -expected, tolerance) << "v = " << v;
-    EXPECT_NEAR(SteadyStateFrictionCoefficient(p, v), expected, 1e-15);
-    EXPECT_NEAR(mu.y(), 0.0, 1e-15);
+    EXPECT_NEAR(SteadyStateFrictionCoefficient(p, v), expected, kUlpRoundOff);
+    EXPECT_NEAR(mu.y(), 0.0, kUlpRoundOff);
   }
 }
 
@@ -74,7 +78,8 @@ TEST(LuGre, BallLandingWithBackSpinEndsRolling) {
   EXPECT_LT(std::abs(slip), 1e-4);
   const double expected = (m * r * 1.0 - I * 4.0) / (I / r + m * r);
   // The viscous bristle terms act for the few ms of the transient only: 1 %.
-  EXPECT_NEAR(s.velocity.y(), expected, 0.01 * std::abs(expected));
+  constexpr double kBristleTransient = 0.01;
+  EXPECT_NEAR(s.velocity.y(), expected, kBristleTransient * std::abs(expected));
 }
 
 
@@ -110,7 +115,7 @@ TEST(LuGreDefaults, EffectiveCoefficientStaysInTheMeasuredBandOverDribbleSlipSpe
     const double mu = -SteadySlidingCoefficient(p, Vec2<double>(v, 0.0), 200, 40).x();
     // exp(-40) of the transient is left, and the slip regularisation moves
     // the steady bristle by eps / v relative (eps = 1e-9 m/s).
-    EXPECT_NEAR(mu, SteadyMu(p, v), 1e-12 + 2.0 * kSlipSpeedRegularisation / v) << v;
+    EXPECT_NEAR(mu, SteadyMu(p, v), kRoundOff + 2.0 * kSlipSpeedRegularisation / v) << v;
     EXPECT_GE(mu, kBandLow) << v;
     EXPECT_LE(mu, kBandHigh) << v;
   }

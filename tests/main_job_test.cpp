@@ -19,6 +19,7 @@
 #include "cli/study.h"
 #include "model/physics/material.h"
 #include "result_fixtures.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -100,9 +101,11 @@ void ExpectTheOptimumAnalysedNotTheStudysDesign(const std::string& dir) {
   // optimum's spectral radius from its own study matches the optimiser's.
   // Both come from sensitivity monodromies at rtol 1e-8; 1e-6 is 100 rtol.
   EXPECT_NEAR(orbit["spectral_radius"].get<double>(),
-              optimum["metrics"]["spectral_radius"].get<double>(), 1e-6);
+              optimum["metrics"]["spectral_radius"].get<double>(),
+              testing::IntegrationTolerance(testing::kStudyRtol));
   EXPECT_NEAR(orbit["contact_time_hand"].get<double>(),
-              optimum["metrics"]["contact_time_hand"].get<double>(), 1e-6);
+              optimum["metrics"]["contact_time_hand"].get<double>(),
+              testing::IntegrationTolerance(testing::kStudyRtol));
   const json baseline = ReadJsonFile(dir + "/poincare_baseline.json");
   EXPECT_EQ(baseline["study_hash"], optimum["study_hash"]);
   EXPECT_GT(std::abs(baseline["contact_time_hand"].get<double>() -

@@ -255,8 +255,9 @@ TEST(NewtonBroyden, MetricsWithSensitivitiesEqualThoseWithout) {
     const PeriodMetrics& a = plain.metrics;
     const PeriodMetrics& b = with.metrics;
     const PeriodMetrics& reported = s.orbit.metrics;
+    // ~rtol relative each (the comment above): 1e4 rtol, a bound with margin.
     auto near = [&](double x, double y, const char* what) {
-      EXPECT_NEAR(x, y, 1e-6 * std::max(1.0, std::abs(x))) << what << " (" << dof << "-DoF)";
+      EXPECT_NEAR(x, y, 1e4 * kRtol * std::max(1.0, std::abs(x))) << what << " (" << dof << "-DoF)";
     };
     for (const PeriodMetrics* m : {&b, &reported}) {
       near(a.contact_time_hand, m->contact_time_hand, "contact_time_hand");

@@ -52,11 +52,13 @@ TEST(Optimization, AnalyticOptimumIsFoundByEveryBackEndToOnePartPerMillion) {
     options.ftol_rel = 1e-14;
     options.ipopt_tolerance = 1e-10;
     options.fd_step = 1e-6;  // analytic: truncation error only
+    // The analytic problem's optimum (0.2, 0.4), f = 0.02, to 1e-6 (not derived).
+    constexpr double kAnalyticOptimum = 1e-6;
     const OptimizationResult r = Optimize(problem, options, 1e-12);
     ASSERT_TRUE(r.feasible) << backend << ": " << r.message;
-    EXPECT_NEAR(r.design[0], 0.2, 1e-6) << backend;
-    EXPECT_NEAR(r.design[1], 0.4, 1e-6) << backend;
-    EXPECT_NEAR(r.objective, 0.02, 1e-6) << backend;
+    EXPECT_NEAR(r.design[0], 0.2, kAnalyticOptimum) << backend;
+    EXPECT_NEAR(r.design[1], 0.4, kAnalyticOptimum) << backend;
+    EXPECT_NEAR(r.objective, 0.02, kAnalyticOptimum) << backend;
     ASSERT_EQ(r.constraints.size(), 1u);
     EXPECT_TRUE(r.constraints[0].active) << backend;
   }
@@ -78,11 +80,15 @@ TEST(Optimization, NloptAndIpoptReachTheSameOptimumOnThePaperStudy) {
   // (b, h) with equal I = b h^3 / 12: compare the objective and the identified
   // quantities (I and a), not b and h. The metrics carry the integrator's
   // noise (rtol 1e-8 on peaks and contact times): 1e-5 relative on f.
-  EXPECT_NEAR(a.objective, b.objective, 1e-5 * std::abs(a.objective));
+  // 1e3 rtol (the study's 1e-8) relative on f; I and a as identified by two
+  // optimisers (bounds, not derived).
+  constexpr double kObjectiveAgreement = 1e3 * testing::kStudyRtol;
+  constexpr double kIdentifiedAreaMoment = 2e-3, kIdentifiedContactPosition_m = 1e-4;
+  EXPECT_NEAR(a.objective, b.objective, kObjectiveAgreement * std::abs(a.objective));
   const double ia = StripAreaMoment(a.design[0], a.design[1]);
   const double ib = StripAreaMoment(b.design[0], b.design[1]);
-  EXPECT_NEAR(ia, ib, 2e-3 * ia);
-  EXPECT_NEAR(a.design[2], b.design[2], 1e-4);
+  EXPECT_NEAR(ia, ib, kIdentifiedAreaMoment * ia);
+  EXPECT_NEAR(a.design[2], b.design[2], kIdentifiedContactPosition_m);
 }
 
 TEST(Optimization, PaperOptimumIsNotImprovedByFeasibleOnePercentPerturbations) {
@@ -315,8 +321,9 @@ TEST(Optimization, EpsilonConstraintFrontOfTwoParabolasLiesOnTheKnownCurve) {
   for (const ParetoPoint& p : front.points) {
     if (p.dominated) continue;
     ++kept;
+    constexpr double kCobylaFront = 1e-5;  // ~1e-6 (below), with 10x margin
     // COBYLA's constraint tolerance and xtol leave ~1e-6 on the curve.
-    EXPECT_NEAR(std::sqrt(p.values[0]) + std::sqrt(p.values[1]), 1.0, 1e-5)
+    EXPECT_NEAR(std::sqrt(p.values[0]) + std::sqrt(p.values[1]), 1.0, kCobylaFront)
         << "x = " << p.design[0];
   }
   EXPECT_GE(kept, options.levels);  // the two anchors plus levels - 1 interior points

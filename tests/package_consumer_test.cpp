@@ -141,8 +141,10 @@ TEST(PackageConsumer, InstallsAndBuildsAnExternalProjectThatSimulatesAndOptimise
     EXPECT_GE(apex, z_low - radius) << output;
     EXPECT_LE(apex, z_high - radius + deflection) << output;
   }
+  constexpr double kFiveDigits_m = 1e-4;  // 5 digits of an apex height ~1 m
   // Near the stable period-1 orbit, the two periods repeat (README: to 5 digits).
-  EXPECT_NEAR(Number(values, "apex_height_0"), Number(values, "apex_height_1"), 1e-4) << output;
+  EXPECT_NEAR(Number(values, "apex_height_0"), Number(values, "apex_height_1"), kFiveDigits_m)
+      << output;
 
   // The shipped default study optimises to a feasible finger (exit 0) and
   // journals into SQLite.

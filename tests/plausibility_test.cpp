@@ -15,6 +15,7 @@
 #include "cli/validate_command.h"
 #include "model/system/plausibility.h"
 #include "result_fixtures.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -113,7 +114,8 @@ TEST(Plausibility, TheExpectedPeakForceIsVTimesTheRootOfKm) {
   }, /*as_json=*/true);
   EXPECT_EQ(v.code, kExitSuccess);
   // v: the ball's speed at the floor from its start plus the hand's peak speed.
-  const double g = 9.81, r = 0.1194, m = 0.6, z0 = 0.6214, v0 = 3.8673;
+  const double g = 9.81, r = 0.1194, m = 0.6, z0 = testing::kPaperOrbitHeight_m,
+               v0 = -testing::kPaperOrbitVelocity_mps;
   const double speed = std::sqrt(v0 * v0 + 2 * g * (z0 - r)) + 2 * M_PI * 0.10 / 0.45;
   const double k = 3 * 210e9 * (0.04 * std::pow(2.34e-3, 3) / 12) / std::pow(0.015, 3);
   const double force = speed * std::sqrt(k * m);
@@ -167,7 +169,7 @@ TEST(Plausibility, ABallStartedInsideTheFingerIsAnErrorNamingTheOverlap) {
   InitialState s;
   s.position = {0.0, 0.0, 0.85 - r + 0.03};
   s.time = 0.45 / 4;
-  EXPECT_NEAR(InitialFingerOverlap(s, p), 0.13, 1e-12);
+  EXPECT_NEAR(InitialFingerOverlap(s, p), 0.13, testing::kRoundOff);
   // Beside the strip (a past the tip) there is no finger to overlap.
   p.finger.contact_position = 0.15;
   p.finger.length = 0.17;

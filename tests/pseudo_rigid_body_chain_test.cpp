@@ -10,12 +10,14 @@
 #include <stdexcept>
 
 #include "model/physics/pseudo_rigid_body_chain.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
 
-// A few round-offs of a sum over at most kMaxChainLinks terms.
-constexpr double kRoundOff = 1e-12;
+// A few round-offs of a sum over at most kMaxChainLinks terms: kRoundOff.
+using testing::kRoundOff;
+using testing::kUlpRoundOff;
 
 double RelativeError(double value, double exact) { return value / exact - 1.0; }
 
@@ -42,14 +44,14 @@ TEST(PseudoRigidBodyChain, JointsSitAtSegmentMidpointsWithTheMidpointRulesFactor
   ASSERT_EQ(chain.joints.size(), 10u);
   ASSERT_EQ(chain.links.size(), 11u);
   const double l = 0.15 / 9;
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(chain.joints[i].position, (i + 0.5) * l, 1e-15);
-  EXPECT_NEAR(chain.joints[9].position, 0.15 + 0.5 * 0.02, 1e-15);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(chain.joints[i].position, (i + 0.5) * l, kUlpRoundOff);
+  EXPECT_NEAR(chain.joints[9].position, 0.15 + 0.5 * 0.02, kUlpRoundOff);
   EXPECT_NEAR(chain.stiffness_factor, 1.0 - 1.0 / (4.0 * 81.0), kRoundOff);
   const double ei = FlexuralRigidity(finger);
   EXPECT_NEAR(RelativeError(chain.joints[0].stiffness, chain.stiffness_factor * ei / l), 0.0,
               kRoundOff);
   EXPECT_EQ(chain.contact_link, 9);
-  EXPECT_NEAR(chain.links[9].start + chain.links[9].length, chain.joints[9].position, 1e-15);
+  EXPECT_NEAR(chain.links[9].start + chain.links[9].length, chain.joints[9].position, kUlpRoundOff);
 }
 
 TEST(PseudoRigidBodyChain, LinksPartitionTheStripAndItsMass) {
@@ -58,11 +60,11 @@ TEST(PseudoRigidBodyChain, LinksPartitionTheStripAndItsMass) {
     const PseudoRigidBodyChain chain = MakePseudoRigidBodyChain(finger, n, 0.0);
     double mass = 0.0, end = 0.0;
     for (const ChainLink& link : chain.links) {
-      EXPECT_NEAR(link.start, end, 1e-15);
+      EXPECT_NEAR(link.start, end, kUlpRoundOff);
       end = link.start + link.length;
       mass += link.mass;
     }
-    EXPECT_NEAR(end, finger.length, 1e-15);
+    EXPECT_NEAR(end, finger.length, kUlpRoundOff);
     EXPECT_NEAR(RelativeError(mass, FingerMass(finger)), 0.0, kRoundOff) << n;
   }
 }
@@ -96,7 +98,7 @@ TEST(PseudoRigidBodyChain, DampingIsStiffnessProportionalAndGivesTheLinearisedCo
   finger.damping = 200.0;
   const double d_ref = 0.02;
   const PseudoRigidBodyChain chain = MakePseudoRigidBodyChain(finger, 10, d_ref);
-  EXPECT_NEAR(chain.contact_damping, 200.0 * d_ref, 1e-12);
+  EXPECT_NEAR(chain.contact_damping, 200.0 * d_ref, kRoundOff);
   const double tau =
       chain.contact_damping / CantileverStiffness(FlexuralRigidity(finger), 0.15);
   for (const ChainJoint& j : chain.joints) {

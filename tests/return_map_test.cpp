@@ -13,6 +13,8 @@
 namespace dribble {
 namespace {
 
+using testing::kUlpRoundOff;
+
 struct OrbitCase {
   ModelParams params;
   InitialState initial = testing::PaperInitialState();
@@ -104,12 +106,15 @@ TEST(ReturnMap, ErrorEvolutionContractsAtTheSpectralRadius) {
   const PeriodicOrbit orbit = SolveOrbit(model, testing::TightSolver(1e-10), c, &map);
   ASSERT_TRUE(orbit.ok());
   const Eigen::Vector2d delta(1e-4, -2e-4);
+  // The ratio over 40 periods of a rotating error against |multiplier|: 5 %
+  // (a bound, not derived).
+  constexpr double kObservedRatio = 0.05;
   const ErrorEvolution evolution = ComputeErrorEvolution(*map, orbit.fixed_point, delta, 40);
   ASSERT_TRUE(evolution.status.ok()) << evolution.status.message;
   ASSERT_EQ(evolution.errors.size(), 41u);
-  EXPECT_NEAR(evolution.errors[0], delta.norm(), 1e-15);
+  EXPECT_NEAR(evolution.errors[0], delta.norm(), kUlpRoundOff);
   EXPECT_NEAR(evolution.observed_ratio, orbit.floquet.spectral_radius,
-              0.05 * orbit.floquet.spectral_radius);
+              kObservedRatio * orbit.floquet.spectral_radius);
   EXPECT_TRUE(orbit.floquet.stable);
 }
 
@@ -142,14 +147,15 @@ TEST(ReturnMap, SixDofOrbitReportsNeutralSymmetriesAndTheOneDofVerticalMultiplie
   EXPECT_TRUE(has("spin about the vertical")) << ::testing::PrintToString(meanings);
   // The vertical pair is the 1-DoF pair: at the symmetric orbit the lateral
   // perturbations do not feed back into the vertical motion to first order.
+  constexpr double kMultiplierAgreement = 1e-6;  // a bound, not derived
   const auto& m1 = orbit1.floquet.multipliers;
   ASSERT_EQ(m1.size(), 2u);
   for (const auto& target : m1) {
     double best = 1e9;
     for (const auto& m : orbit6.floquet.multipliers) best = std::min(best, std::abs(m - target));
-    EXPECT_LT(best, 1e-6) << "1-DoF multiplier " << target;
+    EXPECT_LT(best, kMultiplierAgreement) << "1-DoF multiplier " << target;
   }
-  EXPECT_NEAR(orbit6.floquet.spectral_radius, orbit1.floquet.spectral_radius, 1e-6);
+  EXPECT_NEAR(orbit6.floquet.spectral_radius, orbit1.floquet.spectral_radius, kMultiplierAgreement);
 }
 
 }  // namespace

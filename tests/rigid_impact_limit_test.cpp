@@ -28,6 +28,13 @@
 namespace dribble {
 namespace {
 
+using testing::kPaperOrbitHeight_m;
+using testing::kPaperOrbitVelocity_mps;
+using testing::kRelativeRoundOff;
+using testing::kRoundOff;
+using testing::kUlpRoundOff;
+using testing::UnitInLastDigit;
+
 // ---------------------------------------------------------------------------
 // Reference: the rigid impact map (no model/ code below this line until the
 // compliant section).
@@ -272,34 +279,44 @@ RigidSystem MakeRigid(bool hunt_crossley) {
 
 // Reference: the rigid impact map's Jacobian is right (central differences of
 // the map itself) and the restitution helpers are consistent.
+// Central differences at h = 1e-5 (eps / h = 2e-11 of round-off, h^2 times
+// the third derivative of truncation), and the model's helpers against this
+// file's independent root solves: bounds with margin, not derived.
+constexpr double kCentralDifference = 1e-8, kIndependentSolution = 1e-9;
+
 TEST(RigidImpactMap, RestitutionRelationsMatchTheirDefinitions) {
   // docs/theory.md section 2 table (exact row): 0.167, 0.373, 0.975 for e = 0.9,
   // 0.8, 0.6. The first is the root 0.166482 rounded up (G(0.167, 0.9) =
   // 8e-6 > 0, G(0.1665, 0.9) = 3e-7 > 0, G(0.1664, 0.9) < 0).
-  EXPECT_NEAR(HcChi(0.9), 0.16648, 1e-5);
-  EXPECT_NEAR(HcChi(0.8), 0.37315, 1e-5);
-  EXPECT_NEAR(HcChi(0.6), 0.97487, 1e-5);
-  for (double e : {0.9, 0.8, 0.6}) EXPECT_NEAR(HcResidual(HcChi(e), e), 0.0, 1e-15);
+  EXPECT_NEAR(HcChi(0.9), 0.16648, UnitInLastDigit(0.16648, 5));
+  EXPECT_NEAR(HcChi(0.8), 0.37315, UnitInLastDigit(0.37315, 5));
+  EXPECT_NEAR(HcChi(0.6), 0.97487, UnitInLastDigit(0.97487, 5));
+  for (double e : {0.9, 0.8, 0.6}) EXPECT_NEAR(HcResidual(HcChi(e), e), 0.0, kUlpRoundOff);
   for (double chi : {0.05, 0.2, 0.373, 0.8, 1.5}) {
-    EXPECT_NEAR(HcChi(HcRestitution(chi)), chi, 1e-12 * std::max(1.0, chi));
+    EXPECT_NEAR(HcChi(HcRestitution(chi)), chi, kRelativeRoundOff * std::max(1.0, chi));
     const double h = 1e-5;
     const double fd = (HcRestitution(chi + h) - HcRestitution(chi - h)) / (2 * h);
-    EXPECT_NEAR(HcRestitutionSlope(chi), fd, 1e-8) << "chi " << chi;
+    EXPECT_NEAR(HcRestitutionSlope(chi), fd, kCentralDifference) << "chi " << chi;
     // The model's helpers agree with this independent solution.
-    EXPECT_NEAR(HuntCrossleyRestitutionForChi(chi), HcRestitution(chi), 1e-9);
+    EXPECT_NEAR(HuntCrossleyRestitutionForChi(chi), HcRestitution(chi), kIndependentSolution);
   }
   // Kelvin-Voigt: the damping ratio for e = 0.8 and the model's closed form.
   const double zeta = KvDampingRatioFor(kKvRestitution);
-  EXPECT_NEAR(KvRestitution(zeta), kKvRestitution, 1e-13);
+  EXPECT_NEAR(KvRestitution(zeta), kKvRestitution,
+              100.0 * kUlpRoundOff);  // a root solve, then the closed form
   const double k = 1e5;
-  EXPECT_NEAR(KelvinVoigtRestitution(k, 2 * zeta * std::sqrt(k * kMass), kMass),
-              kKvRestitution, 1e-9);
+  EXPECT_NEAR(KelvinVoigtRestitution(k, 2 * zeta * std::sqrt(k * kMass), kMass), kKvRestitution,
+              kIndependentSolution);
 }
+
+// The impact map's central differences at h = 1e-5: its third derivative is larger
+// at the impacts (a bound, not derived).
+constexpr double kMapCentralDifference = 1e-7;
 
 TEST(RigidImpactMap, JacobianEqualsFiniteDifferencesAtTheFixedPoint) {
   for (bool hc : {false, true}) {
     const RigidSystem p = MakeRigid(hc);
-    const Vec2 y = RigidFixedPoint(p, {0.6214, -3.8673});
+    const Vec2 y = RigidFixedPoint(p, {kPaperOrbitHeight_m, kPaperOrbitVelocity_mps});
     const RigidMap m = EvaluateRigid(p, y);
     EXPECT_LT(std::hypot(m.image[0] - y[0], m.image[1] - y[1]), 1e-13);
     // One floor impact, then one hand impact per period.
@@ -314,7 +331,8 @@ TEST(RigidImpactMap, JacobianEqualsFiniteDifferencesAtTheFixedPoint) {
       const RigidMap mp = EvaluateRigid(p, yp), mm = EvaluateRigid(p, ym);
       for (int i = 0; i < 2; ++i) {
         const double fd = (mp.image[i] - mm.image[i]) / (2 * h);
-        EXPECT_NEAR(m.jacobian[i][j], fd, 1e-7) << (hc ? "HC" : "KV") << " d" << i << "/d" << j;
+        EXPECT_NEAR(m.jacobian[i][j], fd, kMapCentralDifference)
+            << (hc ? "HC" : "KV") << " d" << i << "/d" << j;
       }
     }
     const Mat2& jm = m.jacobian;
@@ -322,11 +340,11 @@ TEST(RigidImpactMap, JacobianEqualsFiniteDifferencesAtTheFixedPoint) {
     if (!hc) {
       // Area: e^2 from the floor impact (flux ratio times e), 1 from the
       // elastic hand impact.
-      EXPECT_NEAR(det, kKvRestitution * kKvRestitution, 1e-12);
+      EXPECT_NEAR(det, kKvRestitution * kKvRestitution, kRoundOff);
     } else {
       // phi'(u) e(u) at the floor impact speed u.
       const double u = -m.impacts[0].v_before;
-      EXPECT_NEAR(det, p.PhiSlope(u) * p.Phi(u) / u, 1e-12);
+      EXPECT_NEAR(det, p.PhiSlope(u) * p.Phi(u) / u, kRoundOff);
       // d(e v)/dv differs markedly from e: a Jacobian built with e would
       // fail the finite-difference check above.
       EXPECT_GT(p.Phi(u) / u - p.PhiSlope(u), 0.05);
@@ -393,7 +411,7 @@ CompliantResult SolveCompliant(bool hunt_crossley, double stiffness, const Vec2&
 void CheckConvergence(bool hunt_crossley) {
   const char* law = hunt_crossley ? "Hunt-Crossley" : "Kelvin-Voigt";
   const RigidSystem rigid = MakeRigid(hunt_crossley);
-  const Vec2 y_star = RigidFixedPoint(rigid, {0.6214, -3.8673});
+  const Vec2 y_star = RigidFixedPoint(rigid, {kPaperOrbitHeight_m, kPaperOrbitVelocity_mps});
   const RigidMap m = EvaluateRigid(rigid, y_star);
   const Pair lam_rigid = Eigenvalues(m.jacobian);
   std::printf("%s rigid: y* = (%.6f, %.6f), multipliers %.6f%+.6fi, %.6f%+.6fi\n", law,
@@ -417,8 +435,10 @@ void CheckConvergence(bool hunt_crossley) {
     std::printf("%s K = %.3e: contact time hand %.4f, floor %.4f x pi sqrt(m/K) = %.3e s\n", law,
                 k, c.metrics.contact_time_hand / half_wave, c.metrics.contact_time_floor / half_wave,
                 half_wave);
+    // The stiff finger's contact time against pi sqrt(m/K): 5 % (not derived).
+    constexpr double kHalfWave = 0.05;
     if (k >= 1e6) {
-      EXPECT_NEAR(c.metrics.contact_time_hand / half_wave, 1.0, 0.05) << law;
+      EXPECT_NEAR(c.metrics.contact_time_hand / half_wave, 1.0, kHalfWave) << law;
     }
     multipliers.push_back(c.multipliers);
     errors.push_back(PairDistance(c.multipliers, lam_rigid));

@@ -9,6 +9,7 @@
 
 #include "optim/optimizer.h"
 #include "paper_optimisation.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -121,8 +122,12 @@ TEST(SensitivityGradient, IpoptReachesTheFiniteDifferenceOptimum) {
   std::printf("fd: f %.10g, %ld evaluations, %.2f s; sensitivity: f %.10g, %ld evaluations, %.2f s\n",
               a.objective, a.evaluations, a.wall_time_s, b.objective, b.evaluations,
               b.wall_time_s);
-  EXPECT_NEAR(a.objective, b.objective, 1e-5 * std::abs(a.objective));
-  EXPECT_NEAR(a.design[2], b.design[2], 1e-4);
+  // As in optimization_test.cpp: 1e3 rtol (the study's 1e-8) relative on f,
+  // the contact position to 0.1 mm (bounds, not derived).
+  constexpr double kObjectiveAgreement = 1e3 * testing::kStudyRtol;
+  constexpr double kIdentifiedContactPosition_m = 1e-4;
+  EXPECT_NEAR(a.objective, b.objective, kObjectiveAgreement * std::abs(a.objective));
+  EXPECT_NEAR(a.design[2], b.design[2], kIdentifiedContactPosition_m);
   EXPECT_LT(b.evaluations, a.evaluations);
 }
 

@@ -14,6 +14,7 @@
 #include "model/analysis/orbit_solver.h"
 #include "model/system/dynamics.h"
 #include "tests/closed_loop_support.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -142,7 +143,9 @@ TEST(ShippedStudies, ErkAndCvodesGiveTheSameOrbitOfEveryOpenLoopStudy) {
     const PeriodRecord adams_period = SimulatePeriod(study, model, adams);
     ASSERT_EQ(erk_period.event_times.size(), adams_period.event_times.size()) << name;
     for (std::size_t k = 0; k < erk_period.event_times.size(); ++k) {
-      EXPECT_NEAR(erk_period.event_times[k], adams_period.event_times[k], 1e-10) << name;
+      EXPECT_NEAR(erk_period.event_times[k], adams_period.event_times[k],
+                  testing::IntegrationTolerance(study.solver.rtol))
+          << name;
     }
     double event_gap = 0.0;
     for (std::size_t k = 0; k < erk_period.event_times.size(); ++k) {

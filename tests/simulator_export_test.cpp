@@ -19,6 +19,7 @@
 #include "cli/simulator_writers.h"
 #include "model/physics/pseudo_rigid_body_chain.h"
 #include "result_fixtures.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -133,7 +134,7 @@ TEST(SimulatorExport, MujocoDeflectsByFACubedOverThreeEIAtTheContactSite) {
   PseudoRigidBodyChain chain;
   ASSERT_NO_FATAL_FAILURE(Load(FingerParams{}, &sim, &chain));
   const double rest = sim.d->site_xpos[3 * sim.contact + 2];
-  EXPECT_NEAR(sim.d->site_xpos[3 * sim.contact], chain.contact_position, 1e-12);
+  EXPECT_NEAR(sim.d->site_xpos[3 * sim.contact], chain.contact_position, testing::kRoundOff);
   SolveStatic(sim.m, sim.d, sim.contact, kForce);
   const double deflection = sim.d->site_xpos[3 * sim.contact + 2] - rest;
   const double a = chain.contact_position;
@@ -204,9 +205,9 @@ TEST(SimulatorExport, UrdfdomParsesTheChainsJointsDampersAndMasses) {
   for (const auto& [name, link] : model->links_) {
     if (link->inertial) mass += link->inertial->mass;
   }
-  // The links partition the strip; 1e-12 is a few round-offs of the sum.
+  // The links partition the strip; kRoundOff is a few round-offs of the sum.
   EXPECT_NEAR(mass / (finger.material.density * finger.width * finger.thickness * finger.length),
-              1.0, 1e-12);
+              1.0, testing::kRoundOff);
   const std::vector<double> springs = GazeboSprings(text);
   ASSERT_EQ(springs.size(), chain.joints.size());
   for (std::size_t i = 0; i < springs.size(); ++i) {

@@ -10,6 +10,7 @@
 #include "model/physics/material.h"
 #include "optim/optimizer.h"
 #include "optim/stock_part.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -61,8 +62,9 @@ TEST(StockPart, CandidatesAreNearbyGaugesWithGridWidthsAndTheStiffnessKeepingOne
   const std::vector<double> gauges = NearbyGauges(f.thickness, o.gauges);
   for (const auto& [b, h] : dims) {
     EXPECT_NE(std::find(gauges.begin(), gauges.end(), h), gauges.end()) << h;
+    constexpr double kOnGrid = 1e-6;  // of a grid step; round-off is ~1e-13
     const double k = b / o.width_grid;
-    EXPECT_NEAR(k, std::round(k), 1e-6) << b;  // on the 0.5 mm grid
+    EXPECT_NEAR(k, std::round(k), kOnGrid) << b;  // on the 0.5 mm grid
   }
   // At each gauge, the widths next to the design's 42.09 mm and those
   // bracketing b (h / h_g)^3, whose E b h^3 brackets the design's.

@@ -24,6 +24,7 @@
 #include "cli/store_lock.h"
 #include "optim/study_store.h"
 #include "tests/run_dribble.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -207,7 +208,8 @@ TEST(StoreBrowse, ShowJsonCountsMatchTheRowsAndTheBestIsFeasible) {
   EXPECT_DOUBLE_EQ(doc["best"]["objective"].get<double>(), 1.10);
   EXPECT_DOUBLE_EQ(doc["best"]["design"]["width"].get<double>(), 0.041);
   ASSERT_EQ(doc["best"]["constraints"].size(), 1u);
-  EXPECT_NEAR(doc["best"]["constraints"][0]["g"].get<double>(), (6.0e8 - 7e8) / 1e8, 1e-12);
+  EXPECT_NEAR(doc["best"]["constraints"][0]["g"].get<double>(), (6.0e8 - 7e8) / 1e8,
+              testing::kRoundOff);
 }
 
 TEST(StoreBrowse, ShowTextNamesTheStudyReasonsAndBestDesign) {

@@ -13,6 +13,7 @@
 #include "cli/trajectory_csv.h"
 #include "model/physics/material.h"
 #include "model/physics/normal_contact.h"
+#include "tolerances.h"
 
 namespace dribble {
 namespace {
@@ -105,8 +106,10 @@ TEST(StudyParser, PaperStudiesDifferOnlyInDof) {
         LoadStudy(StudiesDir() + "/paper_" + std::to_string(dof) + "dof.json");
     ASSERT_TRUE(result.ok()) << result.report.ToString();
     EXPECT_EQ(result.study.model.dof, dof);
-    EXPECT_EQ(result.study.initial_state.position, Eigen::Vector3d(0.0, 0.0, 0.6214));
-    EXPECT_EQ(result.study.initial_state.velocity, Eigen::Vector3d(0.0, 0.0, -3.8673));
+    EXPECT_EQ(result.study.initial_state.position,
+              Eigen::Vector3d(0.0, 0.0, testing::kPaperOrbitHeight_m));
+    EXPECT_EQ(result.study.initial_state.velocity,
+              Eigen::Vector3d(0.0, 0.0, testing::kPaperOrbitVelocity_mps));
     EXPECT_DOUBLE_EQ(result.study.model.hand.trajectory.sine.phase, M_PI);
     EXPECT_DOUBLE_EQ(result.study.model.finger.contact_position, 0.15);
   }
@@ -201,8 +204,9 @@ TEST(StudyParser, RestitutionGivesTheExactHuntCrossleyDamping) {
   ASSERT_TRUE(result.ok()) << result.report.ToString();
   EXPECT_DOUBLE_EQ(result.study.model.floor.contact.damping,
                    HuntCrossleyDampingForRestitution(4.1e4, 0.78, 5.94));
+  constexpr double kQuotedDamping = 0.02;  // 2 % of the 2-digit quote (not derived)
   // docs/theory.md section 8: D = 2.9e3 N s/m^2 is the value for e = 0.78 at 5.94 m/s.
-  EXPECT_NEAR(result.study.model.floor.contact.damping, 2.9e3, 0.02 * 2.9e3);
+  EXPECT_NEAR(result.study.model.floor.contact.damping, 2.9e3, kQuotedDamping * 2.9e3);
 }
 
 TEST(StudyParser, RestitutionImpactSpeedDefaultsToTheFibaDrop) {

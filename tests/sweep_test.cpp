@@ -75,11 +75,12 @@ TEST(ParameterSweep, AReportedPeriodDoublingIsSeenInTheForwardSimulation) {
   const Bifurcation& pd = sweep.bifurcations.front();
   EXPECT_EQ(pd.kind, "period_doubling");
   EXPECT_TRUE(pd.stable_below);
-  EXPECT_NEAR(pd.multiplier.real(), -1.0, 0.05);  // the bisection brackets |m| = 1
+  constexpr double kBracketedMultiplier = 0.05;                   // a bound, not derived
+  EXPECT_NEAR(pd.multiplier.real(), -1.0, kBracketedMultiplier);  // the bisection brackets |m| = 1
   EXPECT_GT(pd.first, 0.12);
   EXPECT_LT(pd.first, 0.15);
   ASSERT_FALSE(sweep.stable_intervals.empty());
-  EXPECT_NEAR(sweep.stable_intervals.front().from, 0.10, 1e-12);
+  EXPECT_NEAR(sweep.stable_intervals.front().from, 0.10, testing::kRoundOff);
 
   // Before: the motion settles on one state per period. After: it alternates
   // between two (period 2), and they differ clearly.

@@ -7,6 +7,7 @@
 #include "model/system/dribble_model.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
+#include "tolerances.h"
 
 namespace dribble::testing {
 
@@ -23,8 +24,8 @@ inline ModelParams PaperModel(int dof = 1) {
 /// A state near the stable period-1 orbit of PaperModel() at t = 0.
 inline InitialState PaperInitialState() {
   InitialState s;
-  s.position = {0.0, 0.0, 0.6214};
-  s.velocity = {0.0, 0.0, -3.8673};
+  s.position = {0.0, 0.0, kPaperOrbitHeight_m};
+  s.velocity = {0.0, 0.0, kPaperOrbitVelocity_mps};
   return s;
 }
 
@@ -61,7 +62,7 @@ inline SimulationOptions FloorOnlyOptions(int periods) {
   return o;
 }
 
-inline SolverParams TightSolver(double rtol = 1e-10) {
+inline SolverParams TightSolver(double rtol = kTightSolverRtol) {
   SolverParams s;
   s.rtol = rtol;
   s.atol = rtol * 1e-2;
