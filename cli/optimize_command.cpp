@@ -114,8 +114,8 @@ int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
   const ParetoFront front = ComputeParetoFront(
       [&](const ObjectiveSpec& spec, int run) {
         DesignProblem problem(study.model, StudyStart(study), evaluation,
-                              DesignSpace(settings.variables, study.model), spec, store,
-                              run);
+                              DesignSpace(settings.variables, study.model), spec,
+                              {store, run});
         problem.stop_requested = [] { return InterruptRequested(); };
         return problem;
       },
@@ -613,8 +613,8 @@ DesignProblem CandidateProblem(const ProblemContext& c, int candidate, int store
   DesignProblem problem(base,
                         StudyEvaluator(c.study, c.group, c.plan.spread_samples,
                                        c.plan.sample_threads),
-                        DesignSpace(settings.variables, base), settings.objective, c.journal,
-                        store_run);
+                        DesignSpace(settings.variables, base), settings.objective,
+                        {c.journal, store_run});
   // The robust aggregate is a quantile over samples, the closed loop's
   // controller step is not differentiated, and parameter columns exist on
   // the time section only: no sensitivity gradients there.

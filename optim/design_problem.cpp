@@ -47,14 +47,13 @@ TangentEvaluator MakeTangentEvaluator(const StartingPoint& start,
 }
 
 DesignProblem::DesignProblem(ModelParams base, StartingPoint start, EvaluationSettings settings,
-                             DesignSpace space, ObjectiveSpec spec, StudyStore* store, int run,
-                             double feasibility_tolerance)
+                             DesignSpace space, ObjectiveSpec spec, ProblemJournal journal)
     : DesignProblem(
           std::move(base),
           [start, settings](const ModelParams& p, const SectionState* neighbour) {
             return EvaluateDesign(p, start, settings, neighbour);
           },
-          std::move(space), std::move(spec), store, run, feasibility_tolerance) {
+          std::move(space), std::move(spec), journal) {
   // The closed loop's map differentiates no controller step (its monodromy
   // is by finite differences), and parameter columns exist for the
   // stroboscopic section only: no parameter sensitivities otherwise.
@@ -64,16 +63,13 @@ DesignProblem::DesignProblem(ModelParams base, StartingPoint start, EvaluationSe
 }
 
 DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, DesignSpace space,
-                             ObjectiveSpec spec, StudyStore* store, int run,
-                             double feasibility_tolerance)
+                             ObjectiveSpec spec, ProblemJournal journal)
     : base_(std::move(base)),
       evaluator_(std::move(evaluator)),
       space_(std::move(space)),
       spec_(std::move(spec)),
       labels_(ConstraintLabels(spec_)),
-      store_(store),
-      run_(run),
-      feasibility_tolerance_(feasibility_tolerance) {
+      journal_(journal) {
   const ValidationReport report = Validate(spec_);
   if (!report.ok()) throw InvalidParameters(report);
   // A variable moves the period if the hand period differs at its bounds.
@@ -113,20 +109,20 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
   pe.sequence = static_cast<long>(history_.size());
   pe.design = space_.ToPhysical(u);
   bool replayed = false;
-  if (store_ != nullptr) {
-    if (const auto record = store_->Find(run_, pe.sequence)) {
+  if (journal_.store != nullptr) {
+    if (const auto record = journal_.store->Find(journal_.run, pe.sequence)) {
       if (record->design != pe.design || record->design_names != space_.names()) {
         // The store is keyed by the study hash, which covers the optimiser's
         // settings: a different request here means the run is not the one
         // that was journalled. Refuse rather than mix two runs.
-        throw std::runtime_error("the store holds another design at run " + std::to_string(run_) +
+        throw std::runtime_error("the store holds another design at run " + std::to_string(journal_.run) +
                                  ", evaluation " + std::to_string(pe.sequence) +
                                  ": this optimisation does not repeat the journalled one");
       }
       const std::optional<EvaluationOutcome> outcome = EvaluationOutcomeNamed(record->outcome);
       if (!outcome) {
         throw std::runtime_error("the store holds an evaluation with the unknown outcome '" +
-                                 record->outcome + "' at run " + std::to_string(run_) +
+                                 record->outcome + "' at run " + std::to_string(journal_.run) +
                                  ", evaluation " + std::to_string(pe.sequence));
       }
       pe.evaluation.outcome = *outcome;
@@ -149,10 +145,10 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
   pe.constraints = ConstraintValues(spec_, pe.evaluation);
   for (double g : pe.constraints) pe.max_violation = std::max(pe.max_violation, g);
   pe.feasible = pe.evaluation.ok() && std::isfinite(pe.objective) &&
-                pe.max_violation <= feasibility_tolerance_;
-  if (store_ != nullptr && !replayed) {
+                pe.max_violation <= kFeasibilityTolerance;
+  if (journal_.store != nullptr && !replayed) {
     EvaluationRecord record;
-    record.run = run_;
+    record.run = journal_.run;
     record.sequence = pe.sequence;
     record.design_names = space_.names();
     record.design = pe.design;
@@ -163,7 +159,7 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
     record.objective = pe.objective;
     record.wall_time_s = pe.wall_time_s;
     record.backend = backend_;
-    store_->Append(record);
+    journal_.store->Append(record);
   }
   if (replayed) ++replayed_;
   history_.push_back(std::move(pe));
@@ -222,7 +218,7 @@ ProblemGradient DesignProblem::Gradient(const std::vector<double>& u,
 }
 
 DesignProblem DesignProblem::WithRun(int run) const {
-  DesignProblem copy(base_, evaluator_, space_, spec_, store_, run, feasibility_tolerance_);
+  DesignProblem copy(base_, evaluator_, space_, spec_, {journal_.store, run});
   copy.backend_ = backend_;
   copy.continuation_ = continuation_;
   copy.on_evaluation = on_evaluation;
@@ -233,9 +229,9 @@ DesignProblem DesignProblem::WithRun(int run) const {
 
 void DesignProblem::CheckNoStoredEvaluationBeyondHistory() const {
   const long next = static_cast<long>(history_.size());
-  if (store_ == nullptr || !store_->Find(run_, next)) return;
+  if (journal_.store == nullptr || !journal_.store->Find(journal_.run, next)) return;
   throw std::runtime_error(
-      "the store holds more evaluations of run " + std::to_string(run_) + " than this " +
+      "the store holds more evaluations of run " + std::to_string(journal_.run) + " than this " +
       "optimisation makes (" + std::to_string(next) + "): it was written by another sequence, " +
       "e.g. by an older dribble whose multistart starts shared one run; use a new --store");
 }

@@ -28,6 +28,13 @@ struct ProblemEvaluation {
   double wall_time_s = 0.0;
 };
 
+/// Where a problem journals its evaluations: a store (nullable, not owned)
+/// and the run they belong to (one per start, material and front point).
+struct ProblemJournal {
+  StudyStore* store = nullptr;
+  int run = 0;
+};
+
 /// Whether `a` is a better design than `b`: feasible beats infeasible, then
 /// the lower objective (feasible) or the lower violation (infeasible). Equal
 /// ones are not better, so among equals the first found is kept. Both must
@@ -61,11 +68,14 @@ struct ProblemGradient {
 class DesignProblem {
  public:
   DesignProblem(ModelParams base, StartingPoint start, EvaluationSettings settings,
-                DesignSpace space, ObjectiveSpec spec, StudyStore* store = nullptr, int run = 0,
-                double feasibility_tolerance = 1e-6);
+                DesignSpace space, ObjectiveSpec spec, ProblemJournal journal = {});
   /// With a custom evaluator instead of the simulation.
   DesignProblem(ModelParams base, DesignEvaluator evaluator, DesignSpace space, ObjectiveSpec spec,
-                StudyStore* store = nullptr, int run = 0, double feasibility_tolerance = 1e-6);
+                ProblemJournal journal = {});
+
+  /// A design is feasible when its largest scaled constraint value is at
+  /// most this (the constraints are scaled to O(1), objective.h).
+  static constexpr double kFeasibilityTolerance = 1e-6;
 
   int NumVariables() const { return space_.size(); }
   int NumConstraints() const { return static_cast<int>(labels_.size()); }
@@ -73,7 +83,7 @@ class DesignProblem {
   const ObjectiveSpec& spec() const { return spec_; }
   const ModelParams& base() const { return base_; }
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
-  int run() const { return run_; }
+  int run() const { return journal_.run; }
   void set_backend(const std::string& name) { backend_ = name; }
   /// Each evaluation continues from the nearest evaluated design's orbit
   /// (the default). A gradient-based back-end turns it off: continuation
@@ -140,9 +150,7 @@ class DesignProblem {
   DesignSpace space_;
   ObjectiveSpec spec_;
   std::vector<ConstraintLabel> labels_;
-  StudyStore* store_;
-  int run_;
-  double feasibility_tolerance_;
+  ProblemJournal journal_;
   std::string backend_;
   std::vector<ProblemEvaluation> history_;
   long replayed_ = 0;

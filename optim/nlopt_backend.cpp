@@ -105,27 +105,25 @@ using Opt = std::unique_ptr<std::remove_pointer<nlopt_opt>::type, OptDeleter>;
 
 bool IsNloptAlgorithm(const std::string& name) { return Find(name) != nullptr; }
 
-NloptRun RunNlopt(DesignProblem& problem, const std::string& algorithm,
-                  const std::vector<double>& u0, int max_evaluations, double xtol_rel,
-                  double ftol_rel, double failure_penalty, unsigned seed) {
+NloptRun RunNlopt(DesignProblem& problem, const NloptRequest& request) {
   NloptRun run;
-  const Algorithm* a = Find(algorithm);
+  const Algorithm* a = Find(request.algorithm);
   if (a == nullptr) {
-    run.result = "unknown algorithm " + algorithm;
+    run.result = "unknown algorithm " + request.algorithm;
     return run;
   }
   const unsigned n = problem.NumVariables();
   const unsigned m = problem.NumConstraints();
-  nlopt_srand(seed);  // ISRES and CRS2 are stochastic: seeded, so runs repeat
+  nlopt_srand(request.seed);  // ISRES and CRS2 are stochastic: seeded, so runs repeat
   const bool wrap = m > 0 && !a->constraints;
   // Algorithms without constraint support run inside an augmented Lagrangian.
   Opt opt(nlopt_create(wrap ? NLOPT_AUGLAG : a->id, n));
   Opt local;
   if (wrap) {
     local.reset(nlopt_create(a->id, n));
-    nlopt_set_xtol_rel(local.get(), xtol_rel);
-    nlopt_set_ftol_rel(local.get(), ftol_rel);
-    nlopt_set_maxeval(local.get(), max_evaluations);
+    nlopt_set_xtol_rel(local.get(), request.xtol_rel);
+    nlopt_set_ftol_rel(local.get(), request.ftol_rel);
+    nlopt_set_maxeval(local.get(), request.max_evaluations);
     nlopt_set_local_optimizer(opt.get(), local.get());
   }
   const std::vector<double> lower(n, 0.0), upper(n, 1.0);
@@ -134,19 +132,19 @@ NloptRun RunNlopt(DesignProblem& problem, const std::string& algorithm,
   Context context;
   context.problem = &problem;
   context.opt = opt.get();
-  context.failure_penalty = failure_penalty;
+  context.failure_penalty = request.failure_penalty;
   nlopt_set_min_objective(opt.get(), &Objective, &context);
   if (m > 0) {
     const std::vector<double> tol(m, 1e-8);
     nlopt_add_inequality_mconstraint(opt.get(), m, &Constraints, &context, tol.data());
   }
-  nlopt_set_maxeval(opt.get(), max_evaluations);
-  nlopt_set_xtol_rel(opt.get(), xtol_rel);
-  nlopt_set_ftol_rel(opt.get(), ftol_rel);
+  nlopt_set_maxeval(opt.get(), request.max_evaluations);
+  nlopt_set_xtol_rel(opt.get(), request.xtol_rel);
+  nlopt_set_ftol_rel(opt.get(), request.ftol_rel);
   // A scaled problem: initial steps of a tenth of the box.
   const std::vector<double> step(n, 0.1);
   nlopt_set_initial_step(opt.get(), step.data());
-  std::vector<double> u = u0;
+  std::vector<double> u = request.u0;
   double f = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), u.data(), &f);
   run.result = ResultName(r);

@@ -142,8 +142,15 @@ StartOutcome RunStart(DesignProblem& problem, const OptimizerOptions& options, d
       outcome.ok = outcome.ok || run.ok;
       u = run.u;
     } else {
-      const NloptRun run = RunNlopt(problem, stages[s], u, budget, options.xtol_rel,
-                                    options.ftol_rel, options.failure_penalty, options.seed);
+      NloptRequest request;
+      request.algorithm = stages[s];
+      request.u0 = u;
+      request.max_evaluations = budget;
+      request.xtol_rel = options.xtol_rel;
+      request.ftol_rel = options.ftol_rel;
+      request.failure_penalty = options.failure_penalty;
+      request.seed = options.seed;
+      const NloptRun run = RunNlopt(problem, request);
       outcome.status = run.result;
       outcome.ok = outcome.ok || run.ok;
       u = run.u;
@@ -212,7 +219,7 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
       c.bound = labels[j].bound;
       c.value = ConstraintMetric(best.evaluation, labels[j].metric);
       c.g = best.constraints[j];
-      c.satisfied = c.g <= 1e-6;
+      c.satisfied = c.g <= DesignProblem::kFeasibilityTolerance;
       c.active = std::abs(c.g) <= options.active_tolerance;
       result.constraints.push_back(c);
     }

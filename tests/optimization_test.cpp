@@ -39,7 +39,7 @@ DesignProblem AnalyticProblem(StudyStore* store = nullptr) {
   c.metric = "max_stress";
   c.upper = 0.6;
   spec.constraints = {c};
-  return DesignProblem(ModelParams{}, evaluator, space, spec, store);
+  return DesignProblem(ModelParams{}, evaluator, space, spec, {store});
 }
 
 TEST(Optimization, AnalyticOptimumIsFoundByEveryBackEndToOnePartPerMillion) {
@@ -308,7 +308,7 @@ TEST(Optimization, EpsilonConstraintFrontOfTwoParabolasLiesOnTheKnownCurve) {
   };
   ProblemFactory factory = [&](const ObjectiveSpec& spec, int run) {
     DesignSpace space({{"x", "model.finger.width", 0.0, 1.0, false, 0.5}}, ModelParams{});
-    return DesignProblem(ModelParams{}, evaluator, space, spec, nullptr, run);
+    return DesignProblem(ModelParams{}, evaluator, space, spec, {nullptr, run});
   };
   ParetoOptions options;
   options.metrics = {{"peak_power", false, 1.0}, {"max_stress", false, 1.0}};

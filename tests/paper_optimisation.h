@@ -37,7 +37,7 @@ struct PaperOptimisation {
   }
   DesignProblem Problem(StudyStore* store = nullptr) const {
     return DesignProblem(base, PaperInitialState(), settings,
-                         DesignSpace(variables, base), spec, store);
+                         DesignSpace(variables, base), spec, {store});
   }
 };
 
