@@ -28,8 +28,9 @@ void SimulateClosedLoop(benchmark::State& state, const std::string& study_name,
     const HybridState start = MakeHybridState(model, study.initial_state);
     ClosedLoop loop(model);
     loop.Reset(start.t, start.x, start.mode);
-    options.sampled = &loop;
-    const SimulationResult r = simulator.Run(start, options);
+    RunWiring wiring;
+    wiring.sampled = &loop;
+    const SimulationResult r = simulator.Run(start, options, wiring);
     if (!r.status.ok()) state.SkipWithError(r.status.message.c_str());
     steps = r.stats.steps;
     profile += r.profile;

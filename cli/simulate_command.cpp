@@ -47,16 +47,17 @@ void WarnLinearTheory(const std::vector<PeriodMetrics>& periods, const FingerPar
 
 ClosedLoopTrial SimulateStudy(const DribbleModel& model, const SolverParams& solver,
                               const SimulationOptions& options, const HybridState& start,
-                              TrajectoryRecorder* trajectory) {
+                              RunWiring wiring) {
   // Closed loop: the controller samples the plant (seed Fig. 6); its log
   // becomes controller.csv.
   if (model.params().controller.enabled) {
-    return RunClosedLoopTrial(model, solver, options, start, trajectory);
+    return RunClosedLoopTrial(model, solver, options, start, std::move(wiring));
   }
   ClosedLoopTrial run;
   PeriodMetricsRecorder recorder(model);
-  ObserverFan fan({&recorder, trajectory});
-  run.result = HybridSimulator(model, solver).Run(start, options, &fan);
+  ObserverFan fan({&recorder, wiring.observer});
+  wiring.observer = &fan;
+  run.result = HybridSimulator(model, solver).Run(start, options, wiring);
   run.plant = recorder.periods();
   return run;
 }
@@ -173,7 +174,9 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   }
   if (!start_note.empty()) err << start_note << "\n";
   TrajectoryRecorder trajectory(model, OutputInterval(study, model));
-  const ClosedLoopTrial run = SimulateStudy(model, study.solver, sim_options, start, &trajectory);
+  RunWiring wiring;
+  wiring.observer = &trajectory;
+  const ClosedLoopTrial run = SimulateStudy(model, study.solver, sim_options, start, wiring);
   nlohmann::json summary = SimulationSummary(study, model, run);
   if (!options.out_dir.empty()) {
     WriteSimulationFiles(options.out_dir, model, trajectory, run, &summary);

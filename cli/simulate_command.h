@@ -25,11 +25,12 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
 /// The simulation `dribble simulate` runs (and the Python module's
 /// simulate): `options.periods` periods of the study from `start`, closed
 /// loop when the study's controller is enabled (then with the controller's
-/// log), `trajectory` recording it. The plant's period metrics are in
-/// `plant`; `log` and `periods` are empty in open loop.
+/// log), `wiring.observer` (the trajectory recorder) watching it. The
+/// plant's period metrics are in `plant`; `log` and `periods` are empty in
+/// open loop.
 ClosedLoopTrial SimulateStudy(const DribbleModel& model, const SolverParams& solver,
                               const SimulationOptions& options, const HybridState& start,
-                              TrajectoryRecorder* trajectory);
+                              RunWiring wiring);
 
 /// The study's trajectory sampling interval: simulate.output_interval, or
 /// one sample per period / 200.

@@ -41,14 +41,16 @@ SimulationRun Run(const Study& study, std::optional<int> cycles,
   const DribbleModel model(study.model, study.initial_state.position);
   SimulationOptions options = study.simulate;
   if (cycles) options.periods = *cycles;
-  options.stop_requested = std::move(stop_requested);
   TrajectoryRecorder trajectory(model, OutputInterval(study, model));
+  RunWiring wiring;
+  wiring.observer = &trajectory;
+  wiring.stop_requested = std::move(stop_requested);
   HybridState start;
   run.period = model.period();
   run.started = SimulationStart(study, model, &start, &run.start_note);
   if (!run.started) return run;
   // The run of `dribble simulate` (cli/simulate_command.h).
-  const ClosedLoopTrial simulated = SimulateStudy(model, study.solver, options, start, &trajectory);
+  const ClosedLoopTrial simulated = SimulateStudy(model, study.solver, options, start, wiring);
   const SimulationResult& result = simulated.result;
   for (const PeriodMetrics& m : simulated.plant) {
     run.metrics.push_back(PeriodMetricsToJson(m, model.layout()));

@@ -21,14 +21,15 @@ inline Study LoadShippedStudy(const std::string& name) {
 }
 
 /// `cycles` hand periods of the study's closed loop from its initial state;
-/// `exact_servo` as SimulationOptions::exact_servo.
+/// `exact_servo` as RunWiring::exact_servo.
 inline ClosedLoopTrial RunClosedLoop(const Study& study, int cycles, bool exact_servo = true) {
   const DribbleModel model(study.model, study.initial_state.position);
   SimulationOptions options = study.simulate;
   options.periods = cycles;
-  options.exact_servo = exact_servo;
+  RunWiring wiring;
+  wiring.exact_servo = exact_servo;
   return RunClosedLoopTrial(model, study.solver, options,
-                            MakeHybridState(model, study.initial_state));
+                            MakeHybridState(model, study.initial_state), wiring);
 }
 
 }  // namespace dribble::testing

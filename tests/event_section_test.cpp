@@ -208,10 +208,10 @@ TEST(EventSection, ASectionThatIsNeverReachedIsATypedFailure) {
   testing::RemoveHand(&params);
   const DribbleModel model(params, testing::PaperInitialState().position);
   HybridSimulator sim(model, testing::TightSolver(1e-8));
-  SimulationOptions options = testing::FloorOnlyOptions(2);
-  options.stop_at_section = SectionStop{Guard::kFingerDeflection, EventAction::kTouchdown};
-  const SimulationResult r =
-      sim.Run(MakeHybridState(model, testing::PaperInitialState()), options);
+  RunWiring wiring;
+  wiring.stop_at_section = SectionStop{Guard::kFingerDeflection, EventAction::kTouchdown};
+  const SimulationResult r = sim.Run(MakeHybridState(model, testing::PaperInitialState()),
+                                     testing::FloorOnlyOptions(2), wiring);
   EXPECT_EQ(r.status.outcome, SimulationOutcome::kSectionNotReached) << r.status.message;
   EXPECT_FALSE(r.reached_section);
   ReturnMapOptions map_options;

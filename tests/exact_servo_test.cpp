@@ -1,5 +1,5 @@
 // The closed loop's exact servo (model/servo_track.h) and the fast path it
-// allows (SimulationOptions::exact_servo): the closed-form servo against an
+// allows (RunWiring::exact_servo): the closed-form servo against an
 // independent integration of its ODE, and whole closed-loop runs against
 // the reference path that integrates the servo and restarts CVODES at every
 // sample.

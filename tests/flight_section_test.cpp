@@ -65,7 +65,7 @@ TEST(FlightSection, TooCloseAStartMovesToTheMiddleOfTheLongestFlight) {
   SimulationOptions one;
   one.periods = 1;
   Changes log;
-  ASSERT_TRUE(sim.Run(o.start, one, &log, false).status.ok());
+  ASSERT_TRUE(sim.Run(o.start, one, StartModeAsGiven(&log)).status.ok());
   const EventRecord* begin = nullptr;
   double end = 0.0;
   for (std::size_t k = 0; k < log.events.size(); ++k) {

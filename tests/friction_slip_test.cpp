@@ -66,9 +66,11 @@ TEST(FrictionSlip, ShippedDribblesSlipInsideTheBandsSpeedRange) {
     loop.Reset(start.t, start.x, start.mode);
     SimulationOptions options = study.simulate;
     options.periods = 4;
-    if (study.model.controller.enabled) options.sampled = &loop;
     TrajectoryRecorder recorder(model, 5e-5);  // >= 240 samples per floor contact
-    const SimulationResult result = simulator.Run(start, options, &recorder);
+    RunWiring wiring;
+    wiring.observer = &recorder;
+    if (study.model.controller.enabled) wiring.sampled = &loop;
+    const SimulationResult result = simulator.Run(start, options, wiring);
     ASSERT_TRUE(result.status.ok()) << name << ": " << result.status.message;
     const SlipSpeeds slip = LargestSlip(study, recorder.samples());
     std::printf("%s: largest slip %.4f m/s at the floor, %.4f m/s on the finger\n", name,

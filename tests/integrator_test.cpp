@@ -178,8 +178,9 @@ TEST(IntegratorProfile, CountsEveryCallbackCvodesReportsOnThePaperOrbit) {
   SimulationOptions options;
   options.periods = 2;
   options.profile = true;
-  options.initial_sensitivities = Eigen::MatrixXd::Identity(model.layout().size, 2);
-  const SimulationResult r = simulator.Run(start, options);
+  RunWiring wiring;
+  wiring.initial_sensitivities = Eigen::MatrixXd::Identity(model.layout().size, 2);
+  const SimulationResult r = simulator.Run(start, options, wiring);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   const IntegratorProfile& p = r.profile.integrator;
   EXPECT_EQ(p.rhs.calls, r.stats.rhs_evals);

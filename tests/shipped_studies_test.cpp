@@ -69,10 +69,11 @@ PeriodRecord SimulatePeriod(const Study& study, const DribbleModel& model,
   if (model.params().controller.enabled) {
     closed_loop = std::make_unique<ClosedLoop>(model);
     closed_loop->Reset(start.t, start.x, start.mode);
-    one.sampled = closed_loop.get();
   }
+  RunWiring wiring = StartModeAsGiven(&record);
+  wiring.sampled = closed_loop.get();  // nullptr in open loop
   HybridSimulator simulator(model, study.solver);
-  const SimulationResult r = simulator.Run(start, one, &record, false);
+  const SimulationResult r = simulator.Run(start, one, wiring);
   EXPECT_TRUE(r.status.ok()) << study.name << ": " << r.status.message;
   return record;
 }

@@ -76,7 +76,7 @@ FlightSection PlaceSectionInFlight(const DribbleModel& model, const SolverParams
   const double period = model.period(), t0 = on_orbit.t;
   HybridSimulator simulator(model, solver);
   ModeChanges events;
-  const SimulationResult run = simulator.Run(on_orbit, OnePeriod(1), &events, false);
+  const SimulationResult run = simulator.Run(on_orbit, OnePeriod(1), StartModeAsGiven(&events));
   if (!run.status.ok()) {
     out.message = "one period on the orbit does not simulate: " + run.status.message;
     return out;
@@ -115,7 +115,7 @@ FlightSection PlaceSectionInFlight(const DribbleModel& model, const SolverParams
   if (t >= t0 + period) t -= period;  // the same point of the orbit, one period earlier
   StateAt capture(t);
   capture.state.resize(on_orbit.x.size());
-  const SimulationResult again = simulator.Run(on_orbit, OnePeriod(1), &capture, false);
+  const SimulationResult again = simulator.Run(on_orbit, OnePeriod(1), StartModeAsGiven(&capture));
   if (!again.status.ok() || !capture.captured) {
     out.message = "the orbit's state at t = " + FormatNumber(t) + " s was not reached";
     return out;

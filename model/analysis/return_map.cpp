@@ -43,7 +43,7 @@ ReturnMap::ReturnMap(const DribbleModel& model, const SolverParams& solver,
     event_section_ = std::make_unique<EventSection>(model, options.section);
     // The reference's first crossing is the section's reference point.
     const HybridState start{options.section_time, reference, reference_mode_};
-    const SimulationResult r = simulator_.Run(start, SectionRunOptions(), nullptr, false);
+    const SimulationResult r = simulator_.Run(start, SectionRunOptions(), SectionWiring());
     if (!r.status.ok() || !r.reached_section) {
       throw std::runtime_error("poincare.section '" + ToString(options.section) +
                                "': the initial state does not reach the section: " +
@@ -169,11 +169,17 @@ std::vector<double> ReturnMap::Expand(const Eigen::VectorXd& y) const {
   return x;
 }
 
+RunWiring ReturnMap::MapWiring() const {
+  RunWiring wiring = StartModeAsGiven();
+  wiring.stop_requested = options_.stop_requested;
+  return wiring;
+}
+
 bool ReturnMap::RunAndCheck(const HybridState& start, const SimulationOptions& options,
-                            SimulationObserver* observer, SimulationResult* r,
+                            const RunWiring& wiring, SimulationResult* r,
                             MapEvaluation* out) {
   try {
-    *r = simulator_.Run(start, options, observer, false);
+    *r = simulator_.Run(start, options, wiring);
   } catch (const std::exception& e) {  // e.g. a grazing event (saltation undefined)
     out->status = {SimulationOutcome::kIntegratorFailure, start.t, e.what()};
     return false;
@@ -214,12 +220,12 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     return out;
   }
   SimulationOptions options;
-  options.stop_requested = options_.stop_requested;
+  RunWiring wiring = MapWiring();
   if (closed_loop_) {
     closed_loop_->controller().SetState(y.data() + coordinates_.size());
     closed_loop_->controller().set_mode(reference_controller_mode_);
     closed_loop_->sensor().Reseed();
-    options.sampled = closed_loop_.get();
+    wiring.sampled = closed_loop_.get();
   }
   options.periods = periods;
   options.profile = options_.profile;
@@ -229,9 +235,9 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     const int n = model_.layout().size;
     // Parameter columns start at zero: y(t0) does not depend on p.
     const int np = parameters ? parameters->size() : 0;
-    options.initial_sensitivities = Eigen::MatrixXd::Zero(n, dimension() + np);
-    for (int k = 0; k < dimension(); ++k) options.initial_sensitivities(coordinates_[k], k) = 1.0;
-    options.parameters = parameters;
+    wiring.initial_sensitivities = Eigen::MatrixXd::Zero(n, dimension() + np);
+    for (int k = 0; k < dimension(); ++k) wiring.initial_sensitivities(coordinates_[k], k) = 1.0;
+    wiring.parameters = parameters;
   }
   // Records the reduced state at every period boundary.
   struct Boundaries : public SimulationObserver {
@@ -244,12 +250,12 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     std::vector<Eigen::VectorXd>* states_;
   } boundaries(*this, trajectory);
   PeriodMetricsRecorder recorder(model_);
-  SimulationObserver* observer = metrics ? static_cast<SimulationObserver*>(&recorder)
-                                 : trajectory ? static_cast<SimulationObserver*>(&boundaries)
-                                              : nullptr;
+  wiring.observer = metrics ? static_cast<SimulationObserver*>(&recorder)
+                   : trajectory ? static_cast<SimulationObserver*>(&boundaries)
+                                : nullptr;
   (sensitivities ? counts_.with_sensitivities : counts_.plain) += periods;
   SimulationResult r;
-  if (!RunAndCheck(start, options, observer, &r, &out)) return out;
+  if (!RunAndCheck(start, options, wiring, &r, &out)) return out;
   out.image = Compose(r.final_state.x, CurrentControllerState());
   if (trajectory) trajectory->push_back(out.image);
   if (!recorder.periods().empty()) out.metrics = recorder.periods().back();
@@ -333,9 +339,13 @@ SimulationOptions ReturnMap::SectionRunOptions() const {
   options.profile = options_.profile;
   options.energy_quadratures = false;
   options.max_periods_without_hand_contact = options.periods + 1;
-  options.stop_at_section = event_section_->stop();
-  options.stop_requested = options_.stop_requested;
   return options;
+}
+
+RunWiring ReturnMap::SectionWiring() const {
+  RunWiring wiring = MapWiring();
+  wiring.stop_at_section = event_section_->stop();
+  return wiring;
 }
 
 MapEvaluation ReturnMap::SimulateToSection(const Eigen::VectorXd& y, bool sensitivities) {
@@ -356,16 +366,16 @@ MapEvaluation ReturnMap::SimulateToSection(const Eigen::VectorXd& y, bool sensit
                       ToString(reference_mode_) + "'"};
     return out;
   }
-  SimulationOptions options = SectionRunOptions();
+  RunWiring wiring = SectionWiring();
   if (sensitivities) {
-    options.initial_sensitivities =
+    wiring.initial_sensitivities =
         event_section_->StartSensitivities(start.t, start.mode, start.x, coordinates_);
   }
   // The start's mode is the section's (ExpandOnSection): on the touch-down
   // section d_H = 0 exactly, where ModeAt would call the finger open.
   ++(sensitivities ? counts_.with_sensitivities : counts_.plain);
   SimulationResult r;
-  if (!RunAndCheck(start, options, nullptr, &r, &out)) return out;
+  if (!RunAndCheck(start, SectionRunOptions(), wiring, &r, &out)) return out;
   out.image = ReduceOnSection(r.final_state);
   if (sensitivities) {
     try {
@@ -396,10 +406,11 @@ PeriodMetrics ReturnMap::MetricsOfPeriodFrom(const Eigen::VectorXd& y, Simulatio
   options.periods = 1;
   options.profile = options_.profile;
   options.max_periods_without_hand_contact = 2;
-  options.stop_requested = options_.stop_requested;
   PeriodMetricsRecorder recorder(model_);
+  RunWiring wiring = MapWiring();
+  wiring.observer = &recorder;
   ++counts_.plain;
-  const SimulationResult r = simulator_.Run(start, options, &recorder, false);
+  const SimulationResult r = simulator_.Run(start, options, wiring);
   profile_ += r.profile;
   *status = r.status;
   return recorder.periods().empty() ? PeriodMetrics{} : recorder.periods().back();

@@ -173,11 +173,14 @@ class ReturnMap {
   MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
                          bool metrics, std::vector<Eigen::VectorXd>* trajectory,
                          const ParameterFamily* parameters = nullptr);
-  // Runs the simulator from `start` (its mode as given) into *r; false, with
+  // Runs the simulator from `start` with `wiring` (MapWiring's) into *r; false, with
   // out->status saying why, for a failed run or one that ends in another
   // contact mode than the section's.
   bool RunAndCheck(const HybridState& start, const SimulationOptions& options,
-                   SimulationObserver* observer, SimulationResult* r, MapEvaluation* out);
+                   const RunWiring& wiring, SimulationResult* r, MapEvaluation* out);
+  // What every run of the map plugs in: its start mode as given (the
+  // section's), the stop request.
+  RunWiring MapWiring() const;
   // Event sections: from y on the section to the next crossing.
   MapEvaluation SimulateToSection(const Eigen::VectorXd& y, bool sensitivities);
   // Event sections: the metrics of one hand period from y on the section.
@@ -185,8 +188,10 @@ class ReturnMap {
   // Event sections: the point of the section of map state y, and back.
   HybridState ExpandOnSection(const Eigen::VectorXd& y) const;
   Eigen::VectorXd ReduceOnSection(const HybridState& s) const;
-  // Event sections: the simulation's settings for the run to the next crossing.
+  // Event sections: the simulation's settings for the run to the next
+  // crossing, and the wiring that stops it there.
   SimulationOptions SectionRunOptions() const;
+  RunWiring SectionWiring() const;
   // Plant coordinates of x and, in closed loop, the given controller state.
   Eigen::VectorXd Compose(const std::vector<double>& x, const Eigen::VectorXd& controller) const;
   Eigen::VectorXd CurrentControllerState() const;

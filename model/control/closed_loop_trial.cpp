@@ -6,17 +6,17 @@ namespace dribble {
 
 ClosedLoopTrial RunClosedLoopTrial(const DribbleModel& model, const SolverParams& solver,
                                    const SimulationOptions& options, const HybridState& start,
-                                   SimulationObserver* observer) {
+                                   RunWiring wiring) {
   ClosedLoopTrial trial;
   ClosedLoop loop(model);
   loop.Reset(start.t, start.x, start.mode);
   loop.set_log(&trial.log);
-  SimulationOptions run_options = options;
-  run_options.sampled = &loop;
   PeriodMetricsRecorder recorder(model);
-  ObserverFan fan({&recorder, observer});
+  ObserverFan fan({&recorder, wiring.observer});
+  wiring.observer = &fan;
+  wiring.sampled = &loop;
   HybridSimulator simulator(model, solver);
-  trial.result = simulator.Run(start, run_options, &fan);
+  trial.result = simulator.Run(start, options, wiring);
   trial.plant = recorder.periods();
   const ControllerParams& controller = model.params().controller;
   trial.periods = SummariseClosedLoop(trial.log, controller.setpoint, start.t, model.period());

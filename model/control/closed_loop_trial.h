@@ -22,11 +22,12 @@ struct ClosedLoopTrial {
 };
 
 /// Runs `options.periods` periods of `model`'s closed loop (its controller
-/// must be enabled) from `start`; `observer` (nullable) sees the run too.
-/// Each call owns its controller, sensor and integrator: trials run
-/// concurrently on separate threads.
+/// must be enabled) from `start`. `wiring` may add an observer (it sees the
+/// run too), a stop request and the reference servo; the trial plugs in its
+/// own controller (wiring.sampled). Each call owns its controller, sensor
+/// and integrator: trials run concurrently on separate threads.
 ClosedLoopTrial RunClosedLoopTrial(const DribbleModel& model, const SolverParams& solver,
                                    const SimulationOptions& options, const HybridState& start,
-                                   SimulationObserver* observer = nullptr);
+                                   RunWiring wiring = {});
 
 }  // namespace dribble

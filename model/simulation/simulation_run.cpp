@@ -78,13 +78,13 @@ class SimulationRun::PlantInterpolant final : public StepInterpolant {
 };
 
 SimulationRun::SimulationRun(const DribbleModel& model, const SolverParams& solver,
-                             const SimulationOptions& options, SimulationObserver* observer)
+                             const SimulationOptions& options, const RunWiring& wiring)
     : model_(model),
       solver_(solver),
       options_(options),
-      observer_(observer),
+      wiring_(wiring),
       s_(result_.final_state),
-      method_(ResolveMethod(solver, options.sampled != nullptr)),
+      method_(ResolveMethod(solver, wiring.sampled != nullptr)),
       watch_(model, solver.guard_watch_fraction * model.period()) {}
 
 SimulationRun::~SimulationRun() = default;
@@ -123,14 +123,14 @@ bool SimulationRun::Start(HybridState start) {
   s_ = std::move(start);
   NormaliseQuaternion(model_, s_.x.data());
   result_.method = method_;
-  ns_ = static_cast<int>(options_.initial_sensitivities.cols());
-  if (ns_ > 0 && options_.initial_sensitivities.rows() != model_.layout().size) {
+  ns_ = static_cast<int>(wiring_.initial_sensitivities.cols());
+  if (ns_ > 0 && wiring_.initial_sensitivities.rows() != model_.layout().size) {
     throw std::invalid_argument("initial_sensitivities must have one row per state entry");
   }
   if (sampled() && ns_ > 0) {
     throw std::invalid_argument("sensitivities are not propagated through a sampled controller");
   }
-  const ParameterFamily* parameters = options_.parameters;
+  const ParameterFamily* parameters = wiring_.parameters;
   np_ = parameters ? parameters->size() : 0;
   if (parameters && (&parameters->base() != &model_ || np_ > ns_)) {
     throw std::invalid_argument(
@@ -144,7 +144,7 @@ bool SimulationRun::Start(HybridState start) {
   // last one is period_end itself, so the grid never drifts from the period).
   if (sampled()) {
     samples_per_period_ = std::max(
-        1, static_cast<int>(std::lround(period_ / options_.sampled->sample_time())));
+        1, static_cast<int>(std::lround(period_ / wiring_.sampled->sample_time())));
   }
   const StateLayout& layout = model_.layout();
   // Projection onto |q| = 1 is CVODES BDF's alone, and not combined with
@@ -160,20 +160,20 @@ bool SimulationRun::Start(HybridState start) {
   // goes on without a restart. An impedance hand feeds that acceleration
   // forward into its own integrated state, whose derivative then jumps: it
   // restarts at samples.
-  const bool exact_servo = sampled() && options_.exact_servo;
+  const bool exact_servo = sampled() && wiring_.exact_servo;
   if (exact_servo && layout.HasCommandedHand()) track_.emplace(model_.params().hand.servo, layout);
   restart_at_samples_ = sampled() && (!exact_servo || layout.HasImpedanceHand());
   // In flight the ball does not feel the hand: the integrator steps over
   // the samples and the loop takes them on its dense output.
   samples_off_grid_ = exact_servo && !layout.HasImpedanceHand();
-  if (sampled()) options_.sampled->Sample(s_.t, s_.mode, &s_.x);
+  if (sampled()) wiring_.sampled->Sample(s_.t, s_.mode, &s_.x);
   if (track_) {
     track_->Reset(s_.t, s_.x.data());
     ode_->set_servo_track(&*track_);
   }
   x_integrated_.resize(ode_->StateSize());
   sample_scratch_.resize(s_.x.size());
-  sensitivities_ = options_.initial_sensitivities;
+  sensitivities_ = wiring_.initial_sensitivities;
   CreateIntegrator();
   nq_ = ode_->NumQuadratures();
   energy_before_restart_.assign(nq_, 0.0);
@@ -182,7 +182,7 @@ bool SimulationRun::Start(HybridState start) {
   watch_.Start(s_.t, s_.mode, s_.x.data());
   hand_contact_this_period_ = s_.mode.finger;
   visit_mode_ = s_.mode;
-  if (observer_) observer_->OnPeriodStart(0, s_, EnergyAt(s_.t));
+  if (wiring_.observer) wiring_.observer->OnPeriodStart(0, s_, EnergyAt(s_.t));
   return true;
 }
 
@@ -216,7 +216,7 @@ bool SimulationRun::StopsAtSamples() const {
 double SimulationRun::NextSampleTime() const {
   return sample_in_period_ >= samples_per_period_
              ? period_end_
-             : period_start_ + sample_in_period_ * options_.sampled->sample_time();
+             : period_start_ + sample_in_period_ * wiring_.sampled->sample_time();
 }
 
 double SimulationRun::StopTime() const {
@@ -224,7 +224,7 @@ double SimulationRun::StopTime() const {
 }
 
 void SimulationRun::Advance() {
-  if (options_.stop_requested && options_.stop_requested()) {
+  if (wiring_.stop_requested && wiring_.stop_requested()) {
     Finish(SimulationOutcome::kInterrupted, "interrupted");
     return;
   }
@@ -273,8 +273,8 @@ bool SimulationRun::WatchStep(double t_begin) {
     // controller, on the state the watch interpolated there.
     ScopedTimer timer(options_.profile ? &result_.profile.samples : nullptr, 0.0);
     sample_scratch_ = watch_.state();
-    if (observer_) {
-      observer_->OnStep(piece_begin, target, s_.mode, sample_scratch_.data(), *interpolant_,
+    if (wiring_.observer) {
+      wiring_.observer->OnStep(piece_begin, target, s_.mode, sample_scratch_.data(), *interpolant_,
                         EnergyAt(target));
     }
     TakeSample(target, &sample_scratch_);
@@ -288,8 +288,8 @@ bool SimulationRun::WatchStep(double t_begin) {
     interpolant_->StateAt(t_end, s_.x.data());
     NormaliseQuaternion(model_, s_.x.data());
   }
-  if (observer_) {
-    observer_->OnStep(piece_begin, t_end, s_.mode, s_.x.data(), *interpolant_, EnergyAt(t_end));
+  if (wiring_.observer) {
+    wiring_.observer->OnStep(piece_begin, t_end, s_.mode, s_.x.data(), *interpolant_, EnergyAt(t_end));
   }
   return false;
 }
@@ -299,8 +299,8 @@ bool SimulationRun::HandleCrossing(const GuardCrossing& crossing, double piece_b
   // Every crossing is refined, those that change no mode too: an apex's
   // height is a metric, and an event section ends on one.
   RefineAt(crossing);
-  if (observer_) {
-    observer_->OnStep(piece_begin, s_.t, s_.mode, s_.x.data(), *interpolant_,
+  if (wiring_.observer) {
+    wiring_.observer->OnStep(piece_begin, s_.t, s_.mode, s_.x.data(), *interpolant_,
                       nq_ > 0 ? energy_.data() : nullptr);
   }
   bool changed = false;
@@ -386,15 +386,15 @@ bool SimulationRun::ApplyCrossing(const GuardCrossing& crossing) {
       ++events_this_period_;
       if (s_.mode.finger) hand_contact_this_period_ = true;
     }
-    if (observer_) {
-      observer_->OnEvent({s_.t, guard, crossing.directions[k], out.action, out.at_finger, before,
+    if (wiring_.observer) {
+      wiring_.observer->OnEvent({s_.t, guard, crossing.directions[k], out.action, out.at_finger, before,
                           s_.mode, s_.x});
     }
     if (out.terminate) {
       Finish(SimulationOutcome::kBallLost, out.message);
       return changed;
     }
-    const std::optional<SectionStop>& section = options_.stop_at_section;
+    const std::optional<SectionStop>& section = wiring_.stop_at_section;
     if (section && section->guard == guard && section->action == out.action && s_.t > t0_) {
       result_.reached_section = true;
     }
@@ -411,7 +411,7 @@ void SimulationRun::ApplySaltation(Guard guard, const std::vector<double>& x_min
   sensitivities_ = salt.Matrix() * sensitivities_;
   for (int k = 0; k < np_; ++k) {
     const double dg_dp =
-        options_.parameters->GuardDerivative(k, before, guard, s_.t, x_minus.data());
+        wiring_.parameters->GuardDerivative(k, before, guard, s_.t, x_minus.data());
     sensitivities_.col(ns_ - np_ + k) += salt.jump * (dg_dp / salt.rate);
   }
 }
@@ -437,10 +437,10 @@ void SimulationRun::ClosePeriod() {
   result_.periods_completed = period_index_;
   periods_without_hand_contact_ = hand_contact_this_period_ ? 0 : periods_without_hand_contact_ + 1;
   if (period_index_ >= options_.periods) {
-    if (options_.stop_at_section) {
+    if (wiring_.stop_at_section) {
       Finish(SimulationOutcome::kSectionNotReached,
-             "no crossing of the section (guard " + ToString(options_.stop_at_section->guard) +
-                 ", " + ToString(options_.stop_at_section->action) + ") within " +
+             "no crossing of the section (guard " + ToString(wiring_.stop_at_section->guard) +
+                 ", " + ToString(wiring_.stop_at_section->action) + ") within " +
                  std::to_string(options_.periods) + " periods");
     } else {
       Finish(SimulationOutcome::kCompleted, "");
@@ -453,7 +453,7 @@ void SimulationRun::ClosePeriod() {
                " periods: the ball no longer reaches the hand");
     return;
   }
-  if (observer_) observer_->OnPeriodStart(period_index_, s_, EnergyAt(s_.t));
+  if (wiring_.observer) wiring_.observer->OnPeriodStart(period_index_, s_, EnergyAt(s_.t));
   events_this_period_ = 0;
   steps_this_period_ = 0;
   hand_contact_this_period_ = s_.mode.finger;
@@ -462,7 +462,7 @@ void SimulationRun::ClosePeriod() {
 }
 
 void SimulationRun::TakeSample(double t, std::vector<double>* x) {
-  options_.sampled->Sample(t, s_.mode, x);
+  wiring_.sampled->Sample(t, s_.mode, x);
   if (track_) track_->Reset(t, x->data());
   sample_in_period_ = sample_in_period_ >= samples_per_period_ ? 1 : sample_in_period_ + 1;
 }
@@ -527,7 +527,7 @@ void SimulationRun::Collect() {
     result_.profile.run.seconds = WallSeconds() - wall_start_;
     result_.profile.run.calls = 1;
   }
-  if (observer_) observer_->OnFinish(s_, result_.status, nq_ > 0 ? energy_.data() : nullptr);
+  if (wiring_.observer) wiring_.observer->OnFinish(s_, result_.status, nq_ > 0 ? energy_.data() : nullptr);
 }
 
 }  // namespace dribble

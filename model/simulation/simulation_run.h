@@ -31,7 +31,7 @@ namespace dribble {
 class SimulationRun {
  public:
   SimulationRun(const DribbleModel& model, const SolverParams& solver,
-                const SimulationOptions& options, SimulationObserver* observer);
+                const SimulationOptions& options, const RunWiring& wiring);
   ~SimulationRun();
   SimulationRun(const SimulationRun&) = delete;
   SimulationRun& operator=(const SimulationRun&) = delete;
@@ -70,7 +70,7 @@ class SimulationRun {
   void Finish(SimulationOutcome outcome, const std::string& message);
   void Collect();
 
-  bool sampled() const { return options_.sampled != nullptr; }
+  bool sampled() const { return wiring_.sampled != nullptr; }
   // Whether the integrator stops at every controller sample: in contact
   // (the next interval's hand depends on the command computed at the
   // sample), or always for the reference servo and the impedance hand.
@@ -82,7 +82,7 @@ class SimulationRun {
   const DribbleModel& model_;
   SolverParams solver_;
   SimulationOptions options_;
-  SimulationObserver* observer_;
+  RunWiring wiring_;
   SimulationResult result_;
   HybridState& s_;
   IntegrationMethod method_;

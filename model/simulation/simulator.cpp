@@ -43,9 +43,16 @@ HybridSimulator::HybridSimulator(const DribbleModel& model, const SolverParams& 
 HybridSimulator::~HybridSimulator() = default;
 
 SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions& options,
-                                      SimulationObserver* observer, bool recompute_mode) {
-  if (recompute_mode) start.mode = model_.ModeAt(start.t, start.x);
-  SimulationRun run(model_, solver_, options, observer);
+                                      SimulationObserver* observer) {
+  RunWiring wiring;
+  wiring.observer = observer;
+  return Run(std::move(start), options, wiring);
+}
+
+SimulationResult HybridSimulator::Run(HybridState start, const SimulationOptions& options,
+                                      const RunWiring& wiring) {
+  if (wiring.start_mode == StartMode::kRecompute) start.mode = model_.ModeAt(start.t, start.x);
+  SimulationRun run(model_, solver_, options, wiring);
   return run.Run(std::move(start));
 }
 

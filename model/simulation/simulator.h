@@ -97,17 +97,42 @@ struct SimulationOptions {
   /// (it rests on the floor or bounces below the hand). >= 1
   int max_periods_without_hand_contact = 3;
   bool energy_quadratures = true;      ///< integrate the energy balance terms
+  /// Time the integrator's callbacks and the event handling
+  /// (SimulationResult::profile); costs two clock reads per callback.
+  bool profile = false;
+};
+
+/// Field names as in the study's "simulate" section ("cycles" = periods).
+ValidationReport Validate(const SimulationOptions& options);
+
+class SimulationObserver;
+
+/// The contact mode a run starts in.
+enum class StartMode {
+  kRecompute,  ///< from the start's state (DribbleModel::ModeAt), the default
+  /// The caller's: a start on a section that sits on a guard (d_H = 0 on the
+  /// touch-down section, where ModeAt would call the finger open).
+  kAsGiven,
+};
+
+/// What a caller plugs into one run, apart from the settings a user gives
+/// (SimulationOptions): who watches it, sensitivities, a closed loop, where
+/// it stops. The pointers are nullable and not owned; a default RunWiring
+/// is a plain run.
+struct RunWiring {
+  SimulationObserver* observer = nullptr;  ///< receives the run as it goes
+  StartMode start_mode = StartMode::kRecompute;
   /// Forward sensitivities: initial values dx(t0)/dy (n x ns); empty = none.
   /// Propagated through every event by its saltation matrix.
   Eigen::MatrixXd initial_sensitivities;
-  /// Parameter directions (nullable, not owned, built on this simulator's
-  /// model): the last parameters->size() columns of initial_sensitivities
-  /// are dx/dp_k (usually zero at t0), integrated with the df/dp_k forcing
-  /// and the guards' dg/dp_k at events.
+  /// Parameter directions (built on this simulator's model): the last
+  /// parameters->size() columns of initial_sensitivities are dx/dp_k
+  /// (usually zero at t0), integrated with the df/dp_k forcing and the
+  /// guards' dg/dp_k at events.
   const ParameterFamily* parameters = nullptr;
-  /// Closed loop: called at t0 and every sample instant after it (nullable,
-  /// not owned). Not combined with sensitivities (the controller's step is
-  /// not differentiated; closed-loop monodromies are finite differences).
+  /// Closed loop: called at t0 and every sample instant after it. Not
+  /// combined with sensitivities (the controller's step is not
+  /// differentiated; closed-loop monodromies are finite differences).
   SampledSystem* sampled = nullptr;
   /// Closed loop: solve the hand servo exactly between samples, so the
   /// integrator goes on through them, and step over the samples while the
@@ -116,9 +141,6 @@ struct SimulationOptions {
   /// and the integrator restarted at every sample (about 13x slower with
   /// CVODES in 6-DoF).
   bool exact_servo = true;
-  /// Time the integrator's callbacks and the event handling
-  /// (SimulationResult::profile); costs two clock reads per callback.
-  bool profile = false;
   /// End the run (kCompleted) at the first crossing of this section, after
   /// that event's reset and saltation; kSectionNotReached when `periods`
   /// periods pass without one.
@@ -128,8 +150,13 @@ struct SimulationOptions {
   std::function<bool()> stop_requested;
 };
 
-/// Field names as in the study's "simulate" section ("cycles" = periods).
-ValidationReport Validate(const SimulationOptions& options);
+/// A run from a start whose mode the caller gives, watched by `observer`.
+inline RunWiring StartModeAsGiven(SimulationObserver* observer = nullptr) {
+  RunWiring wiring;
+  wiring.observer = observer;
+  wiring.start_mode = StartMode::kAsGiven;
+  return wiring;
+}
 
 /// Receives the simulation as it runs (trajectory recording, metrics).
 class SimulationObserver {
@@ -192,9 +219,12 @@ class HybridSimulator {
   HybridSimulator(DribbleModel&&, const SolverParams&) = delete;  // keeps a reference
   ~HybridSimulator();
 
-  /// Simulates from `start` (its mode is recomputed when `recompute_mode`).
+  /// Simulates from `start` (its mode recomputed), watched by `observer`.
   SimulationResult Run(HybridState start, const SimulationOptions& options,
-                       SimulationObserver* observer = nullptr, bool recompute_mode = true);
+                       SimulationObserver* observer = nullptr);
+  /// Simulates from `start` with what `wiring` plugs in.
+  SimulationResult Run(HybridState start, const SimulationOptions& options,
+                       const RunWiring& wiring);
 
   const DribbleModel& model() const { return model_; }
 
