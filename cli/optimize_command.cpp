@@ -364,11 +364,8 @@ std::vector<std::string> ShownMetrics(const DesignScoring& scoring) {
 
 
 // The best run, its files and its summary; the exit code.
-int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
-               const std::vector<std::string>& materials,
-               const std::vector<OptimizationResult>& runs,
-               std::chrono::steady_clock::time_point t0, std::ostream& out, std::ostream& err) {
-  // The best feasible run (lowest objective).
+// The best run: feasible before infeasible, then the lowest objective.
+std::size_t BestRun(const std::vector<OptimizationResult>& runs) {
   std::size_t best = 0;
   for (std::size_t i = 1; i < runs.size(); ++i) {
     const bool better = runs[i].feasible != runs[best].feasible
@@ -376,80 +373,121 @@ int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
                             : runs[i].objective < runs[best].objective;
     if (better) best = i;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return best;
+}
+
+// The campaign's runs with the failure summary of each (its own material's space).
+struct CampaignRuns {
+  const std::vector<std::string>& materials;
+  const std::vector<OptimizationResult>& runs;
+  std::vector<FailureSummary> failures;
+  std::size_t best = 0;
+  double wall_time_s = 0.0;
+  const OptimizationResult& best_run() const { return runs[best]; }
+  // Failed evaluations next to a converged optimum, which then may sit on
+  // the edge of the designs that dribble.
+  long near_optimum() const {
+    return best_run().termination == "converged" ? failures[best].near_optimum : 0;
+  }
+};
+
+CampaignRuns SummariseCampaign(const Study& study, const std::vector<std::string>& materials,
+                               const std::vector<OptimizationResult>& runs, double wall_time_s) {
+  CampaignRuns c{materials, runs, {}, BestRun(runs), wall_time_s};
   const OptimizeSettings& settings = study.optimize_settings;
-  auto summary_of = [&](std::size_t i) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
     ModelParams base = study.model;
     if (const Material* m = FindMaterial(materials[i])) base.finger.material = *m;
-    return SummariseFailures(runs[i], DesignSpace(settings.variables, base),
-                             NearFailureRadius(settings.optimizer));
-  };
-  const OptimizationResult& r = runs[best];
-  const FailureSummary failures = summary_of(best);
-  nlohmann::json result = RunJson(r, materials[best], failures);
+    c.failures.push_back(SummariseFailures(runs[i], DesignSpace(settings.variables, base),
+                                           NearFailureRadius(settings.optimizer)));
+  }
+  return c;
+}
+
+// optimization_result.json: the best run, and every candidate when there are several.
+nlohmann::json ResultJson(const OptimizeCommandOptions& options, const Study& study,
+                          const CampaignRuns& c) {
+  const OptimizationResult& r = c.best_run();
+  nlohmann::json result = RunJson(r, c.materials[c.best], c.failures[c.best]);
   result["study"] = study.name;
   // Relative to the result's folder, where export and report look for it.
   result["study_path"] =
       options.out_dir.empty() ? study.source_path : RelativeTo(study.source_path, options.out_dir);
   result["study_hash"] = study.content_hash;
-  result["wall_time_s"] = wall;
+  result["wall_time_s"] = c.wall_time_s;
   result["note"] = "K at the contact depends on E I_y / a^3 alone in the massless-finger model: "
                    "stress, deflection and mass are what tell E and I_y apart.";
-  if (failures.near_optimum > 0 && r.termination == "converged") {
-    result["message"] = r.message + "; " + std::to_string(failures.near_optimum) +
+  if (c.near_optimum() > 0) {
+    result["message"] = r.message + "; " + std::to_string(c.near_optimum()) +
                         " failed evaluation(s) near the optimum";
   }
-  if (runs.size() > 1) {
+  if (c.runs.size() > 1) {
     nlohmann::json all = nlohmann::json::array();
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      all.push_back(RunJson(runs[i], materials[i], summary_of(i)));
+    for (std::size_t i = 0; i < c.runs.size(); ++i) {
+      all.push_back(RunJson(c.runs[i], c.materials[i], c.failures[i]));
     }
     result["candidates"] = all;
   }
+  return result;
+}
+
+// The text report of the best run: termination, design, objective,
+// constraints, metrics and failures.
+void PrintBestRun(const Study& study, const CampaignRuns& c, std::ostream& out) {
+  const OptimizationResult& r = c.best_run();
+  const FailureSummary& failures = c.failures[c.best];
+  std::string termination = r.termination;
+  if (c.near_optimum() > 0) {
+    termination += " (next to " + std::to_string(c.near_optimum()) +
+                   " failed evaluation(s) within " + FormatShort(failures.radius) +
+                   " scaled: the optimum may sit on the edge of the designs that dribble)";
+  }
+  out << "study '" << study.name << "': " << termination << " with " << r.backend << " ("
+      << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed
+      << " failed, " << FormatNumber(c.wall_time_s) << " s)\n";
+  if (c.runs.size() > 1) out << "best material: " << c.materials[c.best] << "\n";
+  if (!HasBestDesign(r)) out << "no successful evaluation: no design, objective or metrics to show\n";
+  for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) {
+    out << "  " << r.names[i] << " = " << FormatNumber(r.design[i]) << "\n";
+  }
+  if (HasBestDesign(r)) out << "objective " << ValueText(r.objective) << "\n";
+  for (const auto& k : r.constraints) {
+    out << "  " << (k.satisfied ? (k.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
+        << k.label << "   (value " << ValueText(k.value) << ")\n";
+  }
+  for (const std::string& m : ShownMetrics(study.optimize_settings.scoring)) {
+    if (!HasBestDesign(r)) break;
+    out << "  " << m << " = " << ValueText(ConstraintMetric(r.evaluation, m)) << "\n";
+  }
+  if (!r.feasible) out << r.message << "\n";
+  out << "failed evaluations: " << r.failed;
+  if (r.failed > 0) {
+    out << " (" << FailureCounts(failures) << "; " << failures.near_optimum << " within "
+        << FormatShort(failures.radius) << " scaled of the optimum)";
+  }
+  out << "\n";
+}
+
+int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
+               const std::vector<std::string>& materials,
+               const std::vector<OptimizationResult>& runs,
+               std::chrono::steady_clock::time_point t0, std::ostream& out, std::ostream& err) {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const CampaignRuns c = SummariseCampaign(study, materials, runs, wall);
+  nlohmann::json result = ResultJson(options, study, c);
   std::vector<std::string> wrote;
   if (!options.out_dir.empty()) {
-    AddOptimizedStudy(options, study, materials[best], r, &result, &wrote, err);
+    AddOptimizedStudy(options, study, materials[c.best], c.best_run(), &result, &wrote, err);
     WriteTextFile(options.out_dir + "/optimization_result.json", result.dump(2) + "\n");
     wrote.insert(wrote.begin(), options.out_dir + "/optimization_result.json");
   }
   if (options.json) {
     out << result.dump(2) << "\n";
   } else {
-    std::string termination = r.termination;
-    if (failures.near_optimum > 0 && r.termination == "converged") {
-      termination += " (next to " + std::to_string(failures.near_optimum) +
-                     " failed evaluation(s) within " + FormatShort(failures.radius) +
-                     " scaled: the optimum may sit on the edge of the designs that dribble)";
-    }
-    out << "study '" << study.name << "': " << termination << " with " << r.backend << " ("
-        << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed
-        << " failed, " << FormatNumber(wall) << " s)\n";
-    if (runs.size() > 1) out << "best material: " << materials[best] << "\n";
-    if (!HasBestDesign(r)) {
-      out << "no successful evaluation: no design, objective or metrics to show\n";
-    }
-    for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) {
-      out << "  " << r.names[i] << " = " << FormatNumber(r.design[i]) << "\n";
-    }
-    if (HasBestDesign(r)) out << "objective " << ValueText(r.objective) << "\n";
-    for (const auto& c : r.constraints) {
-      out << "  " << (c.satisfied ? (c.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
-          << c.label << "   (value " << ValueText(c.value) << ")\n";
-    }
-    for (const std::string& m : ShownMetrics(study.optimize_settings.scoring)) {
-      if (!HasBestDesign(r)) break;
-      out << "  " << m << " = " << ValueText(ConstraintMetric(r.evaluation, m)) << "\n";
-    }
-    if (!r.feasible) out << r.message << "\n";
-    out << "failed evaluations: " << r.failed;
-    if (r.failed > 0) {
-      out << " (" << FailureCounts(failures) << "; " << failures.near_optimum << " within "
-          << FormatShort(failures.radius) << " scaled of the optimum)";
-    }
-    out << "\n";
+    PrintBestRun(study, c, out);
     for (const std::string& w : wrote) out << "wrote " << w << "\n";
   }
-  return r.feasible ? kExitSuccess : kExitComputationFailed;
+  return c.best_run().feasible ? kExitSuccess : kExitComputationFailed;
 }
 
 // One optimisation run of the campaign: start `start` of material

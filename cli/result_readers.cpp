@@ -25,8 +25,8 @@ struct Field {
   bool required = false;
 };
 
-const std::vector<Field>& Shape(ResultKind kind) {
-  static const std::vector<Field> optimization = {
+const std::vector<Field>& OptimizationFields() {
+  static const std::vector<Field> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_path", kString, true},
@@ -67,7 +67,11 @@ const std::vector<Field>& Shape(ResultKind kind) {
       {"failures.by_reason.*", kNumber},
       {"failures.near_optimum", kNumber},
   };
-  static const std::vector<Field> finger = {
+  return fields;
+}
+
+const std::vector<Field>& FingerFields() {
+  static const std::vector<Field> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -106,7 +110,11 @@ const std::vector<Field>& Shape(ResultKind kind) {
       {"gauges.thicknesses_m", kArray},
       {"gauges.thicknesses_m[]", kNumber},
   };
-  static const std::vector<Field> poincare = {
+  return fields;
+}
+
+const std::vector<Field>& PoincareFields() {
+  static const std::vector<Field> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -134,7 +142,11 @@ const std::vector<Field>& Shape(ResultKind kind) {
       {"error_evolution.predicted_ratio", kNumber | kNull},
       {"error_evolution.status", kString},
   };
-  static const std::vector<Field> summary = {
+  return fields;
+}
+
+const std::vector<Field>& SimulationSummaryFields() {
+  static const std::vector<Field> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -147,7 +159,11 @@ const std::vector<Field>& Shape(ResultKind kind) {
       {"cycles[].cycle", kNumber},
       {"cycles[].*", kNumber | kNull | kBool | kObject | kString},
   };
-  static const std::vector<Field> sweep = {
+  return fields;
+}
+
+const std::vector<Field>& SweepSummaryFields() {
+  static const std::vector<Field> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -175,7 +191,11 @@ const std::vector<Field>& Shape(ResultKind kind) {
       {"second.to", kNumber},
       {"second.steps", kNumber},
   };
-  static const std::vector<Field> pareto = {
+  return fields;
+}
+
+const std::vector<Field>& ParetoFields() {
+  static const std::vector<Field> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -187,13 +207,17 @@ const std::vector<Field>& Shape(ResultKind kind) {
       {"pareto[].metrics", kObject},
       {"pareto[].metrics.*", kNumber | kNull},
   };
+  return fields;
+}
+
+const std::vector<Field>& Shape(ResultKind kind) {
   switch (kind) {
-    case ResultKind::kOptimization: return optimization;
-    case ResultKind::kFinger: return finger;
-    case ResultKind::kPoincare: return poincare;
-    case ResultKind::kSimulationSummary: return summary;
-    case ResultKind::kSweepSummary: return sweep;
-    case ResultKind::kPareto: return pareto;
+    case ResultKind::kOptimization: return OptimizationFields();
+    case ResultKind::kFinger: return FingerFields();
+    case ResultKind::kPoincare: return PoincareFields();
+    case ResultKind::kSimulationSummary: return SimulationSummaryFields();
+    case ResultKind::kSweepSummary: return SweepSummaryFields();
+    case ResultKind::kPareto: return ParetoFields();
   }
   static const std::vector<Field> none;
   return none;

@@ -492,27 +492,30 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   }
 }
 
-void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings* s) {
-  if (!r.present()) return;
-  s->present = true;
-  // False when the list is longer than the limit (reported, not read).
-  const auto read_array = [&](const char* key, auto&& read_item) {
-    const json* value = r.Get(key);
-    if (value == nullptr) return true;
-    if (!value->is_array()) {
-      r.Problem(key, "must be an array, got " + DescribeJson(*value));
-      return true;
-    }
-    if (TooLong(r, key, *value)) return false;
-    for (std::size_t i = 0; i < value->size(); ++i) {
-      JsonObjectReader item(&(*value)[i], r.PathOf(key) + "[" + std::to_string(i) + "]",
-                            r.report());
-      read_item(item);
-      item.ReportUnknownKeys();
-    }
+// Reads the array of objects at `key` item by item (`read_item` on each, its
+// unknown keys reported); false when the list is longer than the limit
+// (reported, not read). A missing key is no list and no problem.
+template <typename ReadItem>
+bool ReadObjectArray(JsonObjectReader& r, const char* key, ReadItem&& read_item) {
+  const json* value = r.Get(key);
+  if (value == nullptr) return true;
+  if (!value->is_array()) {
+    r.Problem(key, "must be an array, got " + DescribeJson(*value));
     return true;
-  };
-  const bool variables_read = read_array("variables", [&](JsonObjectReader& item) {
+  }
+  if (TooLong(r, key, *value)) return false;
+  for (std::size_t i = 0; i < value->size(); ++i) {
+    JsonObjectReader item(&(*value)[i], r.PathOf(key) + "[" + std::to_string(i) + "]",
+                          r.report());
+    read_item(item);
+    item.ReportUnknownKeys();
+  }
+  return true;
+}
+
+// optimize.variables, objective and constraints, with their rules.
+void ReadDesignProblem(JsonObjectReader& r, const ModelParams& model, OptimizeSettings* s) {
+  const bool variables_read = ReadObjectArray(r, "variables", [&](JsonObjectReader& item) {
     DesignVariable v;
     v.initial = std::numeric_limits<double>::quiet_NaN();
     item.Read("name", &v.name);
@@ -526,7 +529,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     item.report()->Merge(rules, item.path());
     s->variables.push_back(v);
   });
-  const bool objective_read = read_array("objective", [&](JsonObjectReader& item) {
+  const bool objective_read = ReadObjectArray(r, "objective", [&](JsonObjectReader& item) {
     ObjectiveTerm t;
     item.ReadRequired("metric", &t.metric);
     item.Read("weight", &t.weight);
@@ -535,7 +538,7 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     if (item.ReadChoice("goal", {"minimize", "maximize"}, &goal)) t.maximize = goal == 1;
     s->objective.terms.push_back(t);
   });
-  const bool constraints_read = read_array("constraints", [&](JsonObjectReader& item) {
+  const bool constraints_read = ReadObjectArray(r, "constraints", [&](JsonObjectReader& item) {
     MetricConstraint c;
     item.ReadRequired("metric", &c.metric);
     item.Read("lower", &c.lower);
@@ -551,67 +554,83 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
     const ValidationReport objective_rules = Validate(s->objective);
     for (const auto& p : objective_rules.problems()) r.report()->Add(r.PathOf(p.path), p.message);
   }
-  OptimizerOptions& o = s->optimizer;
-  r.Read("backend", &o.backend);
-  r.Read("max_evaluations", &o.max_evaluations);
-  r.Read("xtol_rel", &o.xtol_rel);
-  r.Read("ftol_rel", &o.ftol_rel);
-  r.Read("multistart", &o.multistart);
-  int seed = static_cast<int>(o.seed);
-  if (r.Read("seed", &seed)) o.seed = static_cast<unsigned>(seed);
-  r.Read("failure_penalty", &o.failure_penalty);
-  r.Read("fd_step", &o.fd_step);
-  r.Read("ipopt_tolerance", &o.ipopt_tolerance);
-  r.Read("gradient", &o.gradient);
+}
+
+// The optimiser's own settings (optimize.backend ...) and their rules.
+void ReadOptimizerOptions(JsonObjectReader& r, OptimizerOptions* o) {
+  r.Read("backend", &o->backend);
+  r.Read("max_evaluations", &o->max_evaluations);
+  r.Read("xtol_rel", &o->xtol_rel);
+  r.Read("ftol_rel", &o->ftol_rel);
+  r.Read("multistart", &o->multistart);
+  int seed = static_cast<int>(o->seed);
+  if (r.Read("seed", &seed)) o->seed = static_cast<unsigned>(seed);
+  r.Read("failure_penalty", &o->failure_penalty);
+  r.Read("fd_step", &o->fd_step);
+  r.Read("ipopt_tolerance", &o->ipopt_tolerance);
+  r.Read("gradient", &o->gradient);
+}
+
+// optimize.pareto: the front's metrics (required) and levels.
+void ReadPareto(JsonObjectReader pareto, ParetoOptions* settings) {
+  if (!pareto.present()) return;
+  const json* list = pareto.Get("metrics");
+  if (list == nullptr || !list->is_array()) {
+    pareto.Problem("metrics", "is required: an array of {metric, goal, scale}");
+  } else {
+    ReadObjectArray(pareto, "metrics", [&](JsonObjectReader& item) {
+      ParetoMetric m;
+      item.ReadRequired("metric", &m.metric);
+      item.Read("scale", &m.scale);
+      std::size_t goal = 0;
+      if (item.ReadChoice("goal", {"minimize", "maximize"}, &goal)) m.maximize = goal == 1;
+      settings->metrics.push_back(m);
+    });
+  }
+  pareto.Read("levels", &settings->levels);
+  pareto.ReportUnknownKeys();
+  const ValidationReport pareto_rules = Validate(*settings);
+  for (const auto& p : pareto_rules.problems()) pareto.report()->Add(p.path, p.message);
+}
+
+// optimize.materials: catalogue names to optimise the design for, each.
+void ReadMaterials(JsonObjectReader& r, std::vector<std::string>* names) {
+  const json* materials = r.Get("materials");
+  if (materials == nullptr) return;
+  if (!materials->is_array()) {
+    r.Problem("materials", "must be an array of catalogue names, got " + DescribeJson(*materials));
+    return;
+  }
+  if (TooLong(r, "materials", *materials)) return;
+  for (std::size_t i = 0; i < materials->size(); ++i) {
+    const json& m = (*materials)[i];
+    const std::string path = "materials[" + std::to_string(i) + "]";
+    if (!m.is_string() || FindMaterial(m.get<std::string>()) == nullptr) {
+      r.Problem(path, "must be a catalogue material (" + MaterialNames() + "), got " +
+                          DescribeJson(m));
+    } else {
+      names->push_back(m.get<std::string>());
+    }
+  }
+}
+
+void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings* s) {
+  if (!r.present()) return;
+  s->present = true;
+  ReadDesignProblem(r, model, s);
+  ReadOptimizerOptions(r, &s->optimizer);
   RobustnessSettings robustness;
   ReadRobustness(r.Object("robustness"), model, &robustness);
   s->robust = robustness.robust;
   s->robustness = robustness.options;
   ReadScoring(r.Object("evaluation"), model, &s->scoring);
-  JsonObjectReader pareto = r.Object("pareto");
-  if (pareto.present()) {
-    const json* list = pareto.Get("metrics");
-    if (list == nullptr || !list->is_array()) {
-      pareto.Problem("metrics", "is required: an array of {metric, goal, scale}");
-    } else if (!TooLong(pareto, "metrics", *list)) {
-      for (std::size_t i = 0; i < list->size(); ++i) {
-        JsonObjectReader item(&(*list)[i], pareto.PathOf("metrics") + "[" + std::to_string(i) + "]",
-                              r.report());
-        ParetoMetric m;
-        item.ReadRequired("metric", &m.metric);
-        item.Read("scale", &m.scale);
-        std::size_t goal = 0;
-        if (item.ReadChoice("goal", {"minimize", "maximize"}, &goal)) m.maximize = goal == 1;
-        item.ReportUnknownKeys();
-        s->pareto.metrics.push_back(m);
-      }
-    }
-    pareto.Read("levels", &s->pareto.levels);
-    pareto.ReportUnknownKeys();
-    const ValidationReport pareto_rules = Validate(s->pareto);
-    for (const auto& p : pareto_rules.problems()) r.report()->Add(p.path, p.message);
-  }
+  ReadPareto(r.Object("pareto"), &s->pareto);
   if (!s->pareto.metrics.empty() && s->scoring.kind != EvaluationKind::kOrbit) {
     r.Problem("pareto", "scores designs by their orbit: not with evaluation.kind \"closed_loop_trial\"");
   }
-  const ValidationReport optimizer_rules = Validate(o);
+  const ValidationReport optimizer_rules = Validate(s->optimizer);
   for (const auto& p : optimizer_rules.problems()) r.report()->Add(p.path, p.message);
-  if (const json* materials = r.Get("materials")) {
-    if (!materials->is_array()) {
-      r.Problem("materials", "must be an array of catalogue names, got " + DescribeJson(*materials));
-    } else if (!TooLong(r, "materials", *materials)) {
-      for (std::size_t i = 0; i < materials->size(); ++i) {
-        const json& m = (*materials)[i];
-        const std::string path = "materials[" + std::to_string(i) + "]";
-        if (!m.is_string() || FindMaterial(m.get<std::string>()) == nullptr) {
-          r.Problem(path, "must be a catalogue material (" + MaterialNames() + "), got " +
-                              DescribeJson(m));
-        } else {
-          s->materials.push_back(m.get<std::string>());
-        }
-      }
-    }
-  }
+  ReadMaterials(r, &s->materials);
   r.ReportUnknownKeys();
 }
 

@@ -9,6 +9,7 @@ set(model_libs dribble_model dribble_test_support)
 set(cli_libs dribble_cli_lib dribble_test_support)
 
 dribble_add_test(layering_test SOURCES layering_test.cpp LIBS ${model_libs})
+dribble_add_test(function_length_test SOURCES function_length_test.cpp LIBS ${model_libs})
 dribble_add_test(ballistic_flight_test SOURCES ballistic_flight_test.cpp LIBS ${model_libs})
 dribble_add_test(floor_contact_test SOURCES floor_contact_test.cpp LIBS ${model_libs})
 dribble_add_test(cantilever_test SOURCES cantilever_test.cpp LIBS ${model_libs})

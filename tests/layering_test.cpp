@@ -15,8 +15,6 @@
 
 #include "tests/test_support.h"
 
-namespace fs = std::filesystem;
-
 namespace dribble::testing {
 namespace {
 
@@ -41,19 +39,13 @@ int LayerOf(const std::string& path) {
 std::map<std::string, std::vector<std::string>> IncludeGraph() {
   const std::regex include_line("^\\s*#\\s*include\\s+\"((model|optim|cli)/[^\"]+)\"");
   std::map<std::string, std::vector<std::string>> graph;
-  const fs::path root = SourceDir();
-  for (const char* top : {"model", "optim", "cli"}) {
-    for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
-      const std::string ext = entry.path().extension().string();
-      if (ext != ".h" && ext != ".cpp") continue;
-      const std::string name = fs::relative(entry.path(), root).generic_string();
-      std::vector<std::string>& includes = graph[name];
-      std::ifstream in(entry.path());
-      std::string line;
-      std::smatch m;
-      while (std::getline(in, line)) {
-        if (std::regex_search(line, m, include_line)) includes.push_back(m[1]);
-      }
+  for (const LibrarySource& source : LibrarySources()) {
+    std::vector<std::string>& includes = graph[source.name];
+    std::ifstream in(source.path);
+    std::string line;
+    std::smatch m;
+    while (std::getline(in, line)) {
+      if (std::regex_search(line, m, include_line)) includes.push_back(m[1]);
     }
   }
   return graph;

@@ -2,7 +2,9 @@
 /// Shared sample models and helpers for the tests.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "model/system/dribble_model.h"
 #include "model/simulation/period_metrics.h"
@@ -74,6 +76,28 @@ inline SolverParams TightSolver(double rtol = kTightSolverRtol) {
 inline std::string SourceDir() {
   const char* env = std::getenv("DRIBBLE_SOURCE_DIR");
   return env ? env : DRIBBLE_SOURCE_DIR_DEFAULT;
+}
+
+/// One source file of the libraries: its path on disk and its project name
+/// ("model/system/guards.h").
+struct LibrarySource {
+  std::filesystem::path path;
+  std::string name;
+};
+
+/// Every .h and .cpp under model/, optim/ and cli/ of SourceDir().
+inline std::vector<LibrarySource> LibrarySources() {
+  namespace fs = std::filesystem;
+  std::vector<LibrarySource> sources;
+  const fs::path root = SourceDir();
+  for (const char* top : {"model", "optim", "cli"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext != ".h" && ext != ".cpp") continue;
+      sources.push_back({entry.path(), fs::relative(entry.path(), root).generic_string()});
+    }
+  }
+  return sources;
 }
 
 /// Records every event (for event-time checks).
