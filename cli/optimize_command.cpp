@@ -25,6 +25,7 @@
 #include "optim/metric_table.h"
 #include "cli/version.h"
 #include "optim/design_problem.h"
+#include "optim/optimization_campaign.h"
 #include "optim/optimizer.h"
 #include "optim/parallel_for.h"
 #include "optim/robustness.h"
@@ -490,28 +491,6 @@ int ReportRuns(const OptimizeCommandOptions& options, const Study& study,
   return c.best_run().feasible ? kExitSuccess : kExitComputationFailed;
 }
 
-// One optimisation run of the campaign: start `start` of material
-// candidate `candidate`, journalled as store run `store_run`.
-struct WorkItem {
-  int candidate, start, store_run;
-};
-
-// The work items of this rank: the starts of every candidate, numbered
-// candidate * starts + start, rank k taking those whose number % size == k
-// (all of them when every rank runs every item in lock-step). Start s of
-// candidate c is journalled as store run c + s * candidates (StartRun).
-std::vector<WorkItem> AssignWorkItems(int candidates, int starts, const ProcessGroup& group,
-                                      bool every_item) {
-  std::vector<WorkItem> mine;
-  for (int c = 0; c < candidates; ++c) {
-    for (int s = 0; s < starts; ++s) {
-      if (!every_item && (c * starts + s) % group.size() != group.rank()) continue;
-      mine.push_back({c, s, StartRun(c, s, candidates)});
-    }
-  }
-  return mine;
-}
-
 // A design's evaluation for the study (cli/study_evaluation.h): nominal
 // (an orbit continuing from the nearest evaluated design's), or the robust
 // aggregate over the seeded spread (each sample from the study's start: its
@@ -538,41 +517,11 @@ std::string BestNote(const std::optional<ProblemEvaluation>& best, const std::st
   return prefix + "best " + (best->feasible ? "" : "(infeasible) ") + value;
 }
 
-// How the study's optimisation is shared out: the work items are the starts
-// of every material candidate, each an independent run (optim/optimizer.h),
-// spread over the ranks (AssignWorkItems) and this rank's threads.
-struct ItemPlan {
-  std::vector<std::string> materials;
-  int candidates = 0, starts = 0;
-  /// A robust study with a single item (one candidate, one start) would
-  /// leave every rank but 0 idle: there the ranks spread each design's
-  /// robustness samples instead. Every rank then runs the one item in
-  /// lock-step: the same optimiser, the same replays (every rank's journal
-  /// is seeded with the item's stored evaluations), and a stop decided by
-  /// rank 0 and broadcast at every poll, so that no rank leaves a
-  /// collective alone.
-  bool spread_samples = false;
-  std::vector<WorkItem> mine;
-  /// The threads go to the work items first; threads the items cannot use
-  /// (a single start of a single candidate, or Ipopt, which must run alone)
-  /// solve each design's robustness samples in parallel instead.
-  int item_threads = 1, sample_threads = 1;
-};
-
-ItemPlan PlanItems(const Study& study, const ProcessGroup& group, int threads) {
+// The study's campaign (optim/optimization_campaign.h) on this rank.
+CampaignPlan StudyCampaignPlan(const Study& study, const ProcessGroup& group, int threads) {
   const OptimizeSettings& settings = study.optimize_settings;
-  ItemPlan plan;
-  plan.materials = settings.materials;
-  if (plan.materials.empty()) plan.materials.push_back(study.model.finger.material.name);
-  plan.candidates = static_cast<int>(plan.materials.size());
-  plan.starts = NumStarts(settings.optimizer);
-  plan.spread_samples = group.size() > 1 && settings.robust && plan.candidates * plan.starts == 1;
-  plan.mine = AssignWorkItems(plan.candidates, plan.starts, group, plan.spread_samples);
-  const int items = static_cast<int>(plan.mine.size());
-  plan.item_threads =
-      UsesIpopt(settings.optimizer) ? 1 : std::max(1, std::min(threads, items));
-  plan.sample_threads = std::max(1, threads / plan.item_threads);
-  return plan;
+  return PlanCampaign(settings.materials, study.model.finger.material.name, settings.optimizer,
+                      settings.robust, {group.rank(), group.size()}, threads);
 }
 
 // Progress over every work item of this rank: the evaluation count, each
@@ -581,7 +530,7 @@ ItemPlan PlanItems(const Study& study, const ProcessGroup& group, int threads) {
 // Thread-safe: the items' problems report from their threads.
 class OptimizeProgress {
  public:
-  OptimizeProgress(const OptimizeCommandOptions& options, const ItemPlan& plan,
+  OptimizeProgress(const OptimizeCommandOptions& options, const CampaignPlan& plan,
                    const OptimizerOptions& optimizer, bool root, std::ostream& err)
       : options_(options), plan_(plan), best_(plan.materials.size()) {
     // The budget is an upper bound (a solver may converge earlier), so is
@@ -617,7 +566,7 @@ class OptimizeProgress {
 
  private:
   const OptimizeCommandOptions& options_;
-  const ItemPlan& plan_;
+  const CampaignPlan& plan_;
   std::mutex mutex_;
   long done_ = 0;
   std::vector<std::optional<ProblemEvaluation>> best_;
@@ -629,7 +578,7 @@ class OptimizeProgress {
 struct ProblemContext {
   const Study& study;
   const ProcessGroup& group;
-  const ItemPlan& plan;
+  const CampaignPlan& plan;
   StudyStore* journal;
   OptimizeProgress& progress;
   /// A work item that throws (a store that does not match) stops the
@@ -692,20 +641,6 @@ bool GatherOnRoot(const OptimizeCommandOptions& options, const Study& study,
   return true;
 }
 
-// Each candidate's starts combined: the same for any split of the items.
-std::vector<OptimizationResult> CombineCandidates(const ProblemContext& c, IndexedStarts done) {
-  std::vector<std::vector<StartOutcome>> by_candidate(c.plan.materials.size());
-  for (auto& [candidate, outcome] : done) {
-    by_candidate.at(static_cast<std::size_t>(candidate)).push_back(std::move(outcome));
-  }
-  std::vector<OptimizationResult> runs;
-  for (int k = 0; k < c.plan.candidates; ++k) {
-    runs.push_back(CombineStarts(CandidateProblem(c, k, k), c.study.optimize_settings.optimizer,
-                                 std::move(by_candidate[static_cast<std::size_t>(k)])));
-  }
-  return runs;
-}
-
 // The study of `options`, checked, with its store opened on rank 0 (every
 // rank learns the outcome); kExitSuccess or the code to leave with.
 int LoadOptimizeStudy(const OptimizeCommandOptions& options, const ProcessGroup& group,
@@ -751,7 +686,7 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
     return code;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const ItemPlan plan = PlanItems(study, group, options.threads);
+  const CampaignPlan plan = StudyCampaignPlan(study, group, options.threads);
   // SQLite has one writer at a time: a spread run journals each rank's
   // evaluations in its own file, merged into the one store at the end.
   std::unique_ptr<StudyStore> rank_store;
@@ -764,15 +699,13 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   std::atomic<bool> item_failed{false};
   const ProblemContext context{study, group, plan, spread ? rank_store.get() : store.get(),
                                progress, item_failed};
+  const CandidateProblemFactory make_problem = [&context](int candidate, int store_run) {
+    return CandidateProblem(context, candidate, store_run);
+  };
+  const OptimizerOptions& optimizer = study.optimize_settings.optimizer;
   // Each item its own problem and solver memory (the store serialises).
-  IndexedStarts done(plan.mine.size());
-  ParallelFor(static_cast<int>(plan.mine.size()), plan.item_threads, [&](int k) {
-    const WorkItem& item = plan.mine[static_cast<std::size_t>(k)];
-    DesignProblem problem = CandidateProblem(context, item.candidate, item.store_run);
-    done[static_cast<std::size_t>(k)] = {
-        item.candidate, RunStart(problem, study.optimize_settings.optimizer, study.solver.rtol,
-                                 item.start)};
-  }, &item_failed);
+  IndexedStarts done =
+      RunCampaignItems(plan, make_problem, optimizer, study.solver.rtol, &item_failed);
   // In lock-step every rank found the same outcome: rank 0's is the one.
   if (plan.spread_samples && !group.root()) done.clear();
   if (spread) {
@@ -781,7 +714,8 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
       return std::stoi(group.Broadcast(""));
     }
   }
-  const std::vector<OptimizationResult> runs = CombineCandidates(context, std::move(done));
+  const std::vector<OptimizationResult> runs =
+      CombineCandidates(plan, make_problem, optimizer, std::move(done));
   bool interrupted = InterruptRequested();
   for (const auto& r : runs) interrupted = interrupted || r.interrupted;
   progress.Finish(!interrupted);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "model/analysis/parameter_sweep.h"
+#include "optim/optimization_campaign.h"
 #include "optim/optimizer.h"
 
 namespace dribble {
@@ -18,9 +19,8 @@ std::string EncodeSweepShare(const SweepResult& share, const SweepOptions& optio
 /// std::runtime_error on a malformed message or an index outside the grid.
 void MergeSweepShare(const std::string& bytes, SweepResult* merged);
 
-/// Multistart starts, each with its run index (material candidate); the
-/// start index is in the outcome. Rank 0 combines each candidate's starts.
-using IndexedStarts = std::vector<std::pair<int, StartOutcome>>;
+/// A rank's campaign starts (optim/optimization_campaign.h); rank 0
+/// combines each candidate's starts.
 std::string EncodeStartOutcomes(const IndexedStarts& starts);
 IndexedStarts DecodeStartOutcomes(const std::string& bytes);
 

@@ -12,6 +12,7 @@ add_library(dribble_optim
   nlopt_backend.cpp
   ipopt_backend.cpp
   optimizer.cpp
+  optimization_campaign.cpp
   finger_part.cpp
   stock_part.cpp
   pareto_front.cpp

@@ -8,7 +8,9 @@
 #include <filesystem>
 
 #include "model/physics/finger.h"
+#include "model/physics/material.h"
 #include "optim/design_problem.h"
+#include "optim/optimization_campaign.h"
 #include "optim/optimizer.h"
 #include "optim/pareto_front.h"
 #include "optim/robustness.h"
@@ -404,6 +406,81 @@ TEST(Robustness, WorstCaseUnderAStiffnessSpreadBoundsEverySampleAndRepeatsWithTh
   for (std::size_t k = 0; k < a.samples.size(); ++k) {
     EXPECT_EQ(a.samples[k].Metric("peak_power"), b.samples[k].Metric("peak_power"));
   }
+}
+
+}  // namespace
+}  // namespace dribble
+
+namespace dribble {
+namespace {
+
+// A campaign over two catalogue materials with two starts each, on
+// f(x) = (x - rho / 10^4)^2, x in [0, 1]: each candidate's optimum is its
+// density over 10^4 (C75S 0.785, Ti6Al4V 0.443), a closed form.
+struct TwoMaterialCampaign {
+  OptimizerOptions optimizer;
+  CandidateProblemFactory factory;
+  std::vector<std::string> materials = {"C75S", "Ti6Al4V"};
+  TwoMaterialCampaign(const TwoMaterialCampaign&) = delete;  // the factory keeps `this`
+  TwoMaterialCampaign() {
+    optimizer.multistart = 1;
+    optimizer.max_evaluations = 200;
+    optimizer.xtol_rel = 1e-8;
+    factory = [this](int candidate, int store_run) {
+      ModelParams base;
+      base.finger.material = *FindMaterial(materials[static_cast<std::size_t>(candidate)]);
+      DesignEvaluator evaluator = [](const ModelParams& p, const SectionState*) {
+        DesignEvaluation e;
+        const double d = p.finger.width - p.finger.material.density * 1e-4;
+        e.metrics = {{"peak_power", d * d}};
+        return e;
+      };
+      ObjectiveSpec spec;
+      spec.terms = {{"peak_power", 1.0, 1.0, false}};
+      DesignSpace space({{"x", "model.finger.width", 0.0, 1.0, false, 0.5}}, base);
+      return DesignProblem(base, evaluator, space, spec, {nullptr, store_run});
+    };
+  }
+  CampaignPlan Plan(ProcessShare share, int threads) const {
+    return PlanCampaign(materials, "", optimizer, false, share, threads);
+  }
+};
+
+void ExpectSameResults(const std::vector<OptimizationResult>& a,
+                       const std::vector<OptimizationResult>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].design, b[k].design) << "candidate " << k;
+    EXPECT_EQ(a[k].objective, b[k].objective) << "candidate " << k;
+    EXPECT_EQ(a[k].evaluations, b[k].evaluations) << "candidate " << k;
+  }
+}
+
+TEST(OptimizationCampaign, EachCandidateFindsItsOwnOptimumOnAnyThreadCount) {
+  const TwoMaterialCampaign c;
+  const CampaignPlan plan = c.Plan({0, 1}, 1);
+  ASSERT_EQ(plan.mine.size(), 4u);  // 2 candidates x (1 + multistart) starts
+  const std::vector<OptimizationResult> one = RunCampaign(plan, c.factory, c.optimizer, 1e-12);
+  ASSERT_EQ(one.size(), 2u);
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const double optimum = FindMaterial(c.materials[k])->density * 1e-4;
+    // COBYLA stops at xtol_rel 1e-8 of the scaled design; 1e-6 leaves 100x.
+    EXPECT_NEAR(one[k].design.at(0), optimum, 1e-6) << c.materials[k];
+    EXPECT_GT(one[k].evaluations, 4) << "both starts searched";
+  }
+  ExpectSameResults(one, RunCampaign(c.Plan({0, 1}, 2), c.factory, c.optimizer, 1e-12));
+}
+
+TEST(OptimizationCampaign, TwoProcessesSharingTheItemsCombineToTheSingleProcessResult) {
+  const TwoMaterialCampaign c;
+  const CampaignPlan rank0 = c.Plan({0, 2}, 1), rank1 = c.Plan({1, 2}, 1);
+  EXPECT_EQ(rank0.mine.size() + rank1.mine.size(), 4u);
+  IndexedStarts done = RunCampaignItems(rank0, c.factory, c.optimizer, 1e-12);
+  for (auto& entry : RunCampaignItems(rank1, c.factory, c.optimizer, 1e-12)) {
+    done.push_back(std::move(entry));
+  }
+  ExpectSameResults(CombineCandidates(rank0, c.factory, c.optimizer, std::move(done)),
+                    RunCampaign(c.Plan({0, 1}, 1), c.factory, c.optimizer, 1e-12));
 }
 
 }  // namespace
