@@ -39,10 +39,21 @@ install(TARGETS dribble RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 # to model/control/ (or anywhere under model/) is installed without a
 # re-configure, and a folder that does not exist yet is simply skipped.
 # include/dribble is the INSTALL_INTERFACE include directory of the targets.
+# Only the public headers: cmake/internal_headers.txt lists the others.
+file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/internal_headers.txt" dribble_internal_headers
+  REGEX "^[a-z]")
 foreach(dir model optim cli)
+  set(excluded)
+  foreach(header IN LISTS dribble_internal_headers)
+    if(header MATCHES "^${dir}/")
+      string(REPLACE "." "\\." pattern "${header}")
+      list(APPEND excluded REGEX "/${pattern}$" EXCLUDE)
+    endif()
+  endforeach()
+  # cli/plot/ holds the plot scripts (installed to share/dribble), no header.
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/${dir}/"
     DESTINATION "include/dribble/${dir}"
-    FILES_MATCHING PATTERN "*.h")
+    FILES_MATCHING PATTERN "*.h" ${excluded} PATTERN "plot" EXCLUDE)
 endforeach()
 
 # The studies refer to their schema ("$schema": "study.schema.json") and CSV

@@ -98,5 +98,38 @@ TEST(Layering, NoHeaderIncludesItselfThroughACycle) {
   }
 }
 
+// The headers the package does not install (cmake/internal_headers.txt,
+// read by cmake/DribblePackage.cmake).
+std::set<std::string> InternalHeaders() {
+  std::set<std::string> internal;
+  std::ifstream in(std::filesystem::path(SourceDir()) / "cmake" / "internal_headers.txt");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') internal.insert(line);
+  }
+  return internal;
+}
+
+TEST(Layering, NoInstalledHeaderIncludesAnInternalOne) {
+  const std::set<std::string> internal = InternalHeaders();
+  ASSERT_FALSE(internal.empty());
+  const auto graph = IncludeGraph();
+  for (const std::string& header : internal) {
+    EXPECT_EQ(graph.count(header), 1u) << "cmake/internal_headers.txt names a missing " << header;
+  }
+  int installed = 0;
+  for (const auto& [file, includes] : graph) {
+    const bool is_header = file.size() > 2 && file.compare(file.size() - 2, 2, ".h") == 0;
+    if (!is_header || internal.count(file) > 0) continue;
+    ++installed;
+    for (const std::string& included : includes) {
+      EXPECT_EQ(internal.count(included), 0u)
+          << "the installed " << file << " includes the internal " << included
+          << ", which an installed package lacks";
+    }
+  }
+  EXPECT_GT(installed, 50);  // the walk saw the libraries' headers (92 today), not an empty tree
+}
+
 }  // namespace
 }  // namespace dribble::testing
