@@ -19,14 +19,14 @@ enum Type : unsigned { kObject = 1, kArray = 2, kString = 4, kNumber = 8, kBool 
 // A field path and the types allowed there. Segments are separated by '.';
 // "[]" after a name means every element of that array, "*" every key of an
 // object: "constraints[].value", "design.*".
-struct Field {
+struct ShapeRule {
   const char* path;
   unsigned types;
   bool required = false;
 };
 
-const std::vector<Field>& OptimizationFields() {
-  static const std::vector<Field> fields = {
+const std::vector<ShapeRule>& OptimizationShape() {
+  static const std::vector<ShapeRule> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_path", kString, true},
@@ -70,8 +70,8 @@ const std::vector<Field>& OptimizationFields() {
   return fields;
 }
 
-const std::vector<Field>& FingerFields() {
-  static const std::vector<Field> fields = {
+const std::vector<ShapeRule>& FingerShape() {
+  static const std::vector<ShapeRule> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -113,8 +113,8 @@ const std::vector<Field>& FingerFields() {
   return fields;
 }
 
-const std::vector<Field>& PoincareFields() {
-  static const std::vector<Field> fields = {
+const std::vector<ShapeRule>& PoincareShape() {
+  static const std::vector<ShapeRule> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -145,8 +145,8 @@ const std::vector<Field>& PoincareFields() {
   return fields;
 }
 
-const std::vector<Field>& SimulationSummaryFields() {
-  static const std::vector<Field> fields = {
+const std::vector<ShapeRule>& SimulationSummaryShape() {
+  static const std::vector<ShapeRule> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -162,8 +162,8 @@ const std::vector<Field>& SimulationSummaryFields() {
   return fields;
 }
 
-const std::vector<Field>& SweepSummaryFields() {
-  static const std::vector<Field> fields = {
+const std::vector<ShapeRule>& SweepSummaryShape() {
+  static const std::vector<ShapeRule> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -194,8 +194,8 @@ const std::vector<Field>& SweepSummaryFields() {
   return fields;
 }
 
-const std::vector<Field>& ParetoFields() {
-  static const std::vector<Field> fields = {
+const std::vector<ShapeRule>& ParetoShape() {
+  static const std::vector<ShapeRule> fields = {
       {"", kObject, true},
       {"study", kString},
       {"study_hash", kString},
@@ -210,16 +210,16 @@ const std::vector<Field>& ParetoFields() {
   return fields;
 }
 
-const std::vector<Field>& Shape(ResultKind kind) {
+const std::vector<ShapeRule>& Shape(ResultKind kind) {
   switch (kind) {
-    case ResultKind::kOptimization: return OptimizationFields();
-    case ResultKind::kFinger: return FingerFields();
-    case ResultKind::kPoincare: return PoincareFields();
-    case ResultKind::kSimulationSummary: return SimulationSummaryFields();
-    case ResultKind::kSweepSummary: return SweepSummaryFields();
-    case ResultKind::kPareto: return ParetoFields();
+    case ResultKind::kOptimization: return OptimizationShape();
+    case ResultKind::kFinger: return FingerShape();
+    case ResultKind::kPoincare: return PoincareShape();
+    case ResultKind::kSimulationSummary: return SimulationSummaryShape();
+    case ResultKind::kSweepSummary: return SweepSummaryShape();
+    case ResultKind::kPareto: return ParetoShape();
   }
-  static const std::vector<Field> none;
+  static const std::vector<ShapeRule> none;
   return none;
 }
 
@@ -263,7 +263,7 @@ std::vector<std::string> Segments(const std::string& path) {
 
 // Checks `rule` below `value` (at JSON path `where`) from segment `k` on.
 std::string CheckFrom(const json& value, const std::vector<std::string>& segments, std::size_t k,
-                      const Field& rule, const std::string& where) {
+                      const ShapeRule& rule, const std::string& where) {
   if (k == segments.size()) {
     if (HasType(value, rule.types)) return "";
     return (where.empty() ? std::string("the file") : where) + ": must be " +
@@ -311,7 +311,7 @@ std::string ToString(ResultKind kind) {
 }
 
 std::string CheckResultShape(ResultKind kind, const json& content) {
-  for (const Field& rule : Shape(kind)) {
+  for (const ShapeRule& rule : Shape(kind)) {
     const std::string problem = CheckFrom(content, Segments(rule.path), 0, rule, "");
     if (!problem.empty()) return problem;
   }

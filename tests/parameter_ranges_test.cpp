@@ -17,6 +17,7 @@
 #include "cli/poincare_command.h"
 #include "cli/study.h"
 #include "model/system/model_params.h"
+#include "model/system/parameter_path.h"
 #include "tests/test_support.h"
 
 namespace dribble {
@@ -191,6 +192,30 @@ TEST(ParameterRanges, TheStudyFormatsLimitsTableListsEveryRange) {
   for (const NamedRange& row : StudyRanges()) {
     const std::string line = "| `" + row.name + "` | " + row.range.ToString() + " |";
     EXPECT_NE(doc.find(line), std::string::npos) << "docs/study_format.md lacks " << line;
+  }
+}
+
+// The table that gives a number its range also makes it a parameter path:
+// the path reaches the very field Validate checks under that name.
+TEST(ParameterRanges, EveryRangedNumberIsAPathThatReachesTheFieldValidateChecks) {
+  ModelParams base;  // every part switched on, so that every range is checked
+  base.dof = 6;
+  base.controller.enabled = true;
+  base.hand.model = HandModelType::kImpedance;
+  base.floor.friction.enabled = base.finger.friction.enabled = true;
+  ASSERT_TRUE(Validate(base).ok()) << Validate(base).ToString();
+  const std::vector<Field<ModelParams>> fields = ModelFields();
+  ASSERT_GT(fields.size(), 60u);
+  for (const Field<ModelParams>& f : fields) {
+    ModelParams p = base;
+    double* value = FindParameter(&p, "model." + f.name);
+    ASSERT_NE(value, nullptr) << f.name << " is no parameter path";
+    EXPECT_EQ(value, f.get(&p)) << f.name;
+    *value = 2.0 * f.range.hi + 1.0;  // above the range's upper end
+    const ValidationReport report = Validate(p);
+    bool named = false;
+    for (const ValidationProblem& problem : report.problems()) named |= problem.path == f.name;
+    EXPECT_TRUE(named) << f.name << " = " << *value << " passed: " << report.ToString();
   }
 }
 

@@ -3,6 +3,7 @@
 /// of the field (JSON-style, e.g. "model.finger.thickness"), the value and the
 /// rule, so a user sees all mistakes of a study at once.
 #include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +46,18 @@ struct FieldRange {
 struct NamedRange {
   std::string name;  ///< path relative to the struct's study object
   Range range;
+};
+
+/// A number of `Owner` with its path (relative to Owner's study object),
+/// range and place: the rows of the tables of Owner and of the structs it
+/// holds, composed once (ModelFields() is every number of a model). What
+/// the documentation lists, a design variable or sweep axis names
+/// (parameter_path.h) and Validate checks.
+template <class Owner>
+struct Field {
+  std::string name;
+  Range range;
+  std::function<double*(Owner*)> get;
 };
 
 struct ValidationProblem {
@@ -95,6 +108,31 @@ template <class Params, std::size_t N>
 std::vector<NamedRange> NamedRanges(const FieldRange<Params> (&table)[N],
                                     const std::string& prefix = "");
 
+/// The rows of a struct's table as its fields.
+template <class Params, std::size_t N>
+std::vector<Field<Params>> Fields(const FieldRange<Params> (&table)[N]) {
+  std::vector<Field<Params>> fields;
+  for (const FieldRange<Params>& row : table) {
+    double Params::*member = row.field;
+    fields.push_back({row.name, row.range, [member](Params* p) { return &(p->*member); }});
+  }
+  return fields;
+}
+
+/// Appends the fields of a struct that `reach` finds in Owner (e.g. the
+/// ball of a model), each name after `prefix`.
+template <class Owner, class Part, class Reach>
+void AppendFields(const std::vector<Field<Part>>& fields, const std::string& prefix, Reach reach,
+                  std::vector<Field<Owner>>* out);
+
+/// The fields' paths and ranges.
+template <class Owner>
+std::vector<NamedRange> NamedRanges(const std::vector<Field<Owner>>& fields) {
+  std::vector<NamedRange> rows;
+  for (const Field<Owner>& f : fields) rows.push_back({f.name, f.range});
+  return rows;
+}
+
 /// Appends `rows` to *out, each name after `prefix` (JoinPath): the tables of
 /// a struct's members under the member's name.
 void AppendRanges(const std::vector<NamedRange>& rows, const std::string& prefix,
@@ -102,6 +140,16 @@ void AppendRanges(const std::vector<NamedRange>& rows, const std::string& prefix
 
 /// Joins a path prefix and a field name ("a.b" + "c" -> "a.b.c").
 std::string JoinPath(const std::string& prefix, const std::string& field);
+
+template <class Owner, class Part, class Reach>
+void AppendFields(const std::vector<Field<Part>>& fields, const std::string& prefix, Reach reach,
+                  std::vector<Field<Owner>>* out) {
+  for (const Field<Part>& f : fields) {
+    std::function<double*(Part*)> get = f.get;
+    out->push_back({JoinPath(prefix, f.name), f.range,
+                    [get, reach](Owner* owner) { return get(reach(owner)); }});
+  }
+}
 
 template <class Params, std::size_t N>
 std::vector<NamedRange> NamedRanges(const FieldRange<Params> (&table)[N],

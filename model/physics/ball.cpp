@@ -14,7 +14,7 @@ constexpr FieldRange<BallParams> kBallRanges[] = {
 
 }  // namespace
 
-std::vector<NamedRange> BallRanges() { return NamedRanges(kBallRanges); }
+std::vector<Field<BallParams>> BallFields() { return Fields(kBallRanges); }
 
 ValidationReport Validate(const BallParams& ball) {
   ValidationReport report;

@@ -15,7 +15,7 @@ struct BallParams {
 
 /// Field names as in the study file ("mass", "radius", "inertia").
 ValidationReport Validate(const BallParams& ball);
-/// The physical range of each field (what Validate checks).
-std::vector<NamedRange> BallRanges();
+/// Each number with its physical range (what Validate checks).
+std::vector<Field<BallParams>> BallFields();
 
 }  // namespace dribble

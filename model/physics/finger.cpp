@@ -31,8 +31,8 @@ constexpr FieldRange<FingerParams> kFingerRanges[] = {
 
 }  // namespace
 
-std::vector<NamedRange> MaterialRanges() { return NamedRanges(kMaterialRanges); }
-std::vector<NamedRange> FingerRanges() { return NamedRanges(kFingerRanges); }
+std::vector<Field<Material>> MaterialFields() { return Fields(kMaterialRanges); }
+std::vector<Field<FingerParams>> FingerFields() { return Fields(kFingerRanges); }
 
 ValidationReport Validate(const FingerParams& f) {
   ValidationReport report;

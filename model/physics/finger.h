@@ -46,8 +46,8 @@ ValidationReport Validate(const FingerParams& finger);
 /// The physical range of each material field ("youngs_modulus", ...) and
 /// of each strip field ("width", "mount[0]", ...): what Validate checks
 /// besides the rules that relate two fields.
-std::vector<NamedRange> MaterialRanges();
-std::vector<NamedRange> FingerRanges();
+std::vector<Field<Material>> MaterialFields();
+std::vector<Field<FingerParams>> FingerFields();
 
 /// I_y = b h^3 / 12 [m^4] of a strip bending through its thickness.
 inline double StripAreaMoment(double width, double thickness) {

@@ -63,11 +63,14 @@ void ValidateCsvSamples(const CsvTrajectory& csv, ValidationReport* report) {
 
 }  // namespace
 
-std::vector<NamedRange> HandRanges() {
-  std::vector<NamedRange> rows = NamedRanges(kSineRanges, "trajectory");
-  AppendRanges(NamedRanges(kServoRanges), "servo", &rows);
-  AppendRanges(NamedRanges(kImpedanceRanges), "impedance", &rows);
-  return rows;
+std::vector<Field<HandParams>> HandFields() {
+  std::vector<Field<HandParams>> fields;
+  AppendFields(Fields(kSineRanges), "trajectory",
+               [](HandParams* h) { return &h->trajectory.sine; }, &fields);
+  AppendFields(Fields(kServoRanges), "servo", [](HandParams* h) { return &h->servo; }, &fields);
+  AppendFields(Fields(kImpedanceRanges), "impedance",
+               [](HandParams* h) { return &h->impedance; }, &fields);
+  return fields;
 }
 
 ValidationReport Validate(const HandParams& hand) {

@@ -90,7 +90,7 @@ struct HandParams {
 ValidationReport Validate(const HandParams& hand);
 /// The physical range of each field, by its path in the study's hand
 /// object ("trajectory.period", "servo.frequency", "impedance.mass").
-std::vector<NamedRange> HandRanges();
+std::vector<Field<HandParams>> HandFields();
 
 /// Pose and motion of the hand frame at one instant (world frame).
 template <class T>

@@ -19,7 +19,7 @@ constexpr FieldRange<LuGreParams> kLuGreRanges[] = {
 
 }  // namespace
 
-std::vector<NamedRange> LuGreRanges() { return NamedRanges(kLuGreRanges); }
+std::vector<Field<LuGreParams>> LuGreFields() { return Fields(kLuGreRanges); }
 
 ValidationReport Validate(const LuGreParams& f) {
   ValidationReport report;

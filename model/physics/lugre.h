@@ -27,8 +27,8 @@ struct LuGreParams {
 };
 
 ValidationReport Validate(const LuGreParams& friction);
-/// The physical range of each field (what Validate checks when enabled).
-std::vector<NamedRange> LuGreRanges();
+/// Each number with its physical range (what Validate checks when enabled).
+std::vector<Field<LuGreParams>> LuGreFields();
 
 /// |v_r| below this [m/s] is regularised (SmoothNorm): the bristle law has no
 /// derivative at zero slip. 1e-9 m/s changes forces by < 1e-9 relative.

@@ -20,7 +20,9 @@ constexpr FieldRange<NormalContactParams> kNormalContactRanges[] = {
 
 }  // namespace
 
-std::vector<NamedRange> NormalContactRanges() { return NamedRanges(kNormalContactRanges); }
+std::vector<Field<NormalContactParams>> NormalContactFields() {
+  return Fields(kNormalContactRanges);
+}
 
 ValidationReport Validate(const NormalContactParams& contact) {
   ValidationReport report;

@@ -36,7 +36,7 @@ struct NormalContactParams {
 ValidationReport Validate(const NormalContactParams& contact);
 /// The physical range of stiffness and damping (the exponent's rule depends
 /// on the law: [1, 3] for Hunt-Crossley).
-std::vector<NamedRange> NormalContactRanges();
+std::vector<Field<NormalContactParams>> NormalContactFields();
 
 /// Normal force before clipping, for penetration d >= 0 and its rate d_dot
 /// (positive while compressing). With the corrected sign, the damping term

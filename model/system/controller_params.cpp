@@ -72,22 +72,26 @@ void RequireInRangesAt(ValidationReport* report, const std::string& prefix, cons
 
 }  // namespace
 
-std::vector<NamedRange> ControllerRanges() {
-  std::vector<NamedRange> rows = NamedRanges(kControllerRanges);
-  AppendRanges(NamedRanges(kSensorRanges), "sensor", &rows);
-  AppendRanges(NamedRanges(kPidRanges), "radial", &rows);
-  AppendRanges(NamedRanges(kPidRanges), "tangential", &rows);
-  AppendRanges(NamedRanges(kMismatchRanges), "model", &rows);
+std::vector<Field<ControllerParams>> ControllerFields() {
+  using C = ControllerParams;
+  std::vector<Field<C>> fields = Fields(kControllerRanges);
+  AppendFields(Fields(kSensorRanges), "sensor", [](C* c) { return &c->sensor; }, &fields);
+  AppendFields(Fields(kPidRanges), "radial", [](C* c) { return &c->radial; }, &fields);
+  AppendFields(Fields(kPidRanges), "tangential", [](C* c) { return &c->tangential; }, &fields);
+  AppendFields(Fields(kMismatchRanges), "model", [](C* c) { return &c->model; }, &fields);
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
-    AppendRanges({{"sensor.load_center" + index, kOffset},
-                  {"sensor.force_bias" + index, kForceBias},
-                  {"sensor.torque_bias" + index, kTorqueBias},
-                  {"initial_estimate_offset" + index, kOffset}},
-                 "", &rows);
-    if (i < 2) rows.push_back({"setpoint" + index, kOffset});
+    fields.push_back({"sensor.load_center" + index, kOffset,
+                      [i](C* c) { return &c->sensor.load_center[i]; }});
+    fields.push_back({"sensor.force_bias" + index, kForceBias,
+                      [i](C* c) { return &c->sensor.force_bias[i]; }});
+    fields.push_back({"sensor.torque_bias" + index, kTorqueBias,
+                      [i](C* c) { return &c->sensor.torque_bias[i]; }});
+    fields.push_back({"initial_estimate_offset" + index, kOffset,
+                      [i](C* c) { return &c->initial_estimate_offset[i]; }});
+    if (i < 2) fields.push_back({"setpoint" + index, kOffset, [i](C* c) { return &c->setpoint[i]; }});
   }
-  return rows;
+  return fields;
 }
 
 ValidationReport Validate(const ControllerParams& c) {

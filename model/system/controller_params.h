@@ -92,6 +92,6 @@ struct ControllerParams {
 ValidationReport Validate(const ControllerParams& controller);
 /// The physical range of each number, by its path in the study's
 /// controller object ("sample_time", "sensor.load_center[2]", ...).
-std::vector<NamedRange> ControllerRanges();
+std::vector<Field<ControllerParams>> ControllerFields();
 
 }  // namespace dribble

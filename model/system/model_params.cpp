@@ -28,18 +28,22 @@ constexpr FieldRange<InitialState> kInitialStateRanges[] = {
 
 }  // namespace
 
-std::vector<NamedRange> ModelRanges() {
-  std::vector<NamedRange> rows = NamedRanges(kModelRanges);
-  AppendRanges(BallRanges(), "ball", &rows);
-  AppendRanges(NormalContactRanges(), "floor", &rows);
-  AppendRanges(LuGreRanges(), "floor.friction", &rows);
-  AppendRanges(MaterialRanges(), "finger.material", &rows);
-  AppendRanges(FingerRanges(), "finger", &rows);
-  AppendRanges(LuGreRanges(), "finger.friction", &rows);
-  AppendRanges(HandRanges(), "hand", &rows);
-  AppendRanges(ControllerRanges(), "controller", &rows);
-  return rows;
+std::vector<Field<ModelParams>> ModelFields() {
+  using M = ModelParams;
+  std::vector<Field<M>> fields = Fields(kModelRanges);
+  AppendFields(BallFields(), "ball", [](M* m) { return &m->ball; }, &fields);
+  AppendFields(NormalContactFields(), "floor", [](M* m) { return &m->floor.contact; }, &fields);
+  AppendFields(LuGreFields(), "floor.friction", [](M* m) { return &m->floor.friction; }, &fields);
+  AppendFields(MaterialFields(), "finger.material", [](M* m) { return &m->finger.material; },
+               &fields);
+  AppendFields(FingerFields(), "finger", [](M* m) { return &m->finger; }, &fields);
+  AppendFields(LuGreFields(), "finger.friction", [](M* m) { return &m->finger.friction; }, &fields);
+  AppendFields(HandFields(), "hand", [](M* m) { return &m->hand; }, &fields);
+  AppendFields(ControllerFields(), "controller", [](M* m) { return &m->controller; }, &fields);
+  return fields;
 }
+
+std::vector<NamedRange> ModelRanges() { return NamedRanges(ModelFields()); }
 
 std::vector<NamedRange> InitialStateRanges() {
   std::vector<NamedRange> rows = NamedRanges(kInitialStateRanges);

@@ -27,9 +27,11 @@ struct ModelParams {
 
 /// Field names as in the study's "model" object.
 ValidationReport Validate(const ModelParams& model);
-/// The physical range of every number of the model, by its path in the
+/// Every number of the model with a physical range, by its path in the
 /// study's "model" object ("ball.mass", "finger.friction.sigma0", ...);
 /// Validate checks these besides the rules that relate two fields.
+std::vector<Field<ModelParams>> ModelFields();
+/// ModelFields' paths and ranges.
 std::vector<NamedRange> ModelRanges();
 
 /// Initial ball state in the world frame. The locked coordinates of reduced
