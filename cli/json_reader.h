@@ -101,6 +101,19 @@ class JsonObjectReader {
   /// element is stored.
   bool ReadNumbers(const std::string& key, std::size_t count, double* out);
 
+  /// Each plain number of a parameter table (model/core/validation.h)
+  /// whose path is `prefix` + a key of this object (no further '.' or
+  /// '['), into `owner`: the keys come from the table, not a second list.
+  template <class Owner>
+  void ReadFields(const std::vector<Field<Owner>>& fields, const std::string& prefix,
+                  Owner* owner) {
+    for (const Field<Owner>& f : fields) {
+      if (f.name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string key = f.name.substr(prefix.size());
+      if (key.find_first_of(".[") == std::string::npos) Read(key, f.get(owner));
+    }
+  }
+
   /// A string that must be one of `names`; stores its index.
   bool ReadChoice(const std::string& key, const std::vector<std::string>& names,
                   std::size_t* index);

@@ -70,13 +70,7 @@ json CanonicalJson(const json& value) {
 
 void ReadLuGre(JsonObjectReader r, LuGreParams* f) {
   r.Read("enabled", &f->enabled);
-  r.Read("sigma0", &f->sigma0);
-  r.Read("sigma1", &f->sigma1);
-  r.Read("sigma2", &f->sigma2);
-  r.Read("mu_c", &f->mu_c);
-  r.Read("mu_s", &f->mu_s);
-  r.Read("v_s", &f->v_s);
-  r.Read("alpha", &f->alpha);
+  r.ReadFields(LuGreFields(), "", f);
   r.ReportUnknownKeys();
 }
 
@@ -112,8 +106,7 @@ void ReadFloor(JsonObjectReader r, FloorParams* floor) {
                                {{"hunt_crossley", NormalContactLaw::kHuntCrossley},
                                 {"kelvin_voigt", NormalContactLaw::kKelvinVoigt}},
                                &c.law);
-  r.Read("stiffness", &c.stiffness);
-  r.Read("damping", &c.damping);
+  r.ReadFields(NormalContactFields(), "", &c);  // stiffness, damping
   ReadRestitution(r, &c);
   r.Read("exponent", &c.exponent);
   ReadLuGre(r.Object("friction"), &floor->friction);
@@ -166,20 +159,15 @@ void ReadMaterial(JsonObjectReader& finger, Material* material) {
 
 void ReadFinger(JsonObjectReader r, FingerParams* f) {
   ReadMaterial(r, &f->material);
-  r.Read("width", &f->width);
-  r.Read("thickness", &f->thickness);
-  r.Read("length", &f->length);
+  r.ReadFields(FingerFields(), "", f);
+  // Checked by their own rules (against the length, the peak force), not a range.
   r.Read("contact_position", &f->contact_position);
+  r.Read("slope_force", &f->slope_force);
   double mount[2];
   if (r.ReadNumbers("mount", 2, mount)) {
     f->mount_dx = mount[0];
     f->mount_dz = mount[1];
   }
-  r.Read("damping", &f->damping);
-  r.Read("clamp_margin", &f->clamp_margin);
-  r.Read("slope_force", &f->slope_force);
-  r.Read("ball_stiffness", &f->ball_stiffness);
-  r.Read("deflection_ratio_limit", &f->deflection_ratio_limit);
   ReadLuGre(r.Object("friction"), &f->friction);
   r.ReportUnknownKeys();
 }
@@ -192,7 +180,8 @@ std::string ResolvePath(const std::string& base_dir, const std::string& file) {
 
 // Returns false when the CSV could not be used (its problems are reported);
 // the model's checks of the samples then have nothing to add.
-bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, TrajectoryParams* t) {
+bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, HandParams* hand) {
+  TrajectoryParams* t = &hand->trajectory;
   const bool has_type = r.Has("type");
   if (!r.ReadEnum<TrajectoryType>(
           "type", {{"sine", TrajectoryType::kSine}, {"csv", TrajectoryType::kCsv}}, &t->type) &&
@@ -201,10 +190,7 @@ bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, TrajectoryP
   }
   bool csv_usable = true;
   if (t->type == TrajectoryType::kSine) {
-    r.Read("center", &t->sine.center);
-    r.Read("amplitude", &t->sine.amplitude);
-    r.Read("period", &t->sine.period);
-    r.Read("phase", &t->sine.phase);
+    r.ReadFields(HandFields(), "trajectory.", hand);
   } else {
     std::string file;
     csv_usable = r.ReadRequired("file", &file);
@@ -223,16 +209,13 @@ bool ReadHand(JsonObjectReader r, const std::string& base_dir, HandParams* hand)
   r.ReadEnum<HandModelType>(
       "model", {{"ideal", HandModelType::kIdeal}, {"impedance", HandModelType::kImpedance}},
       &hand->model);
-  const bool csv_usable = ReadTrajectory(r.Object("trajectory"), base_dir, &hand->trajectory);
+  const bool csv_usable = ReadTrajectory(r.Object("trajectory"), base_dir, hand);
   JsonObjectReader impedance = r.Object("impedance");
-  impedance.Read("mass", &hand->impedance.mass);
-  impedance.Read("stiffness", &hand->impedance.stiffness);
-  impedance.Read("damping", &hand->impedance.damping);
+  impedance.ReadFields(HandFields(), "impedance.", hand);
   impedance.Read("acceleration_feedforward", &hand->impedance.acceleration_feedforward);
   impedance.ReportUnknownKeys();
   JsonObjectReader servo = r.Object("servo");
-  servo.Read("frequency", &hand->servo.frequency);
-  servo.Read("damping", &hand->servo.damping);
+  servo.ReadFields(HandFields(), "servo.", hand);
   servo.ReportUnknownKeys();
   r.ReportUnknownKeys();
   return csv_usable;
@@ -241,12 +224,9 @@ bool ReadHand(JsonObjectReader r, const std::string& base_dir, HandParams* hand)
 void ReadModel(JsonObjectReader r, const std::string& base_dir, Study* study) {
   ModelParams& m = study->model;
   r.ReadRequired("dof", &m.dof);
-  r.Read("gravity", &m.gravity);
-  r.Read("lost_radius", &m.lost_radius);
+  r.ReadFields(ModelFields(), "", &m);  // gravity, lost_radius
   JsonObjectReader ball = r.Object("ball");
-  ball.Read("mass", &m.ball.mass);
-  ball.Read("radius", &m.ball.radius);
-  ball.Read("inertia", &m.ball.inertia);
+  ball.ReadFields(BallFields(), "", &m.ball);
   ball.ReportUnknownKeys();
   ReadFloor(r.Object("floor"), &m.floor);
   ReadFinger(r.Object("finger"), &m.finger);
