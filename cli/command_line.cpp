@@ -93,12 +93,12 @@ void AddSearchCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
       swp->add_option("--param", sweep.param, "parameter path, e.g. model.finger.youngs_modulus");
   CLI::Option *from = swp->add_option("--from", sweep.from, "first value");
   CLI::Option *to = swp->add_option("--to", sweep.to, "last value");
-  swp->add_option("--steps", sweep.steps, "number of values (default 11)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option *steps = swp->add_option("--steps", sweep.steps, "number of values (default 11)")
+                           ->check(CLI::PositiveNumber);
+  CLI::Option *log = swp->add_flag("--log", sweep.log_scale, "logarithmic spacing");
+  // An axis option without --param would be silently dropped for the study's axis.
   param->needs(from)->needs(to);
-  from->needs(param);
-  to->needs(param);
-  swp->add_flag("--log", sweep.log_scale, "logarithmic spacing");
+  for (CLI::Option *axis_option : {from, to, steps, log}) axis_option->needs(param);
   swp->add_option("--threads", sweep.threads, "worker threads (each with its own solver)");
   swp->add_option("--out", sweep.out_dir, "write sweep.csv and sweep_summary.json here");
   swp->add_flag("--json", sweep.json, "print the summary as JSON on stdout");

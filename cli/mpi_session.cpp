@@ -1,10 +1,9 @@
 #include "cli/mpi_session.h"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <stdexcept>
+
+#include "optim/plugin_loader.h"
 
 namespace dribble {
 
@@ -25,14 +24,6 @@ bool LaunchedByMpi() {
 }
 
 #ifdef DRIBBLE_HAVE_MPI
-// The folder of this executable (/proc/self/exe), with its trailing '/'.
-std::string ExecutableDirectory() {
-  std::string path(4096, '\0');
-  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size() - 1);
-  if (n <= 0) return "./";
-  path.resize(static_cast<std::size_t>(n));
-  return path.substr(0, path.rfind('/') + 1);
-}
 
 // libdribble_mpi.so beside the executable (the build tree) or in
 // ../lib/dribble/ (an installation). No RTLD_DEEPBIND: Open MPI's memory
@@ -43,17 +34,12 @@ std::string ExecutableDirectory() {
 MpiWorld* LoadWorld(int* argc, char*** argv) {
   const std::string dir = ExecutableDirectory();
   std::string errors;
-  for (const std::string& path :
-       {dir + "libdribble_mpi.so", dir + DRIBBLE_MPI_PLUGIN_RELATIVE_DIR "/libdribble_mpi.so"}) {
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (handle == nullptr) {
-      errors += std::string("\n  ") + dlerror();
-      continue;
-    }
-    // Never closed: MPI's own exit handlers live in the libraries it loaded.
-    using Create = decltype(&dribble_mpi_world_create);
-    auto create = reinterpret_cast<Create>(dlsym(handle, "dribble_mpi_world_create"));
-    if (create == nullptr) throw std::runtime_error("MPI plug-in " + path + ": " + dlerror());
+  // Never closed: MPI's own exit handlers live in the libraries it loaded.
+  using Create = decltype(&dribble_mpi_world_create);
+  const auto create = reinterpret_cast<Create>(LoadPluginSymbol(
+      {dir + "libdribble_mpi.so", dir + DRIBBLE_MPI_PLUGIN_RELATIVE_DIR "/libdribble_mpi.so"},
+      "dribble_mpi_world_create", &errors));
+  if (create != nullptr) {
     char error[512] = "";
     MpiWorld* world = create(argc, argv, error, sizeof error);
     if (world == nullptr) throw std::runtime_error(error);

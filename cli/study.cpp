@@ -691,9 +691,12 @@ void CheckPoincareSection(Study* study_out, ValidationReport* report_out) {
   // (mod T); another section time would need a state there.
   double& section = study.poincare_settings.map.section_time;
   const double t0 = study.initial_state.time;
-  const double period = study.model.hand.trajectory.type == TrajectoryType::kSine
-                            ? study.model.hand.trajectory.sine.period
-                            : 0.0;
+  // The hand period: the sine's, or the span of a measured trajectory's samples.
+  const TrajectoryParams& trajectory = study.model.hand.trajectory;
+  const std::vector<double>& samples = trajectory.csv.time;
+  const double period = trajectory.type == TrajectoryType::kSine ? trajectory.sine.period
+                        : samples.size() >= 2                    ? samples.back() - samples.front()
+                                                                 : 0.0;
   if (study.poincare.contains("section_time") && period > 0.0) {
     const double k = std::round((section - t0) / period);
     if (std::abs(section - t0 - k * period) > 1e-12 * std::max(1.0, std::abs(t0))) {

@@ -18,6 +18,7 @@ add_library(dribble_optim
   pareto_front.cpp
   robustness.cpp
   parallel_for.cpp
+  plugin_loader.cpp
 )
 target_include_directories(dribble_optim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -1,12 +1,10 @@
 #include "optim/ipopt_backend.h"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
 #include <mutex>
 #include <stdexcept>
 
 #include "optim/ipopt_plugin.h"
+#include "optim/plugin_loader.h"
 
 namespace dribble {
 
@@ -50,15 +48,6 @@ class DesignIpoptProblem final : public IpoptProblem {
 
 using RunFunction = decltype(&dribble_run_ipopt);
 
-// The folder of this executable (/proc/self/exe), with its trailing '/'.
-std::string ExecutableDirectory() {
-  std::string path(4096, '\0');
-  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size() - 1);
-  if (n <= 0) return "./";
-  path.resize(static_cast<std::size_t>(n));
-  return path.substr(0, path.rfind('/') + 1);
-}
-
 // libdribble_ipopt.so from the build tree, the installation this was built
 // for, or ../lib/dribble/ beside a relocated executable; loaded once, never
 // closed.
@@ -67,18 +56,10 @@ RunFunction LoadPlugin() {
   static RunFunction run = nullptr;
   static std::string errors;
   std::call_once(once, [] {
-    for (const std::string& path :
-         {std::string(DRIBBLE_IPOPT_PLUGIN_BUILD_PATH), std::string(DRIBBLE_IPOPT_PLUGIN_INSTALL_PATH),
-          ExecutableDirectory() + "../lib/dribble/libdribble_ipopt.so"}) {
-      void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (handle == nullptr) {
-        errors += std::string("\n  ") + dlerror();
-        continue;
-      }
-      run = reinterpret_cast<RunFunction>(dlsym(handle, "dribble_run_ipopt"));
-      if (run != nullptr) return;
-      errors += "\n  " + path + ": no dribble_run_ipopt";
-    }
+    run = reinterpret_cast<RunFunction>(LoadPluginSymbol(
+        {DRIBBLE_IPOPT_PLUGIN_BUILD_PATH, DRIBBLE_IPOPT_PLUGIN_INSTALL_PATH,
+         ExecutableDirectory() + "../lib/dribble/libdribble_ipopt.so"},
+        "dribble_run_ipopt", &errors));
   });
   if (run == nullptr) throw std::runtime_error("the Ipopt plug-in could not be loaded:" + errors);
   return run;

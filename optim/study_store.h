@@ -11,9 +11,9 @@
 /// within it. A rerun of the same study asks Find(run, sequence) before each
 /// evaluation and replays the stored one if there is one.
 ///
-/// A StudyStore is one SQLite connection: not thread-safe (use one per thread
-/// or serialise the calls). Several processes may share a store file; writers
-/// wait for each other (busy timeout).
+/// A StudyStore is one SQLite connection whose calls a mutex serialises, so
+/// the threads of one process share it. Several processes may share a store
+/// file; writers wait for each other (busy timeout).
 #include <array>
 #include <memory>
 #include <mutex>

@@ -186,5 +186,18 @@ TEST(InputLimits, ACsvErrorQuotesTheFirstBytesOfAFileOnlyEscaped) {
   EXPECT_EQ(message.find("second-line-secret"), std::string::npos) << message;
 }
 
+// An axis option without --param would be dropped for the study's own axis:
+// the command line refuses it instead of running another sweep than asked.
+TEST(InputLimits, SweepAxisOptionsWithoutParamAreRefusedNotIgnored) {
+  for (const std::vector<std::string>& axis :
+       {std::vector<std::string>{"--steps", "3"}, {"--log"}, {"--from", "1"}, {"--to", "2"}}) {
+    std::vector<std::string> args = {"sweep", testing::DefaultStudyPath()};
+    args.insert(args.end(), axis.begin(), axis.end());
+    const testing::DribbleRun run = testing::RunDribble(args);
+    EXPECT_EQ(run.exit_code, kExitBadInput) << axis.front() << ": " << run.err;
+    EXPECT_NE(run.err.find("requires --param"), std::string::npos) << axis.front() << ": " << run.err;
+  }
+}
+
 }  // namespace
 }  // namespace dribble

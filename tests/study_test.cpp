@@ -196,6 +196,27 @@ TEST(StudyParser, CsvStudyReadsTheExampleTrajectory) {
   EXPECT_EQ(std::filesystem::path(csv.path).filename(), "hand_trajectory_example.csv");
 }
 
+// The Poincare section is where the initial state lies: its time mod T,
+// with T the sine's period or the span of a measured trajectory (0.45 s).
+TEST(StudyParser, ASectionTimeOffTheInitialStateIsRefusedForSineAndCsvHands) {
+  for (const char* name : {"default.json", "csv_trajectory_1dof.json"}) {
+    std::ifstream in(StudiesDir() + "/" + name);
+    const json study = json::parse(in);
+    const auto with_section_time = [&](double t) {
+      json root = study;
+      root["poincare"]["section_time"] = t;
+      return ParseStudyText(root.dump(2), StudiesDir());
+    };
+    const StudyParseResult off = with_section_time(0.1);
+    EXPECT_FALSE(off.ok()) << name;
+    EXPECT_NE(off.report.ToString().find("poincare.section_time: must equal initial_state.time"),
+              std::string::npos)
+        << name << ": " << off.report.ToString();
+    // One hand period later is the same section (initial_state.time = 0).
+    EXPECT_TRUE(with_section_time(0.45).ok()) << name << ": " << with_section_time(0.45).report.ToString();
+  }
+}
+
 TEST(StudyParser, RestitutionGivesTheExactHuntCrossleyDamping) {
   const StudyParseResult result = ParseMutated([](json& root) {
     root["model"]["floor"].erase("damping");

@@ -1,8 +1,11 @@
 #pragma once
 /// PT_n filter: n equal first-order lags in series, G(s) = 1 / (1 + tau s)^n,
 /// the "PT2" and "PT3" elements of the seed's signal chain. Each lag is
-/// discretised exactly for a zero-order-held input (y += (1 - e^(-T/tau)) (u - y)),
-/// so the filter is the sampled version of the continuous one at any rate.
+/// discretised exactly for a zero-order-held input (y += (1 - e^(-T/tau)) (u - y)):
+/// each stage is the sampled version of its continuous lag at any rate, the
+/// cascade is not (a stage's output is not held between samples): for T = tau
+/// the PT2's step response after one sample is 0.400, the continuous 0.264.
+/// Poles and DC gain are exact.
 /// Fixed size, no allocation.
 #include <cmath>
 
