@@ -1,7 +1,14 @@
 #include "cli/rank_messages.h"
 
+#include <complex>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "cli/byte_codec.h"
 
@@ -9,198 +16,149 @@ namespace dribble {
 
 namespace {
 
-// Every field of PeriodMetrics, in declaration order (a field added there
-// must be added here and below, or ranks > 1 would report it as default).
-void Write(ByteWriter& w, const PeriodMetrics& m) {
-  w.Int(m.index);
-  w.Double(m.t_start);
-  w.Double(m.t_end);
-  w.Doubles(m.state_start);
-  w.Bool(m.mode_start.floor);
-  w.Bool(m.mode_start.finger);
-  for (double v : {m.ball_height_start, m.ball_velocity_start, m.contact_time_hand,
-                   m.contact_time_floor}) {
-    w.Double(v);
-  }
-  w.Int(m.hand_contacts);
-  w.Int(m.floor_contacts);
-  for (double v : {m.peak_power, m.min_power, m.energy_per_cycle, m.peak_finger_energy,
-                   m.peak_hand_force, m.peak_floor_force, m.apex_height, m.peak_deflection,
-                   m.deflection_ratio, m.max_stress, m.stress_safety_factor,
-                   m.floor_damping_loss, m.finger_damping_loss, m.friction_work}) {
-    w.Double(v);
-  }
-  w.Bool(m.linear_theory_exceeded);
+// Each message type lists its fields once, in Fields(codec, value); the
+// Encoder writes and the Decoder reads that one list, so the two sides of a
+// message cannot drift apart. A field added to a struct and to its list is
+// sent and received; one left out is the struct's default on rank 0.
+
+template <class Codec>
+void Fields(Codec& c, PeriodMetrics& m) {  // every field, in declaration order
+  c(m.index), c(m.t_start), c(m.t_end), c(m.state_start);
+  c(m.mode_start.floor), c(m.mode_start.finger);
+  c(m.ball_height_start), c(m.ball_velocity_start), c(m.contact_time_hand);
+  c(m.contact_time_floor), c(m.hand_contacts), c(m.floor_contacts);
+  c(m.peak_power), c(m.min_power), c(m.energy_per_cycle), c(m.peak_finger_energy);
+  c(m.peak_hand_force), c(m.peak_floor_force), c(m.apex_height), c(m.peak_deflection);
+  c(m.deflection_ratio), c(m.max_stress), c(m.stress_safety_factor);
+  c(m.floor_damping_loss), c(m.finger_damping_loss), c(m.friction_work);
+  c(m.linear_theory_exceeded);
 }
 
-PeriodMetrics ReadMetrics(ByteReader& r) {
-  PeriodMetrics m;
-  m.index = static_cast<int>(r.Int());
-  m.t_start = r.Double();
-  m.t_end = r.Double();
-  m.state_start = r.Doubles();
-  m.mode_start.floor = r.Bool();
-  m.mode_start.finger = r.Bool();
-  for (double* v : {&m.ball_height_start, &m.ball_velocity_start, &m.contact_time_hand,
-                    &m.contact_time_floor}) {
-    *v = r.Double();
-  }
-  m.hand_contacts = static_cast<int>(r.Int());
-  m.floor_contacts = static_cast<int>(r.Int());
-  for (double* v : {&m.peak_power, &m.min_power, &m.energy_per_cycle, &m.peak_finger_energy,
-                    &m.peak_hand_force, &m.peak_floor_force, &m.apex_height, &m.peak_deflection,
-                    &m.deflection_ratio, &m.max_stress, &m.stress_safety_factor,
-                    &m.floor_damping_loss, &m.finger_damping_loss, &m.friction_work}) {
-    *v = r.Double();
-  }
-  m.linear_theory_exceeded = r.Bool();
-  return m;
-}
-
-void Write(ByteWriter& w, const SweepPoint& p) {
-  w.Double(p.first);
-  w.Double(p.second);
-  w.Int(p.first_index);
-  w.Int(p.second_index);
-  w.Int(static_cast<int>(p.status));
-  w.Int(static_cast<int>(p.failure));
-  w.String(p.message);
-  w.Doubles(p.fixed_point);
-  w.Double(p.on_orbit.time);
-  w.Doubles(p.on_orbit.state);
-  w.Int(static_cast<int>(p.source));
-  w.Bool(p.branch_changed);
-  w.Int(static_cast<std::int64_t>(p.multipliers.size()));
-  for (const auto& m : p.multipliers) w.Complex(m);
-  w.Int(p.neutral_count);
-  w.Double(p.spectral_radius);
-  w.Bool(p.stable);
-  w.Int(p.newton_iterations);
-  Write(w, p.metrics);
-}
-
-SweepPoint ReadPoint(ByteReader& r) {
-  SweepPoint p;
-  p.first = r.Double();
-  p.second = r.Double();
-  p.first_index = static_cast<int>(r.Int());
-  p.second_index = static_cast<int>(r.Int());
-  p.status = static_cast<OrbitStatus>(r.Int());
-  p.failure = static_cast<SimulationOutcome>(r.Int());
-  p.message = r.String();
-  const std::vector<double> fixed_point = r.Doubles();
-  p.fixed_point = Eigen::Map<const Eigen::VectorXd>(fixed_point.data(),
-                                                    static_cast<Eigen::Index>(fixed_point.size()));
-  p.on_orbit.time = r.Double();
-  p.on_orbit.state = r.Doubles();
-  p.source = static_cast<OrbitSource>(r.Int());
-  p.branch_changed = r.Bool();
-  const std::int64_t multipliers = r.Int();
-  for (std::int64_t k = 0; k < multipliers; ++k) p.multipliers.push_back(r.Complex());
-  p.neutral_count = static_cast<int>(r.Int());
-  p.spectral_radius = r.Double();
-  p.stable = r.Bool();
-  p.newton_iterations = static_cast<int>(r.Int());
-  p.metrics = ReadMetrics(r);
-  return p;
+template <class Codec>
+void Fields(Codec& c, SweepPoint& p) {
+  c(p.first), c(p.second), c(p.first_index), c(p.second_index);
+  c(p.status), c(p.failure), c(p.message), c(p.fixed_point);
+  c(p.on_orbit.time), c(p.on_orbit.state), c(p.source), c(p.branch_changed);
+  c(p.multipliers), c(p.neutral_count), c(p.spectral_radius), c(p.stable);
+  c(p.newton_iterations), c(p.metrics);
 }
 
 // The fixed point is not sent: like the store, the message keeps what an
 // evaluation reports; the fixed point only seeds a sensitivity gradient in
 // the process that solved the orbit.
-void Write(ByteWriter& w, const DesignEvaluation& e) {
-  w.String(ToString(e.outcome));
-  w.String(e.message);
-  w.Int(static_cast<std::int64_t>(e.metrics.size()));
-  for (const auto& [name, value] : e.metrics) {
-    w.String(name);
-    w.Double(value);
-  }
+template <class Codec>
+void Fields(Codec& c, DesignEvaluation& e) {
+  c(e.outcome), c(e.message), c(e.metrics);
 }
 
-DesignEvaluation ReadEvaluation(ByteReader& r) {
-  DesignEvaluation e;
-  const std::string outcome = r.String();
-  const std::optional<EvaluationOutcome> named = EvaluationOutcomeNamed(outcome);
-  if (!named) {
-    throw std::runtime_error("a rank sent the unknown evaluation outcome '" + outcome + "'");
-  }
-  e.outcome = *named;
-  e.message = r.String();
-  const std::int64_t n = r.Int();
-  for (std::int64_t k = 0; k < n; ++k) {
-    std::string name = r.String();
-    e.metrics.emplace_back(std::move(name), r.Double());
-  }
-  return e;
+template <class Codec>
+void Fields(Codec& c, std::pair<std::string, double>& named_value) {
+  c(named_value.first), c(named_value.second);
 }
 
-// Every field of ProblemEvaluation, in declaration order.
-void Write(ByteWriter& w, const ProblemEvaluation& e) {
-  w.Int(e.sequence);
-  w.Doubles(e.design);
-  Write(w, e.evaluation);
-  w.Double(e.objective);
-  w.Doubles(e.constraints);
-  w.Double(e.max_violation);
-  w.Bool(e.feasible);
-  w.Bool(e.replayed);
-  w.Double(e.wall_time_s);
+template <class Codec>
+void Fields(Codec& c, ProblemEvaluation& e) {  // every field, in declaration order
+  c(e.sequence), c(e.design), c(e.evaluation), c(e.objective), c(e.constraints);
+  c(e.max_violation), c(e.feasible), c(e.replayed), c(e.wall_time_s);
 }
 
-ProblemEvaluation ReadProblemEvaluation(ByteReader& r) {
-  ProblemEvaluation e;
-  e.sequence = static_cast<long>(r.Int());
-  e.design = r.Doubles();
-  e.evaluation = ReadEvaluation(r);
-  e.objective = r.Double();
-  e.constraints = r.Doubles();
-  e.max_violation = r.Double();
-  e.feasible = r.Bool();
-  e.replayed = r.Bool();
-  e.wall_time_s = r.Double();
-  return e;
+template <class Codec>
+void Fields(Codec& c, FailedEvaluation& f) {
+  c(f.reason), c(f.design);
 }
 
-// Every field of StartOutcome, in declaration order.
-void Write(ByteWriter& w, const StartOutcome& o) {
-  w.Int(o.start);
-  w.Bool(o.has_best);
-  Write(w, o.best);
-  w.Int(o.evaluations);
-  w.Int(o.replayed);
-  w.Int(o.failed);
-  w.Bool(o.interrupted);
-  w.Bool(o.ok);
-  w.String(o.status);
-  w.Double(o.wall_time_s);
-  w.Int(static_cast<std::int64_t>(o.failures.size()));
-  for (const FailedEvaluation& f : o.failures) {
-    w.String(f.reason);
-    w.Doubles(f.design);
+template <class Codec>
+void Fields(Codec& c, StartOutcome& o) {  // every field, in declaration order
+  c(o.start), c(o.has_best), c(o.best), c(o.evaluations), c(o.replayed), c(o.failed);
+  c(o.interrupted), c(o.ok), c(o.status), c(o.wall_time_s), c(o.failures);
+}
+
+template <class T>
+using IfInteger = std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int>;
+template <class T>
+using IfEnum = std::enable_if_t<std::is_enum_v<T>, int>;
+
+// Integers and enumerators as 8 bytes; an evaluation outcome by its name
+// (checked on arrival); lists with their length; structs by their Fields.
+class Encoder {
+ public:
+  explicit Encoder(ByteWriter* w) : w_(*w) {}
+  void operator()(double v) { w_.Double(v); }
+  void operator()(bool v) { w_.Bool(v); }
+  void operator()(const std::string& v) { w_.String(v); }
+  void operator()(std::complex<double> v) { w_.Complex(v); }
+  void operator()(std::vector<double>& v) { w_.Doubles(v); }  // non-const: preferred to the list template
+  void operator()(const Eigen::VectorXd& v) { w_.Doubles(v); }
+  void operator()(EvaluationOutcome v) { w_.String(ToString(v)); }
+  template <class T, IfInteger<T> = 0>
+  void operator()(T v) { w_.Int(static_cast<std::int64_t>(v)); }
+  template <class T, IfEnum<T> = 0>
+  void operator()(T v) { w_.Int(static_cast<std::int64_t>(v)); }
+  template <class T>
+  void operator()(std::vector<T>& items) {
+    w_.Int(static_cast<std::int64_t>(items.size()));
+    for (T& item : items) (*this)(item);
   }
+  template <class T>
+  auto operator()(T& value) -> decltype(Fields(std::declval<Encoder&>(), value)) {
+    Fields(*this, value);
+  }
+
+ private:
+  ByteWriter& w_;
+};
+
+class Decoder {
+ public:
+  explicit Decoder(ByteReader* r) : r_(*r) {}
+  void operator()(double& v) { v = r_.Double(); }
+  void operator()(bool& v) { v = r_.Bool(); }
+  void operator()(std::string& v) { v = r_.String(); }
+  void operator()(std::complex<double>& v) { v = r_.Complex(); }
+  void operator()(std::vector<double>& v) { v = r_.Doubles(); }
+  void operator()(Eigen::VectorXd& v) {
+    const std::vector<double> values = r_.Doubles();
+    v = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  }
+  void operator()(EvaluationOutcome& v) {
+    const std::string name = r_.String();
+    const std::optional<EvaluationOutcome> named = EvaluationOutcomeNamed(name);
+    if (!named) throw std::runtime_error("a rank sent the unknown evaluation outcome '" + name + "'");
+    v = *named;
+  }
+  template <class T, IfInteger<T> = 0>
+  void operator()(T& v) { v = static_cast<T>(r_.Int()); }
+  template <class T, IfEnum<T> = 0>
+  void operator()(T& v) { v = static_cast<T>(r_.Int()); }
+  template <class T>
+  void operator()(std::vector<T>& items) {
+    // Element by element: a corrupt count ends at the first missing byte,
+    // never in one huge allocation.
+    const std::int64_t n = r_.Int();
+    items.clear();
+    for (std::int64_t k = 0; k < n; ++k) (*this)(items.emplace_back());
+  }
+  template <class T>
+  auto operator()(T& value) -> decltype(Fields(std::declval<Decoder&>(), value)) {
+    Fields(*this, value);
+  }
+
+ private:
+  ByteReader& r_;
+};
+
+template <class T>
+void Write(ByteWriter& w, const T& value) {
+  Encoder encode(&w);
+  encode(const_cast<T&>(value));  // the encoder only reads the fields
 }
 
-StartOutcome ReadStartOutcome(ByteReader& r) {
-  StartOutcome o;
-  o.start = static_cast<int>(r.Int());
-  o.has_best = r.Bool();
-  o.best = ReadProblemEvaluation(r);
-  o.evaluations = static_cast<long>(r.Int());
-  o.replayed = static_cast<long>(r.Int());
-  o.failed = static_cast<long>(r.Int());
-  o.interrupted = r.Bool();
-  o.ok = r.Bool();
-  o.status = r.String();
-  o.wall_time_s = r.Double();
-  const std::int64_t failures = r.Int();
-  for (std::int64_t k = 0; k < failures; ++k) {
-    FailedEvaluation f;
-    f.reason = r.String();
-    f.design = r.Doubles();
-    o.failures.push_back(std::move(f));
-  }
-  return o;
+template <class T>
+T Read(ByteReader& r) {
+  T value{};
+  Decoder decode(&r);
+  decode(value);
+  return value;
 }
 
 // A list of (index, value) pairs: the count, then each index and value.
@@ -216,14 +174,13 @@ std::string EncodeIndexed(const std::vector<std::pair<int, T>>& entries) {
 }
 
 template <class T>
-std::vector<std::pair<int, T>> DecodeIndexed(const std::string& bytes, T (*read)(ByteReader&),
-                                             const char* what) {
+std::vector<std::pair<int, T>> DecodeIndexed(const std::string& bytes, const char* what) {
   ByteReader r(bytes);
   std::vector<std::pair<int, T>> entries;
   const std::int64_t n = r.Int();
   for (std::int64_t k = 0; k < n; ++k) {
     const int index = static_cast<int>(r.Int());
-    entries.emplace_back(index, read(r));
+    entries.emplace_back(index, Read<T>(r));
   }
   if (!r.done()) throw std::runtime_error(std::string("trailing bytes in a rank's ") + what);
   return entries;
@@ -257,7 +214,7 @@ void MergeSweepShare(const std::string& bytes, SweepResult* merged) {
       throw std::runtime_error("a rank sent sweep point " + std::to_string(index) +
                                " outside the grid");
     }
-    merged->points[static_cast<std::size_t>(index)] = ReadPoint(r);
+    merged->points[static_cast<std::size_t>(index)] = Read<SweepPoint>(r);
   }
   if (!r.done()) throw std::runtime_error("trailing bytes in a rank's sweep share");
 }
@@ -265,13 +222,13 @@ void MergeSweepShare(const std::string& bytes, SweepResult* merged) {
 std::string EncodeStartOutcomes(const IndexedStarts& starts) { return EncodeIndexed(starts); }
 
 IndexedStarts DecodeStartOutcomes(const std::string& bytes) {
-  return DecodeIndexed<StartOutcome>(bytes, ReadStartOutcome, "multistart starts");
+  return DecodeIndexed<StartOutcome>(bytes, "multistart starts");
 }
 
 std::string EncodeSamples(const IndexedSamples& samples) { return EncodeIndexed(samples); }
 
 IndexedSamples DecodeSamples(const std::string& bytes) {
-  return DecodeIndexed<DesignEvaluation>(bytes, ReadEvaluation, "robustness samples");
+  return DecodeIndexed<DesignEvaluation>(bytes, "robustness samples");
 }
 
 }  // namespace dribble
