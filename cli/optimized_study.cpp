@@ -9,6 +9,7 @@
 #include "cli/study_writer.h"
 #include "model/analysis/flight_section.h"
 #include "model/analysis/return_map.h"
+#include "model/system/parameter_path.h"
 #include "optim/design_evaluation.h"
 #include "optim/design_space.h"
 
@@ -46,12 +47,30 @@ bool OrbitStart(const DribbleModel& model, const Study& study, HybridState* star
 
 // The design's own values into the study's model section. The area moment
 // is a thickness in the file.
+// An array element (finger.mount[1], controller.setpoint[0]) is written
+// with every element of its array, so that an array the study leaves out
+// is complete ([dx, dz], not [null, dz]).
+void SetArrayParameter(json* model, const std::string& element_path, const ModelParams& params) {
+  ModelParams values = params;
+  const std::string array = element_path.substr(0, element_path.find('['));
+  for (int k = 0;; ++k) {
+    const std::string path = array + "[" + std::to_string(k) + "]";
+    const double* value = FindParameter(&values, path);
+    if (value == nullptr) return;
+    SetJsonParameter(model, path, *value);
+  }
+}
+
 void ApplyDesign(const Study& study, const ModelParams& params, json* root) {
   json& model = (*root)["model"];
   for (const DesignVariable& v : study.optimize_settings.variables) {
     const bool area = v.path == "finger.area_moment" || v.path == "model.finger.area_moment";
     const std::string path = area ? "finger.thickness" : v.path;
-    SetJsonParameter(&model, path, GetDesignParameter(params, path));
+    if (path.find('[') != std::string::npos) {
+      SetArrayParameter(&model, path, params);
+    } else {
+      SetJsonParameter(&model, path, GetDesignParameter(params, path));
+    }
   }
 }
 

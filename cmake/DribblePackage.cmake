@@ -42,6 +42,8 @@ install(TARGETS dribble RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 # Only the public headers: cmake/internal_headers.txt lists the others.
 file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/internal_headers.txt" dribble_internal_headers
   REGEX "^[a-z]")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  "${CMAKE_CURRENT_LIST_DIR}/internal_headers.txt")
 foreach(dir model optim cli)
   set(excluded)
   foreach(header IN LISTS dribble_internal_headers)

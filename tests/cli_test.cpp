@@ -452,5 +452,38 @@ TEST(Cli, OptimizeThenExportWritesTheStockPartInEveryFormat) {
   EXPECT_NE(part["chosen"]["max_stress"], part["designed"]["max_stress"]);
 }
 
+// A design variable on one element of an array the study leaves out
+// (finger.mount[1]) is written into the optimised study with the whole
+// array, [dx, dz], which the study reader accepts.
+TEST(Cli, AnArrayElementDesignVariableWritesItsWholeArrayIntoTheOptimizedStudy) {
+  std::ifstream in(Study("default.json"));
+  nlohmann::json study = nlohmann::json::parse(in);
+  study["model"]["finger"].erase("mount");
+  study["optimize"]["variables"] = {
+      {{"name", "mount_dz"}, {"path", "model.finger.mount[1]"}, {"lower", -0.002}, {"upper", 0.002}}};
+  study["optimize"]["max_evaluations"] = 4;
+  const std::string dir = TempDir("optimize_array_element");
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/study.json";
+  std::ofstream(path) << study.dump(2);
+  OptimizeCommandOptions optimize;
+  optimize.study_path = path;
+  optimize.out_dir = dir;
+  optimize.progress = false;
+  std::ostringstream out, err;
+  const int code = RunOptimize(optimize, out, err);
+  ASSERT_TRUE(code == kExitSuccess || code == kExitComputationFailed) << err.str();
+  EXPECT_EQ(err.str().find("not written"), std::string::npos) << err.str();
+  std::ifstream written(dir + "/optimized_study.json");
+  ASSERT_TRUE(written.good()) << err.str();
+  const nlohmann::json optimized = nlohmann::json::parse(written);
+  const nlohmann::json& mount = optimized["model"]["finger"]["mount"];
+  ASSERT_TRUE(mount.is_array() && mount.size() == 2) << mount.dump();
+  EXPECT_EQ(mount[0].get<double>(), 0.0);  // the default mount_dx, kept
+  std::ifstream result_file(dir + "/optimization_result.json");
+  const nlohmann::json result = nlohmann::json::parse(result_file);
+  EXPECT_EQ(mount[1].get<double>(), result["design"]["mount_dz"].get<double>());
+}
+
 }  // namespace
 }  // namespace dribble
