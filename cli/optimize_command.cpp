@@ -26,6 +26,7 @@
 #include "cli/version.h"
 #include "optim/design_problem.h"
 #include "optim/optimization_campaign.h"
+#include "optim/rank_stores.h"
 #include "optim/optimizer.h"
 #include "optim/parallel_for.h"
 #include "optim/robustness.h"
@@ -165,72 +166,9 @@ int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
   return kept > 0 ? kExitSuccess : kExitComputationFailed;
 }
 
-std::string RankStorePath(const std::string& store_path, int rank) {
-  return store_path + ".rank" + std::to_string(rank);
-}
-
-// Rank `rank`'s own journal, seeded with what the one store already holds
-// of its runs, so a resumed spread run replays them as a single process does.
-// `main` is rank 0's open store; the other ranks open it themselves.
-std::unique_ptr<StudyStore> OpenRankStore(const std::string& store_path, int rank,
-                                          const Study& study, const std::vector<int>& runs,
-                                          StudyStore* main) {
-  auto own = std::make_unique<StudyStore>(RankStorePath(store_path, rank), study.content_hash,
-                                          study.optimize.dump(), ProgramVersion());
-  std::unique_ptr<StudyStore> opened;
-  if (main == nullptr) {
-    opened = std::make_unique<StudyStore>(store_path, study.content_hash, study.optimize.dump(),
-                                          ProgramVersion());
-    main = opened.get();
-  }
-  std::vector<EvaluationRecord> done;
-  for (int run : runs) {
-    for (EvaluationRecord& r : main->Evaluations(run)) done.push_back(std::move(r));
-  }
-  own->Import(done);
-  return own;
-}
-
-// The rank journals `FILE.rank<k>` beside the store `FILE`, whatever k.
-std::vector<std::string> RankStoresOf(const std::string& store_path) {
-  const std::filesystem::path store(store_path);
-  const std::filesystem::path dir = store.has_parent_path() ? store.parent_path() : ".";
-  const std::string prefix = store.filename().string() + ".rank";
-  std::vector<std::string> parts;
-  std::error_code error;  // no folder yet: no journals
-  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string rank = name.substr(prefix.size());
-    if (rank.find_first_not_of("0123456789") != std::string::npos) continue;  // -wal, -shm
-    parts.push_back((dir / name).string());
-  }
-  std::sort(parts.begin(), parts.end());
-  return parts;
-}
-
-// Every rank journal of the store into the store, in one transaction (run
-// and sequence kept), then the journals go. Rank 0 calls it at the end of a
-// spread run, after every rank closed its journal, and any run (a single
-// process too) calls it first, for journals a killed job left behind
-// (mpirun's Ctrl-C ends the ranks before they can merge).
-void MergeRankStores(const std::string& store_path, const Study& study, StudyStore* store) {
-  const std::vector<std::string> parts = RankStoresOf(store_path);
-  if (parts.empty()) return;
-  std::vector<EvaluationRecord> records;
-  for (const std::string& path : parts) {
-    try {
-      const StudyStore part(path, study.content_hash, study.optimize.dump(), ProgramVersion());
-      for (EvaluationRecord& r : part.Evaluations()) records.push_back(std::move(r));
-    } catch (const StoreMismatch& e) {
-      throw StoreMismatch(std::string(e.what()) + " (a rank journal " + path +
-                          " of another study: remove it, or give another --store)");
-    }
-  }
-  store->Import(records);
-  for (const std::string& path : parts) {
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
-  }
+// What the study's store and its rank journals are of.
+StoreIdentity StoreOf(const Study& study) {
+  return {study.content_hash, study.optimize.dump(), ProgramVersion()};
 }
 
 // Opens the study's store at `path` and takes its writer's lock (kept in
@@ -250,9 +188,8 @@ int OpenStore(const std::string& path, const Study& study, std::unique_ptr<Store
   try {
     *lock = std::make_unique<StoreLock>(
         path, DescribeThisProcess("dribble optimize " + study.source_path));
-    *store = std::make_unique<StudyStore>(path, study.content_hash, study.optimize.dump(),
-                                          ProgramVersion());
-    MergeRankStores(path, study, store->get());
+    *store = OpenStudyStore(path, StoreOf(study));
+    MergeRankStores(path, StoreOf(study), store->get());
   } catch (const StoreMismatch& e) {
     err << "--store " << path << ": " << e.what() << "\n";
     return kExitBadInput;
@@ -637,7 +574,7 @@ bool GatherOnRoot(const OptimizeCommandOptions& options, const Study& study,
   for (std::size_t r = 1; r < shares.size(); ++r) {
     for (auto& entry : DecodeStartOutcomes(shares[r])) done->push_back(std::move(entry));
   }
-  if (store) MergeRankStores(options.store_path, study, store);
+  if (store) MergeRankStores(options.store_path, StoreOf(study), store);
   return true;
 }
 
@@ -693,7 +630,8 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   if (spread && !options.store_path.empty()) {
     std::vector<int> runs;
     for (const WorkItem& item : plan.mine) runs.push_back(item.store_run);
-    rank_store = OpenRankStore(options.store_path, group.rank(), study, runs, store.get());
+    rank_store =
+        OpenRankStore(options.store_path, group.rank(), StoreOf(study), runs, store.get());
   }
   OptimizeProgress progress(options, plan, study.optimize_settings.optimizer, group.root(), err);
   std::atomic<bool> item_failed{false};

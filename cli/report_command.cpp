@@ -208,34 +208,19 @@ std::string RoleName(Role role) {
 }
 
 // Display unit of a metric (the JSON files hold SI): milliseconds, MPa and
-// millimetres read better in a table than 0.0275 s or 6.6e+08 Pa.
-struct Unit {
-  const char* name;
-  double factor;
-};
-
-Unit MetricUnit(const std::string& metric) {
-  static const std::vector<std::pair<std::string, Unit>> units = {
-      {"contact_time_hand", {"ms", 1e3}},     {"contact_time_floor", {"ms", 1e3}},
-      {"peak_power", {"W", 1.0}},             {"min_power", {"W", 1.0}},
-      {"energy_per_cycle", {"J", 1.0}},       {"peak_finger_energy", {"J", 1.0}},
-      {"floor_damping_loss", {"J", 1.0}},     {"finger_damping_loss", {"J", 1.0}},
-      {"friction_work", {"J", 1.0}},          {"peak_hand_force", {"N", 1.0}},
-      {"peak_floor_force", {"N", 1.0}},       {"apex_height", {"m", 1.0}},
-      {"peak_deflection", {"mm", 1e3}},       {"deflection_ratio", {"1", 1.0}},
-      {"max_stress", {"MPa", 1e-6}},          {"stress_safety_factor", {"1", 1.0}},
-      {"spectral_radius", {"1", 1.0}},        {"finger_mass", {"g", 1e3}},
-      {"first_natural_frequency", {"Hz", 1.0}}, {"stiffness_at_contact", {"N/m", 1.0}},
-      {"clamp_moment", {"N m", 1.0}},         {"hand_contacts", {"1", 1.0}},
-      {"floor_contacts", {"1", 1.0}},
-      {"steady_lateral_error", {"mm", 1e3}},  {"observer_max_error", {"mm", 1e3}},
-      {"observer_end_error", {"mm", 1e3}},
+// millimetres read better in a table than 0.0275 s or 6.6e+08 Pa. A design
+// metric's comes from the metric table; the rest are a period record's own
+// quantities (simulate's periods), which no objective uses.
+DisplayUnit MetricUnit(const std::string& metric) {
+  if (const MetricInfo* info = FindMetric(metric)) return info->display;
+  static const std::vector<std::pair<std::string, DisplayUnit>> record_units = {
+      {"min_power", {"W", 1.0}},           {"floor_damping_loss", {"J", 1.0}},
+      {"finger_damping_loss", {"J", 1.0}}, {"friction_work", {"J", 1.0}},
+      {"hand_contacts", {"1", 1.0}},       {"floor_contacts", {"1", 1.0}},
   };
-  for (const auto& [name, unit] : units) {
+  for (const auto& [name, unit] : record_units) {
     if (name == metric) return unit;
   }
-  // Any other design metric in its SI unit, as the metric table states it.
-  if (const MetricInfo* info = FindMetric(metric)) return {info->unit, 1.0};
   return {"SI", 1.0};
 }
 
@@ -246,7 +231,7 @@ std::string WithUnit(double value, const std::string& unit) {
 }
 
 std::string Quantity(const std::string& metric, const json& value) {
-  const Unit u = MetricUnit(metric);
+  const DisplayUnit u = MetricUnit(metric);
   if (!value.is_number()) return Num(value);
   return WithUnit(value.get<double>() * u.factor, u.name);
 }

@@ -27,21 +27,9 @@ constexpr Range kStudyGravity = {0.1, 100.0, "m/s^2"};
 // time is more than any study asks for.
 constexpr Range kImpactSpeed = Positive(100.0, "m/s");
 constexpr Range kOutputInterval = NonNegative(1e3, "s");
-constexpr Range kRelativeStep = NonNegative(0.1, "");
-constexpr Range kTolerance = Positive(1.0, "");
 
 constexpr Range kWallTime = Positive(86400.0, "s");  // a day
 constexpr Range kPeriodCount = {1.0, static_cast<double>(kMaxStudyPeriods), ""};
-constexpr Range kTransientCount = {0.0, static_cast<double>(kMaxStudyPeriods), ""};
-
-// An integer setting in [lo, hi]: "must be in [1, 1000000], got 0".
-template <class Integer>
-void RequireCount(JsonObjectReader& r, const std::string& key, Integer value, long lo, long hi) {
-  if (value < lo || value > hi) {
-    r.Problem(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                       std::to_string(value));
-  }
-}
 
 // The form the content hash is taken of: object keys sorted (nlohmann keeps
 // them so), and every number in one spelling whatever the study wrote: an
@@ -102,10 +90,7 @@ void ReadRestitution(JsonObjectReader& floor, NormalContactParams* contact) {
 
 void ReadFloor(JsonObjectReader r, FloorParams* floor) {
   NormalContactParams& c = floor->contact;
-  r.ReadEnum<NormalContactLaw>("law",
-                               {{"hunt_crossley", NormalContactLaw::kHuntCrossley},
-                                {"kelvin_voigt", NormalContactLaw::kKelvinVoigt}},
-                               &c.law);
+  r.ReadEnum("law", kNormalContactLawNames, &c.law);
   r.ReadFields(NormalContactFields(), "", &c);  // stiffness, damping
   ReadRestitution(r, &c);
   r.Read("exponent", &c.exponent);
@@ -183,9 +168,7 @@ std::string ResolvePath(const std::string& base_dir, const std::string& file) {
 bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, HandParams* hand) {
   TrajectoryParams* t = &hand->trajectory;
   const bool has_type = r.Has("type");
-  if (!r.ReadEnum<TrajectoryType>(
-          "type", {{"sine", TrajectoryType::kSine}, {"csv", TrajectoryType::kCsv}}, &t->type) &&
-      has_type) {
+  if (!r.ReadEnum("type", kTrajectoryTypeNames, &t->type) && has_type) {
     return true;  // without a valid type, no key can be called unknown
   }
   bool csv_usable = true;
@@ -206,9 +189,7 @@ bool ReadTrajectory(JsonObjectReader r, const std::string& base_dir, HandParams*
 }
 
 bool ReadHand(JsonObjectReader r, const std::string& base_dir, HandParams* hand) {
-  r.ReadEnum<HandModelType>(
-      "model", {{"ideal", HandModelType::kIdeal}, {"impedance", HandModelType::kImpedance}},
-      &hand->model);
+  r.ReadEnum("model", kHandModelTypeNames, &hand->model);
   const bool csv_usable = ReadTrajectory(r.Object("trajectory"), base_dir, hand);
   JsonObjectReader impedance = r.Object("impedance");
   impedance.ReadFields(HandFields(), "impedance.", hand);
@@ -289,7 +270,7 @@ void ReadSimulate(JsonObjectReader r, Study* study) {
   }
   r.ReportUnknownKeys();
   r.report()->Merge(Validate(o), r.path());
-  if (o.periods >= 1) RequireCount(r, "cycles", o.periods, 1, kMaxStudyPeriods);
+  if (o.periods >= 1) r.report()->RequireCount(r.PathOf("cycles"), o.periods, kPeriodCount);
   if (o.max_wall_time_s > 0.0) {
     r.report()->RequireInRange(r.PathOf("max_wall_time_s"), o.max_wall_time_s, kWallTime);
   }
@@ -297,37 +278,20 @@ void ReadSimulate(JsonObjectReader r, Study* study) {
 
 void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
   r.Read("section_time", &p->map.section_time);
-  r.ReadEnum<PoincareSection>("section",
-                              {{"time", PoincareSection::kTime},
-                               {"apex", PoincareSection::kApex},
-                               {"touchdown", PoincareSection::kTouchdown}},
-                              &p->map.section);
-  if (r.Read("max_periods_to_section", &p->map.max_periods_to_section)) {
-    RequireCount(r, "max_periods_to_section", p->map.max_periods_to_section, 1, kMaxStudyPeriods);
-  }
-  r.ReadEnum<MonodromyMethod>("jacobian",
-                              {{"sensitivity", MonodromyMethod::kSensitivity},
-                               {"fd", MonodromyMethod::kFiniteDifference}},
-                              &p->map.method);
-  if (r.Read("fd_relative_step", &p->map.fd_relative_step)) {
-    r.report()->RequireInRange(r.PathOf("fd_relative_step"), p->map.fd_relative_step,
-                               kRelativeStep);
-  }
-  if (r.Read("max_iterations", &p->orbit.max_iterations)) {
-    RequireCount(r, "max_iterations", p->orbit.max_iterations, 1, kMaxStudyPeriods);
-  }
-  if (r.Read("tolerance", &p->orbit.tolerance)) {
-    r.report()->RequireInRange(r.PathOf("tolerance"), p->orbit.tolerance, kTolerance);
-  }
-  if (r.Read("transient_periods", &p->orbit.transient_periods)) {
-    RequireCount(r, "transient_periods", p->orbit.transient_periods, 0, kMaxStudyPeriods);
-  }
-  if (r.Read("neutral_tolerance", &p->orbit.neutral_tolerance)) {
-    r.report()->RequireInRange(r.PathOf("neutral_tolerance"), p->orbit.neutral_tolerance,
-                               kTolerance);
-  }
+  r.ReadEnum("section", kPoincareSectionNames, &p->map.section);
+  r.Read("max_periods_to_section", &p->map.max_periods_to_section);
+  r.ReadEnum("jacobian", kMonodromyMethodNames, &p->map.method);
+  r.Read("fd_relative_step", &p->map.fd_relative_step);
+  r.Read("max_iterations", &p->orbit.max_iterations);
+  r.Read("tolerance", &p->orbit.tolerance);
+  r.Read("transient_periods", &p->orbit.transient_periods);
+  r.Read("neutral_tolerance", &p->orbit.neutral_tolerance);
+  // The map's and Newton's own rules (their Validate), at this section's paths.
+  r.report()->Merge(Validate(p->map), r.path());
+  r.report()->Merge(Validate(p->orbit), r.path());
   if (r.Read("error_evolution_periods", &p->error_evolution_periods)) {
-    RequireCount(r, "error_evolution_periods", p->error_evolution_periods, 1, kMaxStudyPeriods);
+    r.report()->RequireCount(r.PathOf("error_evolution_periods"), p->error_evolution_periods,
+                             kPeriodCount);
   }
   if (const json* perturbation = r.Get("perturbation")) {
     if (!perturbation->is_object()) {
@@ -661,14 +625,9 @@ std::vector<NamedRange> StudyRanges() {
                 {"max_wall_time_s", kWallTime},
                 {"output_interval", kOutputInterval}},
                "simulate", &rows);
-  AppendRanges({{"max_periods_to_section", kPeriodCount},
-                {"fd_relative_step", kRelativeStep},
-                {"max_iterations", kPeriodCount},
-                {"tolerance", kTolerance},
-                {"transient_periods", kTransientCount},
-                {"neutral_tolerance", kTolerance},
-                {"error_evolution_periods", kPeriodCount}},
-               "poincare", &rows);
+  AppendRanges(ReturnMapOptionRanges(), "poincare", &rows);
+  AppendRanges(OrbitOptionRanges(), "poincare", &rows);
+  AppendRanges({{"error_evolution_periods", kPeriodCount}}, "poincare", &rows);
   return rows;
 }
 

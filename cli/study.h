@@ -49,8 +49,9 @@ inline constexpr Range kPerturbationRange = {-1.0, 1.0, ""};
 inline constexpr std::size_t kMaxStudyListItems = 64;
 
 /// The most periods any count of a study asks for (simulate.cycles, the
-/// poincare section's iteration and period counts, `simulate --cycles`).
-inline constexpr long kMaxStudyPeriods = 1000000;
+/// poincare section's iteration and period counts, `simulate --cycles`):
+/// the model's own bound on a count (model/core/validation.h).
+inline constexpr long kMaxStudyPeriods = kMaxPeriodCount;
 
 /// The study's "poincare" section: return map, Newton shooting, error
 /// evolution (docs/study_format.md).

@@ -13,6 +13,7 @@ add_library(dribble_optim
   ipopt_backend.cpp
   optimizer.cpp
   optimization_campaign.cpp
+  rank_stores.cpp
   finger_part.cpp
   stock_part.cpp
   pareto_front.cpp

@@ -31,69 +31,22 @@ OrbitSolution SolveDesignOrbit(const DribbleModel& model, const StartingPoint& s
 }
 
 MetricValues FingerMetrics(const FingerParams& f) {
-  return {{"finger_mass", FingerMass(f)},
-          {"first_natural_frequency", FirstNaturalFrequency(f)},
-          {"stiffness_at_contact",
-           FingerContactStiffness(f, FlexuralRigidity(f), f.contact_position)}};
+  return MetricValuesOf(MetricSource::kFinger, {&f, nullptr, nullptr, nullptr});
 }
-
-namespace {
-
-// A metric that does not exist (NaN, or infinite) is left out, never made up.
-MetricValues FiniteOnly(const MetricValues& all) {
-  MetricValues out;
-  for (const auto& entry : all) {
-    if (std::isfinite(entry.second)) out.push_back(entry);
-  }
-  return out;
-}
-
-}  // namespace
 
 MetricValues PeriodMetricValues(const FingerParams& f, const PeriodMetrics& m) {
-  const double fatigue_sf = (f.material.fatigue_strength > 0.0 && m.max_stress > 0.0)
-                                ? f.material.fatigue_strength / m.max_stress
-                                : std::numeric_limits<double>::quiet_NaN();
-  const MetricValues all = {
-      {"contact_time_hand", m.contact_time_hand},
-      {"contact_time_floor", m.contact_time_floor},
-      {"peak_power", m.peak_power},
-      {"energy_per_cycle", m.energy_per_cycle},
-      {"peak_finger_energy", m.peak_finger_energy},
-      {"peak_hand_force", m.peak_hand_force},
-      {"peak_floor_force", m.peak_floor_force},
-      {"apex_height", m.apex_height},
-      {"peak_deflection", m.peak_deflection},
-      {"deflection_ratio", m.deflection_ratio},
-      {"max_stress", m.max_stress},
-      {"stress_safety_factor", m.stress_safety_factor},
-      {"fatigue_safety_factor", fatigue_sf},
-      // Moment the wrist must hold: peak force times the lever arm.
-      {"clamp_moment", m.peak_hand_force * f.contact_position},
-  };
-  return FiniteOnly(all);
+  return MetricValuesOf(MetricSource::kPeriod, {&f, &m, nullptr, nullptr});
 }
 
 MetricValues ClosedLoopMetricValues(const ClosedLoopSummary& s) {
-  const MetricValues all = {
-      {"lateral_convergence_rate", s.lateral_convergence_rate},
-      {"steady_lateral_error", s.steady_lateral_error},
-      {"observer_max_error", s.observer_max_error},
-      {"observer_end_error", s.observer_end_error},
-      {"peak_finger_force", s.peak_finger_force},
-      {"cycles_to_1mm", s.cycles_to_1mm},
-      {"ball_lost", s.ball_lost ? 1.0 : 0.0},
-      {"ball_lost_cycle", s.ball_lost ? static_cast<double>(s.lost_cycle)
-                                      : std::numeric_limits<double>::quiet_NaN()},
-  };
-  return FiniteOnly(all);
+  return MetricValuesOf(MetricSource::kClosedLoop, {nullptr, nullptr, nullptr, &s});
 }
 
 void AppendOrbitMetrics(const FingerParams& f, const PeriodicOrbit& orbit, MetricValues* out) {
-  if (std::isfinite(orbit.floquet.spectral_radius)) {
-    out->emplace_back("spectral_radius", orbit.floquet.spectral_radius);
+  const MetricInputs inputs{&f, &orbit.metrics, &orbit.floquet, nullptr};
+  for (const MetricSource source : {MetricSource::kOrbit, MetricSource::kPeriod}) {
+    for (auto& entry : MetricValuesOf(source, inputs)) out->push_back(std::move(entry));
   }
-  for (auto& entry : PeriodMetricValues(f, orbit.metrics)) out->push_back(std::move(entry));
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include "model/system/model_params.h"
 #include "model/analysis/orbit_solver.h"
 #include "optim/evaluation_outcome.h"
+#include "optim/metric_table.h"
 
 namespace dribble {
 
@@ -18,8 +19,6 @@ namespace dribble {
 /// policy: from the study's initial state, then after settle_periods of
 /// simulation, then from the physics).
 using EvaluationSettings = OrbitSettings;
-
-using MetricValues = std::vector<std::pair<std::string, double>>;
 
 struct DesignEvaluation {
   EvaluationOutcome outcome = EvaluationOutcome::kOk;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
+#include <string>
 
 namespace dribble {
 
@@ -29,12 +29,29 @@ void AddUnique(double width, double thickness, std::vector<std::pair<double, dou
 
 }  // namespace
 
+ValidationReport Validate(const StockSearchOptions& o) {
+  // A strip thicker or wider than 10 cm is no spring-steel finger.
+  constexpr Range kStripDimension = Positive(0.1, "m");
+  ValidationReport report;
+  if (o.gauges.empty()) report.Add("gauges", "must list at least one stock thickness");
+  for (std::size_t i = 0; i < o.gauges.size(); ++i) {
+    report.RequireInRange("gauges[" + std::to_string(i) + "]", o.gauges[i], kStripDimension);
+  }
+  report.RequireCount("gauges_per_side", o.gauges_per_side, {1.0, 1000.0, ""});
+  report.RequireInRange("width_grid", o.width_grid, kStripDimension);
+  report.RequireNonNegative("width_lower", o.width_lower);
+  if (!(o.width_upper > o.width_lower)) {
+    report.Add("width_upper", "must be > width_lower (" + FormatNumber(o.width_lower) +
+                                  "), got " + FormatNumber(o.width_upper));
+  }
+  report.RequireInRange("feasibility_tolerance", o.feasibility_tolerance, NonNegative(1.0, ""));
+  return report;
+}
+
 std::vector<std::pair<double, double>> StockCandidateDimensions(const FingerParams& designed,
                                                                 const StockSearchOptions& o) {
-  if (!(std::isfinite(o.width_grid) && o.width_grid > 0.0)) {
-    throw std::invalid_argument("width grid must be finite and > 0, got " +
-                                FormatNumber(o.width_grid));
-  }
+  const ValidationReport report = Validate(o);
+  if (!report.ok()) throw InvalidParameters(report);
   std::vector<std::pair<double, double>> out;
   for (double h : NearbyGauges(designed.thickness, o.gauges, o.gauges_per_side)) {
     for (double b : GridNeighbours(designed.width, o.width_grid)) AddUnique(b, h, &out);

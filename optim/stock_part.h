@@ -29,6 +29,12 @@ struct StockSearchOptions {
   double feasibility_tolerance = 1e-6;
 };
 
+/// Every rule of the options: at least one gauge, each in (0, 0.1] m; at
+/// least one gauge per side; a width grid in (0, 0.1] m; width bounds with
+/// 0 <= lower < upper (upper may be infinite); a feasibility tolerance in
+/// [0, 1]. StockCandidateDimensions throws InvalidParameters with it.
+ValidationReport Validate(const StockSearchOptions& options);
+
 /// One candidate: the designed finger at a stock thickness and a grid width.
 struct StockCandidate {
   double width = 0.0;      ///< b [m]

@@ -66,6 +66,8 @@ dribble_add_test(command_output_test SOURCES command_output_test.cpp LIBS ${cli_
 dribble_add_test(orbit_discovery_test SOURCES orbit_discovery_test.cpp LIBS ${cli_libs})
 dribble_add_test(stock_part_test SOURCES stock_part_test.cpp LIBS dribble_optim dribble_test_support)
 dribble_add_test(optimization_test SOURCES optimization_test.cpp LIBS dribble_optim dribble_test_support)
+dribble_add_test(metric_table_test SOURCES metric_table_test.cpp LIBS dribble_optim dribble_test_support)
+dribble_add_test(options_validation_test SOURCES options_validation_test.cpp LIBS dribble_optim dribble_test_support)
 dribble_add_test(evaluation_outcome_test SOURCES evaluation_outcome_test.cpp LIBS dribble_optim)
 dribble_add_test(sensitivity_gradient_test SOURCES sensitivity_gradient_test.cpp LIBS dribble_optim dribble_test_support)
 dribble_add_test(python_runner_test SOURCES python_runner_test.cpp LIBS ${cli_libs})

@@ -85,6 +85,34 @@ TEST(SchemaConsistency, TheSchemaListsTheSolverKeysOfThisVersion) {
   EXPECT_EQ(method["enum"], json({"auto", "erk", "adams", "bdf"}));
 }
 
+template <class Enum, std::size_t N>
+json NamesOf(const EnumName<Enum> (&table)[N]) {
+  json names = json::array();
+  for (const EnumName<Enum>& entry : table) names.push_back(entry.name);
+  return names;
+}
+
+// Each enum's name table is what the reader accepts and ToString writes;
+// the schema's list of a key's values must be that table, in its order.
+TEST(SchemaConsistency, EachSchemaEnumIsItsNameTable) {
+  const json schema = ReadJson("studies/study.schema.json")["properties"];
+  const auto values = [&](const std::string& pointer) {
+    return schema[json::json_pointer(pointer)]["enum"];
+  };
+  EXPECT_EQ(values("/model/properties/floor/properties/law"), NamesOf(kNormalContactLawNames));
+  EXPECT_EQ(values("/model/properties/hand/properties/model"), NamesOf(kHandModelTypeNames));
+  EXPECT_EQ(values("/solver/properties/method"), NamesOf(kIntegrationMethodNames));
+  EXPECT_EQ(values("/poincare/properties/section"), NamesOf(kPoincareSectionNames));
+  EXPECT_EQ(values("/poincare/properties/jacobian"), NamesOf(kMonodromyMethodNames));
+  // And each table's names round-trip through ToString and the reader's lookup.
+  for (const auto& entry : kPoincareSectionNames) {
+    EXPECT_EQ(PoincareSectionFromString(ToString(entry.value)), entry.value) << entry.name;
+  }
+  for (const auto& entry : kMonodromyMethodNames) {
+    EXPECT_EQ(MonodromyMethodFromString(ToString(entry.value)), entry.value) << entry.name;
+  }
+}
+
 TEST(SchemaConsistency, EveryKeyWithADefaultIsReadAndItsDefaultIsValid) {
   const std::vector<SchemaLeaf> leaves = Leaves();
   ASSERT_GT(leaves.size(), 80u);  // the schema has about a hundred such keys

@@ -2,6 +2,7 @@
 // another study's store, the (run, sequence) key, ordering, plain-SQL
 // readability and durability across an interrupted process.
 #include "optim/study_store.h"
+#include "optim/rank_stores.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -172,6 +173,55 @@ TEST(StudyStore, ImportAddsNewRecordsKeepingTheirOriginAndSkipsStoredOnes) {
   // The wide view covers the imported values.
   Sql sql(main_file.path());
   EXPECT_EQ(sql.Text("SELECT COUNT(*) FROM evaluations_wide WHERE run = 1"), "2");
+}
+
+// A spread campaign: each rank's journal starts with what the store holds
+// of its runs and ends merged into the store, the journals gone.
+TEST(RankStores, EachRankJournalIsSeededWithItsRunsAndMergedBack) {
+  TempStore main_file;
+  const StoreIdentity identity{kHash, kStudyJson, kVersion};
+  auto main = OpenStudyStore(main_file.path(), identity);
+  main->Append(Record(0, 0));
+  main->Append(Record(1, 0));
+  {
+    auto rank1 = OpenRankStore(main_file.path(), 1, identity, {1}, main.get());
+    EXPECT_EQ(rank1->Count(), 1);  // run 1's record, not run 0's
+    ASSERT_TRUE(rank1->Find(1, 0).has_value());
+    rank1->Append(Record(1, 1));
+    auto rank2 = OpenRankStore(main_file.path(), 2, identity, {2}, main.get());
+    rank2->Append(Record(2, 0));
+  }
+  EXPECT_EQ(RankStoresOf(main_file.path()),
+            (std::vector<std::string>{RankStorePath(main_file.path(), 1),
+                                      RankStorePath(main_file.path(), 2)}));
+  MergeRankStores(main_file.path(), identity, main.get());
+  EXPECT_EQ(main->Count(), 4);
+  ExpectSameRecord(Record(1, 1), *main->Find(1, 1));
+  ExpectSameRecord(Record(2, 0), *main->Find(2, 0));
+  EXPECT_TRUE(RankStoresOf(main_file.path()).empty());
+  for (int rank : {1, 2}) {
+    EXPECT_FALSE(std::filesystem::exists(RankStorePath(main_file.path(), rank) + "-wal"));
+  }
+}
+
+TEST(RankStores, AJournalOfAnotherStudyIsRefusedByNameAndNothingIsMerged) {
+  TempStore main_file;
+  const StoreIdentity identity{kHash, kStudyJson, kVersion};
+  auto main = OpenStudyStore(main_file.path(), identity);
+  const std::string stray = RankStorePath(main_file.path(), 3);
+  {
+    StudyStore other(stray, kOtherHash, kStudyJson, kVersion);
+    other.Append(Record(0, 7));
+  }
+  try {
+    MergeRankStores(main_file.path(), identity, main.get());
+    ADD_FAILURE() << "merged a journal of another study";
+  } catch (const StoreMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find(stray), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(main->Count(), 0);
+  EXPECT_TRUE(std::filesystem::exists(stray));  // left for the user to look at
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(stray + suffix);
 }
 
 TEST(StudyStore, NanObjectiveIsStoredAsNullAndReadBackAsNan) {

@@ -8,24 +8,6 @@
 
 namespace dribble {
 
-std::string ToString(PoincareSection section) {
-  switch (section) {
-    case PoincareSection::kTime: return "time";
-    case PoincareSection::kApex: return "apex";
-    case PoincareSection::kTouchdown: return "touchdown";
-  }
-  return "unknown";
-}
-
-PoincareSection PoincareSectionFromString(const std::string& name) {
-  for (PoincareSection s :
-       {PoincareSection::kTime, PoincareSection::kApex, PoincareSection::kTouchdown}) {
-    if (ToString(s) == name) return s;
-  }
-  throw std::invalid_argument("unknown Poincare section '" + name +
-                              "' (expected time, apex or touchdown)");
-}
-
 EventSection::EventSection(const DribbleModel& model, PoincareSection section)
     : model_(model), section_(section) {
   const StateLayout& L = model.layout();

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include "model/core/enum_names.h"
 #include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"
 #include "model/system/guards.h"
@@ -38,10 +39,18 @@ enum class PoincareSection {
   kApex,       ///< ball apex: v_z falls through zero (guard apex, also inside a contact)
   kTouchdown,  ///< finger touch-down: d_H rises through zero onto the strip (guard finger_deflection)
 };
-/// "time", "apex", "touchdown".
-std::string ToString(PoincareSection section);
+inline constexpr EnumName<PoincareSection> kPoincareSectionNames[] = {
+    {PoincareSection::kTime, "time"},
+    {PoincareSection::kApex, "apex"},
+    {PoincareSection::kTouchdown, "touchdown"},
+};
+inline std::string ToString(PoincareSection section) {
+  return NameOf(kPoincareSectionNames, section);
+}
 /// Throws std::invalid_argument naming the value and the accepted names.
-PoincareSection PoincareSectionFromString(const std::string& name);
+inline PoincareSection PoincareSectionFromString(const std::string& name) {
+  return ValueNamedOrThrow(kPoincareSectionNames, name, "Poincare section");
+}
 
 /// One event section (not kTime) of one model, and the calculus on it.
 class EventSection {

@@ -83,6 +83,22 @@ std::vector<double> ScanStart(const DribbleModel& model, const ApproximationSurv
 
 }  // namespace
 
+ValidationReport Validate(const OrbitSettings& settings) {
+  ValidationReport report;
+  report.Merge(Validate(settings.solver), "solver");
+  report.Merge(Validate(settings.map), "map");
+  report.Merge(Validate(settings.orbit), "orbit");
+  report.RequireCount("settle_periods", settings.settle_periods,
+                      {0.0, static_cast<double>(kMaxPeriodCount), ""});
+  return report;
+}
+
+ValidationReport Validate(const DiscoveryOptions& options) {
+  ValidationReport report;
+  report.RequireCount("scan_phases", options.scan_phases, {1.0, 3600.0, ""});
+  return report;
+}
+
 PeriodicOrbit SolveFromStart(const DribbleModel& model, const OrbitSettings& settings,
                              double section_time, const std::vector<double>& state,
                              std::unique_ptr<ReturnMap>* map_out) {
@@ -117,6 +133,9 @@ PeriodicOrbit SolveFromStart(const DribbleModel& model, const OrbitSettings& set
 
 OrbitCatalogue DiscoverOrbits(const DribbleModel& model, const OrbitSettings& settings,
                               const DiscoveryOptions& options) {
+  ValidationReport report = Validate(settings);
+  report.Merge(Validate(options));
+  if (!report.ok()) throw InvalidParameters(report);
   OrbitCatalogue out;
   const ImpactApproximation approx(model);
   out.survey = approx.Survey();

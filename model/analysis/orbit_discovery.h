@@ -33,6 +33,12 @@ struct DiscoveryOptions {
   int scan_phases = 6;  ///< impact phases of the scan, over one period
 };
 
+/// Every rule of the settings: the solver's, the map's and Newton's (under
+/// "solver.", "map.", "orbit."), and settle_periods a count of periods.
+ValidationReport Validate(const OrbitSettings& settings);
+/// scan_phases a count in [1, 3600] (a phase every 0.1 degree at most).
+ValidationReport Validate(const DiscoveryOptions& options);
+
 /// One period-1 orbit found.
 struct FoundOrbit {
   PeriodicOrbit orbit;
@@ -55,7 +61,8 @@ struct OrbitCatalogue {
   std::string Explain() const;
 };
 
-/// Throws std::invalid_argument for map options the model rejects (an event
+/// Throws InvalidParameters for settings or options Validate rejects, and
+/// std::invalid_argument for map options the model rejects (an event
 /// section in closed loop).
 OrbitCatalogue DiscoverOrbits(const DribbleModel& model, const OrbitSettings& settings,
                               const DiscoveryOptions& options = {});

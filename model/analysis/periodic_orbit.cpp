@@ -13,6 +13,39 @@ std::string OutcomeName(const PeriodicOrbit& orbit) {
 
 namespace {
 
+// Newton's tolerances are on SI state norms of O(1): above 1 they accept
+// anything.
+constexpr Range kOrbitTolerance = Positive(1.0, "");
+constexpr Range kIterationCount = {1.0, static_cast<double>(kMaxPeriodCount), ""};
+constexpr Range kPeriodsBeforeNewton = {0.0, static_cast<double>(kMaxPeriodCount), ""};
+// The fraction of the residual a step may leave before the matrix counts as
+// stale: 0 refreshes it at every step, 1 only after a failed line search.
+constexpr Range kRefreshRatio = NonNegative(1.0, "");
+
+}  // namespace
+
+std::vector<NamedRange> OrbitOptionRanges() {
+  return {{"max_iterations", kIterationCount},
+          {"tolerance", kOrbitTolerance},
+          {"transient_periods", kPeriodsBeforeNewton},
+          {"neutral_tolerance", kOrbitTolerance}};
+}
+
+ValidationReport Validate(const OrbitOptions& options) {
+  ValidationReport report;
+  report.RequireCount("max_iterations", options.max_iterations, kIterationCount);
+  report.RequireInRange("tolerance", options.tolerance, kOrbitTolerance);
+  report.RequireCount("transient_periods", options.transient_periods, kPeriodsBeforeNewton);
+  report.RequireInRange("neutral_tolerance", options.neutral_tolerance, kOrbitTolerance);
+  report.RequireCount("max_period_to_check", options.max_period_to_check, kIterationCount);
+  report.RequireCount("period_check_transient", options.period_check_transient,
+                      kPeriodsBeforeNewton);
+  report.RequireInRange("refresh_ratio", options.refresh_ratio, kRefreshRatio);
+  return report;
+}
+
+namespace {
+
 // The smallest residual the map's integration error allows: 10 rtol |y|.
 double AccuracyFloor(const ReturnMap& map, const Eigen::VectorXd& y, const OrbitOptions& options) {
   return std::max(options.tolerance, 10.0 * map.solver().rtol * std::max(1.0, y.norm()));
@@ -287,6 +320,8 @@ class NewtonShooting {
 
 PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
                                 const OrbitOptions& options) {
+  const ValidationReport report = Validate(options);
+  if (!report.ok()) throw InvalidParameters(report);
   PeriodicOrbit out;
   Eigen::VectorXd y = guess;
   if (options.transient_periods > 0) {

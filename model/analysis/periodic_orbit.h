@@ -63,6 +63,14 @@ struct OrbitOptions {
   double refresh_ratio = 0.25;
 };
 
+/// The ranges of the options a study sets ("max_iterations", "tolerance",
+/// "transient_periods", "neutral_tolerance"), for the documentation and the
+/// schema.
+std::vector<NamedRange> OrbitOptionRanges();
+/// Every rule of the options, each problem at its field's name;
+/// FindPeriodicOrbit throws InvalidParameters with this report.
+ValidationReport Validate(const OrbitOptions& options);
+
 struct PeriodicOrbit {
   OrbitStatus status = OrbitStatus::kNotConverged;
   /// kSimulationFailed: what ended the failing simulation.
@@ -88,6 +96,7 @@ struct PeriodicOrbit {
 /// failed it ("ball_lost", "integrator_failure", "grazing", ...).
 std::string OutcomeName(const PeriodicOrbit& orbit);
 
+/// Throws InvalidParameters for options Validate rejects.
 PeriodicOrbit FindPeriodicOrbit(ReturnMap& map, const Eigen::VectorXd& guess,
                                 const OrbitOptions& options);
 

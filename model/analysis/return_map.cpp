@@ -5,15 +5,27 @@
 
 namespace dribble {
 
-std::string ToString(MonodromyMethod method) {
-  return method == MonodromyMethod::kFiniteDifference ? "fd" : "sensitivity";
+namespace {
+
+// A central-difference step beyond a tenth of the state measures the map's
+// curvature, not its derivative.
+constexpr Range kFdRelativeStep = NonNegative(0.1, "");
+constexpr Range kSectionSearchPeriods = {1.0, static_cast<double>(kMaxPeriodCount), ""};
+
+}  // namespace
+
+std::vector<NamedRange> ReturnMapOptionRanges() {
+  return {{"max_periods_to_section", kSectionSearchPeriods},
+          {"fd_relative_step", kFdRelativeStep}};
 }
 
-MonodromyMethod MonodromyMethodFromString(const std::string& name) {
-  if (name == "sensitivity") return MonodromyMethod::kSensitivity;
-  if (name == "fd") return MonodromyMethod::kFiniteDifference;
-  throw std::invalid_argument("unknown monodromy method '" + name +
-                              "' (expected sensitivity or fd)");
+ValidationReport Validate(const ReturnMapOptions& options) {
+  ValidationReport report;
+  report.RequireFinite("section_time", options.section_time);
+  report.RequireCount("max_periods_to_section", options.max_periods_to_section,
+                      kSectionSearchPeriods);
+  report.RequireInRange("fd_relative_step", options.fd_relative_step, kFdRelativeStep);
+  return report;
 }
 
 ReturnMap::ReturnMap(const DribbleModel& model, const SolverParams& solver,
@@ -23,6 +35,8 @@ ReturnMap::ReturnMap(const DribbleModel& model, const SolverParams& solver,
       options_(options),
       reference_(reference),
       simulator_(model, solver) {
+  const ValidationReport report = Validate(options);
+  if (!report.ok()) throw InvalidParameters(report);
   const StateLayout& L = model.layout();
   if (static_cast<int>(reference.size()) != L.size) {
     throw std::invalid_argument("reference state has the wrong size");
@@ -36,9 +50,6 @@ ReturnMap::ReturnMap(const DribbleModel& model, const SolverParams& solver,
       throw std::invalid_argument("poincare.section '" + ToString(options.section) +
                                   "': event sections are for the open loop; with "
                                   "model.controller.enabled use the time section");
-    }
-    if (options.max_periods_to_section < 1) {
-      throw std::invalid_argument("max_periods_to_section must be >= 1");
     }
     event_section_ = std::make_unique<EventSection>(model, options.section);
     // The reference's first crossing is the section's reference point.

@@ -34,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include "model/core/enum_names.h"
 #include "model/control/closed_loop.h"
 #include "model/system/dribble_model.h"
 #include "model/analysis/event_section.h"
@@ -43,9 +44,17 @@
 namespace dribble {
 
 enum class MonodromyMethod { kSensitivity, kFiniteDifference };
-std::string ToString(MonodromyMethod method);
+inline constexpr EnumName<MonodromyMethod> kMonodromyMethodNames[] = {
+    {MonodromyMethod::kSensitivity, "sensitivity"},
+    {MonodromyMethod::kFiniteDifference, "fd"},
+};
+inline std::string ToString(MonodromyMethod method) {
+  return NameOf(kMonodromyMethodNames, method);
+}
 /// Throws std::invalid_argument for a name other than "sensitivity" or "fd".
-MonodromyMethod MonodromyMethodFromString(const std::string& name);
+inline MonodromyMethod MonodromyMethodFromString(const std::string& name) {
+  return ValueNamedOrThrow(kMonodromyMethodNames, name, "monodromy method");
+}
 
 struct ReturnMapOptions {
   /// Time section: t0 [s], the section is t = t0 + k T. Event sections: the
@@ -72,6 +81,13 @@ struct ReturnMapOptions {
   /// orbit search within one step.
   std::function<bool()> stop_requested;
 };
+
+/// The ranges of the options a study sets ("max_periods_to_section",
+/// "fd_relative_step"), for the documentation and the schema.
+std::vector<NamedRange> ReturnMapOptionRanges();
+/// Every rule of the options, each problem at its field's name; the
+/// ReturnMap constructor throws InvalidParameters with this report.
+ValidationReport Validate(const ReturnMapOptions& options);
 
 /// Result of one application of the map.
 struct MapEvaluation {

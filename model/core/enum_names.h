@@ -3,6 +3,7 @@
 /// external name (JSON, SQLite, CSV, the command line) is written. ToString,
 /// the study reader and the schema test all read it.
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -42,6 +43,16 @@ std::string ListNames(const EnumName<Enum> (&table)[N]) {
     out += table[k].name;
   }
   return out;
+}
+
+/// The value named `name` in `table`; throws std::invalid_argument naming
+/// `what`, the value and the accepted names otherwise.
+template <class Enum, std::size_t N>
+Enum ValueNamedOrThrow(const EnumName<Enum> (&table)[N], const std::string& name,
+                       const char* what) {
+  if (const std::optional<Enum> value = ValueNamed(table, name)) return *value;
+  throw std::invalid_argument(std::string("unknown ") + what + " '" + name + "' (expected " +
+                              ListNames(table) + ")");
 }
 
 }  // namespace dribble

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 namespace dribble {
 
@@ -77,6 +78,15 @@ void ValidationReport::RequireInRange(const std::string& path, double value,
                                       const Range& range) {
   if (!range.Contains(value)) {
     Add(path, "must be in " + range.ToString() + ", got " + FormatNumber(value));
+  }
+}
+
+void ValidationReport::RequireCount(const std::string& path, long long value,
+                                    const Range& range) {
+  const auto lo = static_cast<long long>(range.lo), hi = static_cast<long long>(range.hi);
+  if (value < lo || value > hi) {
+    Add(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                  std::to_string(value));
   }
 }
 

@@ -25,6 +25,11 @@ struct Range {
   std::string ToString() const;       ///< "(0, 10] m", "[1, 3]"
 };
 
+/// The most periods or iterations a count may ask for: a million periods is
+/// days of simulation, more than any study needs, and the bound keeps a
+/// mistyped count from running for ever.
+inline constexpr long kMaxPeriodCount = 1000000;
+
 /// (0, hi] in `unit`: a positive quantity with a physical upper bound.
 constexpr Range Positive(double hi, const char* unit) { return {0.0, hi, unit, true, false}; }
 /// [0, hi] in `unit`.
@@ -76,6 +81,9 @@ class ValidationReport {
   void RequireInRange(const std::string& path, double value, double lo, double hi);
   /// A finite value inside `range`: "must be in (0, 10] m, got 1e+308".
   void RequireInRange(const std::string& path, double value, const Range& range);
+  /// A whole number inside the closed `range` (a count of periods or
+  /// iterations): "must be in [1, 1000000], got 0".
+  void RequireCount(const std::string& path, long long value, const Range& range);
   /// Every row of a parameter table, at its name.
   template <class Params, std::size_t N>
   void RequireInRanges(const Params& params, const FieldRange<Params> (&table)[N]) {

@@ -2,14 +2,6 @@
 
 namespace dribble {
 
-std::string ToString(TrajectoryType type) {
-  return type == TrajectoryType::kCsv ? "csv" : "sine";
-}
-
-std::string ToString(HandModelType type) {
-  return type == HandModelType::kImpedance ? "impedance" : "ideal";
-}
-
 namespace {
 
 // Physical ranges: a robot's hand moves within metres of the floor (a hand

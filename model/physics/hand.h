@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "model/core/enum_names.h"
 #include "model/physics/euler_sequence.h"
 #include "model/physics/periodic_spline.h"
 #include "model/core/scalar.h"
@@ -15,8 +16,16 @@ namespace dribble {
 
 enum class TrajectoryType { kSine, kCsv };
 enum class HandModelType { kIdeal, kImpedance };
-std::string ToString(TrajectoryType type);
-std::string ToString(HandModelType type);
+inline constexpr EnumName<TrajectoryType> kTrajectoryTypeNames[] = {
+    {TrajectoryType::kSine, "sine"},
+    {TrajectoryType::kCsv, "csv"},
+};
+inline constexpr EnumName<HandModelType> kHandModelTypeNames[] = {
+    {HandModelType::kIdeal, "ideal"},
+    {HandModelType::kImpedance, "impedance"},
+};
+inline std::string ToString(TrajectoryType type) { return NameOf(kTrajectoryTypeNames, type); }
+inline std::string ToString(HandModelType type) { return NameOf(kHandModelTypeNames, type); }
 
 /// z_H(t) = center + amplitude sin(2 pi t / period + phase) (the seed's z0, A, T).
 struct SineTrajectory {

@@ -5,10 +5,6 @@
 
 namespace dribble {
 
-std::string ToString(NormalContactLaw law) {
-  return law == NormalContactLaw::kKelvinVoigt ? "kelvin_voigt" : "hunt_crossley";
-}
-
 namespace {
 
 // Physical ranges: 1e12 N/m is stiffer than a steel anvil under a ball

@@ -5,6 +5,7 @@
 /// section 2).
 #include <string>
 
+#include "model/core/enum_names.h"
 #include "model/core/scalar.h"
 #include "model/core/validation.h"
 
@@ -24,7 +25,11 @@ enum class NormalContactLaw {
   kHuntCrossley,  ///< F = d^n (K + D d_dot): continuous at touch-down
   kKelvinVoigt,   ///< F = K d + D d_dot: jumps by D v at touch-down
 };
-std::string ToString(NormalContactLaw law);
+inline constexpr EnumName<NormalContactLaw> kNormalContactLawNames[] = {
+    {NormalContactLaw::kHuntCrossley, "hunt_crossley"},
+    {NormalContactLaw::kKelvinVoigt, "kelvin_voigt"},
+};
+inline std::string ToString(NormalContactLaw law) { return NameOf(kNormalContactLawNames, law); }
 
 struct NormalContactParams {
   NormalContactLaw law = NormalContactLaw::kHuntCrossley;
