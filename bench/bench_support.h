@@ -1,10 +1,10 @@
 #pragma once
 /// Shared by the benchmarks: the shipped studies, loaded once per benchmark.
+#include <benchmark/benchmark.h>
+
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "cli/study.h"
 #include "model/simulation/simulator.h"

@@ -4,8 +4,8 @@
 
 #include "bench/bench_support.h"
 #include "model/control/closed_loop.h"
-#include "model/system/dribble_model.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dribble_model.h"
 
 namespace dribble {
 namespace {
@@ -43,8 +43,12 @@ void SimulateClosedLoop(benchmark::State& state, const std::string& study_name,
   if (profiled) bench::ReportProfile(state, profile);
 }
 
-void BM_ClosedLoop3Dof(benchmark::State& s) { SimulateClosedLoop(s, "paper_3dof_closed_loop.json"); }
-void BM_ClosedLoop6Dof(benchmark::State& s) { SimulateClosedLoop(s, "paper_6dof_closed_loop.json"); }
+void BM_ClosedLoop3Dof(benchmark::State& s) {
+  SimulateClosedLoop(s, "paper_3dof_closed_loop.json");
+}
+void BM_ClosedLoop6Dof(benchmark::State& s) {
+  SimulateClosedLoop(s, "paper_6dof_closed_loop.json");
+}
 BENCHMARK(BM_ClosedLoop3Dof)->Unit(benchmark::kMillisecond);
 void BM_ProfiledClosedLoop6Dof(benchmark::State& s) {
   SimulateClosedLoop(s, "paper_6dof_closed_loop.json", true);

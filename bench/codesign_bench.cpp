@@ -1,10 +1,10 @@
 // Co-design speed (issue 18 targets: one closed-loop design evaluation of
 // 20 cycles in 6-DoF <= 0.3 s; the shipped co-design study <= 10 min on
 // 2 cores).
+#include <benchmark/benchmark.h>
+
 #include <filesystem>
 #include <sstream>
-
-#include <benchmark/benchmark.h>
 
 #include "bench/bench_support.h"
 #include "cli/optimize_command.h"

@@ -24,7 +24,9 @@ void BM_OrbitDiscovery1Dof(benchmark::State& s) { DiscoverWithoutInitialState(s,
 void BM_OrbitDiscoveryYouth1Dof(benchmark::State& s) {
   DiscoverWithoutInitialState(s, "youth_gfrp_1dof.json");
 }
-void BM_OrbitDiscovery6Dof(benchmark::State& s) { DiscoverWithoutInitialState(s, "paper_6dof.json"); }
+void BM_OrbitDiscovery6Dof(benchmark::State& s) {
+  DiscoverWithoutInitialState(s, "paper_6dof.json");
+}
 BENCHMARK(BM_OrbitDiscovery1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OrbitDiscoveryYouth1Dof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OrbitDiscovery6Dof)->Unit(benchmark::kMillisecond);

@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "bench/bench_support.h"
-#include "model/system/dribble_model.h"
 #include "model/analysis/parameter_sweep.h"
 #include "model/analysis/periodic_orbit.h"
+#include "model/system/dribble_model.h"
 
 namespace dribble {
 namespace {
@@ -112,15 +112,17 @@ void StiffnessPeriodSweep(benchmark::State& state, NewtonJacobian jacobian) {
     problem.orbit.solver = study.solver;
     problem.orbit.orbit = orbit_options;
     const SweepResult r = RunSweep(problem, options);
-    converged = static_cast<int>(
-        std::count_if(r.points.begin(), r.points.end(), [](const SweepPoint& p) { return p.ok(); }));
+    converged = static_cast<int>(std::count_if(r.points.begin(), r.points.end(),
+                                               [](const SweepPoint& p) { return p.ok(); }));
     benchmark::DoNotOptimize(r.points.data());
   }
   state.SetItemsProcessed(state.iterations() * n * n);  // items/s = points per second
   // Robustness: as many orbits found as with the full-sensitivity Newton.
   state.counters["converged_points"] = converged;
 }
-void BM_StiffnessPeriodSweep(benchmark::State& s) { StiffnessPeriodSweep(s, NewtonJacobian::kBroyden); }
+void BM_StiffnessPeriodSweep(benchmark::State& s) {
+  StiffnessPeriodSweep(s, NewtonJacobian::kBroyden);
+}
 void BM_StiffnessPeriodSweepExact(benchmark::State& s) {
   StiffnessPeriodSweep(s, NewtonJacobian::kExact);
 }
@@ -142,7 +144,10 @@ BENCHMARK(BM_FixedPointAndMonodromy1DofExact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6DofExact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy1DofChord)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPointAndMonodromy6DofChord)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_StiffnessPeriodSweep)->Args({20, 1})->Args({20, 2})->Unit(benchmark::kSecond)
+BENCHMARK(BM_StiffnessPeriodSweep)
+    ->Args({20, 1})
+    ->Args({20, 2})
+    ->Unit(benchmark::kSecond)
     ->UseRealTime();
 BENCHMARK(BM_StiffnessPeriodSweepExact)->Args({20, 1})->Unit(benchmark::kSecond)->UseRealTime();
 

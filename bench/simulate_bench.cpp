@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "bench/bench_support.h"
-#include "model/system/dribble_model.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dribble_model.h"
 
 namespace dribble {
 namespace {
@@ -53,5 +53,3 @@ BENCHMARK(BM_Paper6DofWithMetrics)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dribble
-
-

@@ -1,7 +1,8 @@
 #include "cli/command_line.h"
 
-#include <CLI/CLI.hpp>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/animate_command.h"
 #include "cli/exit_codes.h"
@@ -44,23 +45,23 @@ struct Subcommands {
 };
 
 // simulate, validate, poincare: one study, one analysis.
-void AddAnalysisCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
-  SimulateOptions &simulate = o->simulate;
-  std::string &validate_path = o->validate_path;
-  bool &validate_json = o->validate_json;
-  PoincareCommandOptions &poincare = o->poincare;
-  CLI::App *sim = c->sim =
+void AddAnalysisCommands(CLI::App& app, CommandOptions* o, Subcommands* c) {
+  SimulateOptions& simulate = o->simulate;
+  std::string& validate_path = o->validate_path;
+  bool& validate_json = o->validate_json;
+  PoincareCommandOptions& poincare = o->poincare;
+  CLI::App* sim = c->sim =
       app.add_subcommand("simulate", "simulate a study open loop; per-cycle metrics");
   sim->add_option("study", simulate.study_path, "study JSON file")->required();
   sim->add_option("--cycles", simulate.cycles, "number of hand periods (default: the study's)");
   sim->add_option("--out", simulate.out_dir, "write trajectory.csv, events.csv, summary.json here");
   sim->add_flag("--json", simulate.json, "print the summary as JSON on stdout");
 
-  CLI::App *val = c->val = app.add_subcommand("validate", "check a study and print every problem");
+  CLI::App* val = c->val = app.add_subcommand("validate", "check a study and print every problem");
   val->add_option("study", validate_path, "study JSON file")->required();
   val->add_flag("--json", validate_json, "print the problems as JSON");
 
-  CLI::App *poi = c->poi = app.add_subcommand(
+  CLI::App* poi = c->poi = app.add_subcommand(
       "poincare", "periodic orbit, Floquet multipliers and error evolution of a study");
   poi->add_option("study", poincare.study_path, "study JSON file")->required();
   poi->add_flag("--json", poincare.json, "print the result as JSON on stdout");
@@ -71,8 +72,8 @@ void AddAnalysisCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
       ->check(CLI::IsMember({"sensitivity", "fd"}));
   poi->add_option("--cycles", poincare.cycles, "periods of the error evolution");
 
-  OrbitCommandOptions &orbit = o->orbit;
-  CLI::App *orb = c->orb = app.add_subcommand(
+  OrbitCommandOptions& orbit = o->orbit;
+  CLI::App* orb = c->orb = app.add_subcommand(
       "orbit", "find the period-1 dribbles of a study's physics, without an initial state");
   orb->add_option("study", orbit.study_path, "study JSON file")->required();
   orb->add_option("--write", orbit.write_path,
@@ -83,27 +84,27 @@ void AddAnalysisCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
 }
 
 // sweep and optimize: many orbits, spread over threads and ranks.
-void AddSearchCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
-  SweepCommandOptions &sweep = o->sweep;
-  OptimizeCommandOptions &optimize = o->optimize;
-  CLI::App *swp = c->swp =
+void AddSearchCommands(CLI::App& app, CommandOptions* o, Subcommands* c) {
+  SweepCommandOptions& sweep = o->sweep;
+  OptimizeCommandOptions& optimize = o->optimize;
+  CLI::App* swp = c->swp =
       app.add_subcommand("sweep", "periodic orbit and multipliers over a parameter range");
   swp->add_option("study", sweep.study_path, "study JSON file")->required();
-  CLI::Option *param =
+  CLI::Option* param =
       swp->add_option("--param", sweep.param, "parameter path, e.g. model.finger.youngs_modulus");
-  CLI::Option *from = swp->add_option("--from", sweep.from, "first value");
-  CLI::Option *to = swp->add_option("--to", sweep.to, "last value");
-  CLI::Option *steps = swp->add_option("--steps", sweep.steps, "number of values (default 11)")
+  CLI::Option* from = swp->add_option("--from", sweep.from, "first value");
+  CLI::Option* to = swp->add_option("--to", sweep.to, "last value");
+  CLI::Option* steps = swp->add_option("--steps", sweep.steps, "number of values (default 11)")
                            ->check(CLI::PositiveNumber);
-  CLI::Option *log = swp->add_flag("--log", sweep.log_scale, "logarithmic spacing");
+  CLI::Option* log = swp->add_flag("--log", sweep.log_scale, "logarithmic spacing");
   // An axis option without --param would be silently dropped for the study's axis.
   param->needs(from)->needs(to);
-  for (CLI::Option *axis_option : {from, to, steps, log}) axis_option->needs(param);
+  for (CLI::Option* axis_option : {from, to, steps, log}) axis_option->needs(param);
   swp->add_option("--threads", sweep.threads, "worker threads (each with its own solver)");
   swp->add_option("--out", sweep.out_dir, "write sweep.csv and sweep_summary.json here");
   swp->add_flag("--json", sweep.json, "print the summary as JSON on stdout");
 
-  CLI::App *opt = c->opt = app.add_subcommand("optimize", "optimise the finger design of a study");
+  CLI::App* opt = c->opt = app.add_subcommand("optimize", "optimise the finger design of a study");
   opt->add_option("study", optimize.study_path, "study JSON file")->required();
   opt->add_option("--store", optimize.store_path,
                   "SQLite journal: every evaluation is stored; a rerun resumes "
@@ -120,13 +121,12 @@ void AddSearchCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
 }
 
 // export, plot, report: from result files to parts, figures and pages.
-void AddOutputCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
-  ExportCommandOptions &export_options = o->export_options;
-  PlotOptions &plot = o->plot;
-  ReportOptions &report = o->report;
-  CLI::App *exp = c->exp =
-      app.add_subcommand("export",
-                         "the optimised finger as a part: JSON, CSV, SVG, DXF, STL, URDF, MJCF");
+void AddOutputCommands(CLI::App& app, CommandOptions* o, Subcommands* c) {
+  ExportCommandOptions& export_options = o->export_options;
+  PlotOptions& plot = o->plot;
+  ReportOptions& report = o->report;
+  CLI::App* exp = c->exp = app.add_subcommand(
+      "export", "the optimised finger as a part: JSON, CSV, SVG, DXF, STL, URDF, MJCF");
   exp->add_option("result", export_options.result_path, "optimization_result.json")->required();
   exp->add_option("--format", export_options.formats,
                   "comma-separated: json,csv,svg,dxf,stl,urdf,mjcf");
@@ -138,7 +138,7 @@ void AddOutputCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
   exp->add_option("--clamp-length", export_options.clamp_length, "strip held in the clamp [m]")
       ->check(CLI::NonNegativeNumber);
 
-  CLI::App *plt = c->plt = app.add_subcommand("plot",
+  CLI::App* plt = c->plt = app.add_subcommand("plot",
                                               "PNG and SVG figures of result files "
                                               "(matplotlib, Debian python3-matplotlib)");
   plt->add_option("result", plot.input,
@@ -146,7 +146,7 @@ void AddOutputCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
       ->required();
   plt->add_option("--out", plot.out_dir, "output folder (default: <folder>/plots)");
 
-  CLI::App *rep = c->rep = app.add_subcommand("report",
+  CLI::App* rep = c->rep = app.add_subcommand("report",
                                               "Markdown and HTML report of a result "
                                               "folder (runs plot when plots/ is absent)");
   rep->add_option("result_dir", report.result_dir, "result folder, e.g. results/default")
@@ -157,28 +157,29 @@ void AddOutputCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
 }
 
 // store show, store export: a study store read without sqlite3.
-void AddStoreCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
-  StoreCommandOptions &store = o->store;
-  CLI::App *sto = c->sto = app.add_subcommand(
+void AddStoreCommands(CLI::App& app, CommandOptions* o, Subcommands* c) {
+  StoreCommandOptions& store = o->store;
+  CLI::App* sto = c->sto = app.add_subcommand(
       "store", "browse a study store (optimize --store): summary and CSV export");
   sto->require_subcommand(1);
-  CLI::App *show = c->sto_show = sto->add_subcommand(
+  CLI::App* show = c->sto_show = sto->add_subcommand(
       "show", "the study, its evaluations by outcome and failure reason, and the best design");
   show->add_option("store", store.store_path, "study store (.sqlite)")->required();
   show->add_flag("--json", store.json, "print the summary as JSON on stdout");
-  CLI::App *exp = c->sto_export =
+  CLI::App* exp = c->sto_export =
       sto->add_subcommand("export", "one CSV row per evaluation: design, metrics, constraints");
   exp->add_option("store", store.store_path, "study store (.sqlite)")->required();
   exp->add_option("--csv", store.csv_path, "CSV file to write")->required();
 
-  AnimateOptions &animate = o->animate;
-  CLI::App *ani = c->ani = app.add_subcommand(
+  AnimateOptions& animate = o->animate;
+  CLI::App* ani = c->ani = app.add_subcommand(
       "animate", "GIF or MP4 of a simulation: ball, hand and bending finger (matplotlib, Pillow)");
   ani->add_option("result_dir", animate.input,
                   "folder of dribble simulate --out (or its trajectory.csv)")
       ->required();
-  ani->add_option("--out", animate.out_file,
-                  "FILE.gif, or FILE.mp4 with ffmpeg on PATH (default: <result_dir>/animation.gif)");
+  ani->add_option(
+      "--out", animate.out_file,
+      "FILE.gif, or FILE.mp4 with ffmpeg on PATH (default: <result_dir>/animation.gif)");
   ani->add_option("--study", animate.study_path,
                   "the study simulated: finger length and width, closed-loop set-point");
   ani->add_option("--frames", animate.frames, "number of frames (default 90)")
@@ -188,8 +189,8 @@ void AddStoreCommands(CLI::App &app, CommandOptions *o, Subcommands *c) {
 // Runs the parsed subcommand. sweep and optimize spread their work over the
 // ranks; every other command runs on rank 0 alone (the others would write
 // the same files).
-int Dispatch(const Subcommands &c, CommandOptions &o, const ProcessGroup &group,
-             const CommandStreams &s) {
+int Dispatch(const Subcommands& c, CommandOptions& o, const ProcessGroup& group,
+             const CommandStreams& s) {
   if (*c.swp) {
     o.sweep.group = &group;
     return RunSweepCommand(o.sweep, s.out, s.err);
@@ -214,8 +215,8 @@ int Dispatch(const Subcommands &c, CommandOptions &o, const ProcessGroup &group,
 
 }  // namespace
 
-int RunCommandLine(int argc, const char *const *argv, const ProcessGroup &group,
-                   const CommandStreams &streams) {
+int RunCommandLine(int argc, const char* const* argv, const ProcessGroup& group,
+                   const CommandStreams& streams) {
   CLI::App app{
       "dribble: design the elastic finger of a robot that dribbles a "
       "basketball blind"};
@@ -229,7 +230,7 @@ int RunCommandLine(int argc, const char *const *argv, const ProcessGroup &group,
   AddStoreCommands(app, &options, &commands);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError &e) {
+  } catch (const CLI::ParseError& e) {
     const int code = app.exit(e, streams.out, streams.parse_err);
     return code == 0 ? kExitSuccess : kExitBadInput;
   }

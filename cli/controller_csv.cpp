@@ -14,7 +14,16 @@ void WriteControllerCsv(const std::vector<ControllerSample>& log, std::ostream& 
          "true_torque_x_Nm,true_torque_y_Nm,true_torque_z_Nm,"
          "meas_torque_x_Nm,meas_torque_y_Nm,meas_torque_z_Nm,"
          "hand_accel_est_x_mps2,hand_accel_est_y_mps2,hand_accel_est_z_mps2,"
-         "cmd_hand_x_m,cmd_hand_y_m,cmd_phi_rad,cmd_beta_rad,cmd_gamma_rad,in_contact\n";  // in_contact: 0 flight, 1 contact, 2 contact located by eq. (18)
+         "cmd_hand_x_m,cmd_hand_y_m,cmd_phi_rad,cmd_beta_rad,cmd_gamma_rad,in_contact\n";  // in_contact:
+                                                                                           // 0
+                                                                                           // flight,
+                                                                                           // 1
+                                                                                           // contact,
+                                                                                           // 2
+                                                                                           // contact
+                                                                                           // located
+                                                                                           // by eq.
+                                                                                           // (18)
   for (const ControllerSample& s : log) {
     out << FormatFull(s.t);
     auto put = [&](const Eigen::Vector3d& v) {

@@ -62,7 +62,7 @@ std::string DesignSweepCsv(const std::vector<GridPoint>& grid, const SweepOption
 }
 
 void PrintTable(const std::vector<GridPoint>& grid, const SweepOptions& sweep, std::ostream& out) {
-  const char* shown[] = {"ball_lost_fraction", "ball_lost", "lateral_convergence_rate",
+  const char* shown[] = {"ball_lost_fraction",   "ball_lost",     "lateral_convergence_rate",
                          "steady_lateral_error", "cycles_to_1mm", "peak_finger_force"};
   out << sweep.first.path;
   if (sweep.second) out << "  " << sweep.second->path;
@@ -117,11 +117,13 @@ int RunDesignSweep(const SweepCommandOptions& options, const Study& study,
   int succeeded = 0;
   for (const GridPoint& p : grid) succeeded += p.evaluation.ok();
   const nlohmann::json summary = {
-      {"study", study.name},           {"study_hash", study.content_hash},
+      {"study", study.name},
+      {"study_hash", study.content_hash},
       {"evaluation", ToString(settings.scoring.kind)},
       {"cycles", settings.scoring.cycles},
       {"robust_samples", settings.robustness.robust ? settings.robustness.options.samples : 0},
-      {"param", sweep.first.path},     {"points", grid.size()},
+      {"param", sweep.first.path},
+      {"points", grid.size()},
       {"succeeded", succeeded}};
   if (!options.out_dir.empty()) {
     WriteTextFile(options.out_dir + "/sweep.csv", DesignSweepCsv(grid, sweep));

@@ -47,7 +47,8 @@ std::vector<std::string> Split(const std::string& text) {
 // --links: a whole number of links in [1, kMaxChainLinks], written as digits.
 bool ParseLinks(const std::string& text, int* links, std::ostream& err) {
   const auto digit = [](char c) { return c >= '0' && c <= '9'; };
-  const bool digits = !text.empty() && text.size() <= 4 && std::all_of(text.begin(), text.end(), digit);
+  const bool digits =
+      !text.empty() && text.size() <= 4 && std::all_of(text.begin(), text.end(), digit);
   *links = digits ? std::stoi(text) : 0;
   if (*links >= 1 && *links <= kMaxChainLinks) return true;
   err << "--links: must be a whole number of links from 1 to " << kMaxChainLinks << ", got '"
@@ -172,7 +173,8 @@ void WidthBounds(const Study& study, StockSearchOptions* options) {
 // The optimiser's evaluation of a design: nominal, or the robust aggregate.
 CandidateEvaluator MakeEvaluator(const Study& study) {
   return [&study](const ModelParams& p) {
-    return EvaluateStudyDesign(study, study.optimize_settings.scoring, OptimizeRobustness(study), p);
+    return EvaluateStudyDesign(study, study.optimize_settings.scoring, OptimizeRobustness(study),
+                               p);
   };
 }
 
@@ -181,8 +183,7 @@ std::vector<std::string> Violated(const std::vector<PartConstraint>& constraints
   for (const PartConstraint& c : constraints) {
     if (!c.satisfied) {
       out.push_back(c.label + " (value " +
-                    (std::isfinite(c.value) ? FormatShort(c.value, 6) : std::string("none")) +
-                    ")");
+                    (std::isfinite(c.value) ? FormatShort(c.value, 6) : std::string("none")) + ")");
     }
   }
   return out;
@@ -245,7 +246,8 @@ void PrintCandidates(const StockChoice& choice, const ObjectiveSpec& spec, std::
     if (!c.evaluation.ok()) {
       out << "no periodic orbit (" << ToString(c.evaluation.outcome) << ")";
     } else if (c.feasible) {
-      out << "meets every constraint" << (static_cast<int>(i) == choice.chosen ? "  <- chosen" : "");
+      out << "meets every constraint"
+          << (static_cast<int>(i) == choice.chosen ? "  <- chosen" : "");
     } else {
       std::string list;
       for (const std::string& v : Violated(StockConstraints(spec, c.evaluation))) {
@@ -259,11 +261,13 @@ void PrintCandidates(const StockChoice& choice, const ObjectiveSpec& spec, std::
 
 void PrintPart(const char* name, const FingerPart& p, const DesignEvaluation& e,
                std::ostream& out) {
-  out << "  " << name << ": b = " << FormatShort(p.width * 1e3) << " mm, h = "
-      << FormatShort(p.thickness * 1e3) << " mm, K = " << FormatShort(p.stiffness_at_contact)
-      << " N/m, sigma_max = " << FormatShort(p.max_stress * 1e-6) << " MPa, SF = "
-      << FormatShort(p.stress_safety_factor) << ", f1 = " << FormatShort(p.first_natural_frequency)
-      << " Hz, spectral radius " << FormatShort(e.Metric("spectral_radius")) << "\n";
+  out << "  " << name << ": b = " << FormatShort(p.width * 1e3)
+      << " mm, h = " << FormatShort(p.thickness * 1e3)
+      << " mm, K = " << FormatShort(p.stiffness_at_contact)
+      << " N/m, sigma_max = " << FormatShort(p.max_stress * 1e-6)
+      << " MPa, SF = " << FormatShort(p.stress_safety_factor)
+      << ", f1 = " << FormatShort(p.first_natural_frequency) << " Hz, spectral radius "
+      << FormatShort(e.Metric("spectral_radius")) << "\n";
 }
 
 bool Wants(const std::vector<std::string>& formats, const char* format) {
@@ -273,8 +277,8 @@ bool Wants(const std::vector<std::string>& formats, const char* format) {
 // The simulator chain against the beam it stands for.
 void PrintChain(const PseudoRigidBodyChain& chain, const FingerParams& finger, std::ostream& out) {
   const double f1 = FirstNaturalFrequency(finger);
-  out << "  simulator chain: " << chain.joints.size() << " links, K at a = "
-      << FormatShort(1.0 / ChainCompliance(chain, chain.contact_position))
+  out << "  simulator chain: " << chain.joints.size()
+      << " links, K at a = " << FormatShort(1.0 / ChainCompliance(chain, chain.contact_position))
       << " N/m (3EI/a^3 exactly), f1 = " << FormatShort(chain.first_frequency) << " Hz ("
       << FormatShort(100.0 * (chain.first_frequency / f1 - 1.0), 2) << " % from Euler-Bernoulli "
       << FormatShort(f1) << " Hz), contact damping " << FormatShort(chain.contact_damping)
@@ -428,8 +432,8 @@ int RunExport(const ExportCommandOptions& options, std::ostream& out, std::ostre
   const DesignEvaluation designed = evaluate(in.params);
   if (!designed.ok()) {
     err << "export: the designed finger (" << FormatShort(in.params.finger.width * 1e3) << " x "
-        << FormatShort(in.params.finger.thickness * 1e3) << " mm) has no periodic orbit: "
-        << designed.message << "\n";
+        << FormatShort(in.params.finger.thickness * 1e3)
+        << " mm) has no periodic orbit: " << designed.message << "\n";
     return kExitComputationFailed;
   }
   const StockChoice choice = ChooseStockPart(in.params, spec, search, evaluate);

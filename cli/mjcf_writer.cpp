@@ -11,7 +11,9 @@ namespace {
 
 // Nested bodies are indented by depth, up to a cap, so that a long chain's
 // file grows linearly with its links.
-std::string Indent(std::size_t depth) { return std::string(2 * std::min<std::size_t>(depth, 8), ' '); }
+std::string Indent(std::size_t depth) {
+  return std::string(2 * std::min<std::size_t>(depth, 8), ' ');
+}
 
 std::string Vec(double x, double y, double z) {
   return FormatFull(x) + " " + FormatFull(y) + " " + FormatFull(z);

@@ -53,8 +53,8 @@ class World final : public MpiWorld {
           "MPI_Gatherv");
     std::vector<std::string> messages;
     for (std::size_t r = 0; r < counts.size(); ++r) {
-      messages.push_back(all.substr(static_cast<std::size_t>(offsets[r]),
-                                    static_cast<std::size_t>(counts[r])));
+      messages.push_back(
+          all.substr(static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(counts[r])));
     }
     return messages;
   }
@@ -85,7 +85,7 @@ class World final : public MpiWorld {
 }  // namespace dribble
 
 extern "C" dribble::MpiWorld* dribble_mpi_world_create(int* argc, char*** argv, char* error,
-                                                      int error_size) {
+                                                       int error_size) {
   try {
     return new dribble::World(argc, argv);
   } catch (const std::exception& e) {

@@ -20,4 +20,4 @@ class MpiWorld : public ProcessGroup {
 /// The plug-in's one entry point: MPI_Init and the world (delete it to
 /// MPI_Finalize), or nullptr with a message in `error` (`error_size` bytes).
 extern "C" dribble::MpiWorld* dribble_mpi_world_create(int* argc, char*** argv, char* error,
-                                                      int error_size);
+                                                       int error_size);

@@ -22,13 +22,13 @@
 #include "cli/store_lock.h"
 #include "cli/study.h"
 #include "cli/study_evaluation.h"
-#include "optim/metric_table.h"
 #include "cli/version.h"
 #include "optim/design_problem.h"
+#include "optim/metric_table.h"
 #include "optim/optimization_campaign.h"
-#include "optim/rank_stores.h"
 #include "optim/optimizer.h"
 #include "optim/parallel_for.h"
+#include "optim/rank_stores.h"
 #include "optim/robustness.h"
 #include "optim/study_store.h"
 
@@ -63,8 +63,8 @@ double NearFailureRadius(const OptimizerOptions& options) { return 100.0 * optio
 nlohmann::json FailuresJson(const FailureSummary& f) {
   nlohmann::json by_reason = nlohmann::json::object();
   for (const auto& [reason, count] : f.by_reason) by_reason[reason] = count;
-  return {{"by_reason", by_reason}, {"near_optimum", f.near_optimum},
-          {"near_radius_scaled", f.radius}};
+  return {
+      {"by_reason", by_reason}, {"near_optimum", f.near_optimum}, {"near_radius_scaled", f.radius}};
 }
 
 // "ball_lost 3, not_converged 1".
@@ -79,18 +79,23 @@ std::string FailureCounts(const FailureSummary& f) {
 nlohmann::json RunJson(const OptimizationResult& r, const std::string& material,
                        const FailureSummary& failures) {
   nlohmann::json design = nlohmann::json::object();
-  for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) design[r.names[i]] = r.design[i];
+  for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i)
+    design[r.names[i]] = r.design[i];
   const bool has_design = HasBestDesign(r);
   nlohmann::json constraints = nlohmann::json::array();
   for (const auto& c : r.constraints) {
-    constraints.push_back({{"constraint", c.label}, {"metric", c.metric}, {"value", c.value},
-                           {"bound", c.bound}, {"active", c.active}, {"satisfied", c.satisfied}});
+    constraints.push_back({{"constraint", c.label},
+                           {"metric", c.metric},
+                           {"value", c.value},
+                           {"bound", c.bound},
+                           {"active", c.active},
+                           {"satisfied", c.satisfied}});
   }
   return {{"material", material},
           {"design", design},
           {"metrics", MetricsJson(r.evaluation)},
           {"objective", has_design && std::isfinite(r.objective) ? nlohmann::json(r.objective)
-                                                                  : nlohmann::json()},
+                                                                 : nlohmann::json()},
           {"constraints", constraints},
           {"feasible", r.feasible},
           {"termination", r.termination},
@@ -116,13 +121,11 @@ int RunParetoFront(const OptimizeCommandOptions& options, const Study& study,
   const ParetoFront front = ComputeParetoFront(
       [&](const ObjectiveSpec& spec, int run) {
         DesignProblem problem(study.model, StudyStart(study), evaluation,
-                              DesignSpace(settings.variables, study.model), spec,
-                              {store, run});
+                              DesignSpace(settings.variables, study.model), spec, {store, run});
         problem.stop_requested = [] { return InterruptRequested(); };
         return problem;
       },
-      settings.objective, settings.pareto, settings.optimizer, study.solver.rtol,
-      options.threads);
+      settings.objective, settings.pareto, settings.optimizer, study.solver.rtol, options.threads);
   if (InterruptRequested()) {
     err << "interrupted after " << front.evaluations << " evaluations; "
         << (store ? "rerun with the same --store to resume\n"
@@ -218,8 +221,7 @@ DesignEvaluation SpreadRobustEvaluation(const ModelParams& design, const Study& 
   IndexedSamples solved(own.size());
   ParallelFor(static_cast<int>(own.size()), threads, [&](int k) {
     const int s = own[static_cast<std::size_t>(k)];
-    solved[static_cast<std::size_t>(k)] = {
-        s, evaluate(perturbed[static_cast<std::size_t>(s)])};
+    solved[static_cast<std::size_t>(k)] = {s, evaluate(perturbed[static_cast<std::size_t>(s)])};
   });
   const std::vector<std::string> shares = group.GatherToRoot(EncodeSamples(solved));
   IndexedSamples all;
@@ -260,8 +262,7 @@ int ReportInterruption(const std::vector<OptimizationResult>& runs, bool stored,
 // for the summary, or the reason it was not written on `err`.
 void AddOptimizedStudy(const OptimizeCommandOptions& options, const Study& study,
                        const std::string& material, const OptimizationResult& r,
-                       nlohmann::json* result, std::vector<std::string>* wrote,
-                       std::ostream& err) {
+                       nlohmann::json* result, std::vector<std::string>* wrote, std::ostream& err) {
   if (r.design.empty()) return;
   const OptimizedStudy o = WriteOptimizedStudy(study, material, r.design, options.out_dir);
   if (!o.ok) {
@@ -287,8 +288,8 @@ void AddOptimizedStudy(const OptimizeCommandOptions& options, const Study& study
 // closed-loop trial's plant and closed-loop ones (metric_table.h).
 std::vector<std::string> ShownMetrics(const DesignScoring& scoring) {
   if (scoring.kind == EvaluationKind::kOrbit) {
-    return {"spectral_radius", "contact_time_hand", "peak_power",  "max_stress",
-            "stress_safety_factor", "deflection_ratio", "apex_height", "finger_mass"};
+    return {"spectral_radius",      "contact_time_hand", "peak_power",  "max_stress",
+            "stress_safety_factor", "deflection_ratio",  "apex_height", "finger_mass"};
   }
   std::vector<std::string> shown = {"max_stress", "stress_safety_factor", "deflection_ratio",
                                     "finger_mass", "stiffness_at_contact"};
@@ -299,7 +300,6 @@ std::vector<std::string> ShownMetrics(const DesignScoring& scoring) {
   }
   return shown;
 }
-
 
 // The best run, its files and its summary; the exit code.
 // The best run: feasible before infeasible, then the lowest objective.
@@ -353,8 +353,9 @@ nlohmann::json ResultJson(const OptimizeCommandOptions& options, const Study& st
       options.out_dir.empty() ? study.source_path : RelativeTo(study.source_path, options.out_dir);
   result["study_hash"] = study.content_hash;
   result["wall_time_s"] = c.wall_time_s;
-  result["note"] = "K at the contact depends on E I_y / a^3 alone in the massless-finger model: "
-                   "stress, deflection and mass are what tell E and I_y apart.";
+  result["note"] =
+      "K at the contact depends on E I_y / a^3 alone in the massless-finger model: "
+      "stress, deflection and mass are what tell E and I_y apart.";
   if (c.near_optimum() > 0) {
     result["message"] = r.message + "; " + std::to_string(c.near_optimum()) +
                         " failed evaluation(s) near the optimum";
@@ -381,17 +382,18 @@ void PrintBestRun(const Study& study, const CampaignRuns& c, std::ostream& out) 
                    " scaled: the optimum may sit on the edge of the designs that dribble)";
   }
   out << "study '" << study.name << "': " << termination << " with " << r.backend << " ("
-      << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed
-      << " failed, " << FormatNumber(c.wall_time_s) << " s)\n";
+      << r.evaluations << " evaluations, " << r.replayed << " replayed, " << r.failed << " failed, "
+      << FormatNumber(c.wall_time_s) << " s)\n";
   if (c.runs.size() > 1) out << "best material: " << c.materials[c.best] << "\n";
-  if (!HasBestDesign(r)) out << "no successful evaluation: no design, objective or metrics to show\n";
+  if (!HasBestDesign(r))
+    out << "no successful evaluation: no design, objective or metrics to show\n";
   for (std::size_t i = 0; i < r.names.size() && i < r.design.size(); ++i) {
     out << "  " << r.names[i] << " = " << FormatNumber(r.design[i]) << "\n";
   }
   if (HasBestDesign(r)) out << "objective " << ValueText(r.objective) << "\n";
   for (const auto& k : r.constraints) {
-    out << "  " << (k.satisfied ? (k.active ? "ACTIVE   " : "ok       ") : "VIOLATED ")
-        << k.label << "   (value " << ValueText(k.value) << ")\n";
+    out << "  " << (k.satisfied ? (k.active ? "ACTIVE   " : "ok       ") : "VIOLATED ") << k.label
+        << "   (value " << ValueText(k.value) << ")\n";
   }
   for (const std::string& m : ShownMetrics(study.optimize_settings.scoring)) {
     if (!HasBestDesign(r)) break;
@@ -473,8 +475,8 @@ class OptimizeProgress {
     // The budget is an upper bound (a solver may converge earlier), so is
     // the ETA. Rank 0 reports its own share: the others are heard at the end.
     if (options.progress && root) {
-      const long budget = static_cast<long>(optimizer.max_evaluations) *
-                          static_cast<long>(plan.mine.size());
+      const long budget =
+          static_cast<long>(optimizer.max_evaluations) * static_cast<long>(plan.mine.size());
       reporter_ = std::make_unique<ProgressReporter>(err, "optimize", std::max(1L, budget),
                                                      StderrIsTerminal());
     }
@@ -493,7 +495,8 @@ class OptimizeProgress {
     }
     if (options_.on_evaluation) options_.on_evaluation(done_);
     if (options_.on_progress) {
-      options_.on_progress(done_, best ? best->objective : std::numeric_limits<double>::quiet_NaN());
+      options_.on_progress(done_,
+                           best ? best->objective : std::numeric_limits<double>::quiet_NaN());
     }
   }
 
@@ -534,11 +537,9 @@ DesignProblem CandidateProblem(const ProblemContext& c, int candidate, int store
       base.finger.material = *m;
     }
   }
-  DesignProblem problem(base,
-                        StudyEvaluator(c.study, c.group, c.plan.spread_samples,
-                                       c.plan.sample_threads),
-                        DesignSpace(settings.variables, base), settings.objective,
-                        {c.journal, store_run});
+  DesignProblem problem(
+      base, StudyEvaluator(c.study, c.group, c.plan.spread_samples, c.plan.sample_threads),
+      DesignSpace(settings.variables, base), settings.objective, {c.journal, store_run});
   // The robust aggregate is a quantile over samples, the closed loop's
   // controller step is not differentiated, and parameter columns exist on
   // the time section only: no sensitivity gradients there.
@@ -630,12 +631,11 @@ int RunOptimize(const OptimizeCommandOptions& options, std::ostream& out, std::o
   if (spread && !options.store_path.empty()) {
     std::vector<int> runs;
     for (const WorkItem& item : plan.mine) runs.push_back(item.store_run);
-    rank_store =
-        OpenRankStore(options.store_path, group.rank(), StoreOf(study), runs, store.get());
+    rank_store = OpenRankStore(options.store_path, group.rank(), StoreOf(study), runs, store.get());
   }
   OptimizeProgress progress(options, plan, study.optimize_settings.optimizer, group.root(), err);
   std::atomic<bool> item_failed{false};
-  const ProblemContext context{study, group, plan, spread ? rank_store.get() : store.get(),
+  const ProblemContext context{study,    group,      plan, spread ? rank_store.get() : store.get(),
                                progress, item_failed};
   const CandidateProblemFactory make_problem = [&context](int candidate, int store_run) {
     return CandidateProblem(context, candidate, store_run);

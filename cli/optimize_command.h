@@ -19,8 +19,8 @@ struct OptimizeCommandOptions {
   std::string store_path;  ///< "" = no journal
   std::string out_dir;     ///< writes optimization_result.json (input of `dribble export`)
   bool json = false;
-  bool progress = true;    ///< progress lines on stderr
-  bool pareto = false;     ///< compute the study's optimize.pareto front instead
+  bool progress = true;  ///< progress lines on stderr
+  bool pareto = false;   ///< compute the study's optimize.pareto front instead
   /// Threads for the work items (every multistart start of every material
   /// candidate, each its own solver); threads left over solve a design's
   /// robustness samples in parallel. The result is the same for any count.

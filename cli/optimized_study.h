@@ -14,12 +14,12 @@ namespace dribble {
 
 struct OptimizedStudy {
   bool ok = false;
-  std::string message;      ///< why it was not written, when !ok
-  std::string path;         ///< the file written
-  std::string hash;         ///< its content hash (as `validate` prints it)
-  double section_time = 0;  ///< initial_state.time written [s]
-  double event_distance_s = 0;  ///< from the section to the nearest contact event [s]
-  bool moved = false;       ///< the section moved from the study's initial_state.time
+  std::string message;                  ///< why it was not written, when !ok
+  std::string path;                     ///< the file written
+  std::string hash;                     ///< its content hash (as `validate` prints it)
+  double section_time = 0;              ///< initial_state.time written [s]
+  double event_distance_s = 0;          ///< from the section to the nearest contact event [s]
+  bool moved = false;                   ///< the section moved from the study's initial_state.time
   bool initial_state_on_orbit = false;  ///< false in closed loop: the study's is kept
 };
 

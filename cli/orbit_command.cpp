@@ -43,7 +43,8 @@ json OrbitJson(const FoundOrbit& f, const ReturnMap& map, const DribbleModel& mo
             {"stable", o.floquet.stable},
             {"seed", f.seed}};
   if (!o.floquet.stable) {
-    j["instability"] = ToString(ClassifyMultiplier(CriticalMultiplier(o.floquet, neutral_tolerance)));
+    j["instability"] =
+        ToString(ClassifyMultiplier(CriticalMultiplier(o.floquet, neutral_tolerance)));
   }
   const json metrics = PeriodMetricsToJson(o.metrics, model.layout());
   for (auto it = metrics.begin(); it != metrics.end(); ++it) {
@@ -80,17 +81,20 @@ int WriteOnOrbit(const Study& study, const DribbleModel& model, const FoundOrbit
     err << "--write: " << section.message << "\n";
     return kExitComputationFailed;
   }
-  const std::string note = "initial_state written by dribble orbit on the period-1 dribble of "
-                           "spectral radius " + FormatNumber(f.orbit.floquet.spectral_radius) +
-                           " found from the physics, at a section in flight " +
-                           FormatShort(1e3 * section.event_distance_s) + " ms from any event.";
+  const std::string note =
+      "initial_state written by dribble orbit on the period-1 dribble of "
+      "spectral radius " +
+      FormatNumber(f.orbit.floquet.spectral_radius) +
+      " found from the physics, at a section in flight " +
+      FormatShort(1e3 * section.event_distance_s) + " ms from any event.";
   const WrittenStudy written = WriteStudyVariant(study, section.state, study.name, note, path);
   if (!written.ok) {
     err << "--write " << path << ": " << written.message << "\n";
     return kExitComputationFailed;
   }
-  out << "wrote " << path << ": initial_state on orbit 1 at t = " << FormatNumber(section.state.time)
-      << " s (" << FormatShort(1e3 * section.event_distance_s) << " ms from the nearest event)\n";
+  out << "wrote " << path
+      << ": initial_state on orbit 1 at t = " << FormatNumber(section.state.time) << " s ("
+      << FormatShort(1e3 * section.event_distance_s) << " ms from the nearest event)\n";
   return kExitSuccess;
 }
 
@@ -124,15 +128,18 @@ int RunOrbit(const OrbitCommandOptions& options, std::ostream& out, std::ostream
     for (std::size_t k = 0; k < catalogue.orbits.size(); ++k) {
       orbits.push_back(OrbitJson(catalogue.orbits[k], *maps[k], model, neutral));
     }
-    json result = {{"study", study.name},          {"study_hash", study.content_hash},
-                   {"orbits", orbits},             {"seeds", catalogue.seeds_tried},
+    json result = {{"study", study.name},
+                   {"study_hash", study.content_hash},
+                   {"orbits", orbits},
+                   {"seeds", catalogue.seeds_tried},
                    {"settled_periods", catalogue.settled_periods},
                    {"lateral_on_set_point", lateral}};
     if (catalogue.orbits.empty()) result["reason"] = catalogue.Explain();
     out << result.dump(2) << "\n";
   } else {
     out << "study '" << study.name << "': " << catalogue.orbits.size()
-        << " period-1 dribble(s) found from the physics (" << catalogue.seeds_tried << " seed(s))\n";
+        << " period-1 dribble(s) found from the physics (" << catalogue.seeds_tried
+        << " seed(s))\n";
     if (lateral) {
       out << "lateral coordinates set on the set-point: the open-loop orbits form a neutral "
              "family along the strip, and this is its member at the study's contact position\n";
@@ -169,9 +176,10 @@ bool SimulationStart(const Study& study, const DribbleModel& model, HybridState*
   start->t = solution.on_orbit.time;
   start->x = solution.on_orbit.state;
   start->mode = model.ModeAt(start->t, start->x);
-  *note = "no initial_state: starting on the period-1 dribble found from the physics (section t = " +
-          FormatNumber(start->t) + " s, spectral radius " +
-          FormatNumber(solution.orbit.floquet.spectral_radius) + ")";
+  *note =
+      "no initial_state: starting on the period-1 dribble found from the physics (section t = " +
+      FormatNumber(start->t) + " s, spectral radius " +
+      FormatNumber(solution.orbit.floquet.spectral_radius) + ")";
   return true;
 }
 

@@ -43,9 +43,9 @@ std::string DirectoryProblem(const std::string& dir) {
   std::error_code ec;
   const fs::path existing = ExistingAncestor(dir);
   if (!fs::is_directory(existing, ec)) {
-    return existing == fs::absolute(dir) ? "exists and is not a folder"
-                                         : "cannot be created: " + existing.string() +
-                                               " is not a folder";
+    return existing == fs::absolute(dir)
+               ? "exists and is not a folder"
+               : "cannot be created: " + existing.string() + " is not a folder";
   }
   const std::string problem = WriteProblem(existing.string());
   if (problem.empty() || existing == fs::absolute(dir)) return problem;

@@ -1,12 +1,12 @@
 #include "cli/output_writers.h"
 
-#include "cli/atomic_file.h"
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
+
+#include "cli/atomic_file.h"
 
 namespace dribble {
 
@@ -69,9 +69,9 @@ void WriteEventsCsv(const DribbleModel& model, const std::vector<EventRecord>& e
   for (const std::string& name : model.layout().names) out << ',' << name;
   out << '\n';
   for (const EventRecord& e : events) {
-    out << Num(e.t) << ',' << ToString(e.guard) << ',' << e.direction << ','
-        << ToString(e.action) << ',' << (e.at_finger ? "finger" : "floor") << ','
-        << ToString(e.mode_before) << ',' << ToString(e.mode_after);
+    out << Num(e.t) << ',' << ToString(e.guard) << ',' << e.direction << ',' << ToString(e.action)
+        << ',' << (e.at_finger ? "finger" : "floor") << ',' << ToString(e.mode_before) << ','
+        << ToString(e.mode_after);
     for (double v : e.state) out << ',' << Num(v);
     out << '\n';
   }
@@ -131,8 +131,8 @@ std::string Cell(double value, int width, int decimals) {
 void PrintPeriodTable(const std::vector<PeriodMetrics>& periods, std::ostream& out) {
   char line[256];
   std::snprintf(line, sizeof line, "%5s %9s %9s %9s %8s %8s %8s %8s %8s %7s %7s %7s %8s %6s\n",
-                "cycle", "t [s]", "z [m]", "vz [m/s]", "Tc_h[ms]", "Tc_f[ms]", "F_h [N]",
-                "F_f [N]", "P_pk [W]", "E [J]", "apex[m]", "d [mm]", "s [MPa]", "SF");
+                "cycle", "t [s]", "z [m]", "vz [m/s]", "Tc_h[ms]", "Tc_f[ms]", "F_h [N]", "F_f [N]",
+                "P_pk [W]", "E [J]", "apex[m]", "d [mm]", "s [MPa]", "SF");
   out << line;
   bool unloaded = false;
   for (const PeriodMetrics& m : periods) {

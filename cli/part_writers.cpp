@@ -409,8 +409,8 @@ struct SvgLayout {
   static constexpr double kMargin = 15.0, kJaw = 6.0, kT = SvgCanvas::kTextSize;
   static constexpr double kRow = 4.5, kSmall = 3.0, kColumn = 95.0;  // title block [mm]
   double clamp, total, width;  // clamp and strip lengths, width [mm]
-  int exaggeration;        // thickness drawn this many times thicker
-  double drawn_thickness;  // [mm]
+  int exaggeration;            // thickness drawn this many times thicker
+  double drawn_thickness;      // [mm]
   double x0, x_clamp, x_tip, x_contact;
   double block_width() const { return std::max(x_tip + 40.0 - x0, 2.0 * kColumn); }
 };
@@ -519,8 +519,7 @@ double DrawConstraintsBlock(SvgCanvas& c, const FingerPart& part, const SvgLayou
 }
 
 // The SVG document around a drawn body of `width` x `height` mm.
-std::string SvgDocument(const SvgCanvas& c, double width, double height,
-                        const std::string& title) {
+std::string SvgDocument(const SvgCanvas& c, double width, double height, const std::string& title) {
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << SvgCanvas::N(width)
@@ -580,8 +579,7 @@ void DrawDxfTopView(DxfEntities& e, const FingerPart& part) {
   e.Circle("CONTACT", xc, yc, r);
   e.Line("CONTACT", xc - 1.5 * r, yc, xc + 1.5 * r, yc);
   e.Line("CONTACT", xc, yc - 1.5 * r, xc, yc + 1.5 * r);
-  e.Text(xc, b + 3.0, DxfEntities::kTextHeight,
-         "contact a = " + Mm(part.contact_position) + " mm");
+  e.Text(xc, b + 3.0, DxfEntities::kTextHeight, "contact a = " + Mm(part.contact_position) + " mm");
   e.HorizontalDimension(lc, lt, -8.0, 0.0, "L = " + Mm(part.free_length) + " mm");
   e.HorizontalDimension(0, lc, -16.0, 0.0, "clamp " + Mm(part.clamp_length) + " mm");
   e.HorizontalDimension(lc, xc, -24.0, 0.0, "a = " + Mm(part.contact_position) + " mm");

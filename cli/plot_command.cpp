@@ -79,8 +79,7 @@ int RunPlot(const PlotOptions& options, std::ostream& out, std::ostream& err) {
     return kExitComputationFailed;
   }
   if (!run.exited()) {
-    err << "dribble plot: " << python << " " << script << " ended by signal " << run.signal
-        << "\n";
+    err << "dribble plot: " << python << " " << script << " ended by signal " << run.signal << "\n";
     return kExitComputationFailed;
   }
   if (run.exit_code == kScriptMissingMatplotlib) {

@@ -54,9 +54,9 @@ bool ErrorEvolutionMeasured(const ErrorEvolution& e, int periods) {
 void PrintErrorEvolution(const ErrorEvolution& e, int periods, double spectral_radius,
                          std::ostream& out) {
   if (!e.status.ok()) {
-    out << "error evolution FAILED after " << (e.errors.empty() ? 0 : e.errors.size() - 1)
-        << " of " << periods << " periods: " << ToString(e.status.outcome) << " ("
-        << e.status.message << "); no contraction measured\n";
+    out << "error evolution FAILED after " << (e.errors.empty() ? 0 : e.errors.size() - 1) << " of "
+        << periods << " periods: " << ToString(e.status.outcome) << " (" << e.status.message
+        << "); no contraction measured\n";
   } else if (!ErrorEvolutionMeasured(e, periods)) {
     out << "error evolution over " << periods << " periods: too short to measure a contraction "
         << "(needs >= " << kMinErrorEvolutionPeriods << "; spectral radius predicts "
@@ -98,7 +98,6 @@ class MonodromyProgress {
   std::unique_ptr<ProgressReporter> reporter_;
   int count_ = 0;
 };
-
 
 // The command line's --jacobian, --cycles and --perturb over the study's
 // poincare section; false (and the reason on `err`) for bad input.
@@ -232,7 +231,8 @@ void PrintOrbitStatus(const Study& study, const OrbitSolution& solution, std::os
   const ReturnMap& map = *solution.map;
   const PeriodicOrbit& orbit = solution.orbit;
   out << "study '" << study.name << "'";
-  if (map.section() != PoincareSection::kTime) out << " (" << ToString(map.section()) << " section)";
+  if (map.section() != PoincareSection::kTime)
+    out << " (" << ToString(map.section()) << " section)";
   out << ": " << OutcomeName(orbit);
   if (!orbit.message.empty()) out << " (" << orbit.message << ")";
   if (solution.source == OrbitSource::kDiscovery && orbit.ok()) {
@@ -246,8 +246,8 @@ void PrintOrbitStatus(const Study& study, const OrbitSolution& solution, std::os
       << FormatNumber(orbit.residual) << "\n";
 }
 
-void PrintOrbit(const Study& study, const OrbitSolution& solution,
-                const ErrorEvolution& evolution, int periods, std::ostream& out) {
+void PrintOrbit(const Study& study, const OrbitSolution& solution, const ErrorEvolution& evolution,
+                int periods, std::ostream& out) {
   const ReturnMap& map = *solution.map;
   const PeriodicOrbit& orbit = solution.orbit;
   PrintOrbitStatus(study, solution, out);
@@ -261,8 +261,8 @@ void PrintOrbit(const Study& study, const OrbitSolution& solution,
   for (const auto& n : orbit.floquet.neutral) out << "  neutral: " << n.meaning << "\n";
   out << "spectral radius " << FormatNumber(orbit.floquet.spectral_radius) << ": "
       << (orbit.floquet.stable ? "stable" : "UNSTABLE") << "\n";
-  out << "contact_time_hand " << FormatNumber(orbit.metrics.contact_time_hand)
-      << " s, peak_power " << FormatNumber(orbit.metrics.peak_power) << " W, apex_height "
+  out << "contact_time_hand " << FormatNumber(orbit.metrics.contact_time_hand) << " s, peak_power "
+      << FormatNumber(orbit.metrics.peak_power) << " W, apex_height "
       << FormatNumber(orbit.metrics.apex_height) << " m\n";
   PrintErrorEvolution(evolution, periods, orbit.floquet.spectral_radius, out);
 }

@@ -26,9 +26,7 @@ class SingleProcess final : public ProcessGroup {
  public:
   int rank() const override { return 0; }
   int size() const override { return 1; }
-  std::vector<std::string> GatherToRoot(const std::string& bytes) const override {
-    return {bytes};
-  }
+  std::vector<std::string> GatherToRoot(const std::string& bytes) const override { return {bytes}; }
   std::string Broadcast(const std::string& bytes) const override { return bytes; }
 };
 

@@ -37,8 +37,8 @@ std::string FormatEta(double seconds) {
   return text;
 }
 
-ProgressReporter::ProgressReporter(std::ostream& out, std::string stage, long total,
-                                   bool terminal, long every)
+ProgressReporter::ProgressReporter(std::ostream& out, std::string stage, long total, bool terminal,
+                                   long every)
     : out_(out),
       stage_(std::move(stage)),
       total_(total),

@@ -64,8 +64,8 @@ class ProgressReporter {
   std::mutex mutex_;
   long done_ = 0;
   std::string note_;
-  long last_printed_ = -1;      ///< done at the last printed line
-  long last_milestone_ = 0;     ///< milestone index at the last printed line
+  long last_printed_ = -1;   ///< done at the last printed line
+  long last_milestone_ = 0;  ///< milestone index at the last printed line
   double last_print_time_ = -1.0;
   bool finished_ = false;
 };

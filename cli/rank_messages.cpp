@@ -87,13 +87,19 @@ class Encoder {
   void operator()(bool v) { w_.Bool(v); }
   void operator()(const std::string& v) { w_.String(v); }
   void operator()(std::complex<double> v) { w_.Complex(v); }
-  void operator()(std::vector<double>& v) { w_.Doubles(v); }  // non-const: preferred to the list template
+  void operator()(std::vector<double>& v) {
+    w_.Doubles(v);
+  }  // non-const: preferred to the list template
   void operator()(const Eigen::VectorXd& v) { w_.Doubles(v); }
   void operator()(EvaluationOutcome v) { w_.String(ToString(v)); }
   template <class T, IfInteger<T> = 0>
-  void operator()(T v) { w_.Int(static_cast<std::int64_t>(v)); }
+  void operator()(T v) {
+    w_.Int(static_cast<std::int64_t>(v));
+  }
   template <class T, IfEnum<T> = 0>
-  void operator()(T v) { w_.Int(static_cast<std::int64_t>(v)); }
+  void operator()(T v) {
+    w_.Int(static_cast<std::int64_t>(v));
+  }
   template <class T>
   void operator()(std::vector<T>& items) {
     w_.Int(static_cast<std::int64_t>(items.size()));
@@ -123,13 +129,18 @@ class Decoder {
   void operator()(EvaluationOutcome& v) {
     const std::string name = r_.String();
     const std::optional<EvaluationOutcome> named = EvaluationOutcomeNamed(name);
-    if (!named) throw std::runtime_error("a rank sent the unknown evaluation outcome '" + name + "'");
+    if (!named)
+      throw std::runtime_error("a rank sent the unknown evaluation outcome '" + name + "'");
     v = *named;
   }
   template <class T, IfInteger<T> = 0>
-  void operator()(T& v) { v = static_cast<T>(r_.Int()); }
+  void operator()(T& v) {
+    v = static_cast<T>(r_.Int());
+  }
   template <class T, IfEnum<T> = 0>
-  void operator()(T& v) { v = static_cast<T>(r_.Int()); }
+  void operator()(T& v) {
+    v = static_cast<T>(r_.Int());
+  }
   template <class T>
   void operator()(std::vector<T>& items) {
     // Element by element: a corrupt count ends at the first missing byte,

@@ -63,8 +63,8 @@ struct Results {
   std::vector<fs::path> unhashed;     // results that carry no study_hash
   std::string baseline_hash, optimum_hash;
   bool empty() const {
-    return !optimization && !finger && poincare.empty() && simulations.empty() &&
-           sweeps.empty() && paretos.empty();
+    return !optimization && !finger && poincare.empty() && simulations.empty() && sweeps.empty() &&
+           paretos.empty();
   }
 };
 
@@ -124,8 +124,7 @@ void Scan(const fs::path& dir, Results* r) {
       r->paretos.push_back({p, ReadResult(p, ResultKind::kPareto)});
     } else if (p.extension() == ".sqlite") {
       r->stores.push_back(p);
-    } else if (p.extension() == ".json" && name != "plots.json" &&
-               name != "optimized_study.json") {
+    } else if (p.extension() == ".json" && name != "plots.json" && name != "optimized_study.json") {
       // Any other JSON may be a poincare --json output (its name is the
       // user's); one that does not parse is not ours and is left alone.
       std::ifstream file(p);
@@ -164,7 +163,8 @@ void ReferenceHashes(Results* r) {
       if (r->baseline_hash.empty()) r->baseline_hash = Str(f.content, "study_hash");
     }
   }
-  if (r->baseline_hash.empty() && r->finger) r->baseline_hash = Str(r->finger->content, "study_hash");
+  if (r->baseline_hash.empty() && r->finger)
+    r->baseline_hash = Str(r->finger->content, "study_hash");
 }
 
 // Each result's role by its study_hash; results of another content are
@@ -200,9 +200,12 @@ void Classify(Results* r) {
 
 std::string RoleName(Role role) {
   switch (role) {
-    case Role::kBaseline: return "baseline: the study's own design";
-    case Role::kOptimum: return "the optimum";
-    case Role::kUnknown: break;
+    case Role::kBaseline:
+      return "baseline: the study's own design";
+    case Role::kOptimum:
+      return "the optimum";
+    case Role::kUnknown:
+      break;
   }
   return "";
 }
@@ -343,8 +346,10 @@ class ReportBuilder {
         study_ = parsed.study;
         AddStudyParameters(parsed.study, &rows);
         if (!hash.empty() && parsed.study.content_hash != hash) {
-          note_ = "The study file has changed since these results were computed (its hash is "
-                  "now " + parsed.study.content_hash + "): the parameters above are today's.";
+          note_ =
+              "The study file has changed since these results were computed (its hash is "
+              "now " +
+              parsed.study.content_hash + "): the parameters above are today's.";
         }
       } else {
         note_ = "The study file no longer parses; its parameters are not shown.";
@@ -364,25 +369,24 @@ class ReportBuilder {
       rows->push_back({{Text(what)}, {Text(value)}});
     };
     row("model", std::to_string(m.dof) + " DoF, g = " + FormatShort(m.gravity) + " m/s²");
-    row("ball", "m = " + FormatShort(m.ball.mass) + " kg, r = " + FormatShort(m.ball.radius) +
-                    " m");
-    row("floor", "K = " + FormatShort(m.floor.contact.stiffness) + " N/m, D = " +
-                     FormatShort(m.floor.contact.damping) + " (Hunt–Crossley exponent " +
-                     FormatShort(m.floor.contact.exponent) + ")");
+    row("ball",
+        "m = " + FormatShort(m.ball.mass) + " kg, r = " + FormatShort(m.ball.radius) + " m");
+    row("floor", "K = " + FormatShort(m.floor.contact.stiffness) +
+                     " N/m, D = " + FormatShort(m.floor.contact.damping) +
+                     " (Hunt–Crossley exponent " + FormatShort(m.floor.contact.exponent) + ")");
     const Material& mat = m.finger.material;
     row("finger material", mat.name + ": E = " + FormatShort(mat.youngs_modulus * 1e-9) +
                                " GPa, yield " + FormatShort(mat.yield_strength * 1e-6) + " MPa");
-    row("finger (study's design)",
-        "b = " + FormatShort(m.finger.width * 1e3) + " mm, h = " +
-            FormatShort(m.finger.thickness * 1e3) + " mm, L = " +
-            FormatShort(m.finger.length * 1e3) + " mm, a = " +
-            FormatShort(m.finger.contact_position * 1e3) + " mm");
+    row("finger (study's design)", "b = " + FormatShort(m.finger.width * 1e3) +
+                                       " mm, h = " + FormatShort(m.finger.thickness * 1e3) +
+                                       " mm, L = " + FormatShort(m.finger.length * 1e3) +
+                                       " mm, a = " + FormatShort(m.finger.contact_position * 1e3) +
+                                       " mm");
     const TrajectoryParams& t = m.hand.trajectory;
     if (t.type == TrajectoryType::kSine) {
       row("hand (" + ToString(m.hand.model) + ")",
           "z = " + FormatShort(t.sine.center) + " + " + FormatShort(t.sine.amplitude) +
-              " sin(2πt/" + FormatShort(t.sine.period) + " + " + FormatShort(t.sine.phase) +
-              ") m");
+              " sin(2πt/" + FormatShort(t.sine.period) + " + " + FormatShort(t.sine.phase) + ") m");
     } else {
       row("hand (" + ToString(m.hand.model) + ")", "measured trajectory " + t.csv.path);
     }
@@ -440,8 +444,9 @@ class ReportBuilder {
       constraints.push_back({{Code(Str(c, "constraint"))},
                              {Text(Num(c.value("value", json()), 6))},
                              {Text(Num(c.value("bound", json()), 6))},
-                             {!satisfied ? Alert("VIOLATED") : active ? Strong("ACTIVE")
-                                                                      : Text("ok")}});
+                             {!satisfied ? Alert("VIOLATED")
+                              : active   ? Strong("ACTIVE")
+                                         : Text("ok")}});
     }
     doc_.Table({"constraint", "value", "bound", "status"}, constraints);
     std::vector<std::vector<Line>> metrics;
@@ -475,10 +480,11 @@ class ReportBuilder {
     const Found* optimum = OrbitOf(Role::kOptimum);
     if (baseline == nullptr && optimum == nullptr) return;
     doc_.Heading(2, "Optimum and baseline");
-    doc_.Paragraph({Text("The periodic orbit of each finger (dribble poincare --json): the "
-                         "baseline is the design written in the study file, the optimum is "
-                         "optimized_study.json; the stock part is the one export chose, with its "
-                         "own orbit.")});
+    doc_.Paragraph(
+        {Text("The periodic orbit of each finger (dribble poincare --json): the "
+              "baseline is the design written in the study file, the optimum is "
+              "optimized_study.json; the stock part is the one export chose, with its "
+              "own orbit.")});
     const json chosen = r_.finger ? r_.finger->content.value("chosen", json()) : json();
     std::vector<std::vector<Line>> rows;
     if (r_.optimization && study_) {
@@ -496,7 +502,9 @@ class ReportBuilder {
       return f == nullptr ? std::string("n/a") : Quantity(name, f->content.value(name, json()));
     };
     for (const char* name : kComparedMetrics) {
-      rows.push_back({{Code(name)}, {Text(metric(baseline, name))}, {Text(metric(optimum, name))},
+      rows.push_back({{Code(name)},
+                      {Text(metric(baseline, name))},
+                      {Text(metric(optimum, name))},
                       {Text(StockMetric(chosen, name))}});
     }
     doc_.Table({"", "baseline (study's design)", "optimum", "stock part"}, rows);
@@ -581,8 +589,8 @@ class ReportBuilder {
     };
     std::vector<std::vector<Line>> rows;
     for (const Field& field : fields) {
-      rows.push_back({{Text(field.label)}, {Text(cell(designed, field))},
-                      {Text(cell(chosen, field))}});
+      rows.push_back(
+          {{Text(field.label)}, {Text(cell(designed, field))}, {Text(cell(chosen, field))}});
     }
     doc_.Table({"", "designed", "stock part (the part to make)"}, rows);
   }
@@ -593,7 +601,7 @@ class ReportBuilder {
     const double value = c.value("value", 0.0), bound = c.value("bound", 0.0);
     const double scale = bound != 0.0 ? std::abs(bound) : 1.0;
     return Str(c, "constraint").find(">=") != std::string::npos ? (value - bound) / scale
-                                                                  : (bound - value) / scale;
+                                                                : (bound - value) / scale;
   }
 
   // The study's constraints at the designed finger and at the stock part.
@@ -616,9 +624,8 @@ class ReportBuilder {
     Line verdict = {met == static_cast<int>(c.size())
                         ? Strong("The stock part meets all " + std::to_string(c.size()) +
                                  " constraints of the study")
-                        : Alert("The stock part violates " +
-                                std::to_string(c.size() - met) + " of " +
-                                std::to_string(c.size()) + " constraints"),
+                        : Alert("The stock part violates " + std::to_string(c.size() - met) +
+                                " of " + std::to_string(c.size()) + " constraints"),
                     Text(", each evaluated on its own periodic orbit at the stock dimensions.")};
     if (numbered > 0) {
       verdict.push_back(Text(" Tightest: "));
@@ -638,13 +645,17 @@ class ReportBuilder {
                    ? FormatShort(Margin(e), 3)
                    : std::string("n/a");
       };
-      rows.push_back({{Code(Str(c[i], "constraint"))}, {Text(Num(de.value("value", json()), 6))},
-                      status(de), {Text(Num(c[i].value("value", json()), 6))}, status(c[i]),
-                      {Text(margin(de))}, {Text(margin(c[i]))}});
+      rows.push_back({{Code(Str(c[i], "constraint"))},
+                      {Text(Num(de.value("value", json()), 6))},
+                      status(de),
+                      {Text(Num(c[i].value("value", json()), 6))},
+                      status(c[i]),
+                      {Text(margin(de))},
+                      {Text(margin(c[i]))}});
     }
-    doc_.Table({"constraint", "designed", "", "stock part", "", "margin designed",
-                "margin stock part"},
-               rows);
+    doc_.Table(
+        {"constraint", "designed", "", "stock part", "", "margin designed", "margin stock part"},
+        rows);
   }
 
   void AddCandidates(const json& f) {
@@ -665,7 +676,8 @@ class ReportBuilder {
       }
       rows.push_back({{Text(Num(json(c["thickness"].get<double>() * 1e3), 4))},
                       {Text(Num(json(c["width"].get<double>() * 1e3), 4))},
-                      {Text(Num(c.value("objective", json()), 6))}, verdict});
+                      {Text(Num(c.value("objective", json()), 6))},
+                      verdict});
     }
     doc_.Table({"stock h [mm]", "b [mm]", "objective", "verdict"}, rows);
   }
@@ -707,8 +719,8 @@ class ReportBuilder {
     if (has) {
       verdict.push_back(Text(" Verdict: "));
       verdict.push_back(Strong(p.value("stable", false) ? "stable" : "UNSTABLE"));
-      verdict.push_back(Text(", spectral radius " + Num(p.value("spectral_radius", json()), 6) +
-                             "."));
+      verdict.push_back(
+          Text(", spectral radius " + Num(p.value("spectral_radius", json()), 6) + "."));
     } else if (!Str(p, "message").empty()) {
       verdict.push_back(Text(" " + Str(p, "message")));
     }
@@ -719,8 +731,10 @@ class ReportBuilder {
     int k = 0;
     for (const json& m : p["multipliers"]) {
       const double re = m[0].get<double>(), im = m[1].get<double>();
-      rows.push_back({{Text(std::to_string(k++))}, {Text(FormatShort(re, 6))},
-                      {Text(FormatShort(im, 6))}, {Text(FormatShort(std::hypot(re, im), 6))},
+      rows.push_back({{Text(std::to_string(k++))},
+                      {Text(FormatShort(re, 6))},
+                      {Text(FormatShort(im, 6))},
+                      {Text(FormatShort(std::hypot(re, im), 6))},
                       {Text(NeutralNote(neutral, re, im))}});
     }
     doc_.Table({"multiplier", "Re", "Im", "|μ|", "note"}, rows);
@@ -735,8 +749,7 @@ class ReportBuilder {
     const std::string status = Str(ev, "status", "?");
     if (status != "completed" || errors < 2) {
       return {Alert("Error evolution failed"),
-              Text(" (status " + status + ") after " +
-                   std::to_string(errors > 0 ? errors - 1 : 0) +
+              Text(" (status " + status + ") after " + std::to_string(errors > 0 ? errors - 1 : 0) +
                    " period(s): no contraction is measured.")};
     }
     return {Text("Error evolution over " + std::to_string(errors - 1) +
@@ -765,8 +778,8 @@ class ReportBuilder {
     std::vector<std::vector<Line>> rows;
     for (const char* name :
          {"contact_time_hand", "contact_time_floor", "peak_hand_force", "peak_floor_force",
-          "peak_power", "energy_per_cycle", "apex_height", "peak_deflection",
-          "deflection_ratio", "max_stress", "stress_safety_factor"}) {
+          "peak_power", "energy_per_cycle", "apex_height", "peak_deflection", "deflection_ratio",
+          "max_stress", "stress_safety_factor"}) {
       if (last.contains(name)) rows.push_back({{Code(name)}, {Text(Quantity(name, last[name]))}});
     }
     doc_.Table({"metric, cycle " + Num(last.value("cycle", json())), "value"}, rows);
@@ -793,9 +806,10 @@ class ReportBuilder {
       if (meta.is_object() && meta.contains("frames") && meta["frames"].is_number()) {
         frames = ", " + Num(meta["frames"]) + " frames";
       }
-      doc_.Figure(Rel(gif), {Text("Animation of the simulation (" + views + frames + "), "),
-                             Link("GIF", Rel(gif))},
-                  DataUri(gif.string()));
+      doc_.Figure(
+          Rel(gif),
+          {Text("Animation of the simulation (" + views + frames + "), "), Link("GIF", Rel(gif))},
+          DataUri(gif.string()));
     }
     if (fs::is_regular_file(mp4, ec)) {
       Listed(mp4, "animation of the simulation (dribble animate, MP4)");
@@ -833,8 +847,7 @@ class ReportBuilder {
     const json last = cycles.back().value("lateral_error_start", json());
     Line line = {Text("Sample time " + Num(loop.value("sample_time", json())) + " s, " +
                       Num(loop.value("samples", json())) + " controller samples.")};
-    if (first.is_number() && last.is_number() && first.get<double>() > 0 &&
-        cycles.size() > 1) {
+    if (first.is_number() && last.is_number() && first.get<double>() > 0 && cycles.size() > 1) {
       const double ratio =
           std::pow(last.get<double>() / first.get<double>(), 1.0 / (cycles.size() - 1));
       line.push_back(Text(" The lateral error goes from " +
@@ -844,8 +857,8 @@ class ReportBuilder {
     }
     doc_.Paragraph(line);
     doc_.Table({"cycle", "lateral error at start [mm]", "observer error, max [mm]",
-                "observer error at end [mm]", "peak normal force [N]",
-                "peak measured [N]", "peak filtered [N]"},
+                "observer error at end [mm]", "peak normal force [N]", "peak measured [N]",
+                "peak filtered [N]"},
                rows);
     for (const Found& p : r_.poincare) {
       if (Str(p.content, "study_hash") == Str(s, "study_hash") && IsClosedLoopOrbit(p.content)) {
@@ -881,13 +894,15 @@ class ReportBuilder {
     const json neutral = p.value("neutral", json::array());
     std::vector<std::vector<Line>> rows;
     for (const auto& [modulus, z] : shown) {
-      rows.push_back({{Text(FormatShort(z.first, 6))}, {Text(FormatShort(z.second, 6))},
+      rows.push_back({{Text(FormatShort(z.first, 6))},
+                      {Text(FormatShort(z.second, 6))},
                       {Text(FormatShort(modulus, 6))},
                       {Text(NeutralNote(neutral, z.first, z.second))}});
     }
     doc_.Paragraph({Text("The closed loop's orbit (" + std::to_string(p["coordinates"].size()) +
                          " map coordinates: ball, hand servo, set-points and controller "
-                         "states; Jacobian " + Str(p, "jacobian", "?") + "): "),
+                         "states; Jacobian " +
+                         Str(p, "jacobian", "?") + "): "),
                     Strong(p.value("stable", false) ? "stable" : "UNSTABLE"),
                     Text(", spectral radius " + Num(p.value("spectral_radius", json()), 6) +
                          " (neutral multipliers left out). " + std::to_string(shown.size()) +
@@ -911,8 +926,8 @@ class ReportBuilder {
                          Num(s.value("points", json())) + " points have a period-1 orbit.")});
     std::vector<Line> intervals;
     for (const json& i : s.value("stable_intervals", json::array())) {
-      std::string text = "stable for " + Num(i.value("from", json())) + " .. " +
-                         Num(i.value("to", json()));
+      std::string text =
+          "stable for " + Num(i.value("from", json())) + " .. " + Num(i.value("to", json()));
       if (i.contains("second")) text += " at " + Num(i["second"]);
       intervals.push_back({Text(text)});
     }
@@ -921,10 +936,11 @@ class ReportBuilder {
     std::vector<std::vector<Line>> rows;
     for (const json& b : s.value("bifurcations", json::array())) {
       const json m = b.value("multiplier", json::array({0.0, 0.0}));
-      rows.push_back({{Code(Str(b, "kind"))}, {Text(Num(b.value("value", json()), 6))},
-                      {Text(Num(m[0], 6) + (m[1].get<double>() < 0 ? " " : " +") +
-                            Num(m[1], 6) + "i")},
-                      {Text(b.value("stable_below", false) ? "below" : "above")}});
+      rows.push_back(
+          {{Code(Str(b, "kind"))},
+           {Text(Num(b.value("value", json()), 6))},
+           {Text(Num(m[0], 6) + (m[1].get<double>() < 0 ? " " : " +") + Num(m[1], 6) + "i")},
+           {Text(b.value("stable_below", false) ? "below" : "above")}});
     }
     doc_.Table({"bifurcation", "at", "critical multiplier", "stable side"}, rows);
   }
@@ -932,7 +948,8 @@ class ReportBuilder {
   void AddPareto(const Found& f) {
     const json& p = f.content;
     Listed(f.path, "non-dominated designs (dribble optimize --pareto)");
-    ListedIfExists(f.path.parent_path() / "pareto.csv", "every feasible design of the front's runs");
+    ListedIfExists(f.path.parent_path() / "pareto.csv",
+                   "every feasible design of the front's runs");
     const json points = p.value("pareto", json::array());
     doc_.Heading(2, "Pareto front");
     doc_.Paragraph({Text(std::to_string(points.size()) + " non-dominated design(s) from " +
@@ -954,8 +971,8 @@ class ReportBuilder {
       for (const auto& item : design.items()) row.push_back({Text(Num(item.value(), 5))});
       for (const auto& item : metrics.items()) {
         const json& v = item.value();
-        row.push_back({Text(v.is_number()
-                                ? FormatShort(v.get<double>() * MetricUnit(item.key()).factor, 5)
+        row.push_back(
+            {Text(v.is_number() ? FormatShort(v.get<double>() * MetricUnit(item.key()).factor, 5)
                                 : Num(v))});
       }
       if (row.size() == header.size()) rows.push_back(row);
@@ -974,16 +991,15 @@ class ReportBuilder {
     const fs::path index = plots / "plots.json";
     if (fs::is_regular_file(index, ec)) {
       const json listed = ReadJson(index);
-      const json figures = listed.is_object() && listed.contains("figures") &&
-                                   listed["figures"].is_array()
-                               ? listed["figures"]
-                               : json::array();
+      const json figures =
+          listed.is_object() && listed.contains("figures") && listed["figures"].is_array()
+              ? listed["figures"]
+              : json::array();
       for (const json& fig : figures) {
         const fs::path png = plots / Str(fig, "png");
         const fs::path svg = plots / Str(fig, "svg");
         if (Str(fig, "png").empty() || !fs::is_regular_file(png, ec)) continue;
-        Line caption = {Text(Str(fig, "title") + " (from "), Code(Str(fig, "source")),
-                        Text(")")};
+        Line caption = {Text(Str(fig, "title") + " (from "), Code(Str(fig, "source")), Text(")")};
         if (!Str(fig, "svg").empty() && fs::is_regular_file(svg, ec)) {
           caption.push_back(Text(", "));
           caption.push_back(Link("SVG", Rel(svg)));

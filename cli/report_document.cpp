@@ -27,10 +27,14 @@ std::string MarkdownText(const std::string& text) {
 std::string MarkdownHref(const std::string& href) {
   std::string s;
   for (char c : href) {
-    if (c == ' ') s += "%20";
-    else if (c == '(') s += "%28";
-    else if (c == ')') s += "%29";
-    else s += c;
+    if (c == ' ')
+      s += "%20";
+    else if (c == '(')
+      s += "%28";
+    else if (c == ')')
+      s += "%29";
+    else
+      s += c;
   }
   return s;
 }
@@ -50,10 +54,16 @@ std::string MarkdownLine(const Line& line) {
   std::string s;
   for (const Inline& part : line) {
     switch (part.kind) {
-      case Inline::Kind::kText: s += MarkdownText(part.text); break;
-      case Inline::Kind::kCode: s += MarkdownCode(part.text); break;
+      case Inline::Kind::kText:
+        s += MarkdownText(part.text);
+        break;
+      case Inline::Kind::kCode:
+        s += MarkdownCode(part.text);
+        break;
       case Inline::Kind::kStrong:
-      case Inline::Kind::kAlert: s += "**" + MarkdownText(part.text) + "**"; break;
+      case Inline::Kind::kAlert:
+        s += "**" + MarkdownText(part.text) + "**";
+        break;
       case Inline::Kind::kLink:
         s += "[" + MarkdownText(part.text) + "](" + MarkdownHref(part.href) + ")";
         break;
@@ -66,11 +76,20 @@ std::string HtmlEscape(const std::string& text) {
   std::string s;
   for (char c : text) {
     switch (c) {
-      case '&': s += "&amp;"; break;
-      case '<': s += "&lt;"; break;
-      case '>': s += "&gt;"; break;
-      case '"': s += "&quot;"; break;
-      default: s += c;
+      case '&':
+        s += "&amp;";
+        break;
+      case '<':
+        s += "&lt;";
+        break;
+      case '>':
+        s += "&gt;";
+        break;
+      case '"':
+        s += "&quot;";
+        break;
+      default:
+        s += c;
     }
   }
   return s;
@@ -80,9 +99,15 @@ std::string HtmlLine(const Line& line) {
   std::string s;
   for (const Inline& part : line) {
     switch (part.kind) {
-      case Inline::Kind::kText: s += HtmlEscape(part.text); break;
-      case Inline::Kind::kCode: s += "<code>" + HtmlEscape(part.text) + "</code>"; break;
-      case Inline::Kind::kStrong: s += "<strong>" + HtmlEscape(part.text) + "</strong>"; break;
+      case Inline::Kind::kText:
+        s += HtmlEscape(part.text);
+        break;
+      case Inline::Kind::kCode:
+        s += "<code>" + HtmlEscape(part.text) + "</code>";
+        break;
+      case Inline::Kind::kStrong:
+        s += "<strong>" + HtmlEscape(part.text) + "</strong>";
+        break;
       case Inline::Kind::kAlert:
         s += "<strong class=\"alert\">" + HtmlEscape(part.text) + "</strong>";
         break;
@@ -208,7 +233,9 @@ std::string ReportDocument::ToMarkdown() const {
       case Kind::kHeading:
         md << std::string(b.level, '#') << ' ' << MarkdownText(b.text) << "\n\n";
         break;
-      case Kind::kParagraph: md << MarkdownLine(b.lines[0]) << "\n\n"; break;
+      case Kind::kParagraph:
+        md << MarkdownLine(b.lines[0]) << "\n\n";
+        break;
       case Kind::kBullets:
         for (const Line& item : b.lines) md << "- " << MarkdownLine(item) << "\n";
         md << "\n";
@@ -246,7 +273,9 @@ std::string ReportDocument::ToHtml(const std::string& title) const {
       case Kind::kHeading:
         html << "<h" << b.level << '>' << HtmlEscape(b.text) << "</h" << b.level << ">\n";
         break;
-      case Kind::kParagraph: html << "<p>" << HtmlLine(b.lines[0]) << "</p>\n"; break;
+      case Kind::kParagraph:
+        html << "<p>" << HtmlLine(b.lines[0]) << "</p>\n";
+        break;
       case Kind::kBullets:
         html << "<ul>\n";
         for (const Line& item : b.lines) html << "<li>" << HtmlLine(item) << "</li>\n";
@@ -265,10 +294,9 @@ std::string ReportDocument::ToHtml(const std::string& title) const {
         break;
       case Kind::kFigure: {
         const std::string alt = AltText(b.lines[0]);
-        html << "<figure><img src=\""
-             << HtmlEscape(b.inline_src.empty() ? b.text : b.inline_src) << "\" alt=\""
-             << HtmlEscape(alt)
-             << "\"><figcaption>" << HtmlLine(b.lines[0]) << "</figcaption></figure>\n";
+        html << "<figure><img src=\"" << HtmlEscape(b.inline_src.empty() ? b.text : b.inline_src)
+             << "\" alt=\"" << HtmlEscape(alt) << "\"><figcaption>" << HtmlLine(b.lines[0])
+             << "</figcaption></figure>\n";
         break;
       }
     }

@@ -212,12 +212,18 @@ const std::vector<ShapeRule>& ParetoShape() {
 
 const std::vector<ShapeRule>& Shape(ResultKind kind) {
   switch (kind) {
-    case ResultKind::kOptimization: return OptimizationShape();
-    case ResultKind::kFinger: return FingerShape();
-    case ResultKind::kPoincare: return PoincareShape();
-    case ResultKind::kSimulationSummary: return SimulationSummaryShape();
-    case ResultKind::kSweepSummary: return SweepSummaryShape();
-    case ResultKind::kPareto: return ParetoShape();
+    case ResultKind::kOptimization:
+      return OptimizationShape();
+    case ResultKind::kFinger:
+      return FingerShape();
+    case ResultKind::kPoincare:
+      return PoincareShape();
+    case ResultKind::kSimulationSummary:
+      return SimulationSummaryShape();
+    case ResultKind::kSweepSummary:
+      return SweepSummaryShape();
+    case ResultKind::kPareto:
+      return ParetoShape();
   }
   static const std::vector<ShapeRule> none;
   return none;
@@ -231,8 +237,8 @@ bool HasType(const json& value, unsigned types) {
 
 std::string TypeNames(unsigned types) {
   static const std::pair<unsigned, const char*> names[] = {
-      {kObject, "an object"}, {kArray, "an array"},   {kString, "a string"},
-      {kNumber, "a number"},  {kBool, "a boolean"},   {kNull, "null"}};
+      {kObject, "an object"}, {kArray, "an array"}, {kString, "a string"},
+      {kNumber, "a number"},  {kBool, "a boolean"}, {kNull, "null"}};
   std::vector<std::string> parts;
   for (const auto& [bit, name] : names) {
     if (types & bit) parts.push_back(name);
@@ -273,8 +279,8 @@ std::string CheckFrom(const json& value, const std::vector<std::string>& segment
   if (s == "[]") {
     if (!value.is_array()) return "";  // the array's own rule reports it
     for (std::size_t i = 0; i < value.size(); ++i) {
-      const std::string problem = CheckFrom(value[i], segments, k + 1, rule,
-                                            where + "[" + std::to_string(i) + "]");
+      const std::string problem =
+          CheckFrom(value[i], segments, k + 1, rule, where + "[" + std::to_string(i) + "]");
       if (!problem.empty()) return problem;
     }
     return "";
@@ -282,8 +288,7 @@ std::string CheckFrom(const json& value, const std::vector<std::string>& segment
   if (!value.is_object()) return "";
   if (s == "*") {
     for (const auto& [key, child] : value.items()) {
-      const std::string problem =
-          CheckFrom(child, segments, k + 1, rule, JoinPath(where, key));
+      const std::string problem = CheckFrom(child, segments, k + 1, rule, JoinPath(where, key));
       if (!problem.empty()) return problem;
     }
     return "";
@@ -300,12 +305,18 @@ std::string CheckFrom(const json& value, const std::vector<std::string>& segment
 
 std::string ToString(ResultKind kind) {
   switch (kind) {
-    case ResultKind::kOptimization: return "optimization_result.json";
-    case ResultKind::kFinger: return "finger.json";
-    case ResultKind::kPoincare: return "poincare --json output";
-    case ResultKind::kSimulationSummary: return "simulation summary.json";
-    case ResultKind::kSweepSummary: return "sweep_summary.json";
-    case ResultKind::kPareto: return "pareto.json";
+    case ResultKind::kOptimization:
+      return "optimization_result.json";
+    case ResultKind::kFinger:
+      return "finger.json";
+    case ResultKind::kPoincare:
+      return "poincare --json output";
+    case ResultKind::kSimulationSummary:
+      return "simulation summary.json";
+    case ResultKind::kSweepSummary:
+      return "sweep_summary.json";
+    case ResultKind::kPareto:
+      return "pareto.json";
   }
   return "result file";
 }

@@ -11,8 +11,14 @@
 
 namespace dribble {
 
-enum class ResultKind { kOptimization, kFinger, kPoincare, kSimulationSummary, kSweepSummary,
-                        kPareto };
+enum class ResultKind {
+  kOptimization,
+  kFinger,
+  kPoincare,
+  kSimulationSummary,
+  kSweepSummary,
+  kPareto
+};
 /// "optimization_result.json", "finger.json", "poincare --json output", ...
 std::string ToString(ResultKind kind);
 

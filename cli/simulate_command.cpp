@@ -8,19 +8,19 @@
 
 #include "cli/controller_csv.h"
 #include "cli/exit_codes.h"
-#include "cli/orbit_command.h"
 #include "cli/model_warnings.h"
+#include "cli/orbit_command.h"
 #include "cli/output_directory.h"
 #include "cli/output_writers.h"
 #include "cli/study.h"
-#include "optim/design_evaluation.h"
-#include "model/control/closed_loop_trial.h"
 #include "model/control/closed_loop_metrics.h"
-#include "model/system/dribble_model.h"
-#include "model/simulation/period_metrics.h"
+#include "model/control/closed_loop_trial.h"
 #include "model/simulation/observer_fan.h"
+#include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
 #include "model/simulation/trajectory_recorder.h"
+#include "model/system/dribble_model.h"
+#include "optim/design_evaluation.h"
 
 namespace dribble {
 
@@ -38,9 +38,9 @@ void WarnLinearTheory(const std::vector<PeriodMetrics>& periods, const FingerPar
     worst = std::max(worst, m.deflection_ratio);
   }
   if (exceeded == 0) return;
-  err << LinearTheoryWarning("in " + std::to_string(exceeded) + " of " +
-                                 std::to_string(periods.size()) + " cycle(s)",
-                             worst, finger.deflection_ratio_limit);
+  err << LinearTheoryWarning(
+      "in " + std::to_string(exceeded) + " of " + std::to_string(periods.size()) + " cycle(s)",
+      worst, finger.deflection_ratio_limit);
 }
 
 }  // namespace
@@ -90,9 +90,13 @@ nlohmann::json SimulationSummary(const Study& study, const DribbleModel& model,
       {"period", model.period()},
       {"cycles", cycles},
       {"solver_stats",
-       {{"method", ToString(result.method)}, {"steps", st.steps}, {"rhs_evals", st.rhs_evals},
-        {"jacobian_evals", st.jac_evals}, {"error_test_fails", st.error_test_fails},
-        {"guard_evals", st.guard_evals}, {"reinits", st.reinits}}},
+       {{"method", ToString(result.method)},
+        {"steps", st.steps},
+        {"rhs_evals", st.rhs_evals},
+        {"jacobian_evals", st.jac_evals},
+        {"error_test_fails", st.error_test_fails},
+        {"guard_evals", st.guard_evals},
+        {"reinits", st.reinits}}},
   };
   if (IsClosedLoop(model)) {
     nlohmann::json metrics = nlohmann::json::object();
@@ -136,16 +140,16 @@ void PrintSimulation(const Study& study, const DribbleModel& model, const Closed
         << " Hz):\n  cycle  lateral error [mm]  max estimate error [mm]  peak normal force [N]\n";
     for (const ClosedLoopPeriodMetrics& m : run.periods) {
       out << "  " << m.cycle << "      " << FormatShort(1e3 * m.lateral_error_start) << "      "
-          << FormatShort(1e3 * m.max_estimate_error) << "      "
-          << FormatShort(m.peak_normal_force) << "\n";
+          << FormatShort(1e3 * m.max_estimate_error) << "      " << FormatShort(m.peak_normal_force)
+          << "\n";
     }
   }
   out << "outcome: " << ToString(result.status.outcome);
   if (!result.status.message.empty()) out << " (" << result.status.message << ")";
   out << ", " << result.periods_completed << " period(s), " << result.stats.steps << " steps\n";
   if (!out_dir.empty()) {
-    out << "wrote " << out_dir << "/{trajectory,events" << (IsClosedLoop(model) ? ",controller" : "")
-        << "}.csv, summary.json\n";
+    out << "wrote " << out_dir << "/{trajectory,events"
+        << (IsClosedLoop(model) ? ",controller" : "") << "}.csv, summary.json\n";
   }
 }
 
@@ -155,8 +159,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   StudyParseResult parsed;
   if (!LoadStudyOrReport(options.study_path, err, &parsed)) return kExitBadInput;
   if (options.cycles && !(*options.cycles >= 1 && *options.cycles <= kMaxStudyPeriods)) {
-    err << "--cycles: must be in [1, " << kMaxStudyPeriods << "], got " << *options.cycles
-        << "\n";
+    err << "--cycles: must be in [1, " << kMaxStudyPeriods << "], got " << *options.cycles << "\n";
     return kExitBadInput;
   }
   if (!options.out_dir.empty() && !CheckOutputDirectory("--out", options.out_dir, err)) {

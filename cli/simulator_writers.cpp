@@ -14,7 +14,8 @@ std::string ChainDescription(const FingerPart& part, const PseudoRigidBodyChain&
       << " m, h = " << FormatFull(part.thickness) << " m, L = " << FormatFull(part.free_length)
       << " m) as a pseudo-rigid-body chain of " << chain.joints.size()
       << " links (docs/simulator_export.md).\n"
-      << indent << "Strip frame: x along the strip from the clamp edge (frame mount), y across the\n"
+      << indent
+      << "Strip frame: x along the strip from the clamp edge (frame mount), y across the\n"
       << indent << "width, z through the thickness; bending about y. Contact point a = "
       << FormatFull(chain.contact_position) << " m (frame contact):\n"
       << indent << "static stiffness 3 E I / a^3 = "

@@ -68,8 +68,7 @@ const json* OptimizeSection(const json& study) {
   if (!study.is_object()) return nullptr;
   const auto found = study.find("optimize");
   if (found != study.end() && found->is_object()) return &*found;
-  if (study.contains("variables") || study.contains("objective") ||
-      study.contains("constraints")) {
+  if (study.contains("variables") || study.contains("objective") || study.contains("constraints")) {
     return &study;
   }
   return nullptr;
@@ -102,8 +101,9 @@ std::string Reason(const std::string& message) {
     return k < message.size() && message[k] >= '0' && message[k] <= '9';
   };
   while (i < message.size()) {
-    const bool starts = digit(i) && (i == 0 || !(std::isalnum(static_cast<unsigned char>(message[i - 1])) ||
-                                                 message[i - 1] == '.'));
+    const bool starts =
+        digit(i) && (i == 0 || !(std::isalnum(static_cast<unsigned char>(message[i - 1])) ||
+                                 message[i - 1] == '.'));
     if (!starts) {
       out += message[i++];
       continue;
@@ -170,7 +170,8 @@ json EvaluationJson(const StoreContents& c, const JudgedEvaluation& e) {
   for (const auto& [name, value] : e.record.metrics) metrics[name] = value;
   json constraints = json::array();
   for (std::size_t i = 0; i < c.labels.size() && i < e.constraints.size(); ++i) {
-    constraints.push_back({{"constraint", c.labels[i].text}, {"g", NumberOrNull(e.constraints[i])}});
+    constraints.push_back(
+        {{"constraint", c.labels[i].text}, {"g", NumberOrNull(e.constraints[i])}});
   }
   return {{"run", e.record.run},
           {"sequence", e.record.sequence},
@@ -181,9 +182,10 @@ json EvaluationJson(const StoreContents& c, const JudgedEvaluation& e) {
 }
 
 // The reasons, most frequent first (then by outcome and reason).
-std::vector<std::pair<std::pair<std::string, std::string>, long>> ByFrequency(const Counts& counts) {
-  std::vector<std::pair<std::pair<std::string, std::string>, long>> sorted(
-      counts.by_reason.begin(), counts.by_reason.end());
+std::vector<std::pair<std::pair<std::string, std::string>, long>> ByFrequency(
+    const Counts& counts) {
+  std::vector<std::pair<std::pair<std::string, std::string>, long>> sorted(counts.by_reason.begin(),
+                                                                           counts.by_reason.end());
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   return sorted;
@@ -299,8 +301,7 @@ std::string StoreCsv(const StoreContents& c) {
   for (const JudgedEvaluation& e : c.evaluations) {
     const EvaluationRecord& r = e.record;
     out += std::to_string(r.run) + "," + std::to_string(r.sequence) + "," + CsvField(r.outcome) +
-           "," + CsvField(r.message) + "," + Number(r.objective) + "," +
-           (e.feasible ? "1" : "0");
+           "," + CsvField(r.message) + "," + Number(r.objective) + "," + (e.feasible ? "1" : "0");
     for (const std::string& name : design_names) {
       const auto at = std::find(r.design_names.begin(), r.design_names.end(), name);
       out += ",";
@@ -388,15 +389,15 @@ void PrintStoreHeader(const StoreContents& c, std::ostream& out) {
 // Totals, outcomes, failure reasons and the runs.
 void PrintStoreCounts(const StoreSummary& s, std::ostream& out) {
   const Counts& all = s.all;
-  out << "evaluations  " << all.total << ": " << all.ok << " ok (" << all.feasible
-      << " feasible), " << (all.total - all.ok) << " failed\n";
+  out << "evaluations  " << all.total << ": " << all.ok << " ok (" << all.feasible << " feasible), "
+      << (all.total - all.ok) << " failed\n";
   out << "\nby outcome\n";
   for (const auto& [outcome, n] : all.by_outcome) out << "  " << outcome << "  " << n << "\n";
   out << "\nby failure reason\n";
   if (all.by_reason.empty()) out << "  (no failed evaluation)\n";
   for (const auto& [key, n] : ByFrequency(all)) {
-    out << "  " << n << "  " << key.first << ": " << (key.second.empty() ? "(no message)" : key.second)
-        << "\n";
+    out << "  " << n << "  " << key.first << ": "
+        << (key.second.empty() ? "(no message)" : key.second) << "\n";
   }
   out << "\nper run\n";
   for (const auto& [run, counts] : s.per_run) {
@@ -423,7 +424,8 @@ void PrintBestDesign(const StoreContents& c, const StoreSummary& s, std::ostream
   for (std::size_t i = 0; i < r.design.size(); ++i) {
     out << "  design." << r.design_names[i] << " = " << Short(r.design[i]) << "\n";
   }
-  for (const auto& [name, value] : r.metrics) out << "  metric." << name << " = " << Short(value) << "\n";
+  for (const auto& [name, value] : r.metrics)
+    out << "  metric." << name << " = " << Short(value) << "\n";
   for (std::size_t i = 0; i < c.labels.size(); ++i) {
     out << "  constraint " << c.labels[i].text << ": g = " << Short(s.best->constraints[i]) << "\n";
   }

@@ -26,8 +26,8 @@ namespace dribble {
 
 struct StoreCommandOptions {
   std::string store_path;
-  bool json = false;      ///< show: JSON on stdout
-  std::string csv_path;   ///< export: the CSV file to write
+  bool json = false;     ///< show: JSON on stdout
+  std::string csv_path;  ///< export: the CSV file to write
 };
 
 /// Feasibility tolerance of the optimiser's DesignProblem (optim/design_problem.h).

@@ -32,8 +32,9 @@ std::string DescribeThisProcess(const std::string& command) {
   if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
   char since[32] = "?";
   const std::time_t now = std::time(nullptr);
-  std::tm utc {};
-  if (::gmtime_r(&now, &utc) != nullptr) std::strftime(since, sizeof since, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  std::tm utc{};
+  if (::gmtime_r(&now, &utc) != nullptr)
+    std::strftime(since, sizeof since, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return "pid " + std::to_string(::getpid()) + " on host " + host + ", since " + since + ": " +
          command;
 }

@@ -295,8 +295,8 @@ void ReadPoincare(JsonObjectReader r, PoincareSettings* p) {
   }
   if (const json* perturbation = r.Get("perturbation")) {
     if (!perturbation->is_object()) {
-      r.Problem("perturbation", "must be an object {coordinate: value}, got " +
-                                    DescribeJson(*perturbation));
+      r.Problem("perturbation",
+                "must be an object {coordinate: value}, got " + DescribeJson(*perturbation));
     } else {
       for (const auto& [name, value] : perturbation->items()) {
         const std::string path = r.PathOf("perturbation." + name);
@@ -364,8 +364,9 @@ void ReadScoring(JsonObjectReader r, const ModelParams& model, DesignScoring* sc
   r.Read("cycles", &scoring->cycles);
   r.ReportUnknownKeys();
   if (scoring->cycles < 2 || scoring->cycles > 10000) {
-    r.Problem("cycles", "must be in [2, 10000] (a trial needs a transient and a steady cycle), got " +
-                            std::to_string(scoring->cycles));
+    r.Problem("cycles",
+              "must be in [2, 10000] (a trial needs a transient and a steady cycle), got " +
+                  std::to_string(scoring->cycles));
   }
   if (scoring->kind == EvaluationKind::kClosedLoopTrial && !model.controller.enabled) {
     r.Problem("kind", "closed_loop_trial needs the closed loop (model.controller.enabled true)");
@@ -424,7 +425,8 @@ void ReadSweep(JsonObjectReader r, const ModelParams& model, SweepSettings* s) {
   ReadScoring(r.Object("evaluation"), model, &s->scoring);
   ReadRobustness(r.Object("robustness"), model, &s->robustness);
   if (s->robustness.robust && s->scoring.kind != EvaluationKind::kClosedLoopTrial) {
-    r.Problem("robustness", "is for closed-loop trial sweeps (evaluation.kind \"closed_loop_trial\")");
+    r.Problem("robustness",
+              "is for closed-loop trial sweeps (evaluation.kind \"closed_loop_trial\")");
   }
   RejectNoiseLevelsTheAxesSweep(r, s->options, s->robustness.options.sensor_noise);
   r.ReportUnknownKeys();
@@ -449,8 +451,7 @@ bool ReadObjectArray(JsonObjectReader& r, const char* key, ReadItem&& read_item)
   }
   if (TooLong(r, key, *value)) return false;
   for (std::size_t i = 0; i < value->size(); ++i) {
-    JsonObjectReader item(&(*value)[i], r.PathOf(key) + "[" + std::to_string(i) + "]",
-                          r.report());
+    JsonObjectReader item(&(*value)[i], r.PathOf(key) + "[" + std::to_string(i) + "]", r.report());
     read_item(item);
     item.ReportUnknownKeys();
   }
@@ -550,8 +551,8 @@ void ReadMaterials(JsonObjectReader& r, std::vector<std::string>* names) {
     const json& m = (*materials)[i];
     const std::string path = "materials[" + std::to_string(i) + "]";
     if (!m.is_string() || FindMaterial(m.get<std::string>()) == nullptr) {
-      r.Problem(path, "must be a catalogue material (" + MaterialNames() + "), got " +
-                          DescribeJson(m));
+      r.Problem(path,
+                "must be a catalogue material (" + MaterialNames() + "), got " + DescribeJson(m));
     } else {
       names->push_back(m.get<std::string>());
     }
@@ -570,7 +571,8 @@ void ReadOptimize(JsonObjectReader r, const ModelParams& model, OptimizeSettings
   ReadScoring(r.Object("evaluation"), model, &s->scoring);
   ReadPareto(r.Object("pareto"), &s->pareto);
   if (!s->pareto.metrics.empty() && s->scoring.kind != EvaluationKind::kOrbit) {
-    r.Problem("pareto", "scores designs by their orbit: not with evaluation.kind \"closed_loop_trial\"");
+    r.Problem("pareto",
+              "scores designs by their orbit: not with evaluation.kind \"closed_loop_trial\"");
   }
   const ValidationReport optimizer_rules = Validate(s->optimizer);
   for (const auto& p : optimizer_rules.problems()) r.report()->Add(p.path, p.message);
@@ -662,8 +664,7 @@ void CheckPoincareSection(Study* study_out, ValidationReport* report_out) {
       report.Add("poincare.section_time",
                  "must equal initial_state.time (" + FormatNumber(t0) +
                      ") modulo the hand period " + FormatNumber(period) +
-                     ": the section is where the initial state lies; got " +
-                     FormatNumber(section));
+                     ": the section is where the initial state lies; got " + FormatNumber(section));
     }
   }
   section = t0;
@@ -743,8 +744,9 @@ StudyParseResult LoadStudy(const std::string& path) {
   // Result files record the study's path as JSON text, which must be UTF-8:
   // refused here, before any work, rather than after an optimisation.
   if (!IsValidUtf8(path)) {
-    result.report.Add(ValidUtf8(path), "the file name is not valid UTF-8 (results record it as "
-                                       "JSON text); rename the file");
+    result.report.Add(ValidUtf8(path),
+                      "the file name is not valid UTF-8 (results record it as "
+                      "JSON text); rename the file");
     return result;
   }
   std::string text, error;

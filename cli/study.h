@@ -12,20 +12,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/system/model_params.h"
 #include "model/analysis/orbit_solver.h"
 #include "model/analysis/parameter_sweep.h"
+#include "model/analysis/periodic_orbit.h"
+#include "model/analysis/return_map.h"
+#include "model/core/enum_names.h"
+#include "model/core/fnv1a.h"  // Fnv1aHex, the content hash
+#include "model/core/validation.h"
+#include "model/simulation/simulator.h"
+#include "model/system/model_params.h"
 #include "optim/design_space.h"
 #include "optim/objective.h"
 #include "optim/optimizer.h"
 #include "optim/pareto_front.h"
 #include "optim/robustness.h"
-#include "model/analysis/periodic_orbit.h"
-#include "model/analysis/return_map.h"
-#include "model/simulation/simulator.h"
-#include "model/core/enum_names.h"
-#include "model/core/fnv1a.h"  // Fnv1aHex, the content hash
-#include "model/core/validation.h"
 
 namespace dribble {
 
@@ -88,7 +88,7 @@ struct RobustnessSettings {
 struct SweepSettings {
   bool present = false;
   SweepOptions options;
-  DesignScoring scoring;  ///< a closed-loop trial sweep scores each point by its metrics
+  DesignScoring scoring;          ///< a closed-loop trial sweep scores each point by its metrics
   RobustnessSettings robustness;  ///< closed-loop trial sweeps only
 };
 

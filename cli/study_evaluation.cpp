@@ -7,14 +7,16 @@ SampleEvaluator StudySampleEvaluator(const Study& study, const DesignScoring& sc
     ClosedLoopTrialSettings trial{study.solver, study.simulate};
     trial.simulate.periods = scoring.cycles;
     const InitialState start = study.initial_state;
-    return [trial, start](const ModelParams& p) { return EvaluateClosedLoopDesign(p, start, trial); };
+    return
+        [trial, start](const ModelParams& p) { return EvaluateClosedLoopDesign(p, start, trial); };
   }
   return OrbitSampleEvaluator(StudyStart(study), StudyOrbitSettings(study));
 }
 
 DesignEvaluation EvaluateStudyDesign(const Study& study, const DesignScoring& scoring,
-                                     const RobustnessSettings& robustness, const ModelParams& design,
-                                     const SectionState* neighbour, int threads) {
+                                     const RobustnessSettings& robustness,
+                                     const ModelParams& design, const SectionState* neighbour,
+                                     int threads) {
   if (robustness.robust) {
     return EvaluateRobustness(design, StudySampleEvaluator(study, scoring), robustness.options,
                               threads)

@@ -17,7 +17,8 @@ SampleEvaluator StudySampleEvaluator(const Study& study, const DesignScoring& sc
 /// scoring is the orbit), or the robust aggregate over `robustness` on
 /// `threads` threads.
 DesignEvaluation EvaluateStudyDesign(const Study& study, const DesignScoring& scoring,
-                                     const RobustnessSettings& robustness, const ModelParams& design,
+                                     const RobustnessSettings& robustness,
+                                     const ModelParams& design,
                                      const SectionState* neighbour = nullptr, int threads = 1);
 
 /// The optimize section's robustness as settings.

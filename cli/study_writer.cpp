@@ -36,8 +36,7 @@ json* Find(json* root, const std::vector<std::string>& keys) {
 
 WrittenStudy WriteStudyVariant(const Study& study, const InitialState& initial,
                                const std::string& name, const std::string& note,
-                               const std::string& path,
-                               const std::function<void(json*)>& edit) {
+                               const std::string& path, const std::function<void(json*)>& edit) {
   WrittenStudy out;
   out.path = path;
   std::ifstream file(study.source_path, std::ios::binary);

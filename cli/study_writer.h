@@ -17,7 +17,7 @@ struct WrittenStudy {
   bool ok = false;
   std::string message;  ///< why not, when !ok
   std::string path;
-  std::string hash;     ///< the written study's content hash (as `validate` prints it)
+  std::string hash;  ///< the written study's content hash (as `validate` prints it)
 };
 
 /// Writes `path` from `study`'s source file with `edit` applied to its JSON

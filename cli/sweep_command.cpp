@@ -99,8 +99,10 @@ nlohmann::json Summary(const SweepResult& r, const SweepOptions& o, const Study&
                             {"stable_intervals", intervals},
                             {"bifurcations", bifurcations}};
   if (o.second) {
-    summary["second"] = {{"param", o.second->path}, {"from", o.second->from},
-                         {"to", o.second->to}, {"steps", o.second->steps}};
+    summary["second"] = {{"param", o.second->path},
+                         {"from", o.second->from},
+                         {"to", o.second->to},
+                         {"steps", o.second->steps}};
   }
   return summary;
 }
@@ -116,9 +118,8 @@ SweepProblem SweepProblemOf(const Study& study, const ReturnMapOptions& map_opti
 
 // Bifurcations, outputs and the exit code, from every point of the grid.
 int FinishSweepOnRoot(const SweepCommandOptions& options, const SweepOptions& sweep,
-                      const Study& study, const ReturnMapOptions& map_options,
-                      SweepResult* merged, ProgressReporter* progress, std::ostream& out,
-                      std::ostream& err) {
+                      const Study& study, const ReturnMapOptions& map_options, SweepResult* merged,
+                      ProgressReporter* progress, std::ostream& out, std::ostream& err) {
   SweepResult& result = *merged;
   if (!result.interrupted) {
     FinishSweep(SweepProblemOf(study, map_options), sweep, &result);
@@ -149,7 +150,8 @@ int FinishSweepOnRoot(const SweepCommandOptions& options, const SweepOptions& sw
           << FormatNumber(b.multiplier.real()) << (b.multiplier.imag() >= 0 ? "+" : "")
           << FormatNumber(b.multiplier.imag()) << "i)\n";
     }
-    if (!options.out_dir.empty()) out << "wrote " << options.out_dir << "/sweep.csv, sweep_summary.json\n";
+    if (!options.out_dir.empty())
+      out << "wrote " << options.out_dir << "/sweep.csv, sweep_summary.json\n";
   }
   return summary["converged"].get<int>() > 0 ? kExitSuccess : kExitComputationFailed;
 }
@@ -168,8 +170,9 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
   const Study& study = parsed.study;
   SweepOptions sweep = study.sweep_settings.options;
   if (!options.param.empty()) {
-    sweep.first = {options.param, options.from, options.to,
-                   options.steps > 0 ? options.steps : 11, options.log_scale, {}};
+    sweep.first = {options.param,     options.from,
+                   options.to,        options.steps > 0 ? options.steps : 11,
+                   options.log_scale, {}};
     sweep.second.reset();
   } else if (!study.sweep_settings.present) {
     report_err << options.study_path
@@ -202,8 +205,8 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
   if (options.progress && group.root()) {
     int share = 0;  // rank 0 reports its own points: the others are not heard until the end
     for (int i = 0; i < SweepPointCount(sweep); ++i) share += SweepPointOwned(sweep, i);
-    progress = std::make_unique<ProgressReporter>(err, "sweep", std::max(1, share),
-                                                  StderrIsTerminal());
+    progress =
+        std::make_unique<ProgressReporter>(err, "sweep", std::max(1, share), StderrIsTerminal());
     sweep.on_point = [&](int done, int) { progress->Update(done); };
   }
   if (options.on_point) {
@@ -220,8 +223,8 @@ int RunSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::
     for (std::size_t r = 1; r < shares.size(); ++r) MergeSweepShare(shares[r], &result);
   }
   // Rank 0 alone from here: it tells the others its exit code at the end.
-  const int code = FinishSweepOnRoot(options, sweep, study, map_options, &result, progress.get(),
-                                     out, err);
+  const int code =
+      FinishSweepOnRoot(options, sweep, study, map_options, &result, progress.get(), out, err);
   if (group.size() > 1) group.Broadcast(std::to_string(code));
   return code;
 }

@@ -29,8 +29,8 @@ void Link(const std::string& name, const ChainLink& link, const PseudoRigidBodyC
       << "  </link>\n";
 }
 
-void Fixed(const std::string& name, const std::string& parent, const std::string& child,
-           double x, std::ostream& out) {
+void Fixed(const std::string& name, const std::string& parent, const std::string& child, double x,
+           std::ostream& out) {
   out << "  <joint name=\"" << name << "\" type=\"fixed\">\n"
       << "    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n"
       << "    <origin xyz=\"" << FormatFull(x) << " 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n";

@@ -39,8 +39,7 @@ int RunValidate(const std::string& study_path, bool json, std::ostream& out, std
     const Study& s = parsed.study;
     out << study_path << ": valid study '" << s.name << "' (dof " << s.model.dof << ", hash "
         << s.content_hash << ")"
-        << (warnings.empty() ? "" : ", " + std::to_string(warnings.size()) + " warning(s)")
-        << "\n";
+        << (warnings.empty() ? "" : ", " + std::to_string(warnings.size()) + " warning(s)") << "\n";
   } else {
     err << study_path << ": " << parsed.report.problems().size() << " problem(s)\n"
         << parsed.report.ToString();

@@ -5,9 +5,9 @@
 #include <limits>
 
 #include "model/control/closed_loop_trial.h"
+#include "model/physics/finger.h"
 #include "model/system/dribble_model.h"
 #include "optim/metric_table.h"
-#include "model/physics/finger.h"
 
 namespace dribble {
 
@@ -21,8 +21,7 @@ double DesignEvaluation::Metric(const std::string& name) const {
 const std::vector<std::string>& DesignMetricNames() { return MetricNames(); }
 
 OrbitSolution SolveDesignOrbit(const DribbleModel& model, const StartingPoint& start,
-                               const EvaluationSettings& settings,
-                               const SectionState* neighbour) {
+                               const EvaluationSettings& settings, const SectionState* neighbour) {
   OrbitRequest request;
   request.settings = settings;
   request.initial = start.initial();
@@ -64,7 +63,8 @@ MetricValues WorstPeriodMetrics(const FingerParams& f, const std::vector<PeriodM
         continue;
       }
       const AdverseSide side = FindMetric(name)->adverse;
-      if (side == AdverseSide::kNeither || (side == AdverseSide::kLarger) == (value > slot->second)) {
+      if (side == AdverseSide::kNeither ||
+          (side == AdverseSide::kLarger) == (value > slot->second)) {
         slot->second = value;
       }
     }
@@ -72,20 +72,25 @@ MetricValues WorstPeriodMetrics(const FingerParams& f, const std::vector<PeriodM
   return worst;
 }
 
+// A design whose parameters break a rule is not simulated: its outcome is
+// kInvalidParameters with the first problem. True when refused.
+bool RefusedAsInvalid(const ModelParams& params, DesignEvaluation* out) {
+  const ValidationReport report = Validate(params);
+  if (report.ok()) return false;
+  out->outcome = EvaluationOutcome::kInvalidParameters;
+  out->message = report.problems().front().ToString();
+  return true;
+}
+
 }  // namespace
 
 DesignEvaluation EvaluateClosedLoopDesign(const ModelParams& params, const InitialState& start,
                                           const ClosedLoopTrialSettings& settings) {
   DesignEvaluation out;
-  const ValidationReport report = Validate(params);
-  if (!report.ok()) {
-    out.outcome = EvaluationOutcome::kInvalidParameters;
-    out.message = report.problems().front().ToString();
-    return out;
-  }
+  if (RefusedAsInvalid(params, &out)) return out;
   const DribbleModel model(params, start.position);
-  const ClosedLoopTrial trial = RunClosedLoopTrial(model, settings.solver, settings.simulate,
-                                                   MakeHybridState(model, start));
+  const ClosedLoopTrial trial =
+      RunClosedLoopTrial(model, settings.solver, settings.simulate, MakeHybridState(model, start));
   const SimulationOutcome ended = trial.result.status.outcome;
   if (ended != SimulationOutcome::kCompleted && ended != SimulationOutcome::kBallLost) {
     out.outcome = OutcomeOf(ended);
@@ -99,15 +104,9 @@ DesignEvaluation EvaluateClosedLoopDesign(const ModelParams& params, const Initi
 }
 
 DesignEvaluation EvaluateDesign(const ModelParams& params, const StartingPoint& start,
-                                const EvaluationSettings& settings,
-                                const SectionState* neighbour) {
+                                const EvaluationSettings& settings, const SectionState* neighbour) {
   DesignEvaluation out;
-  const ValidationReport report = Validate(params);
-  if (!report.ok()) {
-    out.outcome = EvaluationOutcome::kInvalidParameters;
-    out.message = report.problems().front().ToString();
-    return out;
-  }
+  if (RefusedAsInvalid(params, &out)) return out;
   out.metrics = FingerMetrics(params.finger);
   const DribbleModel model(params, start.state.position);
   const OrbitSolution solution = SolveDesignOrbit(model, start, settings, neighbour);

@@ -5,11 +5,11 @@
 #include <utility>
 #include <vector>
 
+#include "model/analysis/orbit_solver.h"
 #include "model/control/closed_loop_metrics.h"
 #include "model/simulation/period_metrics.h"
 #include "model/system/dribble_model.h"
 #include "model/system/model_params.h"
-#include "model/analysis/orbit_solver.h"
 #include "optim/evaluation_outcome.h"
 #include "optim/metric_table.h"
 
@@ -23,7 +23,7 @@ using EvaluationSettings = OrbitSettings;
 struct DesignEvaluation {
   EvaluationOutcome outcome = EvaluationOutcome::kOk;
   std::string message;
-  MetricValues metrics;        ///< orbit metrics (when ok) and static finger metrics (always)
+  MetricValues metrics;  ///< orbit metrics (when ok) and static finger metrics (always)
   /// The orbit's state on its section (when ok; journalled in the store's
   /// orbit values): the next evaluations continue from it, and the
   /// sensitivity gradient starts there instead of solving the orbit again.
@@ -49,8 +49,7 @@ MetricValues FingerMetrics(const FingerParams& finger);
 /// The metrics of `orbit` (spectral radius from its Floquet analysis, the
 /// period's metrics, the safety factors and clamp moment of `finger`),
 /// appended to `out`; non-finite values are left out.
-void AppendOrbitMetrics(const FingerParams& finger, const PeriodicOrbit& orbit,
-                        MetricValues* out);
+void AppendOrbitMetrics(const FingerParams& finger, const PeriodicOrbit& orbit, MetricValues* out);
 
 /// The metrics of one hand period (no spectral radius), non-finite ones
 /// left out.

@@ -39,8 +39,8 @@ SectionState OrbitFromValues(const MetricValues& values) {
 TangentEvaluator MakeTangentEvaluator(const StartingPoint& start,
                                       const EvaluationSettings& settings) {
   return [start, settings](const DesignParamsAt& params_at, const DesignEvaluation& centre,
-                             int variables, const std::vector<double>& step_plus,
-                             const std::vector<double>& step_minus) {
+                           int variables, const std::vector<double>& step_plus,
+                           const std::vector<double>& step_minus) {
     return EvaluateAlongOrbitTangent(params_at, centre, variables, step_plus, step_minus, start,
                                      settings);
   };
@@ -80,7 +80,8 @@ DesignProblem::DesignProblem(ModelParams base, DesignEvaluator evaluator, Design
       std::vector<double> scaled = space_.ToScaled(initial);
       scaled[i] = u;
       const ModelParams moved = space_.Apply(base_, space_.ToPhysical(scaled));
-      if (HandTrajectory(moved.hand.trajectory, Eigen::Vector2d::Zero()).period() != period) variables_keep_period_ = false;
+      if (HandTrajectory(moved.hand.trajectory, Eigen::Vector2d::Zero()).period() != period)
+        variables_keep_period_ = false;
     }
   }
 }
@@ -115,8 +116,9 @@ const ProblemEvaluation& DesignProblem::Evaluate(const std::vector<double>& u_in
         // The store is keyed by the study hash, which covers the optimiser's
         // settings: a different request here means the run is not the one
         // that was journalled. Refuse rather than mix two runs.
-        throw std::runtime_error("the store holds another design at run " + std::to_string(journal_.run) +
-                                 ", evaluation " + std::to_string(pe.sequence) +
+        throw std::runtime_error("the store holds another design at run " +
+                                 std::to_string(journal_.run) + ", evaluation " +
+                                 std::to_string(pe.sequence) +
                                  ": this optimisation does not repeat the journalled one");
       }
       const std::optional<EvaluationOutcome> outcome = EvaluationOutcomeNamed(record->outcome);

@@ -20,11 +20,11 @@ struct ProblemEvaluation {
   long sequence = 0;
   std::vector<double> design;  ///< physical units
   DesignEvaluation evaluation;
-  double objective = 0.0;      ///< NaN when the evaluation failed
+  double objective = 0.0;  ///< NaN when the evaluation failed
   std::vector<double> constraints;
   double max_violation = 0.0;  ///< max(0, max g)
   bool feasible = false;
-  bool replayed = false;       ///< read back from the store
+  bool replayed = false;  ///< read back from the store
   double wall_time_s = 0.0;
 };
 

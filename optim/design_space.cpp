@@ -45,8 +45,8 @@ ValidationReport Validate(const DesignVariable& v, const ModelParams& base) {
   report.RequireFinite("lower", v.lower);
   report.RequireFinite("upper", v.upper);
   if (!(v.upper > v.lower)) {
-    report.Add("upper", "must be > lower (" + FormatNumber(v.lower) + "), got " +
-                            FormatNumber(v.upper));
+    report.Add("upper",
+               "must be > lower (" + FormatNumber(v.lower) + "), got " + FormatNumber(v.upper));
   }
   if (v.log_scale && !(v.lower > 0.0)) {
     report.Add("lower", "must be > 0 for a log-scaled variable, got " + FormatNumber(v.lower));

@@ -5,14 +5,14 @@
 #include <string>
 #include <vector>
 
-#include "model/system/model_params.h"
 #include "model/core/validation.h"
+#include "model/system/model_params.h"
 
 namespace dribble {
 
 struct DesignVariable {
-  std::string name;    ///< as reported (defaults to the path)
-  std::string path;    ///< model parameter path, or "finger.area_moment" (sets the thickness)
+  std::string name;  ///< as reported (defaults to the path)
+  std::string path;  ///< model parameter path, or "finger.area_moment" (sets the thickness)
   double lower = 0.0, upper = 0.0;  ///< bounds in physical units
   bool log_scale = false;           ///< scale logarithmically (E, I_y, thickness)
   double initial = 0.0;             ///< start; NaN: the base model's value

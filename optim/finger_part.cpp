@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "model/core/validation.h"
 
@@ -47,8 +47,8 @@ const std::vector<PartDimensionLimit>& PartDimensionLimits() {
   // [m]. A finger strip is held by one hand: 1 m of width or 2 m of length is
   // several times beyond any design, 0.1 m of thickness is a block.
   static const std::vector<PartDimensionLimit> limits = {
-      {"width", 0.0, 1.0, true},        {"thickness", 0.0, 0.1, true},
-      {"free_length", 0.0, 2.0, true},  {"contact_position", 0.0, 2.0, true},
+      {"width", 0.0, 1.0, true},         {"thickness", 0.0, 0.1, true},
+      {"free_length", 0.0, 2.0, true},   {"contact_position", 0.0, 2.0, true},
       {"clamp_length", 0.0, 1.0, false}, {"mount_dx", -1.0, 1.0, false},
       {"mount_dz", -1.0, 1.0, false},
   };
@@ -70,9 +70,9 @@ std::string CheckPartDimension(const std::string& field, double value) {
 ValidationReport CheckPartDimensions(const FingerParams& finger, double clamp_length) {
   ValidationReport report;
   const std::pair<const char*, double> values[] = {
-      {"width", finger.width},           {"thickness", finger.thickness},
-      {"free_length", finger.length},    {"contact_position", finger.contact_position},
-      {"clamp_length", clamp_length},    {"mount_dx", finger.mount_dx},
+      {"width", finger.width},        {"thickness", finger.thickness},
+      {"free_length", finger.length}, {"contact_position", finger.contact_position},
+      {"clamp_length", clamp_length}, {"mount_dx", finger.mount_dx},
       {"mount_dz", finger.mount_dz}};
   for (const auto& [field, value] : values) {
     const std::string problem = CheckPartDimension(field, value);
@@ -104,8 +104,8 @@ std::vector<double> NearbyGauges(double thickness, const std::vector<double>& ga
   const auto at_or_above =
       std::lower_bound(sorted.begin(), sorted.end(), thickness - tolerance) - sorted.begin();
   const long first = std::max(0L, static_cast<long>(at_or_above) - per_side);
-  const long last = std::min(static_cast<long>(sorted.size()),
-                             static_cast<long>(at_or_above) + per_side);
+  const long last =
+      std::min(static_cast<long>(sorted.size()), static_cast<long>(at_or_above) + per_side);
   return std::vector<double>(sorted.begin() + first, sorted.begin() + last);
 }
 

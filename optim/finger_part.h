@@ -16,7 +16,7 @@ namespace dribble {
 
 /// One constraint of the study, evaluated on the part's own periodic orbit.
 struct PartConstraint {
-  std::string label;   ///< as the optimiser prints it, "deflection_ratio <= 0.15"
+  std::string label;  ///< as the optimiser prints it, "deflection_ratio <= 0.15"
   std::string metric;
   double value = 0.0;  ///< the metric at the part; NaN when its orbit has none
   double bound = 0.0;

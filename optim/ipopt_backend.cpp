@@ -56,10 +56,10 @@ RunFunction LoadPlugin() {
   static RunFunction run = nullptr;
   static std::string errors;
   std::call_once(once, [] {
-    run = reinterpret_cast<RunFunction>(LoadPluginSymbol(
-        {DRIBBLE_IPOPT_PLUGIN_BUILD_PATH, DRIBBLE_IPOPT_PLUGIN_INSTALL_PATH,
-         ExecutableDirectory() + "../lib/dribble/libdribble_ipopt.so"},
-        "dribble_run_ipopt", &errors));
+    run = reinterpret_cast<RunFunction>(
+        LoadPluginSymbol({DRIBBLE_IPOPT_PLUGIN_BUILD_PATH, DRIBBLE_IPOPT_PLUGIN_INSTALL_PATH,
+                          ExecutableDirectory() + "../lib/dribble/libdribble_ipopt.so"},
+                         "dribble_run_ipopt", &errors));
   });
   if (run == nullptr) throw std::runtime_error("the Ipopt plug-in could not be loaded:" + errors);
   return run;

@@ -5,11 +5,11 @@
 // evaluation returns false to Ipopt, which then cuts the step.
 #include "optim/ipopt_plugin.h"
 
-#include <IpIpoptApplication.hpp>
-#include <IpTNLP.hpp>
-
 #include <algorithm>
 #include <cmath>
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
 
 namespace dribble {
 
@@ -153,22 +153,38 @@ class DesignTnlp : public Ipopt::TNLP {
 
 std::string StatusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "solve_succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "solved_to_acceptable_level";
-    case Ipopt::Infeasible_Problem_Detected: return "infeasible_problem_detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "search_direction_too_small";
-    case Ipopt::Diverging_Iterates: return "diverging_iterates";
-    case Ipopt::User_Requested_Stop: return "user_requested_stop";
-    case Ipopt::Feasible_Point_Found: return "feasible_point_found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "max_iterations";
-    case Ipopt::Restoration_Failed: return "restoration_failed";
-    case Ipopt::Error_In_Step_Computation: return "error_in_step_computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "max_cpu_time";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "not_enough_degrees_of_freedom";
-    case Ipopt::Invalid_Problem_Definition: return "invalid_problem_definition";
-    case Ipopt::Invalid_Option: return "invalid_option";
-    case Ipopt::Invalid_Number_Detected: return "invalid_number_detected";
-    default: return "internal_error";
+    case Ipopt::Solve_Succeeded:
+      return "solve_succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "solved_to_acceptable_level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "infeasible_problem_detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "search_direction_too_small";
+    case Ipopt::Diverging_Iterates:
+      return "diverging_iterates";
+    case Ipopt::User_Requested_Stop:
+      return "user_requested_stop";
+    case Ipopt::Feasible_Point_Found:
+      return "feasible_point_found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "max_iterations";
+    case Ipopt::Restoration_Failed:
+      return "restoration_failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "error_in_step_computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "max_cpu_time";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "not_enough_degrees_of_freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "invalid_problem_definition";
+    case Ipopt::Invalid_Option:
+      return "invalid_option";
+    case Ipopt::Invalid_Number_Detected:
+      return "invalid_number_detected";
+    default:
+      return "internal_error";
   }
 }
 
@@ -183,7 +199,8 @@ extern "C" void dribble_run_ipopt(dribble::IpoptProblem* problem, const std::vec
   const std::vector<double>& u0 = *start;
   const IpoptSettings& s = *settings;
   IpoptOutcome& run = *outcome;
-  Ipopt::SmartPtr<DesignTnlp> tnlp = new DesignTnlp(*problem, u0, s.fd_step, s.sensitivity_gradient);
+  Ipopt::SmartPtr<DesignTnlp> tnlp =
+      new DesignTnlp(*problem, u0, s.fd_step, s.sensitivity_gradient);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");

@@ -33,7 +33,7 @@ class IpoptProblem {
 struct IpoptSettings {
   int max_iterations = 100;
   double tolerance = 1e-6;
-  double fd_step = 1e-4;             ///< central differences in u, one-sided at a bound
+  double fd_step = 1e-4;              ///< central differences in u, one-sided at a bound
   bool sensitivity_gradient = false;  ///< IpoptProblem::Gradient instead of differences
 };
 

@@ -1,6 +1,7 @@
 #include "optim/metric_table.h"
 
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "model/analysis/floquet.h"
@@ -64,58 +65,53 @@ double BallLostCycle(const MetricInputs& in) {
   return s.ball_lost ? static_cast<double>(s.lost_cycle) : kNaN;
 }
 
+namespace table {
+
+using S = MetricSource;
+using A = AdverseSide;
+using P = PeriodMetrics;
+using C = ClosedLoopSummary;
+
+// One row a metric, aligned: a table, wider than the 100 columns elsewhere.
+// clang-format off
+const MetricInfo kRows[] = {
+  {"spectral_radius",          "1",   S::kOrbit,      A::kLarger,  {"1", 1.0},    SpectralRadius},
+  {"contact_time_hand",        "s",   S::kPeriod,     A::kSmaller, {"ms", 1e3},   PeriodValue<&P::contact_time_hand>},
+  {"contact_time_floor",       "s",   S::kPeriod,     A::kNeither, {"ms", 1e3},   PeriodValue<&P::contact_time_floor>},
+  {"peak_power",               "W",   S::kPeriod,     A::kLarger,  {"W", 1.0},    PeriodValue<&P::peak_power>},
+  {"energy_per_cycle",         "J",   S::kPeriod,     A::kLarger,  {"J", 1.0},    PeriodValue<&P::energy_per_cycle>},
+  {"peak_finger_energy",       "J",   S::kPeriod,     A::kLarger,  {"J", 1.0},    PeriodValue<&P::peak_finger_energy>},
+  {"peak_hand_force",          "N",   S::kPeriod,     A::kLarger,  {"N", 1.0},    PeriodValue<&P::peak_hand_force>},
+  {"peak_floor_force",         "N",   S::kPeriod,     A::kLarger,  {"N", 1.0},    PeriodValue<&P::peak_floor_force>},
+  {"apex_height",              "m",   S::kPeriod,     A::kNeither, {"m", 1.0},    PeriodValue<&P::apex_height>},
+  {"peak_deflection",          "m",   S::kPeriod,     A::kLarger,  {"mm", 1e3},   PeriodValue<&P::peak_deflection>},
+  {"deflection_ratio",         "1",   S::kPeriod,     A::kLarger,  {"1", 1.0},    PeriodValue<&P::deflection_ratio>},
+  {"max_stress",               "Pa",  S::kPeriod,     A::kLarger,  {"MPa", 1e-6}, PeriodValue<&P::max_stress>},
+  {"stress_safety_factor",     "1",   S::kPeriod,     A::kSmaller, {"1", 1.0},    PeriodValue<&P::stress_safety_factor>},
+  {"fatigue_safety_factor",    "1",   S::kPeriod,     A::kSmaller, {"1", 1.0},    FatigueSafetyFactor},
+  {"clamp_moment",             "N m", S::kPeriod,     A::kLarger,  {"N m", 1.0},  ClampMoment},
+  {"finger_mass",              "kg",  S::kFinger,     A::kNeither, {"g", 1e3},    Mass},
+  {"first_natural_frequency",  "Hz",  S::kFinger,     A::kSmaller, {"Hz", 1.0},   NaturalFrequency},
+  {"stiffness_at_contact",     "N/m", S::kFinger,     A::kNeither, {"N/m", 1.0},  StiffnessAtContact},
+  {"lateral_convergence_rate", "1",   S::kClosedLoop, A::kLarger,  {"1", 1.0},    SummaryValue<&C::lateral_convergence_rate>},
+  {"steady_lateral_error",     "m",   S::kClosedLoop, A::kLarger,  {"mm", 1e3},   SummaryValue<&C::steady_lateral_error>},
+  {"observer_max_error",       "m",   S::kClosedLoop, A::kLarger,  {"mm", 1e3},   SummaryValue<&C::observer_max_error>},
+  {"observer_end_error",       "m",   S::kClosedLoop, A::kLarger,  {"mm", 1e3},   SummaryValue<&C::observer_end_error>},
+  {"peak_finger_force",        "N",   S::kClosedLoop, A::kLarger,  {"N", 1.0},    SummaryValue<&C::peak_finger_force>},
+  {"cycles_to_1mm",            "1",   S::kClosedLoop, A::kLarger,  {"1", 1.0},    SummaryValue<&C::cycles_to_1mm>},
+  {"ball_lost",                "1",   S::kClosedLoop, A::kLarger,  {"1", 1.0},    BallLost},
+  {"ball_lost_cycle",          "1",   S::kClosedLoop, A::kNeither, {"1", 1.0},    BallLostCycle},
+  {"ball_lost_fraction",       "1",   S::kAggregate,  A::kLarger,  {"1", 1.0},    nullptr},
+};
+// clang-format on
+
+}  // namespace table
+
 }  // namespace
 
 const std::vector<MetricInfo>& MetricTable() {
-  using S = MetricSource;
-  using A = AdverseSide;
-  using P = PeriodMetrics;
-  using C = ClosedLoopSummary;
-  static const std::vector<MetricInfo> table = {
-      {"spectral_radius", "1", S::kOrbit, A::kLarger, {"1", 1.0}, SpectralRadius},
-      {"contact_time_hand", "s", S::kPeriod, A::kSmaller, {"ms", 1e3},
-       PeriodValue<&P::contact_time_hand>},
-      {"contact_time_floor", "s", S::kPeriod, A::kNeither, {"ms", 1e3},
-       PeriodValue<&P::contact_time_floor>},
-      {"peak_power", "W", S::kPeriod, A::kLarger, {"W", 1.0}, PeriodValue<&P::peak_power>},
-      {"energy_per_cycle", "J", S::kPeriod, A::kLarger, {"J", 1.0},
-       PeriodValue<&P::energy_per_cycle>},
-      {"peak_finger_energy", "J", S::kPeriod, A::kLarger, {"J", 1.0},
-       PeriodValue<&P::peak_finger_energy>},
-      {"peak_hand_force", "N", S::kPeriod, A::kLarger, {"N", 1.0},
-       PeriodValue<&P::peak_hand_force>},
-      {"peak_floor_force", "N", S::kPeriod, A::kLarger, {"N", 1.0},
-       PeriodValue<&P::peak_floor_force>},
-      {"apex_height", "m", S::kPeriod, A::kNeither, {"m", 1.0}, PeriodValue<&P::apex_height>},
-      {"peak_deflection", "m", S::kPeriod, A::kLarger, {"mm", 1e3},
-       PeriodValue<&P::peak_deflection>},
-      {"deflection_ratio", "1", S::kPeriod, A::kLarger, {"1", 1.0},
-       PeriodValue<&P::deflection_ratio>},
-      {"max_stress", "Pa", S::kPeriod, A::kLarger, {"MPa", 1e-6}, PeriodValue<&P::max_stress>},
-      {"stress_safety_factor", "1", S::kPeriod, A::kSmaller, {"1", 1.0},
-       PeriodValue<&P::stress_safety_factor>},
-      {"fatigue_safety_factor", "1", S::kPeriod, A::kSmaller, {"1", 1.0}, FatigueSafetyFactor},
-      {"clamp_moment", "N m", S::kPeriod, A::kLarger, {"N m", 1.0}, ClampMoment},
-      {"finger_mass", "kg", S::kFinger, A::kNeither, {"g", 1e3}, Mass},
-      {"first_natural_frequency", "Hz", S::kFinger, A::kSmaller, {"Hz", 1.0}, NaturalFrequency},
-      {"stiffness_at_contact", "N/m", S::kFinger, A::kNeither, {"N/m", 1.0}, StiffnessAtContact},
-      {"lateral_convergence_rate", "1", S::kClosedLoop, A::kLarger, {"1", 1.0},
-       SummaryValue<&C::lateral_convergence_rate>},
-      {"steady_lateral_error", "m", S::kClosedLoop, A::kLarger, {"mm", 1e3},
-       SummaryValue<&C::steady_lateral_error>},
-      {"observer_max_error", "m", S::kClosedLoop, A::kLarger, {"mm", 1e3},
-       SummaryValue<&C::observer_max_error>},
-      {"observer_end_error", "m", S::kClosedLoop, A::kLarger, {"mm", 1e3},
-       SummaryValue<&C::observer_end_error>},
-      {"peak_finger_force", "N", S::kClosedLoop, A::kLarger, {"N", 1.0},
-       SummaryValue<&C::peak_finger_force>},
-      {"cycles_to_1mm", "1", S::kClosedLoop, A::kLarger, {"1", 1.0},
-       SummaryValue<&C::cycles_to_1mm>},
-      {"ball_lost", "1", S::kClosedLoop, A::kLarger, {"1", 1.0}, BallLost},
-      {"ball_lost_cycle", "1", S::kClosedLoop, A::kNeither, {"1", 1.0}, BallLostCycle},
-      {"ball_lost_fraction", "1", S::kAggregate, A::kLarger, {"1", 1.0}, nullptr},
-  };
-  return table;
+  static const std::vector<MetricInfo> rows(std::begin(table::kRows), std::end(table::kRows));
+  return rows;
 }
 
 const MetricInfo* FindMetric(const std::string& name) {

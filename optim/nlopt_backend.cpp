@@ -18,9 +18,9 @@ struct Algorithm {
 };
 
 const Algorithm kAlgorithms[] = {
-    {"LN_COBYLA", NLOPT_LN_COBYLA, true},     {"LN_BOBYQA", NLOPT_LN_BOBYQA, false},
+    {"LN_COBYLA", NLOPT_LN_COBYLA, true},          {"LN_BOBYQA", NLOPT_LN_BOBYQA, false},
     {"LN_NELDERMEAD", NLOPT_LN_NELDERMEAD, false}, {"LN_SBPLX", NLOPT_LN_SBPLX, false},
-    {"GN_DIRECT_L", NLOPT_GN_DIRECT_L, false}, {"GN_ISRES", NLOPT_GN_ISRES, true},
+    {"GN_DIRECT_L", NLOPT_GN_DIRECT_L, false},     {"GN_ISRES", NLOPT_GN_ISRES, true},
     {"GN_CRS2_LM", NLOPT_GN_CRS2_LM, false},
 };
 
@@ -81,18 +81,30 @@ void Constraints(unsigned m, double* result, unsigned, const double* x, double* 
 
 std::string ResultName(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "success";
-    case NLOPT_STOPVAL_REACHED: return "stopval_reached";
-    case NLOPT_FTOL_REACHED: return "ftol_reached";
-    case NLOPT_XTOL_REACHED: return "xtol_reached";
-    case NLOPT_MAXEVAL_REACHED: return "max_evaluations";
-    case NLOPT_MAXTIME_REACHED: return "max_time";
-    case NLOPT_FAILURE: return "failure";
-    case NLOPT_INVALID_ARGS: return "invalid_args";
-    case NLOPT_OUT_OF_MEMORY: return "out_of_memory";
-    case NLOPT_ROUNDOFF_LIMITED: return "roundoff_limited";
-    case NLOPT_FORCED_STOP: return "forced_stop";
-    default: return "unknown";
+    case NLOPT_SUCCESS:
+      return "success";
+    case NLOPT_STOPVAL_REACHED:
+      return "stopval_reached";
+    case NLOPT_FTOL_REACHED:
+      return "ftol_reached";
+    case NLOPT_XTOL_REACHED:
+      return "xtol_reached";
+    case NLOPT_MAXEVAL_REACHED:
+      return "max_evaluations";
+    case NLOPT_MAXTIME_REACHED:
+      return "max_time";
+    case NLOPT_FAILURE:
+      return "failure";
+    case NLOPT_INVALID_ARGS:
+      return "invalid_args";
+    case NLOPT_OUT_OF_MEMORY:
+      return "out_of_memory";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "roundoff_limited";
+    case NLOPT_FORCED_STOP:
+      return "forced_stop";
+    default:
+      return "unknown";
   }
 }
 

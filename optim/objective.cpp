@@ -1,10 +1,10 @@
 #include "optim/objective.h"
 
-#include "optim/metric_table.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "optim/metric_table.h"
 
 namespace dribble {
 
@@ -23,7 +23,8 @@ ValidationReport Validate(const ObjectiveSpec& spec) {
     const std::string p = "objective[" + std::to_string(i) + "]";
     const ObjectiveTerm& t = spec.terms[i];
     if (!KnownMetric(t.metric)) {
-      report.Add(p + ".metric", "unknown metric '" + t.metric + "' (expected one of: " + MetricList() + ")");
+      report.Add(p + ".metric",
+                 "unknown metric '" + t.metric + "' (expected one of: " + MetricList() + ")");
     }
     report.RequireFinite(p + ".weight", t.weight);
     report.RequirePositive(p + ".scale", t.scale);
@@ -32,14 +33,15 @@ ValidationReport Validate(const ObjectiveSpec& spec) {
     const std::string p = "constraints[" + std::to_string(i) + "]";
     const MetricConstraint& c = spec.constraints[i];
     if (!KnownMetric(c.metric)) {
-      report.Add(p + ".metric", "unknown metric '" + c.metric + "' (expected one of: " + MetricList() + ")");
+      report.Add(p + ".metric",
+                 "unknown metric '" + c.metric + "' (expected one of: " + MetricList() + ")");
     }
     report.RequirePositive(p + ".scale", c.scale);
     if (!std::isfinite(c.lower) && !std::isfinite(c.upper)) {
       report.Add(p, "needs a finite lower or upper bound");
     } else if (std::isfinite(c.lower) && std::isfinite(c.upper) && !(c.upper > c.lower)) {
-      report.Add(p + ".upper", "must be > lower (" + FormatNumber(c.lower) + "), got " +
-                                   FormatNumber(c.upper));
+      report.Add(p + ".upper",
+                 "must be > lower (" + FormatNumber(c.lower) + "), got " + FormatNumber(c.upper));
     }
   }
   return report;
@@ -56,7 +58,8 @@ double ObjectiveValue(const ObjectiveSpec& spec, const DesignEvaluation& e) {
 
 double ConstraintMetric(const DesignEvaluation& e, const std::string& metric) {
   const double v = e.Metric(metric);
-  if (std::isnan(v) && metric == "stress_safety_factor" && e.ok() && e.Metric("max_stress") == 0.0) {
+  if (std::isnan(v) && metric == "stress_safety_factor" && e.ok() &&
+      e.Metric("max_stress") == 0.0) {
     return std::numeric_limits<double>::infinity();
   }
   return v;

@@ -38,16 +38,20 @@ CampaignPlan PlanCampaign(std::vector<std::string> materials, const std::string&
   return plan;
 }
 
-IndexedStarts RunCampaignItems(const CampaignPlan& plan, const CandidateProblemFactory& make_problem,
+IndexedStarts RunCampaignItems(const CampaignPlan& plan,
+                               const CandidateProblemFactory& make_problem,
                                const OptimizerOptions& optimizer, double solver_rtol,
                                std::atomic<bool>* failed) {
   IndexedStarts done(plan.mine.size());
-  ParallelFor(static_cast<int>(plan.mine.size()), plan.item_threads, [&](int k) {
-    const WorkItem& item = plan.mine[static_cast<std::size_t>(k)];
-    DesignProblem problem = make_problem(item.candidate, item.store_run);
-    done[static_cast<std::size_t>(k)] = {item.candidate,
-                                         RunStart(problem, optimizer, solver_rtol, item.start)};
-  }, failed);
+  ParallelFor(
+      static_cast<int>(plan.mine.size()), plan.item_threads,
+      [&](int k) {
+        const WorkItem& item = plan.mine[static_cast<std::size_t>(k)];
+        DesignProblem problem = make_problem(item.candidate, item.store_run);
+        done[static_cast<std::size_t>(k)] = {item.candidate,
+                                             RunStart(problem, optimizer, solver_rtol, item.start)};
+      },
+      failed);
   return done;
 }
 

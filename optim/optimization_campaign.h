@@ -64,7 +64,8 @@ using CandidateProblemFactory = std::function<DesignProblem(int candidate, int s
 /// its own problem and solver memory. An item that throws sets `failed`
 /// (nullable), which the caller's stop request may read to stop the
 /// others; the exception is rethrown.
-IndexedStarts RunCampaignItems(const CampaignPlan& plan, const CandidateProblemFactory& make_problem,
+IndexedStarts RunCampaignItems(const CampaignPlan& plan,
+                               const CandidateProblemFactory& make_problem,
                                const OptimizerOptions& optimizer, double solver_rtol,
                                std::atomic<bool>* failed = nullptr);
 

@@ -14,8 +14,8 @@
 namespace dribble {
 
 const std::vector<std::string>& NloptAlgorithmNames() {
-  static const std::vector<std::string> names = {"LN_COBYLA",   "LN_BOBYQA", "LN_NELDERMEAD",
-                                                 "LN_SBPLX",    "GN_DIRECT_L", "GN_ISRES",
+  static const std::vector<std::string> names = {"LN_COBYLA", "LN_BOBYQA",   "LN_NELDERMEAD",
+                                                 "LN_SBPLX",  "GN_DIRECT_L", "GN_ISRES",
                                                  "GN_CRS2_LM"};
   return names;
 }
@@ -38,16 +38,17 @@ ValidationReport Validate(const OptimizerOptions& o) {
     if (s != "ipopt" && !IsNloptAlgorithm(s)) {
       std::string list = "ipopt";
       for (const auto& n : NloptAlgorithmNames()) list += ", " + n;
-      report.Add("optimize.backend", "unknown back-end '" + s + "' (expected one of: " + list +
-                                         ", or GLOBAL+LOCAL)");
+      report.Add("optimize.backend",
+                 "unknown back-end '" + s + "' (expected one of: " + list + ", or GLOBAL+LOCAL)");
     }
   }
   if (stages.size() == 2 && (stages[0] == "ipopt")) {
-    report.Add("optimize.backend", "ipopt can only be the local stage of a chain, got '" +
-                                       o.backend + "'");
+    report.Add("optimize.backend",
+               "ipopt can only be the local stage of a chain, got '" + o.backend + "'");
   }
   if (o.max_evaluations < 1) {
-    report.Add("optimize.max_evaluations", "must be >= 1, got " + std::to_string(o.max_evaluations));
+    report.Add("optimize.max_evaluations",
+               "must be >= 1, got " + std::to_string(o.max_evaluations));
   }
   report.RequirePositive("optimize.xtol_rel", o.xtol_rel);
   report.RequirePositive("optimize.ftol_rel", o.ftol_rel);
@@ -228,8 +229,8 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
       std::string violated;
       for (const auto& c : result.constraints) {
         if (!c.satisfied) {
-          violated += (violated.empty() ? "" : "; ") + c.label + " (value " +
-                      FormatNumber(c.value) + ")";
+          violated +=
+              (violated.empty() ? "" : "; ") + c.label + " (value " + FormatNumber(c.value) + ")";
         }
       }
       result.message = "no feasible design found; violated: " + violated;
@@ -240,8 +241,8 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
   }
   if (result.interrupted) {
     result.termination = "interrupted";
-    result.message = "stopped on request after " + std::to_string(result.evaluations) +
-                     " evaluations";
+    result.message =
+        "stopped on request after " + std::to_string(result.evaluations) + " evaluations";
   }
   return result;
 }
@@ -274,10 +275,13 @@ OptimizationResult Optimize(DesignProblem& problem, const OptimizerOptions& opti
   stop_on_failure(problem);
   for (DesignProblem& p : copies) stop_on_failure(p);
   std::vector<StartOutcome> outcomes(static_cast<std::size_t>(starts));
-  ParallelFor(starts, UsesIpopt(options) ? 1 : threads, [&](int s) {
-    DesignProblem& p = s == 0 ? problem : copies[static_cast<std::size_t>(s - 1)];
-    outcomes[static_cast<std::size_t>(s)] = RunStart(p, options, solver_rtol, s);
-  }, &failed);
+  ParallelFor(
+      starts, UsesIpopt(options) ? 1 : threads,
+      [&](int s) {
+        DesignProblem& p = s == 0 ? problem : copies[static_cast<std::size_t>(s - 1)];
+        outcomes[static_cast<std::size_t>(s)] = RunStart(p, options, solver_rtol, s);
+      },
+      &failed);
   OptimizationResult result = CombineStarts(problem, options, std::move(outcomes));
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -289,7 +293,8 @@ FailureSummary SummariseFailures(const OptimizationResult& result, const DesignS
   FailureSummary summary;
   summary.radius = radius;
   const bool has_design = static_cast<int>(result.design.size()) == space.size();
-  const std::vector<double> best = has_design ? space.ToScaled(result.design) : std::vector<double>{};
+  const std::vector<double> best =
+      has_design ? space.ToScaled(result.design) : std::vector<double>{};
   for (const FailedEvaluation& f : result.failures) {
     auto it = std::find_if(summary.by_reason.begin(), summary.by_reason.end(),
                            [&f](const auto& entry) { return entry.first == f.reason; });
@@ -301,7 +306,8 @@ FailureSummary SummariseFailures(const OptimizationResult& result, const DesignS
     if (!has_design || static_cast<int>(f.design.size()) != space.size()) continue;
     const std::vector<double> u = space.ToScaled(f.design);
     double distance = 0.0;
-    for (std::size_t i = 0; i < u.size(); ++i) distance = std::max(distance, std::abs(u[i] - best[i]));
+    for (std::size_t i = 0; i < u.size(); ++i)
+      distance = std::max(distance, std::abs(u[i] - best[i]));
     summary.near_optimum += distance <= radius;
   }
   return summary;

@@ -19,13 +19,13 @@ struct OptimizerOptions {
   /// NLopt algorithm name (LN_COBYLA, LN_BOBYQA, LN_NELDERMEAD, LN_SBPLX,
   /// GN_DIRECT_L, GN_ISRES, GN_CRS2_LM), a chain "GLOBAL+LOCAL", or "ipopt".
   std::string backend = "LN_COBYLA";
-  int max_evaluations = 300;      ///< per start (the chain splits it evenly)
-  double xtol_rel = 1e-6;         ///< on the scaled design
+  int max_evaluations = 300;  ///< per start (the chain splits it evenly)
+  double xtol_rel = 1e-6;     ///< on the scaled design
   double ftol_rel = 1e-10;
-  int multistart = 0;             ///< random starts besides the initial design
-  unsigned seed = 1;              ///< for the random starts and NLopt's stochastic algorithms
-  double failure_penalty = 1e3;   ///< NLopt: f = worst finite f so far + this
-  double fd_step = 0.0;           ///< Ipopt: scaled FD step; 0 = cbrt(solver rtol) clipped to [1e-4, 1e-2]
+  int multistart = 0;            ///< random starts besides the initial design
+  unsigned seed = 1;             ///< for the random starts and NLopt's stochastic algorithms
+  double failure_penalty = 1e3;  ///< NLopt: f = worst finite f so far + this
+  double fd_step = 0.0;  ///< Ipopt: scaled FD step; 0 = cbrt(solver rtol) clipped to [1e-4, 1e-2]
   double ipopt_tolerance = 1e-6;
   /// Ipopt's gradients: "fd" (central differences of whole evaluations,
   /// 2n per gradient, each journalled), "sensitivity" (CVODES parameter
@@ -33,7 +33,7 @@ struct OptimizerOptions {
   /// "auto": sensitivity where the problem has it (open loop, nominal
   /// evaluation), else fd.
   std::string gradient = "auto";
-  double active_tolerance = 1e-3; ///< |g| below this (scaled) marks a constraint active
+  double active_tolerance = 1e-3;  ///< |g| below this (scaled) marks a constraint active
 };
 
 /// The NLopt back-end names this build offers.
@@ -44,7 +44,7 @@ ValidationReport Validate(const OptimizerOptions& options);
 struct ConstraintReport {
   std::string label, metric;
   double value = 0.0, bound = 0.0;
-  double g = 0.0;      ///< scaled: <= 0 is satisfied
+  double g = 0.0;  ///< scaled: <= 0 is satisfied
   bool active = false;
   bool satisfied = true;
 };
@@ -57,7 +57,8 @@ struct FailedEvaluation {
 };
 
 struct OptimizationResult {
-  std::string termination;  ///< "converged", "max_evaluations", "failed", "infeasible", "interrupted", ...
+  /// "converged", "max_evaluations", "failed", "infeasible", "interrupted", ...
+  std::string termination;
   std::string message;
   bool feasible = false;
   std::vector<std::string> names;
@@ -88,13 +89,13 @@ FailureSummary SummariseFailures(const OptimizationResult& result, const DesignS
 /// A start depends on its index alone, never on the other starts, so the
 /// outcomes can be computed anywhere (thread, MPI rank) and combined.
 struct StartOutcome {
-  int start = 0;                 ///< 0 = the initial design, k = the k-th random start
-  bool has_best = false;         ///< some evaluation succeeded
-  ProblemEvaluation best;        ///< the start's DesignProblem::best()
+  int start = 0;           ///< 0 = the initial design, k = the k-th random start
+  bool has_best = false;   ///< some evaluation succeeded
+  ProblemEvaluation best;  ///< the start's DesignProblem::best()
   long evaluations = 0, replayed = 0, failed = 0;
   bool interrupted = false;
-  bool ok = false;               ///< a stage's back-end reported success
-  std::string status;            ///< the last stage's status (NLopt result, Ipopt status)
+  bool ok = false;     ///< a stage's back-end reported success
+  std::string status;  ///< the last stage's status (NLopt result, Ipopt status)
   double wall_time_s = 0.0;
   std::vector<FailedEvaluation> failures;  ///< the start's failed evaluations, in order
 };

@@ -1,9 +1,9 @@
 #include "optim/pareto_front.h"
 
-#include "optim/metric_table.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "optim/metric_table.h"
 
 namespace dribble {
 
@@ -13,7 +13,8 @@ ValidationReport Validate(const ParetoOptions& o) {
     report.Add("optimize.pareto.metrics",
                "needs 2 or 3 metrics, got " + std::to_string(o.metrics.size()));
   }
-  if (o.levels < 2) report.Add("optimize.pareto.levels", "must be >= 2, got " + std::to_string(o.levels));
+  if (o.levels < 2)
+    report.Add("optimize.pareto.levels", "must be >= 2, got " + std::to_string(o.levels));
   for (std::size_t i = 0; i < o.metrics.size(); ++i) {
     if (FindMetric(o.metrics[i].metric) == nullptr) {
       report.Add("optimize.pareto.metrics[" + std::to_string(i) + "].metric",

@@ -120,7 +120,8 @@ std::vector<ModelParams> RobustnessSamples(const ModelParams& design,
   return perturbed;
 }
 
-SampleEvaluator OrbitSampleEvaluator(const StartingPoint& start, const EvaluationSettings& settings) {
+SampleEvaluator OrbitSampleEvaluator(const StartingPoint& start,
+                                     const EvaluationSettings& settings) {
   return [start, settings](const ModelParams& p) { return EvaluateDesign(p, start, settings); };
 }
 

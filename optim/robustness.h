@@ -33,7 +33,7 @@ struct SensorNoiseSpread {
 struct RobustnessOptions {
   std::vector<ParameterSpread> spreads;
   SensorNoiseSpread sensor_noise;
-  int samples = 16;       ///< >= 1
+  int samples = 16;  ///< >= 1
   unsigned seed = 1;
   double quantile = 1.0;  ///< on the adverse side, in [0.5, 1]; 1 = worst case
 };
@@ -51,7 +51,8 @@ struct RobustnessReport {
 /// solver memory.
 using SampleEvaluator = std::function<DesignEvaluation(const ModelParams&)>;
 /// EvaluateDesign from `start` with `settings`, as a sample evaluator.
-SampleEvaluator OrbitSampleEvaluator(const StartingPoint& start, const EvaluationSettings& settings);
+SampleEvaluator OrbitSampleEvaluator(const StartingPoint& start,
+                                     const EvaluationSettings& settings);
 
 /// The perturbed copies of `design`, drawn in order from the seed: sample s
 /// is the same wherever it is solved.

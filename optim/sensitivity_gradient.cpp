@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "model/analysis/floquet.h"
-#include "model/system/parameter_family.h"
 #include "model/analysis/periodic_orbit.h"
+#include "model/system/parameter_family.h"
 
 namespace dribble {
 
@@ -90,14 +90,13 @@ TangentEvaluations EvaluateAlongOrbitTangent(const DesignParamsAt& params_at,
     for (int j = 0; j < variables; ++j) {
       for (int side : {+1, -1}) {
         const double step = side > 0 ? step_plus[j] : step_minus[j];
-        DesignEvaluation e =
-            step == 0.0 ? centre
-                        : EvaluatePeriodFrom(params_at(j, side * step),
-                                             y + side * step * tangent.col(j), start, section,
-                                             settings);
+        DesignEvaluation e = step == 0.0 ? centre
+                                         : EvaluatePeriodFrom(params_at(j, side * step),
+                                                              y + side * step * tangent.col(j),
+                                                              start, section, settings);
         if (!e.ok()) {
-          out.message = "variable " + std::to_string(j) + ", step " +
-                        std::to_string(side * step) + ": " + e.message;
+          out.message = "variable " + std::to_string(j) + ", step " + std::to_string(side * step) +
+                        ": " + e.message;
           return out;
         }
         (side > 0 ? out.plus : out.minus).push_back(std::move(e));

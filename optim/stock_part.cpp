@@ -41,8 +41,8 @@ ValidationReport Validate(const StockSearchOptions& o) {
   report.RequireInRange("width_grid", o.width_grid, kStripDimension);
   report.RequireNonNegative("width_lower", o.width_lower);
   if (!(o.width_upper > o.width_lower)) {
-    report.Add("width_upper", "must be > width_lower (" + FormatNumber(o.width_lower) +
-                                  "), got " + FormatNumber(o.width_upper));
+    report.Add("width_upper", "must be > width_lower (" + FormatNumber(o.width_lower) + "), got " +
+                                  FormatNumber(o.width_upper));
   }
   report.RequireInRange("feasibility_tolerance", o.feasibility_tolerance, NonNegative(1.0, ""));
   return report;
@@ -66,8 +66,7 @@ std::vector<std::pair<double, double>> StockCandidateDimensions(const FingerPara
 }
 
 std::vector<PartConstraint> StockConstraints(const ObjectiveSpec& spec,
-                                             const DesignEvaluation& evaluation,
-                                             double tolerance) {
+                                             const DesignEvaluation& evaluation, double tolerance) {
   const std::vector<ConstraintLabel> labels = ConstraintLabels(spec);
   const std::vector<double> g = ConstraintValues(spec, evaluation);
   std::vector<PartConstraint> out;
@@ -92,9 +91,8 @@ StockChoice ChooseStockPart(const ModelParams& designed, const ObjectiveSpec& sp
     c.objective = ObjectiveValue(spec, c.evaluation);
     c.constraints = ConstraintValues(spec, c.evaluation);
     c.feasible = c.evaluation.ok() && std::isfinite(c.objective) &&
-                 std::all_of(c.constraints.begin(), c.constraints.end(), [&](double g) {
-                   return g <= options.feasibility_tolerance;
-                 });
+                 std::all_of(c.constraints.begin(), c.constraints.end(),
+                             [&](double g) { return g <= options.feasibility_tolerance; });
     choice.candidates.push_back(std::move(c));
   }
   for (std::size_t i = 0; i < choice.candidates.size(); ++i) {

@@ -1,23 +1,23 @@
 #include "optim/study_store.h"
 
-#include "model/core/fnv1a.h"
-
 #include <sqlite3.h>
 
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <unordered_map>
+
+#include "model/core/fnv1a.h"
 
 namespace dribble {
 
 namespace {
 
-constexpr int kSchemaVersion = 2;         // PRAGMA user_version of a study store
-constexpr int kChecksumlessVersion = 1;   // stores before the per-row checksum
-constexpr int kBusyTimeoutMs = 60000;     // writers of a shared store wait this long
+constexpr int kSchemaVersion = 2;        // PRAGMA user_version of a study store
+constexpr int kChecksumlessVersion = 1;  // stores before the per-row checksum
+constexpr int kBusyTimeoutMs = 60000;    // writers of a shared store wait this long
 
 // The schema; the evaluations_wide view is rebuilt as value names appear.
 constexpr const char* kSchema = R"sql(
@@ -187,11 +187,21 @@ std::string JsonString(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char escape[8];
@@ -228,12 +238,11 @@ NamedValues DesignValues(const EvaluationRecord& record) {
 // The row's checksum: FNV-1a 64 of every stored field of the evaluation,
 // its values by their 17-digit text (which reads back bit for bit).
 std::string RowChecksum(const EvaluationRecord& r) {
-  std::string text = std::to_string(r.run) + "\n" + std::to_string(r.sequence) + "\n" + r.outcome +
-                     "\n" + r.message + "\n" +
-                     (std::isnan(r.objective) ? "null" : FormatDouble(r.objective)) + "\n" +
-                     FormatDouble(r.wall_time_s) + "\n" + r.backend + "\n" + r.program_version +
-                     "\n" + r.created_utc + "\n" + JsonObject(DesignValues(r)) + "\n" +
-                     JsonObject(r.metrics);
+  std::string text =
+      std::to_string(r.run) + "\n" + std::to_string(r.sequence) + "\n" + r.outcome + "\n" +
+      r.message + "\n" + (std::isnan(r.objective) ? "null" : FormatDouble(r.objective)) + "\n" +
+      FormatDouble(r.wall_time_s) + "\n" + r.backend + "\n" + r.program_version + "\n" +
+      r.created_utc + "\n" + JsonObject(DesignValues(r)) + "\n" + JsonObject(r.metrics);
   // Rows without orbit values keep the checksum they were written with.
   if (!r.orbit.empty()) text += "\n" + JsonObject(r.orbit);
   return Fnv1aHex(text);
@@ -257,12 +266,13 @@ void CheckValues(const EvaluationRecord& record, const NamedValues& values, cons
 
 void CheckRecord(const EvaluationRecord& record) {
   if (record.run < 0 || record.sequence < 0) {
-    throw std::invalid_argument("evaluation (" + Where(record) + "): run and sequence must be >= 0");
+    throw std::invalid_argument("evaluation (" + Where(record) +
+                                "): run and sequence must be >= 0");
   }
   if (record.design_names.size() != record.design.size()) {
-    throw std::invalid_argument("evaluation (" + Where(record) + "): " +
-                                std::to_string(record.design_names.size()) + " design names for " +
-                                std::to_string(record.design.size()) + " values");
+    throw std::invalid_argument(
+        "evaluation (" + Where(record) + "): " + std::to_string(record.design_names.size()) +
+        " design names for " + std::to_string(record.design.size()) + " values");
   }
   CheckValues(record, DesignValues(record), "design variable");
   CheckValues(record, record.metrics, "metric");
@@ -291,8 +301,8 @@ NamedValues* ValuesIn(const ValueTable& t, NamedValues* design, EvaluationRecord
 std::vector<std::string> WideColumns(sqlite3* db) {
   std::vector<std::string> columns;
   for (const ValueTable& t : kValueTables) {
-    Statement names(db, std::string("SELECT name FROM ") + t.table +
-                            " GROUP BY name ORDER BY MIN(rowid)");
+    Statement names(
+        db, std::string("SELECT name FROM ") + t.table + " GROUP BY name ORDER BY MIN(rowid)");
     while (names.Step()) columns.push_back(t.prefix + names.Text(0));
   }
   return columns;
@@ -344,8 +354,8 @@ void StudyStore::Open(int flags) {
   const int rc = sqlite3_open_v2(path_.c_str(), &raw, flags, nullptr);
   db_.reset(raw);  // sqlite3_open_v2 returns a handle even on failure
   if (rc != SQLITE_OK) {
-    throw std::runtime_error("study store " + path_ + ": cannot open: " +
-                             (raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
+    throw std::runtime_error("study store " + path_ +
+                             ": cannot open: " + (raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
   }
   sqlite3_extended_result_codes(db_.get(), 1);
   sqlite3_busy_timeout(db_.get(), kBusyTimeoutMs);
@@ -397,9 +407,9 @@ StudyStore::StudyStore(const std::string& path, ReadOnlyTag) : path_(path), read
     throw StoreMismatch(StoreName(db) + ": not a study store (an empty database)");
   }
   verify_rows_ = version != kChecksumlessVersion;
-  has_orbit_values_ =
-      Scalar(db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND "
-                 "name = 'orbit_values'") != 0;
+  has_orbit_values_ = Scalar(db,
+                             "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND "
+                             "name = 'orbit_values'") != 0;
   Statement study(db, "SELECT study_json, created_utc FROM study");
   study.Step();
   study_json_ = study.Text(0);
@@ -531,10 +541,11 @@ bool StudyStore::Insert(const EvaluationRecord& record, bool keep_origin) {
     now.Step();
     stored.created_utc = now.Text(0);
   }
-  Statement insert(db, "INSERT INTO evaluations (run, sequence, outcome, message, objective, "
-                       "wall_time_s, backend, program_version, created_utc, design_json, "
-                       "metrics_json, checksum) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-                       "?11, ?12)");
+  Statement insert(db,
+                   "INSERT INTO evaluations (run, sequence, outcome, message, objective, "
+                   "wall_time_s, backend, program_version, created_utc, design_json, "
+                   "metrics_json, checksum) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                   "?11, ?12)");
   insert.Bind(1, static_cast<long long>(record.run));
   insert.Bind(2, static_cast<long long>(record.sequence));
   insert.Bind(3, record.outcome);
@@ -584,12 +595,11 @@ std::vector<EvaluationRecord> StudyStore::Read(bool all_runs, int run, bool all_
   if (sqlite3_get_autocommit(db) != 0) snapshot.emplace(db, /*write=*/false);
   std::vector<EvaluationRecord> records;
   std::unordered_map<long long, std::size_t> index;  // evaluation id -> records[]
-  std::vector<std::array<std::string, 3>> stored;  // design_json, metrics_json, checksum
-  Statement evaluations(db,
-                        std::string("SELECT e.id, e.run, e.sequence, e.outcome, e.message, "
-                                    "e.objective, e.wall_time_s, e.backend, e.program_version, "
-                                    "e.created_utc, e.design_json, e.metrics_json, ") +
-                            (verify ? "e.checksum" : "''") + " FROM evaluations e" + filter);
+  std::vector<std::array<std::string, 3>> stored;    // design_json, metrics_json, checksum
+  Statement evaluations(db, std::string("SELECT e.id, e.run, e.sequence, e.outcome, e.message, "
+                                        "e.objective, e.wall_time_s, e.backend, e.program_version, "
+                                        "e.created_utc, e.design_json, e.metrics_json, ") +
+                                (verify ? "e.checksum" : "''") + " FROM evaluations e" + filter);
   bind_filter(&evaluations);
   while (evaluations.Step()) {
     EvaluationRecord r;

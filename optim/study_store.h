@@ -30,8 +30,8 @@ namespace dribble {
 
 /// One evaluation of a design, as stored.
 struct EvaluationRecord {
-  int run = 0;                 ///< optimisation run (material candidate, multistart start ...)
-  long sequence = 0;           ///< 0-based index of the evaluation within its run
+  int run = 0;        ///< optimisation run (material candidate, multistart start ...)
+  long sequence = 0;  ///< 0-based index of the evaluation within its run
   std::vector<std::string> design_names;
   std::vector<double> design;  ///< physical units
   std::string outcome;         ///< "ok", "no_orbit", "ball_lost", "not_converged", ...
@@ -41,9 +41,9 @@ struct EvaluationRecord {
   /// from: "section_time" [s], then the plant state "x0", "x1", ... (empty
   /// when the evaluation failed, and in rows of older stores).
   std::vector<std::pair<std::string, double>> orbit;
-  double objective = 0.0;      ///< NaN allowed for failed evaluations (stored as NULL)
+  double objective = 0.0;  ///< NaN allowed for failed evaluations (stored as NULL)
   double wall_time_s = 0.0;
-  std::string backend;         ///< e.g. "LN_COBYLA"
+  std::string backend;  ///< e.g. "LN_COBYLA"
   /// Set by the store on Append (ignored there), filled by Find and Evaluations:
   /// the version of the program that wrote the evaluation, and when (UTC, ISO 8601).
   std::string program_version;
@@ -141,8 +141,8 @@ class StudyStore {
     void operator()(sqlite3* db) const;
   };
 
-  std::vector<EvaluationRecord> Read(bool all_runs, int run, bool all_sequences,
-                                     long sequence, bool verify) const;
+  std::vector<EvaluationRecord> Read(bool all_runs, int run, bool all_sequences, long sequence,
+                                     bool verify) const;
   /// Throws StoreCorrupt unless `r` (read from the value tables) matches the
   /// row's stored design_json, metrics_json and checksum.
   void VerifyRow(const EvaluationRecord& r, const std::array<std::string, 3>& stored) const;

@@ -60,15 +60,24 @@ py::tuple ProblemTuple(const ValidationProblem& problem) {
 
 py::object JsonToPython(const json& value) {
   switch (value.type()) {
-    case json::value_t::null: return py::none();
-    case json::value_t::boolean: return py::bool_(value.get<bool>());
-    case json::value_t::number_integer: return py::int_(value.get<long long>());
-    case json::value_t::number_unsigned: return py::int_(value.get<unsigned long long>());
-    case json::value_t::number_float: return py::float_(value.get<double>());
-    case json::value_t::string: return py::str(value.get<std::string>());
-    case json::value_t::array: return ArrayToPython(value);
-    case json::value_t::object: return ObjectToPython(value);
-    default: return py::none();  // binary and discarded values never occur in studies
+    case json::value_t::null:
+      return py::none();
+    case json::value_t::boolean:
+      return py::bool_(value.get<bool>());
+    case json::value_t::number_integer:
+      return py::int_(value.get<long long>());
+    case json::value_t::number_unsigned:
+      return py::int_(value.get<unsigned long long>());
+    case json::value_t::number_float:
+      return py::float_(value.get<double>());
+    case json::value_t::string:
+      return py::str(value.get<std::string>());
+    case json::value_t::array:
+      return ArrayToPython(value);
+    case json::value_t::object:
+      return ObjectToPython(value);
+    default:
+      return py::none();  // binary and discarded values never occur in studies
   }
 }
 

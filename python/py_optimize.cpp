@@ -105,13 +105,14 @@ struct CommandRun {
 py::object OptimizeObject(const CommandRun& run, const std::string& result_path) {
   const nlohmann::json result = nlohmann::json::parse(run.out);
   py::dict a;
-  for (const char* key : {"design", "metrics", "constraints", "feasible", "objective",
-                          "termination", "message", "evaluations", "replayed",
-                          "failed_evaluations", "material", "study_hash", "backend"}) {
+  for (const char* key :
+       {"design", "metrics", "constraints", "feasible", "objective", "termination", "message",
+        "evaluations", "replayed", "failed_evaluations", "material", "study_hash", "backend"}) {
     a[key] = JsonToPython(result.value(key, nlohmann::json()));
   }
   a["result"] = JsonToPython(result);
-  a["result_path"] = result_path.empty() ? py::object(py::none()) : py::object(py::str(result_path));
+  a["result_path"] =
+      result_path.empty() ? py::object(py::none()) : py::object(py::str(result_path));
   a["log"] = run.err;
   return py::module_::import("dribble").attr("OptimizeResult")(**a);
 }

@@ -78,8 +78,8 @@ py::object OrbitObject(const OrbitSolution& s, const DribbleModel& model) {
   a["residual"] = orbit.residual;
   a["fixed_point"] = Vector(orbit.fixed_point);
   a["monodromy"] = Matrix(orbit.ok() ? orbit.monodromy : Eigen::MatrixXd());
-  a["multipliers"] = Complex(orbit.ok() ? orbit.floquet.multipliers
-                                        : std::vector<std::complex<double>>{});
+  a["multipliers"] =
+      Complex(orbit.ok() ? orbit.floquet.multipliers : std::vector<std::complex<double>>{});
   a["spectral_radius"] = orbit.ok() ? orbit.floquet.spectral_radius : kNaN;
   a["stable"] = orbit.ok() && orbit.floquet.stable;
   a["neutral"] = Neutral(orbit.floquet);
@@ -156,8 +156,8 @@ py::dict PointDict(const SweepPoint& p, bool two_axes) {
 py::object SweepObject(const SweepResult& r, const SweepOptions& o) {
   const bool two = o.second.has_value();
   const py::ssize_t n1 = o.first.steps, n2 = two ? o.second->steps : 1;
-  std::vector<py::ssize_t> shape = two ? std::vector<py::ssize_t>{n2, n1}
-                                       : std::vector<py::ssize_t>{n1};
+  std::vector<py::ssize_t> shape =
+      two ? std::vector<py::ssize_t>{n2, n1} : std::vector<py::ssize_t>{n1};
   py::array_t<double> radius(shape);
   py::array_t<bool> stable(shape);
   py::list status, points;
@@ -197,9 +197,9 @@ py::object SweepObject(const SweepResult& r, const SweepOptions& o) {
           : py::none();
   a["spectral_radius"] = radius;
   a["stable"] = stable;
-  a["status"] = two ? py::object(py::module_::import("numpy").attr("array")(status).attr(
-                          "reshape")(n2, n1))
-                    : py::object(status);
+  a["status"] =
+      two ? py::object(py::module_::import("numpy").attr("array")(status).attr("reshape")(n2, n1))
+          : py::object(status);
   a["points"] = points;
   a["bifurcations"] = bifurcations;
   a["stable_intervals"] = intervals;
@@ -284,12 +284,13 @@ class SweepResult(_types.SimpleNamespace):
   m.def("find_orbit", &FindOrbit, py::arg("study"), py::arg("jacobian") = "",
         "The period-1 orbit and its Floquet multipliers, as `dribble poincare` finds them "
         "(jacobian: '' = the study's poincare.jacobian, 'sensitivity' or 'fd').");
-  m.def("sweep", &Sweep, py::arg("study"), py::arg("param") = py::none(),
-        py::arg("values") = std::vector<double>{}, py::arg("second") = py::none(),
-        py::arg("threads") = 0, py::arg("bifurcations") = true,
-        "The periodic orbit at every value of `param` (any strictly monotone list, "
-        "continuing along it), and with second=(param2, values2) over a 2-D grid; without param the "
-        "study's sweep section. Ctrl-C stops between points (KeyboardInterrupt).");
+  m.def(
+      "sweep", &Sweep, py::arg("study"), py::arg("param") = py::none(),
+      py::arg("values") = std::vector<double>{}, py::arg("second") = py::none(),
+      py::arg("threads") = 0, py::arg("bifurcations") = true,
+      "The periodic orbit at every value of `param` (any strictly monotone list, "
+      "continuing along it), and with second=(param2, values2) over a 2-D grid; without param the "
+      "study's sweep section. Ctrl-C stops between points (KeyboardInterrupt).");
 }
 
 }  // namespace dribble::python

@@ -10,8 +10,8 @@
 
 #include "cli/orbit_command.h"
 #include "cli/output_writers.h"
-#include "cli/simulate_command.h"
 #include "cli/progress_reporter.h"
+#include "cli/simulate_command.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
 #include "model/simulation/trajectory_recorder.h"
@@ -67,8 +67,8 @@ SimulationRun Run(const Study& study, std::optional<int> cycles,
 template <class Get>
 py::array_t<double> Column(const std::vector<TrajectorySample>& samples, int width, Get get) {
   const auto rows = static_cast<py::ssize_t>(samples.size());
-  py::array_t<double> out = width == 1 ? py::array_t<double>(rows)
-                                       : py::array_t<double>({rows, py::ssize_t{width}});
+  py::array_t<double> out =
+      width == 1 ? py::array_t<double>(rows) : py::array_t<double>({rows, py::ssize_t{width}});
   double* data = out.mutable_data();
   for (std::size_t i = 0; i < samples.size(); ++i) get(samples[i], data + i * width);
   return out;

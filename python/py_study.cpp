@@ -74,8 +74,9 @@ py::list Warnings(const PyStudy& s) {
 std::string Repr(const PyStudy& s) {
   const Study& study = s.parsed().study;
   return "<dribble.Study '" + study.name + "' hash " + study.content_hash +
-         (s.parsed().ok() ? "" : ", " + std::to_string(s.parsed().report.problems().size()) +
-                                     " problem(s)") +
+         (s.parsed().ok()
+              ? ""
+              : ", " + std::to_string(s.parsed().report.problems().size()) + " problem(s)") +
          ">";
 }
 
@@ -118,7 +119,8 @@ PyStudy PyStudy::WithValues(const json& edits) const {
 }
 
 const Study& PyStudy::Checked() const {
-  if (!parsed_->ok()) RaiseStudyError(ProblemsMessage(Describe(*this), parsed_->report), parsed_->report);
+  if (!parsed_->ok())
+    RaiseStudyError(ProblemsMessage(Describe(*this), parsed_->report), parsed_->report);
   return parsed_->study;
 }
 
@@ -156,8 +158,8 @@ class StudyError(ValueError):
       .def_static(
           "load", [](const py::object& path) { return PyStudy::Load(PathArgument(path)); },
           py::arg("path"),
-                  "Reads a study file as `dribble` does. Raises StudyError if it cannot be "
-                  "read or is not JSON.")
+          "Reads a study file as `dribble` does. Raises StudyError if it cannot be "
+          "read or is not JSON.")
       .def_static(
           "from_dict",
           [](const py::dict& d, const std::string& base_dir) {
@@ -180,8 +182,9 @@ class StudyError(ValueError):
       .def_property_readonly("name", [](const PyStudy& s) { return s.parsed().study.name; })
       .def_property_readonly("content_hash",
                              [](const PyStudy& s) { return s.parsed().study.content_hash; })
-      .def_property_readonly("path", [](const PyStudy& s) { return s.file(); },
-                             "The file this study is the content of, '' when none.")
+      .def_property_readonly(
+          "path", [](const PyStudy& s) { return s.file(); },
+          "The file this study is the content of, '' when none.")
       .def("to_dict", [](const PyStudy& s) { return JsonToPython(s.root()); })
       .def("to_json", [](const PyStudy& s) { return s.root().dump(2) + "\n"; })
       .def("__repr__", &Repr);

@@ -6,6 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
+  clang-format             # tests/format_test: the tree stays in .clang-format's layout
   libeigen3-dev            # Eigen 3.4, AutoDiff for exact Jacobians
   libsundials-dev          # CVODES and ARKODE (ERKStep); not CVODE, which clashes with CVODES
   libnlopt-dev libnlopt-cxx-dev

@@ -10,6 +10,10 @@ set(cli_libs dribble_cli_lib dribble_test_support)
 
 dribble_add_test(layering_test SOURCES layering_test.cpp LIBS ${model_libs})
 dribble_add_test(function_length_test SOURCES function_length_test.cpp LIBS ${model_libs})
+# The tree in .clang-format's layout (scripts/install_deps.sh installs clang-format).
+find_program(DRIBBLE_CLANG_FORMAT NAMES clang-format clang-format-14 REQUIRED)
+dribble_add_test(format_test SOURCES format_test.cpp LIBS ${model_libs})
+target_compile_definitions(format_test PRIVATE DRIBBLE_CLANG_FORMAT="${DRIBBLE_CLANG_FORMAT}")
 dribble_add_test(ballistic_flight_test SOURCES ballistic_flight_test.cpp LIBS ${model_libs})
 dribble_add_test(floor_contact_test SOURCES floor_contact_test.cpp LIBS ${model_libs})
 dribble_add_test(cantilever_test SOURCES cantilever_test.cpp LIBS ${model_libs})

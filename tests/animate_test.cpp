@@ -49,11 +49,11 @@ long GifFrames(const std::string& gif) {
     if (kind == 0x21) {               // extension: label, sub-blocks
       ++at;
       skip_sub_blocks();
-    } else if (kind == 0x2C) {        // image descriptor
+    } else if (kind == 0x2C) {  // image descriptor
       const std::uint8_t flags = byte(at + 8);
       at += 9;
       if (flags & 0x80) at += 3u << ((flags & 7) + 1);  // local colour table
-      ++at;                                              // LZW minimum code size
+      ++at;                                             // LZW minimum code size
       skip_sub_blocks();
       ++frames;
     } else {
@@ -97,7 +97,8 @@ TEST(Animate, GifHasFiftyFramesAndTheFirstShowsTheBallAtItsInitialHeight) {
   EXPECT_NEAR(z0, summary["cycles"][0]["ball_height_start"].get<double>(), kRoundOff);
   // The finger bends while the ball presses on it, in some frame.
   double deepest = 0.0;
-  for (const json& f : meta["frame_data"]) deepest = std::max(deepest, f["tip_deflection_m"].get<double>());
+  for (const json& f : meta["frame_data"])
+    deepest = std::max(deepest, f["tip_deflection_m"].get<double>());
   EXPECT_GT(deepest, 1e-3);
 
   // The pixel at the ball's centre in the first frame is the ball's orange
@@ -149,7 +150,9 @@ std::vector<std::vector<int>> FirstFramePixels(const std::string& gif,
 }
 
 // tab:orange (255 127 14) after the GIF's palette and antialiasing.
-bool Orange(const std::vector<int>& p) { return p[0] > 200 && p[1] > 90 && p[1] < 170 && p[2] < 70; }
+bool Orange(const std::vector<int>& p) {
+  return p[0] > 200 && p[1] > 90 && p[1] < 170 && p[2] < 70;
+}
 
 std::vector<std::string> CsvFields(const std::string& line) {
   std::vector<std::string> fields;
@@ -174,9 +177,11 @@ TEST(Animate, SixDofClosedLoopHasATopViewWithTheStudysSetPoint) {
   const json setpoint = json::parse(ReadWholeFile(study))["model"]["controller"]["setpoint"];
   EXPECT_EQ(meta["setpoint_m"], setpoint);
   // The first frame's ball is the first sample's (3 cm, 4 cm off the set-point).
-  const std::vector<std::string> first = CsvFields(FirstDataLine(ReadWholeFile(dir + "/trajectory.csv")));
-  const std::vector<std::string> header = CsvFields(ReadWholeFile(dir + "/trajectory.csv").substr(
-      0, ReadWholeFile(dir + "/trajectory.csv").find('\n')));
+  const std::vector<std::string> first =
+      CsvFields(FirstDataLine(ReadWholeFile(dir + "/trajectory.csv")));
+  const std::vector<std::string> header =
+      CsvFields(ReadWholeFile(dir + "/trajectory.csv")
+                    .substr(0, ReadWholeFile(dir + "/trajectory.csv").find('\n')));
   const auto column = [&](const std::string& name) {
     const auto at = std::find(header.begin(), header.end(), name);
     EXPECT_NE(at, header.end()) << name;
@@ -186,7 +191,8 @@ TEST(Animate, SixDofClosedLoopHasATopViewWithTheStudysSetPoint) {
   EXPECT_DOUBLE_EQ(frame0["ball_x_m"].get<double>(), column("ball_x_m"));
   EXPECT_DOUBLE_EQ(frame0["ball_y_m"].get<double>(), column("ball_y_m"));
   EXPECT_GT(std::hypot(column("ball_x_m") - setpoint[0].get<double>(),
-                       column("ball_y_m") - setpoint[1].get<double>()), 0.04);
+                       column("ball_y_m") - setpoint[1].get<double>()),
+            0.04);
   // The top view draws the ball's outline: orange on the circle of its
   // radius (within the 2-pixel line, so one of five pixels across it), white
   // half-way between the centre and the outline on the side away from the
@@ -196,7 +202,8 @@ TEST(Animate, SixDofClosedLoopHasATopViewWithTheStudysSetPoint) {
   ASSERT_GT(r, 10.0);
   std::vector<std::pair<int, int>> points;
   const int cy = static_cast<int>(std::lround(c[1]));
-  for (int dx = -2; dx <= 2; ++dx) points.push_back({static_cast<int>(std::lround(c[0] + r)) + dx, cy});
+  for (int dx = -2; dx <= 2; ++dx)
+    points.push_back({static_cast<int>(std::lround(c[0] + r)) + dx, cy});
   points.push_back({static_cast<int>(std::lround(c[0] + r / 2)), cy});
   const std::vector<std::vector<int>> pixels = FirstFramePixels(gif, points);
   ASSERT_EQ(pixels.size(), points.size());
@@ -247,11 +254,10 @@ TEST(Animate, Mp4HasTheFramesAsked) {
   run = RunDribble({"animate", dir, "--frames", "50", "--out", mp4});
   ASSERT_EQ(run.exit_code, kExitSuccess) << run.err;
   std::ostringstream out, err;
-  const ProcessResult probed =
-      RunProcess({DRIBBLE_FFPROBE, "-v", "error", "-count_frames", "-select_streams", "v:0",
-                  "-show_entries", "stream=codec_name,width,height,nb_read_frames", "-of", "json",
-                  mp4},
-                 out, err);
+  const ProcessResult probed = RunProcess(
+      {DRIBBLE_FFPROBE, "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+       "stream=codec_name,width,height,nb_read_frames", "-of", "json", mp4},
+      out, err);
   ASSERT_TRUE(probed.exited() && probed.exit_code == 0) << err.str();
   const json stream = json::parse(out.str())["streams"][0];
   EXPECT_EQ(stream["codec_name"], "h264");

@@ -37,8 +37,8 @@ std::string TempDir(const std::string& name) {
 }
 
 TEST(Cli, ValidateAcceptsEveryShippedStudy) {
-  for (const char* name : {"default.json", "paper_1dof.json", "paper_3dof.json",
-                           "paper_6dof.json", "csv_trajectory_1dof.json"}) {
+  for (const char* name : {"default.json", "paper_1dof.json", "paper_3dof.json", "paper_6dof.json",
+                           "csv_trajectory_1dof.json"}) {
     std::ostringstream out, err;
     EXPECT_EQ(RunValidate(Study(name), false, out, err), kExitSuccess) << name << err.str();
   }
@@ -53,7 +53,8 @@ TEST(Cli, ValidateRejectsABadStudyWithExitCodeTwoNamingThePath) {
   std::ofstream(dir + "/bad.json") << study.dump();
   std::ostringstream out, err;
   EXPECT_EQ(RunValidate(dir + "/bad.json", false, out, err), kExitBadInput);
-  EXPECT_NE(err.str().find("model.finger.thickness: must be in (0, 1] m, got -0.001"), std::string::npos)
+  EXPECT_NE(err.str().find("model.finger.thickness: must be in (0, 1] m, got -0.001"),
+            std::string::npos)
       << err.str();
   SimulateOptions sim;
   sim.study_path = dir + "/bad.json";
@@ -118,11 +119,11 @@ TEST(Cli, PoincarePrintsTheOrbitMultipliersAndMetricsAsJson) {
   std::ostringstream out, err;
   ASSERT_EQ(RunPoincare(options, out, err), kExitSuccess) << err.str();
   const nlohmann::json r = nlohmann::json::parse(out.str());
-  for (const char* key : {"fixed_point", "multipliers", "spectral_radius", "stable", "neutral",
-                          "newton_iterations", "residual", "monodromy", "contact_time_hand",
-                          "contact_time_floor", "peak_power", "energy_per_cycle", "apex_height",
-                          "peak_hand_force", "peak_floor_force", "peak_deflection", "max_stress",
-                          "error_evolution"}) {
+  for (const char* key :
+       {"fixed_point", "multipliers", "spectral_radius", "stable", "neutral", "newton_iterations",
+        "residual", "monodromy", "contact_time_hand", "contact_time_floor", "peak_power",
+        "energy_per_cycle", "apex_height", "peak_hand_force", "peak_floor_force", "peak_deflection",
+        "max_stress", "error_evolution"}) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
   EXPECT_EQ(r["status"], "converged");
@@ -459,8 +460,10 @@ TEST(Cli, AnArrayElementDesignVariableWritesItsWholeArrayIntoTheOptimizedStudy) 
   std::ifstream in(Study("default.json"));
   nlohmann::json study = nlohmann::json::parse(in);
   study["model"]["finger"].erase("mount");
-  study["optimize"]["variables"] = {
-      {{"name", "mount_dz"}, {"path", "model.finger.mount[1]"}, {"lower", -0.002}, {"upper", 0.002}}};
+  study["optimize"]["variables"] = {{{"name", "mount_dz"},
+                                     {"path", "model.finger.mount[1]"},
+                                     {"lower", -0.002},
+                                     {"upper", 0.002}}};
   study["optimize"]["max_evaluations"] = 4;
   const std::string dir = TempDir("optimize_array_element");
   std::filesystem::create_directories(dir);

@@ -1,6 +1,8 @@
 // The co-design machinery: closed-loop metrics against values computed here
 // from controller.csv, the sensor-noise robustness aggregate, and the
 // shipped co-design study's journal and resume.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +11,6 @@
 #include <sstream>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
@@ -114,8 +115,9 @@ void ExpectMetricsMatchTheControllerLog(const std::string& name) {
   std::ifstream summary_file(dir + "/summary.json");
   const nlohmann::json summary = nlohmann::json::parse(summary_file);
   const int cycles = summary["periods_completed"].get<int>();
-  const CsvCycles log = CyclesFromCsv(ReadCsv(dir + "/controller.csv"),
-                                      summary["period"].get<double>(), study.model.controller.setpoint);
+  const CsvCycles log =
+      CyclesFromCsv(ReadCsv(dir + "/controller.csv"), summary["period"].get<double>(),
+                    study.model.controller.setpoint);
   ASSERT_GE(log.lateral_start.size(), static_cast<std::size_t>(cycles));
 
   DesignScoring scoring;
@@ -126,8 +128,9 @@ void ExpectMetricsMatchTheControllerLog(const std::string& name) {
   // The same run: the CSV's 17 significant digits carry every double
   // exactly, so the only difference is the last bit of a log/exp.
   const double round_off = testing::kRelativeRoundOff;
-  std::vector<double> e_k(log.lateral_start.begin(),
-                          log.lateral_start.begin() + std::min<std::size_t>(cycles + 1, log.lateral_start.size()));
+  std::vector<double> e_k(
+      log.lateral_start.begin(),
+      log.lateral_start.begin() + std::min<std::size_t>(cycles + 1, log.lateral_start.size()));
   const std::size_t window = std::max(1, cycles / 4);
   double steady = 0.0;
   for (std::size_t k = e_k.size() - window; k < e_k.size(); ++k) steady = std::max(steady, e_k[k]);
@@ -155,7 +158,8 @@ void ExpectMetricsMatchTheControllerLog(const std::string& name) {
     if (e_k[k] >= kConvergedLateralError) last_above = k;
   }
   ASSERT_LT(last_above + 1, e_k.size()) << "the shipped study converges below 1 mm";
-  const double x = std::log(e_k[last_above] / 1e-3) / std::log(e_k[last_above] / e_k[last_above + 1]);
+  const double x =
+      std::log(e_k[last_above] / 1e-3) / std::log(e_k[last_above] / e_k[last_above + 1]);
   // Two logs and a division of values read exactly: round-off only (the
   // same fit_tolerance of margin).
   EXPECT_NEAR(e.Metric("cycles_to_1mm"), static_cast<double>(last_above) + x,
@@ -210,13 +214,13 @@ TEST(NoiseRobustness, OneSeedLostAndOneKeptGiveABallLostFractionOfOneHalf) {
   // The median (quantile 0.5) of two: halfway between the kept value and
   // the lost seed's infinity, the adverse one.
   options.quantile = 0.5;
-  EXPECT_TRUE(std::isnan(AggregateRobustness({lost, kept}, options)
-                             .aggregate.Metric("steady_lateral_error")));
+  EXPECT_TRUE(std::isnan(
+      AggregateRobustness({lost, kept}, options).aggregate.Metric("steady_lateral_error")));
   // The kept seed ends above 1 mm in these 12 cycles: it has no
   // cycles_to_1mm, which counts as the worst value too.
   EXPECT_TRUE(std::isnan(kept.Metric("cycles_to_1mm")));
-  EXPECT_TRUE(std::isnan(AggregateRobustness({kept, kept}, options)
-                             .aggregate.Metric("cycles_to_1mm")));
+  EXPECT_TRUE(
+      std::isnan(AggregateRobustness({kept, kept}, options).aggregate.Metric("cycles_to_1mm")));
 }
 
 TEST(NoiseRobustness, SamplesDrawTheirOwnSeedAtTheGivenLevels) {

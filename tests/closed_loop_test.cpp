@@ -2,6 +2,8 @@
 // (eqs. 17-18), the disturbance observer (eqs. 14-16), the sampled
 // controller on the 3- and 6-DoF paper studies, noise, model mismatch, the
 // closed-loop return map, and the allocation-free controller step.
+#include "model/control/closed_loop.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,17 +11,17 @@
 #include <cstdlib>
 #include <new>
 
+#include <Eigen/Eigenvalues>
+
 #include "cli/study.h"
-#include "model/control/closed_loop.h"
+#include "closed_loop_support.h"
+#include "model/analysis/return_map.h"
 #include "model/control/closed_loop_metrics.h"
 #include "model/control/contact_locator.h"
 #include "model/control/disturbance_observer.h"
 #include "model/control/lag_filter.h"
-#include "model/system/dynamics.h"
-#include <Eigen/Eigenvalues>
-#include "model/analysis/return_map.h"
 #include "model/simulation/simulator.h"
-#include "closed_loop_support.h"
+#include "model/system/dynamics.h"
 #include "test_support.h"
 
 // Counts heap allocations of the whole test binary (the controller step
@@ -99,8 +101,7 @@ TEST(ContactLocator, AgreesWithSeedEquation18ForANormalContact) {
   const Eigen::Vector3d force(-k * d, 0.0, 0.0);
   const Eigen::Vector3d moment = (centre - Eigen::Vector3d(r, 0, 0)).cross(force);
   const Eigen::Vector3d undeflected_point(0.0, 0.004, a);  // eq. (17) on x_H = dx = 0
-  const Eigen::Vector3d seed =
-      undeflected_point + force / force.norm() * (-r + force.norm() / k);
+  const Eigen::Vector3d seed = undeflected_point + force / force.norm() * (-r + force.norm() / k);
   const ContactLocation loc = ContactLocator(finger, ei, r).Locate(force, moment);
   EXPECT_NEAR((loc.ball_center - seed).norm(), 0.0, kRoundOff);
 }
@@ -140,7 +141,8 @@ TEST(ContactLocator, LocatesTheSimulatedBallFromThePlantsSensorWrench) {
   ASSERT_TRUE(loc.valid);
   EXPECT_GT(std::abs(m.force.z()), 1.0);  // friction does tilt the force
   EXPECT_NEAR((loc.ball_center - in_hand).norm(), 0.0, kLocatedPosition_m);
-  const Eigen::Vector3d world = m.hand_position + HandRotation(Vec3<double>(m.hand_angles)) * loc.ball_center;
+  const Eigen::Vector3d world =
+      m.hand_position + HandRotation(Vec3<double>(m.hand_angles)) * loc.ball_center;
   EXPECT_NEAR((world - centre).norm(), 0.0, kLocatedPosition_m);
 }
 

@@ -134,8 +134,9 @@ TEST(CommandOutput, ClosedLoopSimulateNamesControllerCsvInItsWroteLine) {
   sim.out_dir = FreshDir("output_closed_loop");
   std::ostringstream out, err;
   ASSERT_EQ(RunSimulate(sim, out, err), kExitSuccess) << err.str();
-  EXPECT_NE(out.str().find("wrote " + sim.out_dir + "/{trajectory,events,controller}.csv, "
-                                                    "summary.json"),
+  EXPECT_NE(out.str().find("wrote " + sim.out_dir +
+                           "/{trajectory,events,controller}.csv, "
+                           "summary.json"),
             std::string::npos)
       << out.str();
   EXPECT_TRUE(std::filesystem::is_regular_file(sim.out_dir + "/controller.csv"));
@@ -149,8 +150,7 @@ TEST(CommandOutput, SimulateAndPoincareWarnWhenLinearBeamTheoryIsExceeded) {
   EXPECT_NE(r.err.find("warning: on this orbit the finger deflects up to d/a = 0.18"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("(21 % above model.finger.deflection_ratio_limit 0.15)"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("(21 % above model.finger.deflection_ratio_limit 0.15)"), std::string::npos)
       << r.err;
   SimulateOptions sim;
   sim.study_path = StudyFile("youth_gfrp_1dof.json");
@@ -209,7 +209,8 @@ TEST(CommandOutput, TheSectionMessageNamesInitialStateTimeNotTheInertKey) {
   const CommandRun r = Poincare(study, 2, false);
   EXPECT_EQ(r.code, kExitSuccess);
   EXPECT_NE(r.out.find("found from the physics (Newton failed from initial_state"),
-            std::string::npos) << r.out;
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("move initial_state.time into flight"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("section_time"), std::string::npos) << r.out;
 }
@@ -226,7 +227,8 @@ TEST(CommandOutput, TheReadmesReplayCountIsTheRunsEvaluationCount) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(readme, m, std::regex(R"(replays all (\d+) evaluations)")));
   EXPECT_EQ(std::stol(m[1]), evaluations);
-  ASSERT_TRUE(std::regex_search(readme, m, std::regex(R"(converged with LN_COBYLA \((\d+) evaluations)")));
+  ASSERT_TRUE(
+      std::regex_search(readme, m, std::regex(R"(converged with LN_COBYLA \((\d+) evaluations)")));
   EXPECT_EQ(std::stol(m[1]), evaluations);
 }
 

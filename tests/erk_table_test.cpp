@@ -6,12 +6,14 @@
 // step starts from and the dense output's end slope. Verner's 13th stage
 // sits at c = 1 but is not the new solution (it serves the 7th-order
 // estimate), so without the appended stage that slope is wrong.
-#include <gtest/gtest.h>
 
-#include <cstdio>  // arkode_butcher.h uses FILE without including it
-
+// arkode_butcher.h uses FILE without including <cstdio>: keep this order.
+// clang-format off
+#include <cstdio>
 #include <arkode/arkode_butcher.h>
+// clang-format on
 #include <arkode/arkode_erkstep.h>
+#include <gtest/gtest.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 

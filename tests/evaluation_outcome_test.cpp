@@ -2,9 +2,9 @@
 // its names are those the orbit and simulation statuses carry (stores and
 // rank messages written with them replay unchanged), every orbit failure
 // maps to its own outcome, and the names read back.
-#include <gtest/gtest.h>
-
 #include "optim/evaluation_outcome.h"
+
+#include <gtest/gtest.h>
 
 namespace dribble {
 namespace {

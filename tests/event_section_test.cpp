@@ -73,8 +73,8 @@ TEST_P(EventSectionTest, NonTrivialMultipliersEqualTheStroboscopicMapsMultiplier
   ASSERT_EQ(event.map->dimension(), 2);
   EXPECT_EQ(event.map->coordinate_names().back(), "hand_phase_time");
   ASSERT_EQ(event.orbit.floquet.multipliers.size(), 2u);
-  const double mismatch = MultiplierMismatch(event.orbit.floquet.multipliers,
-                                             time.orbit.floquet.multipliers);
+  const double mismatch =
+      MultiplierMismatch(event.orbit.floquet.multipliers, time.orbit.floquet.multipliers);
   EXPECT_LT(mismatch, kMultiplierAgreement)
       << ::testing::PrintToString(event.orbit.floquet.multipliers) << " vs "
       << ::testing::PrintToString(time.orbit.floquet.multipliers);
@@ -104,7 +104,9 @@ TEST_P(EventSectionTest, SensitivityMonodromyEqualsFiniteDifferences) {
   ASSERT_TRUE(fd.ok()) << fd.status.message;
   const double relative =
       (fd.monodromy - event.orbit.monodromy).norm() / event.orbit.monodromy.norm();
-  EXPECT_LT(relative, 1e-6) << "sensitivity:\n" << event.orbit.monodromy << "\nfd:\n" << fd.monodromy;
+  EXPECT_LT(relative, 1e-6) << "sensitivity:\n"
+                            << event.orbit.monodromy << "\nfd:\n"
+                            << fd.monodromy;
   std::printf("[ measured ] %s: |M_fd - M_sens| / |M_sens| = %.3g\n", ToString(GetParam()).c_str(),
               relative);
 }
@@ -169,11 +171,12 @@ TEST(EventSection, TouchdownFixedPointIsTheStroboscopicOrbitsTouchdown) {
   EXPECT_LT(std::abs(g[static_cast<int>(Guard::kFingerDeflection)]), 1e-15);
   EXPECT_NEAR(x[L.position[2]], event->state[L.position[2]],
               IntegrationTolerance(kTightSolverRtol));
-  std::printf("[ measured ] touch-down phase %.3g s, v_z %.3g m/s, z %.3g m from the "
-              "stroboscopic orbit's touch-down\n",
-              std::remainder(phase - event->t, period),
-              touchdown.orbit.fixed_point[0] - event->state[L.velocity[2]],
-              x[L.position[2]] - event->state[L.position[2]]);
+  std::printf(
+      "[ measured ] touch-down phase %.3g s, v_z %.3g m/s, z %.3g m from the "
+      "stroboscopic orbit's touch-down\n",
+      std::remainder(phase - event->t, period),
+      touchdown.orbit.fixed_point[0] - event->state[L.velocity[2]],
+      x[L.position[2]] - event->state[L.position[2]]);
 }
 
 TEST(EventSection, SixDofApexSectionKeepsTheNeutralDirectionsAndTheStroboscopicMultipliers) {

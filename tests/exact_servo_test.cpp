@@ -90,16 +90,15 @@ TEST(ServoTrack, EqualsAnIndependentIntegrationOfTheServoForEveryDamping) {
 
 // The largest differences between the fast path and the reference.
 struct PathDifference {
-  double ball = 0.0;        ///< true ball position at a sample [m]
-  double estimate = 0.0;    ///< observer's ball estimate at a sample [m]
+  double ball = 0.0;          ///< true ball position at a sample [m]
+  double estimate = 0.0;      ///< observer's ball estimate at a sample [m]
   double contact_time = 0.0;  ///< a cycle's finger or floor contact time [s]
-  double peak_force = 0.0;  ///< a cycle's peak finger force, relative
+  double peak_force = 0.0;    ///< a cycle's peak finger force, relative
   long fast_steps = 0, reference_steps = 0;
 };
 
-PathDifference CompareFastPathWithReference(const std::string& study_name, int cycles,
-                                            double rtol, bool impedance_hand,
-                                            IntegrationMethod method) {
+PathDifference CompareFastPathWithReference(const std::string& study_name, int cycles, double rtol,
+                                            bool impedance_hand, IntegrationMethod method) {
   Study study = LoadShippedStudy(study_name);
   study.solver.method = method;
   if (impedance_hand) study.model.hand.model = HandModelType::kImpedance;
@@ -115,8 +114,9 @@ PathDifference CompareFastPathWithReference(const std::string& study_name, int c
   for (std::size_t k = 0; k < std::min(fast.log.size(), reference.log.size()); ++k) {
     EXPECT_DOUBLE_EQ(fast.log[k].t, reference.log[k].t);
     d.ball = std::max(d.ball, (fast.log[k].true_ball - reference.log[k].true_ball).norm());
-    d.estimate = std::max(d.estimate, (fast.log[k].signals.ball_estimate -
-                                       reference.log[k].signals.ball_estimate).norm());
+    d.estimate = std::max(
+        d.estimate,
+        (fast.log[k].signals.ball_estimate - reference.log[k].signals.ball_estimate).norm());
   }
   EXPECT_EQ(fast.plant.size(), reference.plant.size());
   for (std::size_t c = 0; c < std::min(fast.plant.size(), reference.plant.size()); ++c) {
@@ -130,10 +130,11 @@ PathDifference CompareFastPathWithReference(const std::string& study_name, int c
   }
   d.fast_steps = fast.result.stats.steps;
   d.reference_steps = reference.result.stats.steps;
-  std::printf("%s %s rtol %g: ball %.3g m, estimate %.3g m, contact time %.3g s, peak force %.3g; "
-              "steps %ld vs %ld\n",
-              study_name.c_str(), ToString(method).c_str(), rtol, d.ball, d.estimate, d.contact_time, d.peak_force,
-              d.fast_steps, d.reference_steps);
+  std::printf(
+      "%s %s rtol %g: ball %.3g m, estimate %.3g m, contact time %.3g s, peak force %.3g; "
+      "steps %ld vs %ld\n",
+      study_name.c_str(), ToString(method).c_str(), rtol, d.ball, d.estimate, d.contact_time,
+      d.peak_force, d.fast_steps, d.reference_steps);
   return d;
 }
 
@@ -182,11 +183,13 @@ void ExpectFastPathConvergesToReference(const std::string& study_name, int cycle
 const IntegrationMethod kBackEnds[] = {IntegrationMethod::kAdams, IntegrationMethod::kErk};
 
 TEST(ExactServo, ThreeDofClosedLoopConvergesToTheIntegratedServoReference) {
-  for (IntegrationMethod m : kBackEnds) ExpectFastPathConvergesToReference("paper_3dof_closed_loop.json", 4, m);
+  for (IntegrationMethod m : kBackEnds)
+    ExpectFastPathConvergesToReference("paper_3dof_closed_loop.json", 4, m);
 }
 
 TEST(ExactServo, SixDofClosedLoopConvergesToTheIntegratedServoReference) {
-  for (IntegrationMethod m : kBackEnds) ExpectFastPathConvergesToReference("paper_6dof_closed_loop.json", 3, m);
+  for (IntegrationMethod m : kBackEnds)
+    ExpectFastPathConvergesToReference("paper_6dof_closed_loop.json", 3, m);
 }
 
 // An impedance hand keeps the stops and restarts at samples (its state

@@ -113,9 +113,8 @@ TEST(Export, WhenTheNearestGaugeBreaksTheDeflectionLimitAnotherGaugeIsChosen) {
   // Widths up to 50 mm: at 2.0 mm no width in range restores the stiffness
   // of the 2.23 mm optimum (58 mm would), so that gauge breaks d/a <= 0.15.
   const std::string dir = FreshDir("export_other_gauge");
-  const std::string result = Optimize(dir, [](json* s) {
-    (*s)["optimize"]["variables"][0]["upper"] = 0.05;
-  });
+  const std::string result =
+      Optimize(dir, [](json* s) { (*s)["optimize"]["variables"][0]["upper"] = 0.05; });
   const CommandRun run = Export(result, "2.0,3.0");
   ASSERT_EQ(run.code, kExitSuccess) << run.err;
   const json finger = ReadJsonFile(dir + "/out/finger.json");

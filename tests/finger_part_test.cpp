@@ -1,7 +1,9 @@
 // The finger as a part: derived numbers against hand calculations
-// (cantilever formulas, the paper-like finger), stock gauges and part limits, and the export formats: each
-// parses (JSON, CSV, SVG as XML, DXF group structure, STL as a closed solid)
-// and carries the design's dimensions.
+// (cantilever formulas, the paper-like finger), stock gauges and part limits, and the export
+// formats: each parses (JSON, CSV, SVG as XML, DXF group structure, STL as a closed solid) and
+// carries the design's dimensions.
+#include "optim/finger_part.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -20,7 +22,6 @@
 
 #include "cli/part_writers.h"
 #include "model/physics/material.h"
-#include "optim/finger_part.h"
 #include "tolerances.h"
 
 namespace dribble {
@@ -134,8 +135,10 @@ TEST(FingerPart, GaugeListsStayInsideTheRangesOfTheirStandards) {
   // EN 10132-4 property tables: 0.3-3 mm; EN 10151: up to 3 mm; EN 485-4
   // Table 1 (cold-rolled): 0.2-50 mm; ASTM B265 sheet: below 4.76 mm.
   const std::pair<const char*, std::pair<double, double>> ranges[] = {
-      {"C75S", {0.30e-3, 3.00e-3}},        {"51CrV4", {0.30e-3, 3.00e-3}},
-      {"301_full_hard", {0.0, 3.00e-3}},   {"Al7075_T6", {0.2e-3, 50e-3}},
+      {"C75S", {0.30e-3, 3.00e-3}},
+      {"51CrV4", {0.30e-3, 3.00e-3}},
+      {"301_full_hard", {0.0, 3.00e-3}},
+      {"Al7075_T6", {0.2e-3, 50e-3}},
       {"Ti6Al4V", {0.0, 4.76e-3}}};
   for (const auto& [name, range] : ranges) {
     const StockGauges* g = FindStockGauges(name);
@@ -255,8 +258,7 @@ TEST(FingerPart, CsvRowsAreKeyValueUnit) {
   EXPECT_DOUBLE_EQ(std::stod(rows.at("thickness").first), p.thickness);
   EXPECT_DOUBLE_EQ(std::stod(rows.at("free_length").first), p.free_length);
   EXPECT_DOUBLE_EQ(std::stod(rows.at("contact_position").first), p.contact_position);
-  EXPECT_DOUBLE_EQ(std::stod(rows.at("first_natural_frequency").first),
-                   p.first_natural_frequency);
+  EXPECT_DOUBLE_EQ(std::stod(rows.at("first_natural_frequency").first), p.first_natural_frequency);
   EXPECT_EQ(rows.at("first_natural_frequency").second, "Hz");
 }
 
@@ -477,8 +479,7 @@ void ExpectSvgCarriesDesign(const FingerPart& p, const std::string& expected_mm_
   std::istringstream expected(expected_mm_texts);
   std::string wanted;
   while (std::getline(expected, wanted)) {
-    EXPECT_NE(doc.all_text.find(wanted), std::string::npos) << wanted << "\nin:\n"
-                                                            << doc.all_text;
+    EXPECT_NE(doc.all_text.find(wanted), std::string::npos) << wanted << "\nin:\n" << doc.all_text;
   }
   EXPECT_NE(doc.all_text.find(title), std::string::npos);  // escaped, decoded back
   EXPECT_NE(doc.all_text.find("thickness drawn"), std::string::npos);
@@ -651,9 +652,8 @@ void ExpectDxfCarriesDesign(const FingerPart& p) {
     }
   }
   EXPECT_EQ(open_tables, 0);
-  EXPECT_EQ(layers,
-            (std::set<std::string>{"OUTLINE", "CLAMP", "CONTACT", "DIMENSIONS", "TEXT",
-                                   "VIOLATION"}));
+  EXPECT_EQ(layers, (std::set<std::string>{"OUTLINE", "CLAMP", "CONTACT", "DIMENSIONS", "TEXT",
+                                           "VIOLATION"}));
 
   const double lc = p.clamp_length * 1e3, lt = (p.clamp_length + p.free_length) * 1e3;
   // The paper part's DXF values (30, 180, 20 mm) are short decimals that

@@ -2,11 +2,12 @@
 // flight_section.h): kept when far enough from every contact event, else
 // moved to the middle of the longest flight phase, where the ball flies
 // ballistically from the contact that ends before it.
+#include "model/analysis/flight_section.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/analysis/flight_section.h"
 #include "model/analysis/periodic_orbit.h"
 #include "test_support.h"
 
@@ -88,11 +89,11 @@ TEST(FlightSection, TooCloseAStartMovesToTheMiddleOfTheLongestFlight) {
   const double dt = begin->t - s.state.time, g = o.params.gravity, r = o.params.ball.radius;
   const double z = s.state.position.z() + s.state.velocity.z() * dt - 0.5 * g * dt * dt;
   const SineTrajectory& h = o.params.hand.trajectory.sine;
-  const double contact = begin->mode_before.floor
-                             ? r
-                             : h.center + h.amplitude * std::sin(2 * M_PI * begin->t / h.period +
-                                                                 h.phase) -
-                                   o.params.finger.mount_dx - r;
+  const double contact =
+      begin->mode_before.floor
+          ? r
+          : h.center + h.amplitude * std::sin(2 * M_PI * begin->t / h.period + h.phase) -
+                o.params.finger.mount_dx - r;
   // Event location and the interpolant are good to the solver's tolerances
   // (atol 1e-10 m); 1e-6 m leaves room for the dense output's error.
   EXPECT_NEAR(z, contact, IntegrationTolerance(kStudyRtol));

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "model/system/dynamics.h"
 #include "model/physics/normal_contact.h"
+#include "model/system/dynamics.h"
 #include "test_support.h"
 
 namespace dribble {

@@ -9,8 +9,8 @@
 #include <cstdio>
 
 #include "closed_loop_support.h"
-#include "model/system/dynamics.h"
 #include "model/simulation/trajectory_recorder.h"
+#include "model/system/dynamics.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -82,7 +82,6 @@ TEST(FrictionSlip, ShippedDribblesSlipInsideTheBandsSpeedRange) {
   }
 }
 
-
 // The lightly damped bristles of the defaults made ERKStep's first step
 // after a finger lift-off 1.7e-13 s here (a spinning 6-DoF ball on a foam
 // finger), which the guard watch bisected to the rounding of the deflection
@@ -109,7 +108,8 @@ TEST(FrictionSlip, ALiftOffAfterASpinningContactIsNotTakenForATouchDown) {
     ASSERT_TRUE(r.status.ok()) << ToString(method) << ": " << r.status.message;
     const std::vector<EventRecord>& events = recorder.events();
     for (std::size_t k = 1; k < events.size(); ++k) {
-      const bool reopened = events[k - 1].action == EventAction::kLiftoff && events[k - 1].at_finger &&
+      const bool reopened = events[k - 1].action == EventAction::kLiftoff &&
+                            events[k - 1].at_finger &&
                             events[k].action == EventAction::kTouchdown && events[k].at_finger;
       EXPECT_FALSE(reopened && events[k].t - events[k - 1].t < 1e-9)
           << ToString(method) << ": touch-down at the lift-off at t = " << events[k].t;

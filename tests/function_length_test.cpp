@@ -4,14 +4,13 @@
 // that closes it, found by brace depth with comments, string and character
 // literals removed. Lambdas and type bodies count as part of their function.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include "tests/test_support.h"
 
@@ -46,7 +45,8 @@ bool OpensFunction(const std::string& code) {
       R"(\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>]+\s*)?\{\s*$)");
   static const std::regex control(R"(^\s*(if|for|while|switch|else|do|catch|try)\b)");
   static const std::regex scope(R"(^\s*(inline\s+)?(namespace|struct|class)\b)");
-  static const std::regex lambda(R"(\[[^\]]*\]\s*\([^)]*\)\s*(mutable\s*)?(->\s*[\w:<>]+\s*)?\{\s*$)");
+  static const std::regex lambda(
+      R"(\[[^\]]*\]\s*\([^)]*\)\s*(mutable\s*)?(->\s*[\w:<>]+\s*)?\{\s*$)");
   return std::regex_search(code, body_open) && !std::regex_search(code, control) &&
          !std::regex_search(code, scope) && !std::regex_search(code, lambda);
 }
@@ -97,8 +97,8 @@ TEST(FunctionLength, NoFunctionOfTheLibrariesIsLongerThanEightyLines) {
 TEST(FunctionLength, TheCounterSkipsBracesInTextAndCountsLambdasWithTheirFunction) {
   // Two functions of 7 and 3 lines; the braces in the string, the
   // character, the comments and the lambda's body do not end the first.
-  const fs::path file = fs::temp_directory_path() /
-                        ("function_length_probe_" + std::to_string(::getpid()) + ".cpp");
+  const fs::path file =
+      fs::temp_directory_path() / ("function_length_probe_" + std::to_string(::getpid()) + ".cpp");
   {
     std::ofstream out(file);
     out << "int First(int x) {\n"

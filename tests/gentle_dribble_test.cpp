@@ -142,7 +142,6 @@ TEST_F(GentleDribble6Dof, ObserverConverges) {
   for (int c = 0; c < kCycles; ++c) EXPECT_LT(run_->periods[c].estimate_error_end, 1e-3) << c;
 }
 
-
 // With sensor noise (0.1 N and 5 mN m per component, the 3-DoF noise
 // test's values) the study's own settings lose the ball within a few
 // cycles: the located point's error is about lever x noise / force, 1 mm at

@@ -74,9 +74,9 @@ TEST(HandTrajectory, EulerAngularVelocityMatchesTheRotationDerivative) {
   // w^ = dR/dt R^T, checked by central differences of R(angles(t)).
   const Vec3<double> a0(0.3, -0.2, 0.5), rates(1.1, -0.7, 2.3);
   const double h = 1e-6;
-  const Mat3<double> dR = (HandRotation(Vec3<double>(a0 + h * rates)) -
-                           HandRotation(Vec3<double>(a0 - h * rates))) /
-                          (2 * h);
+  const Mat3<double> dR =
+      (HandRotation(Vec3<double>(a0 + h * rates)) - HandRotation(Vec3<double>(a0 - h * rates))) /
+      (2 * h);
   const Mat3<double> W = dR * HandRotation(a0).transpose();
   // Central differences at h = 1e-6: eps / h = 2e-10 of round-off, h^2 of
   // truncation; 1e-8 leaves a factor ~50.

@@ -76,8 +76,9 @@ TEST(HertzSensitivity, MultipliersConvergeWithRtolAndAgreeWithFiniteDifferences)
   // h^2 P''' ~ 1e-8, integration noise rtol / h ~ 1e-8).
   const Multipliers fd12 = Solve(model, 1e-12, MonodromyMethod::kFiniteDifference, start);
   const double e10 = Distance(sens10, reference), e12 = Distance(sens12, reference);
-  std::printf("[ measured ] |m(1e-10) - m_ref| %.3g, |m(1e-12) - m_ref| %.3g, |m(1e-12) - fd| %.3g\n",
-              e10, e12, Distance(sens12, fd12));
+  std::printf(
+      "[ measured ] |m(1e-10) - m_ref| %.3g, |m(1e-12) - m_ref| %.3g, |m(1e-12) - fd| %.3g\n", e10,
+      e12, Distance(sens12, fd12));
   // The bound: within 1e-6 of the finite differences and of the
   // tight reference at both tolerances.
   EXPECT_LT(e10, 1e-6);

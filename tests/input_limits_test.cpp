@@ -5,7 +5,6 @@
 // field is read whole (a NUL byte does not hide what follows) and a message
 // quotes a file's first bytes only, escaped.
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -101,8 +100,7 @@ TEST(InputLimits, DuplicateKeysAreFoundInTimeLinearInALongArrayOfObjects) {
   const std::clock_t start = std::clock();  // CPU time of this process
   EXPECT_TRUE(ParseJsonText(text, "", &value, &report));
   EXPECT_LT(static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC, kMaxSeconds);
-  EXPECT_EQ(report.ToString(),
-            "[200000].a: duplicate key (each key may appear once per object)\n");
+  EXPECT_EQ(report.ToString(), "[200000].a: duplicate key (each key may appear once per object)\n");
 }
 
 TEST(InputLimits, ADeviceIsRefusedAsAStudyAndAsATrajectoryCsvBeforeAByteIsRead) {
@@ -143,8 +141,8 @@ TEST(InputLimits, FilesAboveTheSizeLimitsAreRefusedNamingTheLimit) {
     return path;
   };
   std::string text, error;
-  EXPECT_FALSE(ReadInputFile(sparse("big.json", kMaxStudyFileBytes + 1), kMaxStudyFileBytes,
-                             &text, &error));
+  EXPECT_FALSE(
+      ReadInputFile(sparse("big.json", kMaxStudyFileBytes + 1), kMaxStudyFileBytes, &text, &error));
   EXPECT_EQ(error, "larger than the limit of 4194304 bytes (4 MiB): 4194305 bytes");
   const std::string csv = sparse("big.csv", kMaxTrajectoryCsvBytes + 1);
   const TrajectoryCsvResult result = ReadTrajectoryCsv(csv);
@@ -154,8 +152,8 @@ TEST(InputLimits, FilesAboveTheSizeLimitsAreRefusedNamingTheLimit) {
             std::string::npos)
       << result.errors[0];
   // At the limit a file is read whole.
-  EXPECT_TRUE(ReadInputFile(sparse("at_limit.json", kMaxStudyFileBytes), kMaxStudyFileBytes,
-                            &text, &error))
+  EXPECT_TRUE(
+      ReadInputFile(sparse("at_limit.json", kMaxStudyFileBytes), kMaxStudyFileBytes, &text, &error))
       << error;
   EXPECT_EQ(text.size(), kMaxStudyFileBytes);
 }
@@ -172,8 +170,9 @@ TEST(InputLimits, ACsvErrorQuotesTheFirstBytesOfAFileOnlyEscaped) {
   // A system file named as the trajectory by mistake: one message, with the
   // first 24 bytes of its first line, escaped; nothing of the lines after.
   const std::string dir = testing::FreshTempDir("input_limits_system_file");
-  WriteText(dir + "/shadow", "root:$6$secret-salt\x01\xff:19000:0:99999:7:::\n"
-                             "daemon:*:19000:0:99999:7:::second-line-secret\n");
+  WriteText(dir + "/shadow",
+            "root:$6$secret-salt\x01\xff:19000:0:99999:7:::\n"
+            "daemon:*:19000:0:99999:7:::second-line-secret\n");
   const TrajectoryCsvResult result = ReadTrajectoryCsv(dir + "/shadow");
   ASSERT_EQ(result.errors.size(), 1u) << result.errors[1];
   const std::string& message = result.errors[0];
@@ -195,7 +194,8 @@ TEST(InputLimits, SweepAxisOptionsWithoutParamAreRefusedNotIgnored) {
     args.insert(args.end(), axis.begin(), axis.end());
     const testing::DribbleRun run = testing::RunDribble(args);
     EXPECT_EQ(run.exit_code, kExitBadInput) << axis.front() << ": " << run.err;
-    EXPECT_NE(run.err.find("requires --param"), std::string::npos) << axis.front() << ": " << run.err;
+    EXPECT_NE(run.err.find("requires --param"), std::string::npos)
+        << axis.front() << ": " << run.err;
   }
 }
 

@@ -1,10 +1,9 @@
 // The CVODES wrapper's own parts: the Eigen LU linear solver behind the
 // SUNDIALS interface, and the callback profile's bookkeeping.
 #include <gtest/gtest.h>
-
+#include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <nvector/nvector_serial.h>
 
 #include <cmath>
 #include <limits>
@@ -12,9 +11,9 @@
 
 #include <Eigen/Dense>
 
+#include "model/analysis/periodic_orbit.h"
 #include "model/simulation/cvodes_integrator.h"
 #include "model/simulation/dense_lu_solver.h"
-#include "model/analysis/periodic_orbit.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -158,8 +157,8 @@ TEST(CvodesIntegrator, ASampleRestartReusesTheLastJacobianAndAnEventRestartDoesN
   long fresh_evaluations = 0, fresh_requested = 0, reused_evaluations = 0, reused_requested = 0;
   const double error_fresh = run(false, &fresh_evaluations, &fresh_requested);
   const double error_reused = run(true, &reused_evaluations, &reused_requested);
-  EXPECT_EQ(fresh_evaluations, fresh_requested);  // every request evaluated
-  EXPECT_GE(fresh_requested, 100);                // at least one per restart
+  EXPECT_EQ(fresh_evaluations, fresh_requested);         // every request evaluated
+  EXPECT_GE(fresh_requested, 100);                       // at least one per restart
   EXPECT_LE(reused_evaluations, reused_requested - 99);  // 99 restarts reused one
   EXPECT_LT(error_fresh, 1e-6);
   EXPECT_LT(error_reused, 1e-6);

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <regex>
 #include <set>
@@ -21,8 +21,8 @@ namespace {
 // Bottom to top: a file may include its own layer and those before it.
 const std::vector<std::string>& Layers() {
   static const std::vector<std::string> layers = {
-      "model/core",    "model/physics", "model/system", "model/simulation",
-      "model/control", "model/analysis", "optim",       "cli"};
+      "model/core",    "model/physics",  "model/system", "model/simulation",
+      "model/control", "model/analysis", "optim",        "cli"};
   return layers;
 }
 
@@ -62,7 +62,8 @@ TEST(Layering, IncludesPointDownTheStack) {
   ASSERT_GT(graph.size(), 100u) << "the source tree was not found at " << SourceDir();
   for (const auto& [file, includes] : graph) {
     for (const std::string& included : includes) {
-      EXPECT_TRUE(graph.count(included)) << file << " includes " << included << ", which does not exist";
+      EXPECT_TRUE(graph.count(included))
+          << file << " includes " << included << ", which does not exist";
       EXPECT_LE(LayerOf(included), LayerOf(file))
           << file << " (" << Layers()[LayerOf(file)] << ") includes " << included
           << " from a higher layer";

@@ -1,12 +1,13 @@
 // LuGre friction: the steady-state Stribeck curve, a ball that lands with
 // back-spin and ends rolling, and the defaults against the measured band.
+#include "model/physics/lugre.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "model/system/dynamics.h"
-#include "model/physics/lugre.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -81,7 +82,6 @@ TEST(LuGre, BallLandingWithBackSpinEndsRolling) {
   constexpr double kBristleTransient = 0.01;
   EXPECT_NEAR(s.velocity.y(), expected, kBristleTransient * std::abs(expected));
 }
-
 
 // The band the defaults are chosen for (docs/model.md 3.3): the friction
 // measured for rubber on finished sports hardwood, 0.5-1.0, over slips of

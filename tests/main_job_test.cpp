@@ -57,9 +57,9 @@ MainJobRun RunYouthMainJob() {
 
 void ExpectTheReportShowsTheOptimumBesideTheBaseline(const std::string& dir) {
   const std::string md = ReadFile(dir + "/report.md");
-  for (const char* part : {"## Optimum and baseline", "## Exported part",
-                           "(baseline: the study's own design)", "(the optimum)",
-                           "](plots/simulation_optimum_trajectory_positions.png)"}) {
+  for (const char* part :
+       {"## Optimum and baseline", "## Exported part", "(baseline: the study's own design)",
+        "(the optimum)", "](plots/simulation_optimum_trajectory_positions.png)"}) {
     EXPECT_NE(md.find(part), std::string::npos) << part;
   }
   EXPECT_EQ(md.find("## Results left out"), std::string::npos);

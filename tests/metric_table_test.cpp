@@ -1,6 +1,8 @@
 // The metric table (optim/metric_table.h) is the one place a metric's name,
 // unit and accessor are written: these tests hold each accessor to the
 // quantity its name promises, computed here independently.
+#include "optim/metric_table.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,10 +12,9 @@
 
 #include "model/analysis/floquet.h"
 #include "model/control/closed_loop_metrics.h"
+#include "model/core/check.h"
 #include "model/physics/finger.h"
 #include "model/simulation/period_metrics.h"
-#include "model/core/check.h"
-#include "optim/metric_table.h"
 #include "tolerances.h"
 
 namespace dribble {
@@ -87,8 +88,8 @@ TEST(MetricTable, AMetricThePeriodDoesNotHaveIsLeftOutNotMadeUp) {
   FingerParams f = SampleFinger();
   f.material.fatigue_strength = 0.0;  // unknown endurance limit
   PeriodMetrics m = SamplePeriod();
-  m.apex_height = std::numeric_limits<double>::quiet_NaN();             // no apex
-  m.stress_safety_factor = std::numeric_limits<double>::infinity();    // no stress
+  m.apex_height = std::numeric_limits<double>::quiet_NaN();          // no apex
+  m.stress_safety_factor = std::numeric_limits<double>::infinity();  // no stress
   const auto values = AsMap(MetricValuesOf(MetricSource::kPeriod, {&f, &m, nullptr, nullptr}));
   EXPECT_EQ(values.count("apex_height"), 0u);
   EXPECT_EQ(values.count("stress_safety_factor"), 0u);
@@ -113,8 +114,8 @@ TEST(MetricTable, FingerMetricsAreTheStripsClosedForms) {
     x -= (std::cos(x) * std::cosh(x) + 1.0) /
          (std::cos(x) * std::sinh(x) - std::sin(x) * std::cosh(x));
   }
-  const double f1 = x * x / (2.0 * M_PI) *
-                    std::sqrt(rigidity / (mass_per_length * std::pow(f.length, 4)));
+  const double f1 =
+      x * x / (2.0 * M_PI) * std::sqrt(rigidity / (mass_per_length * std::pow(f.length, 4)));
   EXPECT_NEAR(values.at("finger_mass"), mass_per_length * f.length,
               kRelativeRoundOff * mass_per_length * f.length);
   EXPECT_NEAR(values.at("stiffness_at_contact"), 3.0 * rigidity / (a * a * a),
@@ -140,10 +141,14 @@ TEST(MetricTable, OrbitAndClosedLoopMetricsReadTheirOwnInputs) {
   s.ball_lost = true;
   s.lost_cycle = 9;
   const std::map<std::string, double> expected = {
-      {"lateral_convergence_rate", 0.61}, {"steady_lateral_error", 4e-4},
-      {"observer_max_error", 3e-3},       {"observer_end_error", 1e-3},
-      {"peak_finger_force", 95.0},        {"cycles_to_1mm", 6.5},
-      {"ball_lost", 1.0},                 {"ball_lost_cycle", 9.0},
+      {"lateral_convergence_rate", 0.61},
+      {"steady_lateral_error", 4e-4},
+      {"observer_max_error", 3e-3},
+      {"observer_end_error", 1e-3},
+      {"peak_finger_force", 95.0},
+      {"cycles_to_1mm", 6.5},
+      {"ball_lost", 1.0},
+      {"ball_lost_cycle", 9.0},
   };
   EXPECT_EQ(AsMap(MetricValuesOf(MetricSource::kClosedLoop, {nullptr, nullptr, nullptr, &s})),
             expected);

@@ -53,8 +53,8 @@ ProcessResult Dribble(int ranks, const std::vector<std::string>& args, std::stri
                       std::string* err) {
   std::vector<std::string> argv;
   if (ranks > 0) {
-    argv = {DRIBBLE_MPIEXEC, DRIBBLE_MPIEXEC_NUMPROC_FLAG, std::to_string(ranks),
-            "--oversubscribe", "--allow-run-as-root"};
+    argv = {DRIBBLE_MPIEXEC, DRIBBLE_MPIEXEC_NUMPROC_FLAG, std::to_string(ranks), "--oversubscribe",
+            "--allow-run-as-root"};
 #if defined(__SANITIZE_ADDRESS__) || defined(DRIBBLE_TEST_ASAN)
     // OpenMPI's plugins leak at MPI_Finalize and are unloaded before
     // LeakSanitizer reports ("unknown module"), so no suppression by library
@@ -94,16 +94,19 @@ TEST(Mpi, TwoRankSweepWritesTheSingleProcessFilesByteForByte) {
   // 8 points in chunks of 2: rank 0 solves chunks 0 and 2, rank 1 chunks 1
   // and 3; the period doubling near 0.133 lies between two ranks' chunks,
   // so its bisection needs points from both.
-  study["sweep"] = {{"param", "model.hand.trajectory.amplitude"}, {"from", 0.10},
-                    {"to", 0.16}, {"steps", 8}, {"chunk_size", 2}};
+  study["sweep"] = {{"param", "model.hand.trajectory.amplitude"},
+                    {"from", 0.10},
+                    {"to", 0.16},
+                    {"steps", 8},
+                    {"chunk_size", 2}};
   std::ofstream(dir + "/sweep.json") << study.dump(2);
   std::string out1, err1, out2, err2;
-  ProcessResult one = Dribble(0, {"sweep", dir + "/sweep.json", "--out", dir + "/one", "--json"},
-                              &out1, &err1);
+  ProcessResult one =
+      Dribble(0, {"sweep", dir + "/sweep.json", "--out", dir + "/one", "--json"}, &out1, &err1);
   ASSERT_TRUE(one.exited()) << err1;
   ASSERT_EQ(one.exit_code, kExitSuccess) << err1;
-  ProcessResult two = Dribble(2, {"sweep", dir + "/sweep.json", "--out", dir + "/two", "--json"},
-                              &out2, &err2);
+  ProcessResult two =
+      Dribble(2, {"sweep", dir + "/sweep.json", "--out", dir + "/two", "--json"}, &out2, &err2);
   ASSERT_TRUE(two.exited()) << err2;
   ASSERT_EQ(two.exit_code, kExitSuccess) << err2;
   const nlohmann::json summary = nlohmann::json::parse(out1);
@@ -132,13 +135,11 @@ OptimizeRuns ExpectTwoRanksMatchOneProcess(const nlohmann::json& study, const st
   std::ofstream(dir + "/optimize.json") << study.dump(2);
   const std::string single_store = dir + "/single.sqlite", spread_store = dir + "/spread.sqlite";
   std::string out1, err1, out2, err2;
-  ProcessResult one = Dribble(0, {"optimize", dir + "/optimize.json", "--store", single_store,
-                                  "--json"},
-                              &out1, &err1);
+  ProcessResult one = Dribble(
+      0, {"optimize", dir + "/optimize.json", "--store", single_store, "--json"}, &out1, &err1);
   EXPECT_TRUE(one.exited()) << err1;
-  ProcessResult two = Dribble(2, {"optimize", dir + "/optimize.json", "--store", spread_store,
-                                  "--json"},
-                              &out2, &err2);
+  ProcessResult two = Dribble(
+      2, {"optimize", dir + "/optimize.json", "--store", spread_store, "--json"}, &out2, &err2);
   EXPECT_TRUE(two.exited()) << err2;
   EXPECT_EQ(two.exit_code, one.exit_code) << err2;
   const nlohmann::json a = nlohmann::json::parse(out1), b = nlohmann::json::parse(out2);
@@ -163,9 +164,8 @@ OptimizeRuns ExpectTwoRanksMatchOneProcess(const nlohmann::json& study, const st
 
   // A single process on the merged store replays every evaluation.
   std::string out3, err3;
-  ProcessResult resumed = Dribble(0, {"optimize", dir + "/optimize.json", "--store", spread_store,
-                                      "--json"},
-                                  &out3, &err3);
+  ProcessResult resumed = Dribble(
+      0, {"optimize", dir + "/optimize.json", "--store", spread_store, "--json"}, &out3, &err3);
   EXPECT_TRUE(resumed.exited()) << err3;
   const nlohmann::json c = nlohmann::json::parse(out3);
   long evaluations = 0, replayed = 0;
@@ -232,12 +232,12 @@ TEST(Mpi, TwoRankRobustOptimizeOfOneStartSpreadsItsSamplesAndMatchesTheSinglePro
   // A sample lost or solved twice in the exchange would change the worst
   // case or the failure count, and so the designs the optimiser visits.
   study["optimize"]["max_evaluations"] = 8;
-  study["optimize"]["robustness"] = {
-      {"spreads", {{{"path", "model.finger.youngs_modulus"}, {"relative", 0.1}},
-                   {{"path", "model.floor.damping"}, {"relative", 0.2}}}},
-      {"samples", 5},
-      {"seed", 3},
-      {"quantile", 1.0}};
+  study["optimize"]["robustness"] = {{"spreads",
+                                      {{{"path", "model.finger.youngs_modulus"}, {"relative", 0.1}},
+                                       {{"path", "model.floor.damping"}, {"relative", 0.2}}}},
+                                     {"samples", 5},
+                                     {"seed", 3},
+                                     {"quantile", 1.0}};
   const OptimizeRuns runs = ExpectTwoRanksMatchOneProcess(study, "robust");
   EXPECT_EQ(runs.single["evaluations"].get<long>(), 8);
   EXPECT_TRUE(runs.single["feasible"].get<bool>()) << runs.single.dump();

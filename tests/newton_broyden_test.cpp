@@ -136,7 +136,8 @@ void ExpectSameOrbit(NewtonCase& c, const Solve& broyden, const Solve& exact,
       << "Broyden " << broyden.orbit.fixed_point.transpose() << "\nexact   "
       << exact.orbit.fixed_point.transpose();
   // The reported monodromy is the true one at the reported fixed point.
-  const MapEvaluation at = c.map().Evaluate(broyden.orbit.fixed_point, MapOutputs::MonodromyAndMetrics());
+  const MapEvaluation at =
+      c.map().Evaluate(broyden.orbit.fixed_point, MapOutputs::MonodromyAndMetrics());
   ASSERT_TRUE(at.ok()) << at.status.message;
   EXPECT_LT((at.monodromy - broyden.orbit.monodromy).norm(), 1e-12 * at.monodromy.norm());
   EXPECT_LT((broyden.orbit.monodromy - exact.orbit.monodromy).norm(),
@@ -167,9 +168,13 @@ void ExpectBroydenMatchesExact(int dof, double multiplier_tolerance) {
   EXPECT_EQ(exact.counts.plain, 1);
 }
 
-TEST(NewtonBroyden, FindsTheFullSensitivityNewtonsOrbitIn1Dof) { ExpectBroydenMatchesExact(1, 1e-6); }
+TEST(NewtonBroyden, FindsTheFullSensitivityNewtonsOrbitIn1Dof) {
+  ExpectBroydenMatchesExact(1, 1e-6);
+}
 
-TEST(NewtonBroyden, FindsTheFullSensitivityNewtonsOrbitIn6Dof) { ExpectBroydenMatchesExact(6, 1e-6); }
+TEST(NewtonBroyden, FindsTheFullSensitivityNewtonsOrbitIn6Dof) {
+  ExpectBroydenMatchesExact(6, 1e-6);
+}
 
 // Far from the orbit (the sweeps and the optimiser start there too):
 // Broyden refreshes its matrix when the convergence slows and finds the
@@ -250,7 +255,8 @@ TEST(NewtonBroyden, MetricsWithSensitivitiesEqualThoseWithout) {
     const Solve s = c.Run(NewtonJacobian::kBroyden);
     ASSERT_TRUE(s.orbit.ok()) << s.orbit.message;
     const MapEvaluation plain = c.map().Evaluate(s.orbit.fixed_point, MapOutputs::Metrics());
-    const MapEvaluation with = c.map().Evaluate(s.orbit.fixed_point, MapOutputs::MonodromyAndMetrics());
+    const MapEvaluation with =
+        c.map().Evaluate(s.orbit.fixed_point, MapOutputs::MonodromyAndMetrics());
     ASSERT_TRUE(plain.ok() && with.ok());
     const PeriodMetrics& a = plain.metrics;
     const PeriodMetrics& b = with.metrics;

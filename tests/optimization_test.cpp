@@ -343,7 +343,8 @@ TEST(Robustness, ZeroSpreadReproducesTheNominalMetricsExactly) {
   RobustnessOptions options;
   options.spreads = {{"model.finger.youngs_modulus", 0.0}};
   options.samples = 3;
-  const RobustnessReport r = EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options);
+  const RobustnessReport r =
+      EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options);
   const DesignEvaluation nominal = EvaluateDesign(p, testing::PaperInitialState(), settings);
   ASSERT_TRUE(r.aggregate.ok());
   for (const auto& [name, value] : nominal.metrics) {
@@ -365,13 +366,13 @@ TEST(Robustness, SamplesOnTwoAndThreeThreadsAreBitIdenticalToOneThread) {
   const EvaluationSettings settings;
   // Quantile 0.75: interpolated between two samples.
   const RobustnessOptions options = StiffnessAndBallSpread(5, 0.75);
-  const RobustnessReport one =
-      EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options, 1);
+  const RobustnessReport one = EvaluateRobustness(
+      p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options, 1);
   ASSERT_TRUE(one.aggregate.ok()) << one.aggregate.message;
   EXPECT_NE(one.samples[0].Metric("peak_power"), one.samples[1].Metric("peak_power"));
   for (int threads : {2, 3}) {
-    const RobustnessReport many =
-        EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options, threads);
+    const RobustnessReport many = EvaluateRobustness(
+        p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options, threads);
     ASSERT_EQ(many.samples.size(), one.samples.size());
     // Sample k in slot k, whichever thread solved it.
     for (std::size_t k = 0; k < one.samples.size(); ++k) {
@@ -386,8 +387,10 @@ TEST(Robustness, WorstCaseUnderAStiffnessSpreadBoundsEverySampleAndRepeatsWithTh
   const ModelParams p = testing::PaperModel(1);
   const EvaluationSettings settings;
   const RobustnessOptions options = StiffnessAndBallSpread(8, 1.0);
-  const RobustnessReport a = EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options);
-  const RobustnessReport b = EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options);
+  const RobustnessReport a =
+      EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options);
+  const RobustnessReport b =
+      EvaluateRobustness(p, OrbitSampleEvaluator(testing::PaperInitialState(), settings), options);
   ASSERT_TRUE(a.aggregate.ok()) << a.aggregate.message;
   ASSERT_EQ(a.samples.size(), 8u);
   double max_rho = 0, min_sf = 1e9, max_power = 0;

@@ -123,7 +123,8 @@ void ExpectRediscovered(const std::string& name, bool same_vertical_spin = false
                                         same_vertical_spin ? &spin : nullptr);
   ASSERT_TRUE(moved.ok()) << moved.message;
   ASSERT_EQ(moved.fixed_point.size(), reference.orbit.fixed_point.size());
-  const double difference = (moved.fixed_point - reference.orbit.fixed_point).lpNorm<Eigen::Infinity>();
+  const double difference =
+      (moved.fixed_point - reference.orbit.fixed_point).lpNorm<Eigen::Infinity>();
   EXPECT_LT(difference, kSameFixedPoint) << "discovered\n"
                                          << moved.fixed_point.transpose() << "\nshipped\n"
                                          << reference.orbit.fixed_point.transpose();
@@ -144,11 +145,11 @@ TEST(OrbitDiscovery, FindsTheGentleClosedLoopDribble) {
 // `dribble orbit` on the default study edited by `edit`, without its
 // initial state.
 testing::CommandRun OrbitOf(const std::string& dir_name, void (*edit)(json*)) {
-  const std::string path = testing::EditedStudy(testing::FreshDir(dir_name), "default.json",
-                                                [edit](json* s) {
-                                                  s->erase("initial_state");
-                                                  edit(s);
-                                                });
+  const std::string path =
+      testing::EditedStudy(testing::FreshDir(dir_name), "default.json", [edit](json* s) {
+        s->erase("initial_state");
+        edit(s);
+      });
   OrbitCommandOptions options;
   options.study_path = path;
   return testing::RunCommand(
@@ -170,9 +171,8 @@ TEST(OrbitDiscovery, AStiffFingerOrbitPastPeriodDoublingIsFoundAndNamedUnstable)
 
 TEST(OrbitDiscovery, AHandTooWeakForTheFloorsLossesHasNoDribbleAndSaysWhy) {
   // A 2 mm stroke cannot put back the ~0.3 J a floor bounce takes.
-  const testing::CommandRun run = OrbitOf("orbit_none", [](json* s) {
-    (*s)["model"]["hand"]["trajectory"]["amplitude"] = 0.002;
-  });
+  const testing::CommandRun run = OrbitOf(
+      "orbit_none", [](json* s) { (*s)["model"]["hand"]["trajectory"]["amplitude"] = 0.002; });
   EXPECT_EQ(run.code, kExitComputationFailed) << run.out << run.err;
   EXPECT_NE(run.out.find("no period-1 dribble: the hand cannot inject what the floor dissipates "
                          "at this amplitude"),

@@ -6,7 +6,6 @@
 // optimisation without a successful evaluation or a cycle without load
 // prints what it has, not nan, inf or 0.
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -43,7 +42,6 @@ using testing::RunDribble;
 // would have run takes seconds of CPU time. Generous for ASan (CPU time: a
 // loaded machine does not inflate it).
 constexpr double kPreflightSeconds = 3.0;
-
 
 // Names of the files in `dir` that a writer left behind as temporaries.
 std::vector<std::string> TemporaryFiles(const std::string& dir) {
@@ -96,7 +94,8 @@ TEST(AtomicFile, ANewContentReplacesTheOldInOneStep) {
 TEST(AtomicFile, SimulateUnderAFileSizeLimitExitsOneAndKeepsTheEarlierResults) {
   // `ulimit -f` used to leave a truncated trajectory.csv over a good one.
   const std::string dir = testing::FreshTempDir("output_safety_simulate_limit");
-  ASSERT_EQ(RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir}).exit_code,
+  ASSERT_EQ(RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir})
+                .exit_code,
             kExitSuccess);
   const std::string trajectory = ReadWholeFile(dir + "/trajectory.csv");
   const std::string summary = ReadWholeFile(dir + "/summary.json");
@@ -147,7 +146,8 @@ TEST(OutputDirectory, AnOutThatCannotBeCreatedOrWrittenIsBadInputAndNothingIsCre
       << under_file.err;
   // /proc/1 takes no new file, not even from root (a read-only folder would
   // not stop root, whom the tests may run as).
-  const DribbleRun unwritable = RunDribble({"simulate", testing::DefaultStudyPath(), "--out", "/proc/1/x"});
+  const DribbleRun unwritable =
+      RunDribble({"simulate", testing::DefaultStudyPath(), "--out", "/proc/1/x"});
   EXPECT_EQ(unwritable.exit_code, kExitBadInput);
   EXPECT_NE(unwritable.err.find("--out /proc/1/x: cannot be created in /proc/1: cannot create "
                                 "files in it"),
@@ -155,8 +155,8 @@ TEST(OutputDirectory, AnOutThatCannotBeCreatedOrWrittenIsBadInputAndNothingIsCre
       << unwritable.err;
   EXPECT_LT(unwritable.cpu_s, kPreflightSeconds);
   // The check creates nothing: a missing folder is made by the command.
-  const DribbleRun fresh =
-      RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir + "/new/deep"});
+  const DribbleRun fresh = RunDribble(
+      {"simulate", testing::DefaultStudyPath(), "--cycles", "1", "--out", dir + "/new/deep"});
   EXPECT_EQ(fresh.exit_code, kExitSuccess) << fresh.err;
   EXPECT_TRUE(fs::exists(dir + "/new/deep/summary.json"));
 }
@@ -198,8 +198,8 @@ TEST(Interrupt, SigtermStopsAnOptimisationInOrderWithEveryEvaluationStored) {
                            "resume"),
             std::string::npos)
       << err.str();
-  const StudyStore store(options.store_path, LoadStudy(testing::DefaultStudyPath()).study.content_hash, "",
-                         "test");
+  const StudyStore store(options.store_path,
+                         LoadStudy(testing::DefaultStudyPath()).study.content_hash, "", "test");
   EXPECT_EQ(store.Count(), 3);
 }
 
@@ -215,7 +215,8 @@ TEST(Interrupt, TheExitCodeIsOneHundredTwentyEightPlusTheFirstSignal) {
 TEST(ExitCodes, SimulateWithZeroOrNegativeCyclesIsBadInput) {
   // --cycles 0 silently ran the study's 20 cycles.
   for (const char* cycles : {"0", "-3"}) {
-    const DribbleRun run = RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", cycles});
+    const DribbleRun run =
+        RunDribble({"simulate", testing::DefaultStudyPath(), "--cycles", cycles});
     EXPECT_EQ(run.exit_code, kExitBadInput) << cycles;
     EXPECT_NE(run.err.find(std::string("--cycles: must be in [1, 1000000], got ") + cycles),
               std::string::npos)

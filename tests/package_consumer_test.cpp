@@ -5,6 +5,7 @@
 // or a transitive dependency is missing from the installation or the config
 // file, and when the installed library does not reproduce the default orbit.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -14,8 +15,6 @@
 #include <map>
 #include <sstream>
 #include <string>
-
-#include <sys/wait.h>
 
 namespace {
 
@@ -62,15 +61,15 @@ TEST(PackageConsumer, InstallsAndBuildsAnExternalProjectThatSimulatesAndOptimise
   // 1. Install this build.
   const std::string install_log = (work / "install.log").string();
   ASSERT_EQ(Shell(cmake + " --install " + Quote(DRIBBLE_BINARY_DIR) + " --prefix " +
-                    Quote(prefix.string()) + " --config " + Quote(DRIBBLE_BUILD_TYPE),
-                install_log),
+                      Quote(prefix.string()) + " --config " + Quote(DRIBBLE_BUILD_TYPE),
+                  install_log),
             0)
       << ReadFile(install_log);
   for (const char* file :
-       {"include/dribble/model/simulation/simulator.h", "include/dribble/model/system/dribble_model.h",
-        "include/dribble/optim/optimizer.h", "include/dribble/cli/study.h", "bin/dribble",
-        "share/dribble/studies/study.schema.json", "share/dribble/studies/default.json",
-        "share/dribble/studies/hand_trajectory_example.csv",
+       {"include/dribble/model/simulation/simulator.h",
+        "include/dribble/model/system/dribble_model.h", "include/dribble/optim/optimizer.h",
+        "include/dribble/cli/study.h", "bin/dribble", "share/dribble/studies/study.schema.json",
+        "share/dribble/studies/default.json", "share/dribble/studies/hand_trajectory_example.csv",
         "lib/cmake/dribble/dribbleConfig.cmake", "lib/cmake/dribble/dribbleConfigVersion.cmake",
         "lib/cmake/dribble/dribbleTargets.cmake"}) {
     EXPECT_TRUE(fs::exists(prefix / file)) << file;
@@ -80,8 +79,8 @@ TEST(PackageConsumer, InstallsAndBuildsAnExternalProjectThatSimulatesAndOptimise
   for (const char* study : {"default.json", "csv_trajectory_1dof.json"}) {
     const std::string log = (work / (std::string("validate_") + study + ".log")).string();
     EXPECT_EQ(Shell(Quote((prefix / "bin/dribble").string()) + " validate " +
-                      Quote((prefix / "share/dribble/studies" / study).string()),
-                  log),
+                        Quote((prefix / "share/dribble/studies" / study).string()),
+                    log),
               0)
         << ReadFile(log);
   }
@@ -90,15 +89,15 @@ TEST(PackageConsumer, InstallsAndBuildsAnExternalProjectThatSimulatesAndOptimise
   const fs::path build = work / "build";
   const std::string configure_log = (work / "configure.log").string();
   ASSERT_EQ(Shell(cmake + " -S " + Quote(DRIBBLE_CONSUMER_SOURCE_DIR) + " -B " +
-                    Quote(build.string()) + " -G " + Quote(DRIBBLE_CMAKE_GENERATOR) +
-                    " -DCMAKE_PREFIX_PATH=" + Quote(prefix.string()) +
-                    " -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON" +
-                    " -DCMAKE_CXX_COMPILER=" + Quote(DRIBBLE_CXX_COMPILER) +
-                    " -DCMAKE_BUILD_TYPE=" + Quote(DRIBBLE_BUILD_TYPE) +
-                    // A sanitizer build's libraries need the runtime at link time.
-                    " -DCMAKE_CXX_FLAGS=" + Quote(DRIBBLE_CONSUMER_FLAGS) +
-                    " -DCMAKE_EXE_LINKER_FLAGS=" + Quote(DRIBBLE_CONSUMER_FLAGS),
-                configure_log),
+                      Quote(build.string()) + " -G " + Quote(DRIBBLE_CMAKE_GENERATOR) +
+                      " -DCMAKE_PREFIX_PATH=" + Quote(prefix.string()) +
+                      " -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON" +
+                      " -DCMAKE_CXX_COMPILER=" + Quote(DRIBBLE_CXX_COMPILER) +
+                      " -DCMAKE_BUILD_TYPE=" + Quote(DRIBBLE_BUILD_TYPE) +
+                      // A sanitizer build's libraries need the runtime at link time.
+                      " -DCMAKE_CXX_FLAGS=" + Quote(DRIBBLE_CONSUMER_FLAGS) +
+                      " -DCMAKE_EXE_LINKER_FLAGS=" + Quote(DRIBBLE_CONSUMER_FLAGS),
+                  configure_log),
             0)
       << ReadFile(configure_log);
   // It found the package in the prefix, not some other installation.
@@ -106,17 +105,17 @@ TEST(PackageConsumer, InstallsAndBuildsAnExternalProjectThatSimulatesAndOptimise
                 .find("dribble_DIR:PATH=" + (prefix / "lib/cmake/dribble").string()),
             std::string::npos);
   const std::string build_log = (work / "build.log").string();
-  ASSERT_EQ(Shell(cmake + " --build " + Quote(build.string()) + " --config " +
-                    Quote(DRIBBLE_BUILD_TYPE),
-                build_log),
-            0)
+  ASSERT_EQ(
+      Shell(cmake + " --build " + Quote(build.string()) + " --config " + Quote(DRIBBLE_BUILD_TYPE),
+            build_log),
+      0)
       << ReadFile(build_log);
 
   // 3. Run it.
   const std::string run_log = (work / "run.log").string();
-  const int code = Shell(Quote((build / "package_consumer").string()) + " " +
-                           Quote((work / "store").string()),
-                       run_log);
+  const int code =
+      Shell(Quote((build / "package_consumer").string()) + " " + Quote((work / "store").string()),
+            run_log);
   const std::string output = ReadFile(run_log);
   ASSERT_EQ(code, 0) << output;
   const auto values = ParseKeyValues(output);

@@ -30,14 +30,13 @@ struct PaperOptimisation {
       return c;
     };
     const double inf = std::numeric_limits<double>::infinity();
-    spec.constraints = {bound("stress_safety_factor", 1.5, inf, 0.1),
-                        bound("deflection_ratio", -inf, 0.15, 0.01),
-                        bound("spectral_radius", -inf, 0.9, 0.05),
-                        bound("apex_height", 0.75, 0.95, 0.05)};
+    spec.constraints = {
+        bound("stress_safety_factor", 1.5, inf, 0.1), bound("deflection_ratio", -inf, 0.15, 0.01),
+        bound("spectral_radius", -inf, 0.9, 0.05), bound("apex_height", 0.75, 0.95, 0.05)};
   }
   DesignProblem Problem(StudyStore* store = nullptr) const {
-    return DesignProblem(base, PaperInitialState(), settings,
-                         DesignSpace(variables, base), spec, {store});
+    return DesignProblem(base, PaperInitialState(), settings, DesignSpace(variables, base), spec,
+                         {store});
   }
 };
 

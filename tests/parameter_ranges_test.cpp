@@ -47,7 +47,8 @@ TEST(ParameterRanges, HugeValuesTheProbeFoundAcceptedAreRefusedNamingPathAndRang
   const Case cases[] = {
       {"/model/gravity", "model.gravity: must be in [0.1, 100] m/s^2, got 1e+308"},
       {"/model/floor/stiffness", "model.floor.stiffness: must be in (0, 1e+12] N/m^n, got 1e+308"},
-      {"/model/floor/damping", "model.floor.damping: must be in [0, 1e+12] N s/m^(n+1), got 1e+308"},
+      {"/model/floor/damping",
+       "model.floor.damping: must be in [0, 1e+12] N s/m^(n+1), got 1e+308"},
       {"/model/floor/friction/sigma0",
        "model.floor.friction.sigma0: must be in (0, 1e+09] 1/m, got 1e+308"},
       {"/model/finger/width", "model.finger.width: must be in (0, 1] m, got 1e+308"},
@@ -65,9 +66,9 @@ TEST(ParameterRanges, HugeValuesTheProbeFoundAcceptedAreRefusedNamingPathAndRang
 }
 
 TEST(ParameterRanges, ZeroGravityAndAnUnreachableTolerancesAreRefused) {
-  EXPECT_NE(ProblemsWith("/model/gravity", 0.0)
-                .find("model.gravity: must be in [0.1, 100] m/s^2, got 0"),
-            std::string::npos);
+  EXPECT_NE(
+      ProblemsWith("/model/gravity", 0.0).find("model.gravity: must be in [0.1, 100] m/s^2, got 0"),
+      std::string::npos);
   // rtol 1e-300 ran and failed with CV_TOO_MUCH_ACC (labelled ball_lost).
   EXPECT_NE(ProblemsWith("/solver/rtol", 1e-300)
                 .find("solver.rtol: must be in [1e-13, 0.01), got 1e-300"),

@@ -8,8 +8,8 @@
 #include <functional>
 #include <string>
 
-#include "model/system/parameter_family.h"
 #include "model/analysis/periodic_orbit.h"
+#include "model/system/parameter_family.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -71,8 +71,7 @@ void ExpectParameterJacobianAgrees(const ModelParams& params, const InitialState
   const PeriodicOrbit orbit = Orbit(model, testing::TightSolver(1e-10), initial);
   ASSERT_TRUE(orbit.ok()) << ToString(orbit.status) << ": " << orbit.message;
   const ParameterFamily family = MakeFamily(model);
-  ReturnMap map(model, testing::TightSolver(1e-10), ReturnMapOptions{},
-                model.MakeState(initial));
+  ReturnMap map(model, testing::TightSolver(1e-10), ReturnMapOptions{}, model.MakeState(initial));
   const MapEvaluation eval = map.EvaluateWithParameters(orbit.fixed_point, family);
   ASSERT_TRUE(eval.ok()) << eval.status.message;
   ASSERT_EQ(eval.parameter_jacobian.cols(), family.size());
@@ -89,8 +88,7 @@ void ExpectParameterJacobianAgrees(const ModelParams& params, const InitialState
     auto central = [&](double h) -> Eigen::VectorXd {
       const DribbleModel up(Perturbed(params, d, h), initial.position);
       const DribbleModel down(Perturbed(params, d, -h), initial.position);
-      ReturnMap map_up(up, testing::TightSolver(1e-12), ReturnMapOptions{},
-                       up.MakeState(initial));
+      ReturnMap map_up(up, testing::TightSolver(1e-12), ReturnMapOptions{}, up.MakeState(initial));
       ReturnMap map_down(down, testing::TightSolver(1e-12), ReturnMapOptions{},
                          down.MakeState(initial));
       const MapEvaluation a = map_up.Evaluate(orbit.fixed_point);
@@ -145,8 +143,7 @@ TEST(ParameterSensitivity, OrbitTangentEqualsFiniteDifferencesOfTheOrbit) {
   const PeriodicOrbit orbit = Orbit(model, testing::TightSolver(1e-10), initial);
   ASSERT_TRUE(orbit.ok()) << orbit.message;
   const ParameterFamily family = MakeFamily(model);
-  ReturnMap map(model, testing::TightSolver(1e-10), ReturnMapOptions{},
-                model.MakeState(initial));
+  ReturnMap map(model, testing::TightSolver(1e-10), ReturnMapOptions{}, model.MakeState(initial));
   const MapEvaluation eval = map.EvaluateWithParameters(orbit.fixed_point, family);
   ASSERT_TRUE(eval.ok()) << eval.status.message;
   const Eigen::MatrixXd tangent =

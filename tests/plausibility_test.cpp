@@ -1,6 +1,8 @@
 // Values that look like a unit slip: validate warns (stderr, --json, exit 0);
 // an initial ball deep in the floor or the finger is an error naming the
 // overlap (exit 2). Each number against a hand calculation.
+#include "model/system/plausibility.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include "cli/exit_codes.h"
 #include "cli/study.h"
 #include "cli/validate_command.h"
-#include "model/system/plausibility.h"
 #include "result_fixtures.h"
 #include "tolerances.h"
 
@@ -31,9 +32,8 @@ Validated ValidateEdited(const std::string& name, const std::function<void(json*
                          bool as_json = false) {
   const std::string path =
       testing::EditedStudy(FreshDir("plausibility_" + name), "default.json", edit);
-  return testing::RunCommand([&](std::ostream& out, std::ostream& err) {
-    return RunValidate(path, as_json, out, err);
-  });
+  return testing::RunCommand(
+      [&](std::ostream& out, std::ostream& err) { return RunValidate(path, as_json, out, err); });
 }
 
 int Count(const std::string& text, const std::string& what) {
@@ -43,14 +43,13 @@ int Count(const std::string& text, const std::string& what) {
 }
 
 TEST(Plausibility, NoShippedStudyLooksLikeAUnitSlip) {
-  for (const char* name : {"default.json", "paper_1dof.json", "paper_3dof.json",
-                           "paper_6dof.json", "paper_3dof_closed_loop.json",
-                           "paper_6dof_closed_loop.json", "paper_6dof_closed_loop_gentle.json",
-                           "csv_trajectory_1dof.json", "youth_gfrp_1dof.json"}) {
+  for (const char* name :
+       {"default.json", "paper_1dof.json", "paper_3dof.json", "paper_6dof.json",
+        "paper_3dof_closed_loop.json", "paper_6dof_closed_loop.json",
+        "paper_6dof_closed_loop_gentle.json", "csv_trajectory_1dof.json", "youth_gfrp_1dof.json"}) {
     const StudyParseResult parsed = LoadStudy(StudyFile(name));
     ASSERT_TRUE(parsed.ok()) << name << parsed.report.ToString();
-    EXPECT_TRUE(CheckPlausibility(parsed.study.model, parsed.study.initial_state).empty())
-        << name;
+    EXPECT_TRUE(CheckPlausibility(parsed.study.model, parsed.study.initial_state).empty()) << name;
   }
 }
 
@@ -109,9 +108,9 @@ TEST(Plausibility, AnAmplitudeInCentimetresMovesTheHandThroughTheFloor) {
 TEST(Plausibility, TheExpectedPeakForceIsVTimesTheRootOfKm) {
   // A contact position of 15 mm for 150 mm: K = 3 E b h^3 / (12 a^3) is 1000
   // times the default's 7.97 kN/m, so F = v sqrt(K m) is 31.6 times larger.
-  const Validated v = ValidateEdited("force", [](json* s) {
-    (*s)["model"]["finger"]["contact_position"] = 0.015;
-  }, /*as_json=*/true);
+  const Validated v = ValidateEdited(
+      "force", [](json* s) { (*s)["model"]["finger"]["contact_position"] = 0.015; },
+      /*as_json=*/true);
   EXPECT_EQ(v.code, kExitSuccess);
   // v: the ball's speed at the floor from its start plus the hand's peak speed.
   const double g = 9.81, r = 0.1194, m = 0.6, z0 = testing::kPaperOrbitHeight_m,
@@ -155,9 +154,8 @@ TEST(Plausibility, ABallStartedInsideTheFingerIsAnErrorNamingTheOverlap) {
   // 1-DoF, nominal pose: the contact surface is at z0 + A sin(phase) - dx =
   // 0.85 m at t = 0 (phase pi), so a centre at 0.85 - r + 0.03 is 30 mm in.
   const double r = 0.1194;
-  const Validated v = ValidateEdited("finger", [r](json* s) {
-    (*s)["initial_state"]["position"][2] = 0.85 - r + 0.03;
-  });
+  const Validated v = ValidateEdited(
+      "finger", [r](json* s) { (*s)["initial_state"]["position"][2] = 0.85 - r + 0.03; });
   EXPECT_EQ(v.code, kExitBadInput);
   EXPECT_NE(v.err.find("initial_state.position: the ball overlaps the finger by 30 mm at t = 0 "
                        "s, more than 10 % of its radius (11.94 mm)"),

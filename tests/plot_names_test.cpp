@@ -69,9 +69,9 @@ TEST(PlotNames, MathtextAndVeryLongNamesAreDrawnVerbatimFromAFolderNamedLikeAnOp
   }
   EXPECT_EQ(studies, (std::set<std::string>{kMathtextName, kLongName}));
   // The SVG title shows the mathtext name as written.
-  EXPECT_NE(ReadWholeFile(parent + "/-h/plots/mathtext_trajectory_positions.svg")
-                .find("undefinedmacro"),
-            std::string::npos);
+  EXPECT_NE(
+      ReadWholeFile(parent + "/-h/plots/mathtext_trajectory_positions.svg").find("undefinedmacro"),
+      std::string::npos);
   const DribbleRun report = RunDribble({"report", "--", "-h"}, in_parent);
   EXPECT_EQ(report.exit_code, kExitSuccess) << report.err;
   EXPECT_TRUE(fs::exists(parent + "/-h/report.html"));

@@ -36,8 +36,10 @@ class ScopedEnv {
     setenv(name, value.c_str(), 1);
   }
   ~ScopedEnv() {
-    if (old_) setenv(name_, old_->c_str(), 1);
-    else unsetenv(name_);
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
   }
 
  private:
@@ -45,8 +47,8 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
-int Plot(const std::string& input, std::string* out_text = nullptr,
-         std::string* err_text = nullptr, const std::string& out_dir = "") {
+int Plot(const std::string& input, std::string* out_text = nullptr, std::string* err_text = nullptr,
+         const std::string& out_dir = "") {
   PlotOptions options;
   options.input = input;
   options.out_dir = out_dir;
@@ -83,8 +85,8 @@ TEST(Plot, DebiansPython3HasMatplotlib) {
   // Not a skip: a machine without it cannot plot, and scripts/install_deps.sh
   // installs python3-matplotlib.
   std::ostringstream out, err;
-  const ProcessResult r = RunProcess(
-      {PythonInterpreter(), "-c", "import matplotlib, numpy; print('ok')"}, out, err);
+  const ProcessResult r =
+      RunProcess({PythonInterpreter(), "-c", "import matplotlib, numpy; print('ok')"}, out, err);
   ASSERT_TRUE(r.exited()) << PythonInterpreter() << " does not run";
   EXPECT_EQ(r.exit_code, 0) << PythonInterpreter()
                             << " lacks matplotlib: apt-get install python3-matplotlib\n"
@@ -169,10 +171,14 @@ TEST(Plot, DrawsASweepWithItsStableIntervalsAndATwoParameterStabilityMap) {
   nlohmann::json study;
   std::ifstream(StudyFile("default.json")) >> study;
   study.erase("$schema");
-  study["sweep"] = {{"param", "model.finger.youngs_modulus"}, {"from", 5e10}, {"to", 3e11},
-                    {"steps", 3}, {"log", true},
-                    {"second", {{"param", "model.hand.trajectory.amplitude"}, {"from", 0.1},
-                                {"to", 0.16}, {"steps", 3}}}};
+  study["sweep"] = {
+      {"param", "model.finger.youngs_modulus"},
+      {"from", 5e10},
+      {"to", 3e11},
+      {"steps", 3},
+      {"log", true},
+      {"second",
+       {{"param", "model.hand.trajectory.amplitude"}, {"from", 0.1}, {"to", 0.16}, {"steps", 3}}}};
   std::ofstream(dir + "/sweep2d.json") << study.dump();
   SweepCommandOptions sweep2d;
   sweep2d.study_path = dir + "/sweep2d.json";
@@ -190,10 +196,9 @@ TEST(Plot, DrawsTheOptimumItsParetoFrontAndTheExportedFinger) {
   const std::string dir = FreshDir("plot_optimize");
   testing::MainJobResults(StudyFile("default.json"), dir, /*pareto=*/true);
   ASSERT_EQ(Plot(dir), kExitSuccess);
-  for (const char* figure : {"optimization_constraints", "pareto_front", "finger_views",
-                             "poincare_baseline_multipliers",
-                             "simulation_baseline_trajectory_positions",
-                             "simulation_baseline_cycle_metrics"}) {
+  for (const char* figure :
+       {"optimization_constraints", "pareto_front", "finger_views", "poincare_baseline_multipliers",
+        "simulation_baseline_trajectory_positions", "simulation_baseline_cycle_metrics"}) {
     ExpectFigure(dir + "/plots", figure, "default_1dof");
   }
   // The optimum's own figures, of the optimum's study.

@@ -3,13 +3,14 @@
 // contact point to round-off, the midpoint rule's factor 1 - 1 / (4 m^2),
 // the strip's mass, the Euler-Bernoulli f1 (Blevins 1979) in the limit, and
 // the damping mapping.
+#include "model/physics/pseudo_rigid_body_chain.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
 
-#include "model/physics/pseudo_rigid_body_chain.h"
 #include "tolerances.h"
 
 namespace dribble {
@@ -85,8 +86,7 @@ TEST(PseudoRigidBodyChain, FirstFrequencyConvergesToEulerBernoulli) {
     }
     previous = std::abs(error);
   }
-  EXPECT_LT(std::abs(RelativeError(MakePseudoRigidBodyChain(finger, 10, 0.0).first_frequency,
-                                   f1)),
+  EXPECT_LT(std::abs(RelativeError(MakePseudoRigidBodyChain(finger, 10, 0.0).first_frequency, f1)),
             1e-3);
   EXPECT_LT(previous, 1e-4);  // n = 32
 }
@@ -99,8 +99,7 @@ TEST(PseudoRigidBodyChain, DampingIsStiffnessProportionalAndGivesTheLinearisedCo
   const double d_ref = 0.02;
   const PseudoRigidBodyChain chain = MakePseudoRigidBodyChain(finger, 10, d_ref);
   EXPECT_NEAR(chain.contact_damping, 200.0 * d_ref, kRoundOff);
-  const double tau =
-      chain.contact_damping / CantileverStiffness(FlexuralRigidity(finger), 0.15);
+  const double tau = chain.contact_damping / CantileverStiffness(FlexuralRigidity(finger), 0.15);
   for (const ChainJoint& j : chain.joints) {
     EXPECT_NEAR(RelativeError(j.damping, tau * j.stiffness), 0.0, kRoundOff);
   }

@@ -1,13 +1,13 @@
 // RunProcess: a program started without a shell, its arguments passed as
 // they are, its output and exit status forwarded.
+#include "cli/python_runner.h"
+
 #include <gtest/gtest.h>
 
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <sstream>
-
-#include "cli/python_runner.h"
 
 namespace dribble {
 namespace {
@@ -38,10 +38,10 @@ TEST(PythonRunner, ForwardsTheExitStatusAndBothStreamsSeparately) {
 TEST(PythonRunner, ReadsLargeOutputOnBothStreamsWithoutDeadlock) {
   // Far more than a pipe buffer (64 KiB) on each stream at once.
   std::ostringstream out, err;
-  const ProcessResult r = RunProcess(
-      {PythonInterpreter(), "-c",
-       "import sys; sys.stderr.write('e' * 300000); sys.stdout.write('o' * 300000)"},
-      out, err);
+  const ProcessResult r =
+      RunProcess({PythonInterpreter(), "-c",
+                  "import sys; sys.stderr.write('e' * 300000); sys.stdout.write('o' * 300000)"},
+                 out, err);
   ASSERT_TRUE(r.exited());
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(out.str().size(), 300000u);
@@ -70,8 +70,10 @@ TEST(PythonRunner, InterpreterIsDebiansUnlessDribblePythonIsSet) {
   EXPECT_EQ(PythonInterpreter(), "/opt/python/bin/python3");
   setenv("DRIBBLE_PYTHON", "", 1);
   EXPECT_EQ(PythonInterpreter(), "/usr/bin/python3");
-  if (old) setenv("DRIBBLE_PYTHON", saved.c_str(), 1);
-  else unsetenv("DRIBBLE_PYTHON");
+  if (old)
+    setenv("DRIBBLE_PYTHON", saved.c_str(), 1);
+  else
+    unsetenv("DRIBBLE_PYTHON");
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // ReportDocument: one document, rendered as Markdown and as HTML, with the
 // text escaped so names and values cannot turn into markup.
-#include <gtest/gtest.h>
-
 #include "cli/report_document.h"
+
+#include <gtest/gtest.h>
 
 namespace dribble {
 namespace {
@@ -41,8 +41,7 @@ TEST(ReportDocument, HtmlIsACompletePageWithEscapedText) {
             std::string::npos)
       << html;
   EXPECT_NE(html.find("<td><a href=\"plots/a b.png\">plots</a></td>"), std::string::npos);
-  EXPECT_NE(html.find("<img src=\"plots/forces.png\" alt=\"contact forces\">"),
-            std::string::npos)
+  EXPECT_NE(html.find("<img src=\"plots/forces.png\" alt=\"contact forces\">"), std::string::npos)
       << html;
   EXPECT_NE(html.find("</body>\n</html>\n"), std::string::npos);
 }

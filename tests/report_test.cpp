@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
-#include "cli/output_writers.h"
-#include "cli/python_runner.h"
 #include "cli/export_command.h"
 #include "cli/optimize_command.h"
+#include "cli/output_writers.h"
+#include "cli/python_runner.h"
 #include "cli/report_command.h"
 #include "cli/report_document.h"
 #include "result_fixtures.h"
@@ -109,15 +109,28 @@ TEST(Report, OnTheMainJobsResultsLinksOnlyFilesThatExist) {
       "| 0 | " + FormatShort(m0[0].get<double>(), 6) + " | " + FormatShort(m0[1].get<double>(), 6);
   const std::string text = ReadFile(md);
   const std::vector<std::string> expected_parts = {
-      "# dribble report: default\\_1dof", "## Study", hash, "C75S", "## Optimal design",
-      "**ACTIVE**", "`deflection_ratio <= 0.15`", "## Exported part",
-      "[finger.stl](finger.stl)", "[finger.dxf](finger.dxf)",
-      "## Optimum and baseline", "| baseline (study's design) | optimum | stock part |",
+      "# dribble report: default\\_1dof",
+      "## Study",
+      hash,
+      "C75S",
+      "## Optimal design",
+      "**ACTIVE**",
+      "`deflection_ratio <= 0.15`",
+      "## Exported part",
+      "[finger.stl](finger.stl)",
+      "[finger.dxf](finger.dxf)",
+      "## Optimum and baseline",
+      "| baseline (study's design) | optimum | stock part |",
       "## Stability: poincare\\_baseline.json (baseline: the study's own design)",
-      "## Stability: poincare\\_optimum.json (the optimum)", "Verdict: **stable**",
-      multiplier_row, "## Simulation (simulation\\_optimum/): the optimum",
-      "## Simulation (simulation\\_baseline/): baseline", "## Pareto front", "## Figures",
-      "](plots/finger_views.png)", "](plots/simulation_optimum_trajectory_positions.png)",
+      "## Stability: poincare\\_optimum.json (the optimum)",
+      "Verdict: **stable**",
+      multiplier_row,
+      "## Simulation (simulation\\_optimum/): the optimum",
+      "## Simulation (simulation\\_baseline/): baseline",
+      "## Pareto front",
+      "## Figures",
+      "](plots/finger_views.png)",
+      "](plots/simulation_optimum_trajectory_positions.png)",
       "## Files"};
   for (const std::string& expected : expected_parts) {
     EXPECT_NE(text.find(expected), std::string::npos) << "missing: " << expected;
@@ -128,8 +141,8 @@ TEST(Report, OnTheMainJobsResultsLinksOnlyFilesThatExist) {
   const auto images = Attributes(page, "<img src");
   EXPECT_GE(images.size(), 8u);
   for (const std::string& src : images) {
-    EXPECT_EQ(src.rfind("data:image/", 0), 0u) << "report.html points at a file: "
-                                                << src.substr(0, 80);
+    EXPECT_EQ(src.rfind("data:image/", 0), 0u)
+        << "report.html points at a file: " << src.substr(0, 80);
   }
   EXPECT_NE(page.find("<img src=\"" + DataUri(dir + "/plots/pareto_front.png") + "\""),
             std::string::npos);

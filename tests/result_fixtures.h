@@ -3,6 +3,7 @@
 /// themselves (in-process) so the tests read the real formats: the main
 /// job's layout (scripts/run_default.sh) and one folder per example study.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -11,8 +12,6 @@
 #include <iterator>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -102,8 +101,7 @@ inline void PoincareJson(const std::string& study, int cycles, const std::string
   options.json = true;
   std::ostringstream out, err;
   const int code = RunPoincare(options, out, err);
-  ASSERT_TRUE(code == kExitSuccess || code == kExitComputationFailed) << study << ": "
-                                                                       << err.str();
+  ASSERT_TRUE(code == kExitSuccess || code == kExitComputationFailed) << study << ": " << err.str();
   std::ofstream(file) << out.str();
 }
 

@@ -22,8 +22,8 @@ struct OrbitCase {
   int transient = 0;
 };
 
-PeriodicOrbit SolveOrbit(const DribbleModel& model, const SolverParams& solver,
-                         const OrbitCase& c, ReturnMap** map_out = nullptr) {
+PeriodicOrbit SolveOrbit(const DribbleModel& model, const SolverParams& solver, const OrbitCase& c,
+                         ReturnMap** map_out = nullptr) {
   static thread_local std::unique_ptr<ReturnMap> map;
   ReturnMapOptions options;
   options.section_time = c.section_time;
@@ -46,8 +46,7 @@ void ExpectMonodromiesAgree(const OrbitCase& c) {
   ReturnMapOptions fd_options;
   fd_options.section_time = c.section_time;
   fd_options.method = MonodromyMethod::kFiniteDifference;
-  ReturnMap fd_map(model, testing::TightSolver(1e-12), fd_options,
-                   model.MakeState(c.initial));
+  ReturnMap fd_map(model, testing::TightSolver(1e-12), fd_options, model.MakeState(c.initial));
   const MapEvaluation fd = fd_map.Evaluate(orbit.fixed_point, MapOutputs::Monodromy());
   ASSERT_TRUE(fd.ok()) << fd.status.message;
   const double relative = (fd.monodromy - orbit.monodromy).norm() / orbit.monodromy.norm();

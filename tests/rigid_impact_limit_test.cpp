@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "model/physics/normal_contact.h"
 #include "model/analysis/periodic_orbit.h"
+#include "model/physics/normal_contact.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -120,8 +120,8 @@ struct RigidSystem {
   double g = 9.81, radius = 0.1194;
   double center = 0.85, amplitude = 0.10, period = 0.45, phase = M_PI;
   bool hunt_crossley = false;
-  double restitution = 0.8;   ///< constant e (Kelvin-Voigt floor)
-  double damping_ratio = 0.0; ///< c = D/K [s/m] (Hunt-Crossley floor): chi = c v_in
+  double restitution = 0.8;    ///< constant e (Kelvin-Voigt floor)
+  double damping_ratio = 0.0;  ///< c = D/K [s/m] (Hunt-Crossley floor): chi = c v_in
 
   double omega() const { return 2.0 * M_PI / period; }
   // Finger contact surface s(t) = z_H(t) (dx = 0): the ball's top touches it.
@@ -414,9 +414,9 @@ void CheckConvergence(bool hunt_crossley) {
   const Vec2 y_star = RigidFixedPoint(rigid, {kPaperOrbitHeight_m, kPaperOrbitVelocity_mps});
   const RigidMap m = EvaluateRigid(rigid, y_star);
   const Pair lam_rigid = Eigenvalues(m.jacobian);
-  std::printf("%s rigid: y* = (%.6f, %.6f), multipliers %.6f%+.6fi, %.6f%+.6fi\n", law,
-              y_star[0], y_star[1], lam_rigid[0].real(), lam_rigid[0].imag(),
-              lam_rigid[1].real(), lam_rigid[1].imag());
+  std::printf("%s rigid: y* = (%.6f, %.6f), multipliers %.6f%+.6fi, %.6f%+.6fi\n", law, y_star[0],
+              y_star[1], lam_rigid[0].real(), lam_rigid[0].imag(), lam_rigid[1].real(),
+              lam_rigid[1].imag());
   // Half decades from 1e4 to 1e7 N/m.
   std::vector<double> stiffnesses;
   for (int i = 0; i <= 6; ++i) stiffnesses.push_back(1e4 * std::pow(10.0, 0.5 * i));
@@ -432,8 +432,8 @@ void CheckConvergence(bool hunt_crossley) {
     // The elastic finger contact lasts about half a period of the ball on
     // the spring, pi sqrt(m/K): the time scale of the error.
     const double half_wave = M_PI * std::sqrt(kMass / k);
-    std::printf("%s K = %.3e: contact time hand %.4f, floor %.4f x pi sqrt(m/K) = %.3e s\n", law,
-                k, c.metrics.contact_time_hand / half_wave, c.metrics.contact_time_floor / half_wave,
+    std::printf("%s K = %.3e: contact time hand %.4f, floor %.4f x pi sqrt(m/K) = %.3e s\n", law, k,
+                c.metrics.contact_time_hand / half_wave, c.metrics.contact_time_floor / half_wave,
                 half_wave);
     // The stiff finger's contact time against pi sqrt(m/K): 5 % (not derived).
     constexpr double kHalfWave = 0.05;
@@ -442,14 +442,15 @@ void CheckConvergence(bool hunt_crossley) {
     }
     multipliers.push_back(c.multipliers);
     errors.push_back(PairDistance(c.multipliers, lam_rigid));
-    fixed_point_errors.push_back(std::hypot(c.fixed_point[0] - y_star[0],
-                                            c.fixed_point[1] - y_star[1]) /
-                                 std::hypot(y_star[0], y_star[1]));
-    std::printf("%s K = %.3e: y* = (%.6f, %.6f) multipliers %.6f%+.6fi, %.6f%+.6fi, "
-                "multiplier error %.3e, fixed-point error %.3e\n",
-                law, k, c.fixed_point[0], c.fixed_point[1], c.multipliers[0].real(),
-                c.multipliers[0].imag(), c.multipliers[1].real(), c.multipliers[1].imag(),
-                errors.back(), fixed_point_errors.back());
+    fixed_point_errors.push_back(
+        std::hypot(c.fixed_point[0] - y_star[0], c.fixed_point[1] - y_star[1]) /
+        std::hypot(y_star[0], y_star[1]));
+    std::printf(
+        "%s K = %.3e: y* = (%.6f, %.6f) multipliers %.6f%+.6fi, %.6f%+.6fi, "
+        "multiplier error %.3e, fixed-point error %.3e\n",
+        law, k, c.fixed_point[0], c.fixed_point[1], c.multipliers[0].real(),
+        c.multipliers[0].imag(), c.multipliers[1].real(), c.multipliers[1].imag(), errors.back(),
+        fixed_point_errors.back());
   }
   const int n = static_cast<int>(stiffnesses.size());
 

@@ -37,9 +37,9 @@ void CollectLeaves(const json& node, const std::string& path, const json* in_stu
   if (node.contains("properties")) {
     if (in_study == nullptr && node.contains("required")) return;
     for (const auto& [key, child] : node["properties"].items()) {
-      const json* below =
-          in_study != nullptr && in_study->is_object() && in_study->contains(key) ? &(*in_study)[key]
-                                                                                 : nullptr;
+      const json* below = in_study != nullptr && in_study->is_object() && in_study->contains(key)
+                              ? &(*in_study)[key]
+                              : nullptr;
       CollectLeaves(child, path.empty() ? key : path + "." + key, below, out);
     }
     return;
@@ -75,13 +75,14 @@ TEST(SchemaConsistency, TheSchemaListsTheSolverKeysOfThisVersion) {
   // watch (the drift this test was written for).
   std::vector<std::string> paths;
   for (const SchemaLeaf& leaf : Leaves()) paths.push_back(leaf.path);
-  for (const char* key : {"solver.method", "solver.sensitivity_error_control",
-                          "solver.sensitivity_rtol", "solver.sensitivity_atol",
-                          "solver.energy_error_control", "solver.energy_rtol",
-                          "solver.energy_atol", "solver.guard_watch_fraction"}) {
+  for (const char* key :
+       {"solver.method", "solver.sensitivity_error_control", "solver.sensitivity_rtol",
+        "solver.sensitivity_atol", "solver.energy_error_control", "solver.energy_rtol",
+        "solver.energy_atol", "solver.guard_watch_fraction"}) {
     EXPECT_NE(std::find(paths.begin(), paths.end(), key), paths.end()) << key;
   }
-  const json method = ReadJson("studies/study.schema.json")["properties"]["solver"]["properties"]["method"];
+  const json method =
+      ReadJson("studies/study.schema.json")["properties"]["solver"]["properties"]["method"];
   EXPECT_EQ(method["enum"], json({"auto", "erk", "adams", "bdf"}));
 }
 

@@ -60,14 +60,16 @@ void ExpectGradientEqualsFiniteDifferences(int dof) {
     }
   }
   EXPECT_LT(RelativeDifference(g.objective, fd_objective), 1e-5)
-      << g.objective[0] << " " << g.objective[1] << " " << g.objective[2] << " vs " << fd_objective[0]
-      << " " << fd_objective[1] << " " << fd_objective[2];
+      << g.objective[0] << " " << g.objective[1] << " " << g.objective[2] << " vs "
+      << fd_objective[0] << " " << fd_objective[1] << " " << fd_objective[2];
   for (int j = 0; j < m; ++j) {
-    const std::vector<double> row(g.constraints.begin() + j * n, g.constraints.begin() + (j + 1) * n);
+    const std::vector<double> row(g.constraints.begin() + j * n,
+                                  g.constraints.begin() + (j + 1) * n);
     const std::vector<double> fd_row(fd_constraints.begin() + j * n,
                                      fd_constraints.begin() + (j + 1) * n);
-    EXPECT_LT(RelativeDifference(row, fd_row), 1e-5) << problem.constraint_labels()[j].text
-                                                     << ": sensitivity vs fd " << row[0] << " " << fd_row[0];
+    EXPECT_LT(RelativeDifference(row, fd_row), 1e-5)
+        << problem.constraint_labels()[j].text << ": sensitivity vs fd " << row[0] << " "
+        << fd_row[0];
   }
   // The stencil points are not design evaluations.
   EXPECT_EQ(problem.history().size(), static_cast<std::size_t>(1 + 2 * n));
@@ -119,9 +121,9 @@ TEST(SensitivityGradient, IpoptReachesTheFiniteDifferenceOptimum) {
   const OptimizationResult b = Optimize(p2, sensitivity, paper.settings.solver.rtol);
   ASSERT_TRUE(a.feasible) << a.message;
   ASSERT_TRUE(b.feasible) << b.message;
-  std::printf("fd: f %.10g, %ld evaluations, %.2f s; sensitivity: f %.10g, %ld evaluations, %.2f s\n",
-              a.objective, a.evaluations, a.wall_time_s, b.objective, b.evaluations,
-              b.wall_time_s);
+  std::printf(
+      "fd: f %.10g, %ld evaluations, %.2f s; sensitivity: f %.10g, %ld evaluations, %.2f s\n",
+      a.objective, a.evaluations, a.wall_time_s, b.objective, b.evaluations, b.wall_time_s);
   // As in optimization_test.cpp: 1e3 rtol (the study's 1e-8) relative on f,
   // the contact position to 0.1 mm (bounds, not derived).
   constexpr double kObjectiveAgreement = 1e3 * testing::kStudyRtol;

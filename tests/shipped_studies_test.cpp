@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <complex>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -97,8 +97,8 @@ TEST(ShippedStudies, TheEnergyBalanceOfEveryOrbitClosesToOnePartPerMillion) {
     const double residual = q[0] - q[1] - q[2] + q[3] + q[4] + q[5] - (r.e_end - r.e_start);
     const double scale = std::abs(q[0]) + q[1] + q[2] + std::abs(q[3]) + std::abs(q[4]);
     EXPECT_GT(scale, 0.1) << name;  // energy flows: the hand works every period
-    EXPECT_LT(std::abs(residual), kRelTol * scale) << name << ": residual " << residual
-                                                   << " J of " << scale << " J";
+    EXPECT_LT(std::abs(residual), kRelTol * scale)
+        << name << ": residual " << residual << " J of " << scale << " J";
   }
 }
 
@@ -134,8 +134,8 @@ TEST(ShippedStudies, ErkAndCvodesGiveTheSameOrbitOfEveryOpenLoopStudy) {
     const PeriodRecord erk_period = SimulatePeriod(study, model, erk);
     study.solver.method = IntegrationMethod::kAdams;
     const OrbitSolution adams = Solve(study, model);
-    ASSERT_TRUE(erk.ok() && adams.ok()) << name << ": " << erk.orbit.message << " / "
-                                        << adams.orbit.message;
+    ASSERT_TRUE(erk.ok() && adams.ok())
+        << name << ": " << erk.orbit.message << " / " << adams.orbit.message;
     EXPECT_LT((erk.orbit.fixed_point - adams.orbit.fixed_point).lpNorm<Eigen::Infinity>(), 1e-9)
         << name;
     const auto me = Multipliers(erk.orbit), ma = Multipliers(adams.orbit);
@@ -150,7 +150,8 @@ TEST(ShippedStudies, ErkAndCvodesGiveTheSameOrbitOfEveryOpenLoopStudy) {
     }
     double event_gap = 0.0;
     for (std::size_t k = 0; k < erk_period.event_times.size(); ++k) {
-      event_gap = std::max(event_gap, std::abs(erk_period.event_times[k] - adams_period.event_times[k]));
+      event_gap =
+          std::max(event_gap, std::abs(erk_period.event_times[k] - adams_period.event_times[k]));
     }
     std::printf("[ measured ] %s: fixed points %.2g apart, events %.2g s\n", name.c_str(),
                 (erk.orbit.fixed_point - adams.orbit.fixed_point).lpNorm<Eigen::Infinity>(),

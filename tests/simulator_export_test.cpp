@@ -4,6 +4,8 @@
 // Euler-Bernoulli f1; urdfdom parses the URDF with the joints, springs,
 // dampers and masses of the chain.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
 #include <filesystem>
@@ -13,8 +15,6 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <mujoco/mujoco.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include "cli/simulator_writers.h"
 #include "model/physics/pseudo_rigid_body_chain.h"

@@ -2,6 +2,8 @@
 // the candidates' dimensions, the choice of the feasible part with the best
 // objective, and none when no candidate meets the constraints. Also the
 // optimiser's count of failed evaluations near the optimum.
+#include "optim/stock_part.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "model/physics/finger.h"
 #include "model/physics/material.h"
 #include "optim/optimizer.h"
-#include "optim/stock_part.h"
 #include "tolerances.h"
 
 namespace dribble {
@@ -128,8 +129,7 @@ TEST(StockPart, WhenNoCandidateMeetsTheConstraintsNoneIsChosen) {
 
 TEST(FailureSummary, CountsByReasonAndThoseNearTheOptimum) {
   ModelParams base;
-  std::vector<DesignVariable> variables = {{"width", "model.finger.width", 0.01, 0.06, false,
-                                            NAN}};
+  std::vector<DesignVariable> variables = {{"width", "model.finger.width", 0.01, 0.06, false, NAN}};
   const DesignSpace space(variables, base);
   OptimizationResult r;
   r.design = {0.040};

@@ -5,7 +5,6 @@
 // being changed or locked; bad paths are bad input naming the path; and
 // `dribble plot STORE.sqlite` draws the history with the points classified.
 #include <gtest/gtest.h>
-
 #include <sqlite3.h>
 
 #include <cmath>

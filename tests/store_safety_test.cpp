@@ -4,7 +4,6 @@
 // study is bad input; and a row changed outside dribble fails its checksum
 // instead of being replayed as if computed.
 #include <gtest/gtest.h>
-
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -102,7 +101,8 @@ TEST(StoreSafety, AForeignSqliteFileIsRefusedWithoutBeingChanged) {
   // It was refused only after being switched to WAL journal mode.
   const std::string dir = testing::FreshTempDir("store_safety_foreign");
   const std::string path = dir + "/other.sqlite";
-  RunSql(path, "CREATE TABLE measurements (t REAL, v REAL); INSERT INTO measurements VALUES (1, 2);");
+  RunSql(path,
+         "CREATE TABLE measurements (t REAL, v REAL); INSERT INTO measurements VALUES (1, 2);");
   const std::string before = ReadWholeFile(path);
   std::string err;
   EXPECT_EQ(Optimize(path, &err), kExitBadInput);
@@ -157,17 +157,19 @@ TEST(StoreSafety, AHandEditedMetricFailsItsChecksumAndIsNeverReplayed) {
     }
   }
   // The command reports it as a store error (exit 1), replaying nothing.
-  const testing::DribbleRun run = RunDribble({"optimize", testing::DefaultStudyPath(), "--store", store});
+  const testing::DribbleRun run =
+      RunDribble({"optimize", testing::DefaultStudyPath(), "--store", store});
   EXPECT_EQ(run.exit_code, kExitComputationFailed);
   EXPECT_NE(run.err.find("does not match its checksum"), std::string::npos) << run.err;
 }
 
 TEST(StoreSafety, EditingTheJsonCopyOrTheChecksumIsDetectedToo) {
-  const std::string store = testing::FreshTempDir("store_safety_checksum_columns") + "/store.sqlite";
+  const std::string store =
+      testing::FreshTempDir("store_safety_checksum_columns") + "/store.sqlite";
   { StudyStore(store, DefaultHash(), "{}", "test").Append(Record(0, 0)); }
-  for (const char* edit : {"UPDATE evaluations SET metrics_json = '{}'",
-                           "UPDATE evaluations SET checksum = NULL",
-                           "UPDATE evaluations SET objective = 0"}) {
+  for (const char* edit :
+       {"UPDATE evaluations SET metrics_json = '{}'", "UPDATE evaluations SET checksum = NULL",
+        "UPDATE evaluations SET objective = 0"}) {
     const std::string copy = store + ".edited";
     fs::copy_file(store, copy, fs::copy_options::overwrite_existing);
     RunSql(copy, edit);
@@ -180,8 +182,9 @@ TEST(StoreSafety, AVersionOneStoreGetsItsChecksumsAndReplaysAsBefore) {
   const std::string store = testing::FreshTempDir("store_safety_version_one") + "/store.sqlite";
   { StudyStore(store, DefaultHash(), "{}", "test").Append(Record(0, 0)); }
   // What dribble wrote before the checksum: no column, user_version 1.
-  RunSql(store, "DROP VIEW evaluations_wide; ALTER TABLE evaluations DROP COLUMN checksum; "
-                "PRAGMA user_version = 1;");
+  RunSql(store,
+         "DROP VIEW evaluations_wide; ALTER TABLE evaluations DROP COLUMN checksum; "
+         "PRAGMA user_version = 1;");
   const StudyStore journal(store, DefaultHash(), "{}", "test");
   const auto found = journal.Find(0, 0);
   ASSERT_TRUE(found.has_value());

@@ -2,7 +2,6 @@
 // another study's store, the (run, sequence) key, ordering, plain-SQL
 // readability and durability across an interrupted process.
 #include "optim/study_store.h"
-#include "optim/rank_stores.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -15,6 +14,8 @@
 #include <fstream>
 #include <limits>
 #include <string>
+
+#include "optim/rank_stores.h"
 
 namespace dribble {
 namespace {

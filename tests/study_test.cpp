@@ -1,5 +1,7 @@
 // Study files: the shipped studies, the documented defaults, and rejection
 // of malformed or unphysical studies with the JSON path of each problem.
+#include "cli/study.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "cli/json_reader.h"
-#include "cli/study.h"
 #include "cli/trajectory_csv.h"
 #include "model/physics/material.h"
 #include "model/physics/normal_contact.h"
@@ -213,7 +214,8 @@ TEST(StudyParser, ASectionTimeOffTheInitialStateIsRefusedForSineAndCsvHands) {
               std::string::npos)
         << name << ": " << off.report.ToString();
     // One hand period later is the same section (initial_state.time = 0).
-    EXPECT_TRUE(with_section_time(0.45).ok()) << name << ": " << with_section_time(0.45).report.ToString();
+    EXPECT_TRUE(with_section_time(0.45).ok())
+        << name << ": " << with_section_time(0.45).report.ToString();
   }
 }
 
@@ -285,8 +287,8 @@ TEST(StudyParser, RawSectionsAreKeptAsWritten) {
 TEST(StudyParser, ControllerKeysAreReadAndChecked) {
   const StudyParseResult ok = ParseMutated([](json& root) {
     root["model"]["dof"] = 3;
-    root["model"]["controller"] = {{"enabled", true}, {"sample_time", 1e-3},
-                                   {"radial", {{"kp", 0.5}, {"kd", 0.1}}}};
+    root["model"]["controller"] = {
+        {"enabled", true}, {"sample_time", 1e-3}, {"radial", {{"kp", 0.5}, {"kd", 0.1}}}};
   });
   ASSERT_TRUE(ok.ok()) << ok.report.ToString();
   EXPECT_TRUE(ok.study.model.controller.enabled);
@@ -299,7 +301,8 @@ TEST(StudyParser, ControllerKeysAreReadAndChecked) {
   ASSERT_FALSE(bad.ok());
   const std::string text = bad.report.ToString();
   EXPECT_NE(text.find("model.controller.sample_time: must divide hand.trajectory.period"),
-            std::string::npos) << text;
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("model.controller.radail: unknown key"), std::string::npos) << text;
 }
 
@@ -319,7 +322,8 @@ TEST(StudyParser, NotesMayBeOneString) {
 
 TEST(StudyParser, RejectsNegativeBallMass) {
   const StudyParseResult result = ParseWith("/model/ball/mass", -0.6);
-  EXPECT_EQ(ProblemText(result, "model.ball.mass"), "model.ball.mass: must be in (0, 100] kg, got -0.6");
+  EXPECT_EQ(ProblemText(result, "model.ball.mass"),
+            "model.ball.mass: must be in (0, 100] kg, got -0.6");
 }
 
 TEST(StudyParser, RejectsZeroFingerThickness) {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "model/system/parameter_path.h"
 #include "model/analysis/parameter_sweep.h"
+#include "model/system/parameter_path.h"
 #include "test_support.h"
 
 namespace dribble {
@@ -38,7 +38,8 @@ TEST(ParameterSweep, ParallelSweepIsBitIdenticalToTheSerialSweep) {
     ASSERT_EQ(a.fixed_point.size(), b.fixed_point.size());
     for (int k = 0; k < a.fixed_point.size(); ++k) EXPECT_EQ(a.fixed_point[k], b.fixed_point[k]);
     ASSERT_EQ(a.multipliers.size(), b.multipliers.size());
-    for (std::size_t k = 0; k < a.multipliers.size(); ++k) EXPECT_EQ(a.multipliers[k], b.multipliers[k]);
+    for (std::size_t k = 0; k < a.multipliers.size(); ++k)
+      EXPECT_EQ(a.multipliers[k], b.multipliers[k]);
     EXPECT_EQ(a.metrics.peak_power, b.metrics.peak_power);
     EXPECT_EQ(a.metrics.contact_time_hand, b.metrics.contact_time_hand);
   }

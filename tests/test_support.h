@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "model/system/dribble_model.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dribble_model.h"
 #include "tolerances.h"
 
 namespace dribble::testing {

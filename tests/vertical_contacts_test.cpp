@@ -125,11 +125,11 @@ TEST(VerticalContacts, GiveTheGeneralRightHandSide) {
     EvaluateDynamics(model, mode, t, x, xdot);
     const ContactState<double> c = EvaluateContacts(model, mode, Unpack(model, t, x));
     EXPECT_EQ(xdot[0], x[1]);
-    ExpectNear(xdot[1],
-               (c.finger_force.z() + c.floor_tangential_force.z() + c.floor_normal_force) /
-                       p.ball.mass -
-                   p.gravity,
-               "vz'");
+    ExpectNear(
+        xdot[1],
+        (c.finger_force.z() + c.floor_tangential_force.z() + c.floor_normal_force) / p.ball.mass -
+            p.gravity,
+        "vz'");
   }
 }
 

@@ -35,8 +35,7 @@ void EventSection::Normal(double t, const ContactMode& mode, const std::vector<d
   GuardGradient(model_, mode, stop_.guard, t, x.data(), grad_x, dg_dt);
 }
 
-void EventSection::PlaceOnSection(double t, const ContactMode& mode,
-                                  std::vector<double>* x) const {
+void EventSection::PlaceOnSection(double t, const ContactMode& mode, std::vector<double>* x) const {
   const int k = eliminated_;
   std::vector<double> g(kNumGuards);
   for (int it = 0; it < 20; ++it) {
@@ -53,8 +52,8 @@ void EventSection::PlaceOnSection(double t, const ContactMode& mode,
     if (std::abs(step) <= 4e-16 * std::max(1.0, std::abs((*x)[k]))) return;
   }
   throw std::runtime_error("cannot place the state on the " + ToString(section_) +
-                           " section: guard " + ToString(stop_.guard) +
-                           " = 0 has no solution in " + model_.layout().names[k]);
+                           " section: guard " + ToString(stop_.guard) + " = 0 has no solution in " +
+                           model_.layout().names[k]);
 }
 
 ContactMode EventSection::GeometricMode(double t, const std::vector<double>& x) const {
@@ -85,8 +84,8 @@ Eigen::MatrixXd EventSection::StartSensitivities(double t, const ContactMode& mo
     s(free[j], j) = 1.0;
     s(k, j) = -grad[free[j]] / grad[k];  // stay on g = 0 when x[free[j]] moves
   }
-  s(k, m) = -dg_dt / grad[k];                       // stay on g = 0 when the time moves
-  s.col(m) -= VectorField(model_, mode, t, x);      // dx(t)/dt0 = -Phi f(t0, x0)
+  s(k, m) = -dg_dt / grad[k];                   // stay on g = 0 when the time moves
+  s.col(m) -= VectorField(model_, mode, t, x);  // dx(t)/dt0 = -Phi f(t0, x0)
   return s;
 }
 

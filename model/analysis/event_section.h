@@ -26,10 +26,10 @@
 #include <Eigen/Core>
 
 #include "model/core/enum_names.h"
+#include "model/simulation/simulator.h"
 #include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"
 #include "model/system/guards.h"
-#include "model/simulation/simulator.h"
 
 namespace dribble {
 
@@ -37,7 +37,8 @@ namespace dribble {
 enum class PoincareSection {
   kTime,       ///< stroboscopic: t = t0 + k T (default)
   kApex,       ///< ball apex: v_z falls through zero (guard apex, also inside a contact)
-  kTouchdown,  ///< finger touch-down: d_H rises through zero onto the strip (guard finger_deflection)
+  kTouchdown,  ///< finger touch-down: d_H rises through zero onto the strip (guard
+               ///< finger_deflection)
 };
 inline constexpr EnumName<PoincareSection> kPoincareSectionNames[] = {
     {PoincareSection::kTime, "time"},

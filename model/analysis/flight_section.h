@@ -13,10 +13,10 @@ namespace dribble {
 
 struct FlightSection {
   bool ok = false;
-  std::string message;           ///< why not, when !ok
-  InitialState state;            ///< the orbit's state at state.time, in flight
-  double event_distance_s = 0.0; ///< [s] from state.time to the nearest contact event
-  bool moved = false;            ///< false: the orbit's own start time was far enough
+  std::string message;            ///< why not, when !ok
+  InitialState state;             ///< the orbit's state at state.time, in flight
+  double event_distance_s = 0.0;  ///< [s] from state.time to the nearest contact event
+  bool moved = false;             ///< false: the orbit's own start time was far enough
 };
 
 /// From `on_orbit`, a state on a periodic orbit (its mode included),

@@ -72,7 +72,8 @@ FloquetAnalysis AnalyseMonodromy(const Eigen::MatrixXd& monodromy,
 }
 
 InstabilityKind ClassifyMultiplier(std::complex<double> m) {
-  if (std::abs(m.imag()) > 1e-6 * std::max(1.0, std::abs(m))) return InstabilityKind::kNeimarkSacker;
+  if (std::abs(m.imag()) > 1e-6 * std::max(1.0, std::abs(m)))
+    return InstabilityKind::kNeimarkSacker;
   return m.real() > 0.0 ? InstabilityKind::kFold : InstabilityKind::kPeriodDoubling;
 }
 

@@ -10,13 +10,13 @@
 
 #include "model/core/enum_names.h"
 
-
 namespace dribble {
 
 struct NeutralDirection {
   std::complex<double> multiplier;
-  std::vector<std::string> dominant_coordinates;  ///< largest eigenvector components, first = largest
-  std::string meaning;                            ///< e.g. "lateral position of the ball (x)"
+  /// largest eigenvector components, first = largest
+  std::vector<std::string> dominant_coordinates;
+  std::string meaning;  ///< e.g. "lateral position of the ball (x)"
 };
 
 struct FloquetAnalysis {

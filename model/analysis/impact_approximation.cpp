@@ -296,10 +296,17 @@ std::string ApproximationSurvey::Explain() const {
   double most = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < failures.size(); ++k) {
     switch (failures[k]) {
-      case ApproximationFailure::kNotUnderStrip: ++missing; break;
-      case ApproximationFailure::kApexBelowFinger: ++below; break;
-      case ApproximationFailure::kStaysOnFinger: ++stays; break;
-      case ApproximationFailure::kNoEnergyBalance: break;
+      case ApproximationFailure::kNotUnderStrip:
+        ++missing;
+        break;
+      case ApproximationFailure::kApexBelowFinger:
+        ++below;
+        break;
+      case ApproximationFailure::kStaysOnFinger:
+        ++stays;
+        break;
+      case ApproximationFailure::kNoEnergyBalance:
+        break;
       case ApproximationFailure::kNone: {
         ++timed;
         const double ratio = cycles[k].returning / cycles[k].incoming;

@@ -24,9 +24,9 @@ namespace dribble {
 
 /// One contact of the approximation, from touch to release.
 struct ImpactResult {
-  double duration_s = 0.0;       ///< [s]
-  double exit_speed = 0.0;       ///< speed away from the surface at release [m/s], >= 0
-  bool released = false;         ///< false: the ball did not come off (it stays on the surface)
+  double duration_s = 0.0;  ///< [s]
+  double exit_speed = 0.0;  ///< speed away from the surface at release [m/s], >= 0
+  bool released = false;    ///< false: the ball did not come off (it stays on the surface)
 };
 
 /// The approximate cycle from one finger touch at time theta with the

@@ -109,7 +109,7 @@ PeriodicOrbit SolveFromStart(const DribbleModel& model, const OrbitSettings& set
   try {
     map = std::make_unique<ReturnMap>(model, settings.solver, map_options, state);
   } catch (const std::invalid_argument&) {
-    throw;  // bad options: the caller's input
+    throw;                                 // bad options: the caller's input
   } catch (const std::runtime_error& e) {  // an event section the start never reaches
     orbit.status = OrbitStatus::kSimulationFailed;
     orbit.failure = SimulationOutcome::kSectionNotReached;
@@ -117,7 +117,8 @@ PeriodicOrbit SolveFromStart(const DribbleModel& model, const OrbitSettings& set
     return orbit;
   }
   OrbitOptions first = settings.orbit;
-  if (map->closed_loop()) first.transient_periods = std::max(first.transient_periods, kClosedLoopSettle);
+  if (map->closed_loop())
+    first.transient_periods = std::max(first.transient_periods, kClosedLoopSettle);
   orbit = FindPeriodicOrbit(*map, map->StartPoint(), first);
   if (!orbit.ok() && settings.settle_periods > first.transient_periods) {
     OrbitOptions settled = settings.orbit;

@@ -37,7 +37,8 @@ OrbitSolution SolveOrbit(const DribbleModel& model, const OrbitRequest& request)
     return out;
   }
   out.branch_changed = request.neighbour != nullptr;
-  if (request.neighbour) out.given_start_failure = "from the neighbour's orbit: " + out.orbit.message;
+  if (request.neighbour)
+    out.given_start_failure = "from the neighbour's orbit: " + out.orbit.message;
   if (request.initial) {
     const SectionState start{request.initial->time, model.MakeState(*request.initial)};
     if (Attempt(model, settings, start, OrbitSource::kInitialState, &out)) return out;

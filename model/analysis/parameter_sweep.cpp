@@ -49,8 +49,8 @@ void ValidateAxis(const SweepAxis& axis, const std::string& prefix, const ModelP
   if (FindParameter(&copy, axis.path) == nullptr) {
     std::string list;
     for (const auto& p : ParameterPaths()) list += (list.empty() ? "" : ", ") + p;
-    report->Add(prefix + ".param", "unknown parameter '" + axis.path + "' (expected one of: " +
-                                       list + ")");
+    report->Add(prefix + ".param",
+                "unknown parameter '" + axis.path + "' (expected one of: " + list + ")");
   }
   if (!axis.values.empty()) {
     ValidateAxisValues(axis, prefix, report);
@@ -58,7 +58,8 @@ void ValidateAxis(const SweepAxis& axis, const std::string& prefix, const ModelP
   }
   report->RequireFinite(prefix + ".from", axis.from);
   report->RequireFinite(prefix + ".to", axis.to);
-  if (axis.steps < 1) report->Add(prefix + ".steps", "must be >= 1, got " + std::to_string(axis.steps));
+  if (axis.steps < 1)
+    report->Add(prefix + ".steps", "must be >= 1, got " + std::to_string(axis.steps));
   if (axis.log_scale && !(axis.from > 0.0 && axis.to > 0.0)) {
     report->Add(prefix + ".log", "a log-scaled axis needs from and to > 0, got " +
                                      FormatNumber(axis.from) + " and " + FormatNumber(axis.to));
@@ -100,7 +101,8 @@ SweepPoint SolvePoint(const SweepProblem& problem, const SweepOptions& options, 
     point.on_orbit = solution.on_orbit;
     // Neutral multipliers (symmetries) are counted, not listed.
     for (const auto& m : orbit.floquet.multipliers) {
-      if (std::abs(m - 1.0) >= problem.orbit.orbit.neutral_tolerance) point.multipliers.push_back(m);
+      if (std::abs(m - 1.0) >= problem.orbit.orbit.neutral_tolerance)
+        point.multipliers.push_back(m);
     }
     point.neutral_count = static_cast<int>(orbit.floquet.neutral.size());
     point.spectral_radius = orbit.floquet.spectral_radius;
@@ -126,7 +128,8 @@ ValidationReport Validate(const SweepOptions& options, const ModelParams& base) 
   ValidationReport report;
   ValidateAxis(options.first, "sweep", base, &report);
   if (options.second) ValidateAxis(*options.second, "sweep.second", base, &report);
-  if (options.threads < 1) report.Add("threads", "must be >= 1, got " + std::to_string(options.threads));
+  if (options.threads < 1)
+    report.Add("threads", "must be >= 1, got " + std::to_string(options.threads));
   if (options.chunk_transient_periods < 0) {
     report.Add("sweep.chunk_transient_periods",
                "must be >= 0, got " + std::to_string(options.chunk_transient_periods));
@@ -156,7 +159,8 @@ bool SweepPointOwned(const SweepOptions& options, std::size_t index) {
 }
 
 int SweepPointCount(const SweepOptions& options) {
-  return std::max(1, options.first.steps) * (options.second ? std::max(1, options.second->steps) : 1);
+  return std::max(1, options.first.steps) *
+         (options.second ? std::max(1, options.second->steps) : 1);
 }
 
 SweepResult RunSweep(const SweepProblem& problem, const SweepOptions& options) {
@@ -213,8 +217,7 @@ SweepResult SolveSweepPoints(const SweepProblem& problem, const SweepOptions& op
       }
     }
   };
-  const int threads =
-      std::min(options.threads, std::max(1, static_cast<int>(owned_chunks.size())));
+  const int threads = std::min(options.threads, std::max(1, static_cast<int>(owned_chunks.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

@@ -7,8 +7,8 @@
 /// Determinism: the points are processed in fixed chunks of consecutive
 /// values of the first parameter; within a chunk each orbit solve starts
 /// from the previous point's orbit (continuation), the first from the study's
-/// initial state, all with the one policy of SolveOrbit (orbit_solver.h). Threads take whole chunks, each with its
-/// own model and CVODES memory, so the result is bit-identical to the serial
+/// initial state, all with the one policy of SolveOrbit (orbit_solver.h). Threads take whole
+/// chunks, each with its own model and CVODES memory, so the result is bit-identical to the serial
 /// run whatever the thread count.
 ///
 /// Several processes (cli/ spreads a sweep over MPI ranks) split the same
@@ -32,7 +32,7 @@ namespace dribble {
 struct SweepAxis {
   std::string path;  ///< parameter path, e.g. "model.finger.youngs_modulus"
   double from = 0.0, to = 0.0;
-  int steps = 11;    ///< number of values, >= 1
+  int steps = 11;  ///< number of values, >= 1
   bool log_scale = false;
   /// Explicit values, in sweep order (a library caller's list): when not
   /// empty they are the axis, `steps` must be their count and from, to and
@@ -87,7 +87,7 @@ struct SweepPoint {
   Eigen::VectorXd fixed_point;
   SectionState on_orbit;  ///< the fixed point as a state on its section (the next point's start)
   OrbitSource source = OrbitSource::kInitialState;
-  bool branch_changed = false;  ///< continuation from the previous point failed
+  bool branch_changed = false;                    ///< continuation from the previous point failed
   std::vector<std::complex<double>> multipliers;  ///< non-neutral, largest modulus first
   int neutral_count = 0;
   double spectral_radius = 0.0;
@@ -98,10 +98,10 @@ struct SweepPoint {
 };
 
 struct Bifurcation {
-  std::string kind;  ///< "fold", "period_doubling" or "neimark_sacker"
-  double first = 0.0;   ///< located value of the first parameter
-  double second = 0.0;  ///< the row's second parameter (2-D sweeps)
-  int after_index = 0;  ///< between first-axis points after_index and after_index + 1
+  std::string kind;                 ///< "fold", "period_doubling" or "neimark_sacker"
+  double first = 0.0;               ///< located value of the first parameter
+  double second = 0.0;              ///< the row's second parameter (2-D sweeps)
+  int after_index = 0;              ///< between first-axis points after_index and after_index + 1
   std::complex<double> multiplier;  ///< the critical multiplier on the unstable side
   bool stable_below = false;        ///< stable for first < located value
 };

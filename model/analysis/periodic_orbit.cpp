@@ -70,8 +70,9 @@ void CheckPeriodK(ReturnMap& map, const Eigen::VectorXd& start, const OrbitOptio
     if ((last - back).norm() < 1e-6 * scale) {
       if (k == 1) {
         out->status = OrbitStatus::kNotConverged;
-        out->message = "Newton did not converge, but the forward simulation settles on a period-1 "
-                       "cycle: retry from the transient (poincare.transient_periods)";
+        out->message =
+            "Newton did not converge, but the forward simulation settles on a period-1 "
+            "cycle: retry from the transient (poincare.transient_periods)";
       } else {
         out->status = OrbitStatus::kPeriodKFound;
         out->period = k;
@@ -124,8 +125,7 @@ Eigen::JacobiSVD<Eigen::MatrixXd> LeastSquaresSvd(const Eigen::MatrixXd& a) {
 // being filled.
 class NewtonShooting {
  public:
-  NewtonShooting(ReturnMap& map, const OrbitOptions& options, Eigen::VectorXd y,
-                 MapEvaluation eval)
+  NewtonShooting(ReturnMap& map, const OrbitOptions& options, Eigen::VectorXd y, MapEvaluation eval)
       : map_(map),
         options_(options),
         free_(FreeCoordinates(map, options)),

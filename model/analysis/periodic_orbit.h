@@ -45,11 +45,11 @@ enum class NewtonJacobian {
 
 struct OrbitOptions {
   int max_iterations = 20;
-  double tolerance = 1e-10;        ///< on ||P(y) - y|| [SI units of y]
-  int transient_periods = 0;       ///< forward-simulate this many periods first
+  double tolerance = 1e-10;   ///< on ||P(y) - y|| [SI units of y]
+  int transient_periods = 0;  ///< forward-simulate this many periods first
   double neutral_tolerance = 1e-6;
-  int max_period_to_check = 4;     ///< for kPeriodKFound
-  int period_check_transient = 60; ///< periods simulated before testing P^k(y) = y
+  int max_period_to_check = 4;      ///< for kPeriodKFound
+  int period_check_transient = 60;  ///< periods simulated before testing P^k(y) = y
   /// Map coordinates held at the guess by Newton (their equations dropped):
   /// the ball's lateral position, so that an open-loop orbit is found at the
   /// study's contact position rather than anywhere on the neutral family

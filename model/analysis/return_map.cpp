@@ -15,8 +15,7 @@ constexpr Range kSectionSearchPeriods = {1.0, static_cast<double>(kMaxPeriodCoun
 }  // namespace
 
 std::vector<NamedRange> ReturnMapOptionRanges() {
-  return {{"max_periods_to_section", kSectionSearchPeriods},
-          {"fd_relative_step", kFdRelativeStep}};
+  return {{"max_periods_to_section", kSectionSearchPeriods}, {"fd_relative_step", kFdRelativeStep}};
 }
 
 ValidationReport Validate(const ReturnMapOptions& options) {
@@ -56,9 +55,9 @@ ReturnMap::ReturnMap(const DribbleModel& model, const SolverParams& solver,
     const HybridState start{options.section_time, reference, reference_mode_};
     const SimulationResult r = simulator_.Run(start, SectionRunOptions(), SectionWiring());
     if (!r.status.ok() || !r.reached_section) {
-      throw std::runtime_error("poincare.section '" + ToString(options.section) +
-                               "': the initial state does not reach the section: " +
-                               r.status.message);
+      throw std::runtime_error(
+          "poincare.section '" + ToString(options.section) +
+          "': the initial state does not reach the section: " + r.status.message);
     }
     section_reference_ = r.final_state;
     reference_mode_ = section_reference_.mode;
@@ -187,8 +186,7 @@ RunWiring ReturnMap::MapWiring() const {
 }
 
 bool ReturnMap::RunAndCheck(const HybridState& start, const SimulationOptions& options,
-                            const RunWiring& wiring, SimulationResult* r,
-                            MapEvaluation* out) {
+                            const RunWiring& wiring, SimulationResult* r, MapEvaluation* out) {
   try {
     *r = simulator_.Run(start, options, wiring);
   } catch (const std::exception& e) {  // e.g. a grazing event (saltation undefined)
@@ -202,9 +200,9 @@ bool ReturnMap::RunAndCheck(const HybridState& start, const SimulationOptions& o
     const std::string mode = "'" + ToString(r->final_state.mode) + "'";
     out->status = {SimulationOutcome::kSectionModeMismatch, r->final_state.t,
                    event_section_
-                       ? "the " + ToString(options_.section) + " section is crossed in contact mode " +
-                             mode + ", the reference crossing in '" +
-                             ToString(reference_mode_) + "'"
+                       ? "the " + ToString(options_.section) +
+                             " section is crossed in contact mode " + mode +
+                             ", the reference crossing in '" + ToString(reference_mode_) + "'"
                        : "the state returns to the section in contact mode " + mode +
                              ": the section sits on an event; move initial_state.time into "
                              "flight (the section is t = initial_state.time mod T)"};
@@ -261,9 +259,9 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     std::vector<Eigen::VectorXd>* states_;
   } boundaries(*this, trajectory);
   PeriodMetricsRecorder recorder(model_);
-  wiring.observer = metrics ? static_cast<SimulationObserver*>(&recorder)
-                   : trajectory ? static_cast<SimulationObserver*>(&boundaries)
-                                : nullptr;
+  wiring.observer = metrics      ? static_cast<SimulationObserver*>(&recorder)
+                    : trajectory ? static_cast<SimulationObserver*>(&boundaries)
+                                 : nullptr;
   (sensitivities ? counts_.with_sensitivities : counts_.plain) += periods;
   SimulationResult r;
   if (!RunAndCheck(start, options, wiring, &r, &out)) return out;
@@ -278,7 +276,8 @@ MapEvaluation ReturnMap::Simulate(const Eigen::VectorXd& y, int periods, bool se
     if (parameters) {
       out.parameter_jacobian.resize(dimension(), parameters->size());
       for (int i = 0; i < dimension(); ++i) {
-        out.parameter_jacobian.row(i) = r.sensitivities.row(coordinates_[i]).tail(parameters->size());
+        out.parameter_jacobian.row(i) =
+            r.sensitivities.row(coordinates_[i]).tail(parameters->size());
       }
     }
   }
@@ -292,8 +291,7 @@ namespace {
 // integration noise (rtol / h): h = rtol^(1/3).
 template <class Apply>
 void FiniteDifferenceMonodromy(const Eigen::VectorXd& y, double relative, Apply image,
-                               const std::function<void(int, int)>& progress,
-                               MapEvaluation* out) {
+                               const std::function<void(int, int)>& progress, MapEvaluation* out) {
   out->monodromy.resize(y.size(), y.size());
   for (int j = 0; j < y.size(); ++j) {
     const double h = relative * std::max(1.0, std::abs(y[j]));
@@ -317,8 +315,7 @@ void FiniteDifferenceMonodromy(const Eigen::VectorXd& y, double relative, Apply 
 MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, MapOutputs outputs) {
   const bool with_monodromy = outputs.monodromy;
   const bool with_metrics = outputs.metrics;
-  const bool sensitivities =
-      with_monodromy && monodromy_method() == MonodromyMethod::kSensitivity;
+  const bool sensitivities = with_monodromy && monodromy_method() == MonodromyMethod::kSensitivity;
   // The event-section maps bend far more than the stroboscopic one while
   // their integration noise stays small: on the paper orbit the apex map's
   // central differences still carry an h^2 error of 1e-4 at h = 1e-4 (rtol
@@ -338,8 +335,7 @@ MapEvaluation ReturnMap::Evaluate(const Eigen::VectorXd& y, MapOutputs outputs) 
   MapEvaluation out = Simulate(y, 1, sensitivities, with_metrics, nullptr);
   if (!out.ok() || !with_monodromy || sensitivities) return out;
   FiniteDifferenceMonodromy(
-      y, relative,
-      [&](const Eigen::VectorXd& z) { return Simulate(z, 1, false, false, nullptr); },
+      y, relative, [&](const Eigen::VectorXd& z) { return Simulate(z, 1, false, false, nullptr); },
       options_.fd_progress, &out);
   return out;
 }
@@ -372,9 +368,9 @@ MapEvaluation ReturnMap::SimulateToSection(const Eigen::VectorXd& y, bool sensit
   const ContactMode geometric = event_section_->GeometricMode(start.t, start.x);
   if (geometric != reference_mode_) {
     out.status = {SimulationOutcome::kSectionModeMismatch, start.t,
-                  "the state on the " + ToString(options_.section) + " section is in contact mode '" +
-                      ToString(geometric) + "', the reference crossing in '" +
-                      ToString(reference_mode_) + "'"};
+                  "the state on the " + ToString(options_.section) +
+                      " section is in contact mode '" + ToString(geometric) +
+                      "', the reference crossing in '" + ToString(reference_mode_) + "'"};
     return out;
   }
   RunWiring wiring = SectionWiring();
@@ -390,9 +386,8 @@ MapEvaluation ReturnMap::SimulateToSection(const Eigen::VectorXd& y, bool sensit
   out.image = ReduceOnSection(r.final_state);
   if (sensitivities) {
     try {
-      out.monodromy = event_section_->ProjectOntoSection(r.final_state.t, r.final_state.mode,
-                                                         r.final_state.x, r.sensitivities,
-                                                         coordinates_);
+      out.monodromy = event_section_->ProjectOntoSection(
+          r.final_state.t, r.final_state.mode, r.final_state.x, r.sensitivities, coordinates_);
     } catch (const std::runtime_error& e) {
       out.status = {SimulationOutcome::kIntegratorFailure, r.final_state.t, e.what()};
     }

@@ -34,12 +34,12 @@
 
 #include <Eigen/Core>
 
-#include "model/core/enum_names.h"
-#include "model/control/closed_loop.h"
-#include "model/system/dribble_model.h"
 #include "model/analysis/event_section.h"
+#include "model/control/closed_loop.h"
+#include "model/core/enum_names.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dribble_model.h"
 
 namespace dribble {
 
@@ -92,10 +92,11 @@ ValidationReport Validate(const ReturnMapOptions& options);
 /// Result of one application of the map.
 struct MapEvaluation {
   SimulationStatus status;
-  Eigen::VectorXd image;       ///< P(y)
-  Eigen::MatrixXd monodromy;   ///< dP/dy (when requested)
-  Eigen::MatrixXd parameter_jacobian;  ///< dP/dp_k, one column per direction (EvaluateWithParameters)
-  PeriodMetrics metrics;       ///< of the period simulated
+  Eigen::VectorXd image;      ///< P(y)
+  Eigen::MatrixXd monodromy;  ///< dP/dy (when requested)
+  /// dP/dp_k, one column per direction (EvaluateWithParameters)
+  Eigen::MatrixXd parameter_jacobian;
+  PeriodMetrics metrics;  ///< of the period simulated
   ContactMode mode_at_section;
   bool ok() const { return status.ok(); }
 };
@@ -171,8 +172,7 @@ class ReturnMap {
   /// this map's model), all by forward sensitivities in one integration.
   /// Throws std::invalid_argument in closed loop, on an event section or with
   /// the fd method.
-  MapEvaluation EvaluateWithParameters(const Eigen::VectorXd& y,
-                                       const ParameterFamily& parameters);
+  MapEvaluation EvaluateWithParameters(const Eigen::VectorXd& y, const ParameterFamily& parameters);
   /// y after `periods` applications, each state recorded (front = y).
   std::vector<Eigen::VectorXd> Iterate(const Eigen::VectorXd& y, int periods,
                                        SimulationStatus* status);
@@ -186,8 +186,8 @@ class ReturnMap {
   void ResetCounts() { counts_ = MapCounts{}; }
 
  private:
-  MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities,
-                         bool metrics, std::vector<Eigen::VectorXd>* trajectory,
+  MapEvaluation Simulate(const Eigen::VectorXd& y, int periods, bool sensitivities, bool metrics,
+                         std::vector<Eigen::VectorXd>* trajectory,
                          const ParameterFamily* parameters = nullptr);
   // Runs the simulator from `start` with `wiring` (MapWiring's) into *r; false, with
   // out->status saying why, for a failed run or one that ends in another

@@ -21,16 +21,16 @@
 namespace dribble {
 
 struct BallObserverModel {
-  double mass = 0.6;      ///< the controller's ball mass [kg]
-  double radius = 0.1194;  ///< [m]
-  double gravity = 9.81;  ///< [m/s^2]
-  double inertia = 5.5e-3;  ///< [kg m^2], for the floor's effect on the lateral velocity
+  double mass = 0.6;          ///< the controller's ball mass [kg]
+  double radius = 0.1194;     ///< [m]
+  double gravity = 9.81;      ///< [m/s^2]
+  double inertia = 5.5e-3;    ///< [kg m^2], for the floor's effect on the lateral velocity
   NormalContactParams floor;  ///< the controller's floor law
 };
 
 struct SlidingModeGains {
-  double position = 25.0;       ///< l1 [m^(1/2)/s]
-  double velocity = 300.0;      ///< l2 [m/s^2]
+  double position = 25.0;        ///< l1 [m^(1/2)/s]
+  double velocity = 300.0;       ///< l2 [m/s^2]
   double boundary_layer = 1e-3;  ///< eps [m]
   /// Factor on l1, l2 for the horizontal axes. The lateral position comes
   /// from the ratio M/F (torque noise / F per sample) and the lateral

@@ -7,8 +7,8 @@
 namespace dribble {
 
 std::vector<ClosedLoopPeriodMetrics> SummariseClosedLoop(const std::vector<ControllerSample>& log,
-                                                         const Eigen::Vector2d& setpoint,
-                                                         double t0, double period) {
+                                                         const Eigen::Vector2d& setpoint, double t0,
+                                                         double period) {
   std::vector<ClosedLoopPeriodMetrics> out;
   for (const ControllerSample& s : log) {
     // Half a sample of slack: the sample at the period end opens the next.
@@ -26,8 +26,8 @@ std::vector<ClosedLoopPeriodMetrics> SummariseClosedLoop(const std::vector<Contr
     m.max_estimate_error = std::max(m.max_estimate_error, error);
     m.estimate_error_end = error;
     if (s.t - m.t_start >= 0.5 * period) {
-      m.max_filtered_error_late = std::max(
-          m.max_filtered_error_late, (s.signals.filtered_ball_estimate - s.true_ball).norm());
+      m.max_filtered_error_late = std::max(m.max_filtered_error_late,
+                                           (s.signals.filtered_ball_estimate - s.true_ball).norm());
     }
     m.peak_normal_force = std::max(m.peak_normal_force, -s.true_contact.force.x());
     m.peak_measured_normal_force = std::max(m.peak_measured_normal_force, -s.measurement.force.x());

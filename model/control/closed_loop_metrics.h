@@ -30,8 +30,8 @@ struct ClosedLoopPeriodMetrics {
 
 /// Splits `log` into periods of length `period` from `t0`.
 std::vector<ClosedLoopPeriodMetrics> SummariseClosedLoop(const std::vector<ControllerSample>& log,
-                                                         const Eigen::Vector2d& setpoint,
-                                                         double t0, double period);
+                                                         const Eigen::Vector2d& setpoint, double t0,
+                                                         double period);
 
 /// The lateral error below which the ball counts as converged [m]
 /// (cycles_to_1mm).

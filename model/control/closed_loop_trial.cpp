@@ -20,8 +20,9 @@ ClosedLoopTrial RunClosedLoopTrial(const DribbleModel& model, const SolverParams
   trial.plant = recorder.periods();
   const ControllerParams& controller = model.params().controller;
   trial.periods = SummariseClosedLoop(trial.log, controller.setpoint, start.t, model.period());
-  trial.summary = SummariseClosedLoopRun(trial.periods, trial.result.periods_completed,
-                                         trial.result.status.outcome == SimulationOutcome::kBallLost);
+  trial.summary =
+      SummariseClosedLoopRun(trial.periods, trial.result.periods_completed,
+                             trial.result.status.outcome == SimulationOutcome::kBallLost);
   return trial;
 }
 

@@ -19,12 +19,12 @@
 namespace dribble {
 
 struct ContactLocation {
-  bool valid = false;             ///< a pressing contact force was found
+  bool valid = false;                                       ///< a pressing contact force was found
   Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  ///< r_C in the hand frame [m]
   Eigen::Vector3d ball_center = Eigen::Vector3d::Zero();    ///< r_B in the hand frame [m]
-  double arc_length = 0.0;        ///< a = r_C,z - dz [m]
-  double normal_force = 0.0;      ///< F_n = -F . x_H [N]
-  double deflection = 0.0;        ///< F_n / K(a) [m]
+  double arc_length = 0.0;                                  ///< a = r_C,z - dz [m]
+  double normal_force = 0.0;                                ///< F_n = -F . x_H [N]
+  double deflection = 0.0;                                  ///< F_n / K(a) [m]
 };
 
 class ContactLocator {

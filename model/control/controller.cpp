@@ -29,7 +29,8 @@ Controller::Controller(const ControllerParams& params, const ControllerPlantMode
       ball_observer_(plant.ball, GainsOf(params), params.sample_time),
       estimate_filter_(params.estimate_filter_time_constant, params.sample_time) {}
 
-void Controller::Reset(const ControllerMeasurement& first, const Eigen::Vector3d& ball_position_guess,
+void Controller::Reset(const ControllerMeasurement& first,
+                       const Eigen::Vector3d& ball_position_guess,
                        const Eigen::Vector3d& ball_velocity_guess) {
   wrench_filter_.Reset(Vector6d::Zero());
   display_filter_.Reset(Vector6d::Zero());
@@ -54,13 +55,13 @@ Eigen::Vector3d Controller::ModelHandAcceleration(const ControllerMeasurement& m
   const bool impedance = plant_.hand.model == HandModelType::kImpedance;
   for (int axis = 0; axis < 2; ++axis) {
     a[axis] = impedance ? 0.0
-                        : ServoAcceleration(plant_.hand.servo, command_[axis], m.hand_position[axis],
-                                            m.hand_velocity[axis]);
+                        : ServoAcceleration(plant_.hand.servo, command_[axis],
+                                            m.hand_position[axis], m.hand_velocity[axis]);
   }
   if (impedance) {
-    a.z() = ImpedanceAcceleration(plant_.hand.impedance, reference.position.z(),
-                                  reference.velocity.z(), reference.acceleration.z(),
-                                  m.hand_position.z(), m.hand_velocity.z());
+    a.z() =
+        ImpedanceAcceleration(plant_.hand.impedance, reference.position.z(), reference.velocity.z(),
+                              reference.acceleration.z(), m.hand_position.z(), m.hand_velocity.z());
   }
   return a;
 }
@@ -71,7 +72,8 @@ double Controller::Pid(const PidGains& gains, double error, double error_rate,
   const double limit = params_.max_tilt;
   // Conditional integration: the integrator stops while the output is
   // saturated in the direction the error pushes (no wind-up).
-  const bool saturated_same_way = std::abs(unclamped) >= limit && unclamped * error * gains.ki > 0.0;
+  const bool saturated_same_way =
+      std::abs(unclamped) >= limit && unclamped * error * gains.ki > 0.0;
   // Without an integral gain the integrator is not part of the controller
   // (left running it would be a neutral, multiplier-1 state of the loop).
   if (gains.ki != 0.0 && !saturated_same_way) *integral += params_.sample_time * error;
@@ -109,8 +111,7 @@ Eigen::Vector3d Controller::CompensateWrench(const ControllerMeasurement& m,
   // c_L x that in M/F (eq. 17). The filter then holds the contact wrench
   // alone, which is zero in flight: its start at zero is exact.
   Vector6d compensated;
-  compensated << m.force - load_force,
-      m.torque - params_.sensor.load_center.cross(load_force);
+  compensated << m.force - load_force, m.torque - params_.sensor.load_center.cross(load_force);
   s.compensated_wrench = wrench_filter_.Update(compensated);
   return compensated.head<3>();
 }
@@ -236,15 +237,52 @@ void Controller::SetState(const double* in) {
 const char* Controller::StateName(int index) {
   static const char* const names[kStateSize] = {
       // PT2 stages, column-major: stage 1 (fx fy fz mx my mz), stage 2
-      "pt2_1_fx", "pt2_1_fy", "pt2_1_fz", "pt2_1_mx", "pt2_1_my", "pt2_1_mz",
-      "pt2_2_fx", "pt2_2_fy", "pt2_2_fz", "pt2_2_mx", "pt2_2_my", "pt2_2_mz",
-      "dob_vx", "dob_vy", "dob_vz",
-      "obs_x", "obs_y", "obs_z", "obs_vx", "obs_vy", "obs_vz",
-      "pt3_1_x", "pt3_1_y", "pt3_1_z", "pt3_1_vx", "pt3_1_vy", "pt3_1_vz",
-      "pt3_2_x", "pt3_2_y", "pt3_2_z", "pt3_2_vx", "pt3_2_vy", "pt3_2_vz",
-      "pt3_3_x", "pt3_3_y", "pt3_3_z", "pt3_3_vx", "pt3_3_vy", "pt3_3_vz",
-      "pid_radial_integral", "pid_tangential_integral",
-      "held_x", "held_y", "held_phi", "held_beta", "held_gamma"};
+      "pt2_1_fx",
+      "pt2_1_fy",
+      "pt2_1_fz",
+      "pt2_1_mx",
+      "pt2_1_my",
+      "pt2_1_mz",
+      "pt2_2_fx",
+      "pt2_2_fy",
+      "pt2_2_fz",
+      "pt2_2_mx",
+      "pt2_2_my",
+      "pt2_2_mz",
+      "dob_vx",
+      "dob_vy",
+      "dob_vz",
+      "obs_x",
+      "obs_y",
+      "obs_z",
+      "obs_vx",
+      "obs_vy",
+      "obs_vz",
+      "pt3_1_x",
+      "pt3_1_y",
+      "pt3_1_z",
+      "pt3_1_vx",
+      "pt3_1_vy",
+      "pt3_1_vz",
+      "pt3_2_x",
+      "pt3_2_y",
+      "pt3_2_z",
+      "pt3_2_vx",
+      "pt3_2_vy",
+      "pt3_2_vz",
+      "pt3_3_x",
+      "pt3_3_y",
+      "pt3_3_z",
+      "pt3_3_vx",
+      "pt3_3_vy",
+      "pt3_3_vz",
+      "pid_radial_integral",
+      "pid_tangential_integral",
+      "held_x",
+      "held_y",
+      "held_phi",
+      "held_beta",
+      "held_gamma"};
   return index >= 0 && index < kStateSize ? names[index] : "?";
 }
 

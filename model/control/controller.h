@@ -17,18 +17,18 @@
 #include "model/control/ball_observer.h"
 #include "model/control/contact_locator.h"
 #include "model/control/controller_model.h"
-#include "model/system/controller_params.h"
 #include "model/control/disturbance_observer.h"
 #include "model/control/lag_filter.h"
 #include "model/physics/hand.h"
+#include "model/system/controller_params.h"
 #include "model/system/state_layout.h"
 
 namespace dribble {
 
 /// What the robot measures at one sample.
 struct ControllerMeasurement {
-  double t = 0.0;                                   ///< [s]
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< wrist force, hand frame [N]
+  double t = 0.0;                                    ///< [s]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< wrist force, hand frame [N]
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< about the hand origin, hand frame [N m]
   Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();  ///< world [m] (joint encoders)
   Eigen::Vector3d hand_velocity = Eigen::Vector3d::Zero();  ///< world [m/s]
@@ -47,9 +47,9 @@ struct ControllerSignals {
   /// contact wrench that detects and locates the ball (eqs. 17-18).
   Eigen::Matrix<double, 6, 1> compensated_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d hand_acceleration_estimate = Eigen::Vector3d::Zero();
-  bool in_contact = false;  ///< filtered normal force above contact_force_threshold
-  bool locating = false;    ///< ... and above location_force_threshold: eq. (18) in use
-  ContactLocation location;                                ///< eqs. (17)-(18), hand frame
+  bool in_contact = false;   ///< filtered normal force above contact_force_threshold
+  bool locating = false;     ///< ... and above location_force_threshold: eq. (18) in use
+  ContactLocation location;  ///< eqs. (17)-(18), hand frame
   Eigen::Vector3d measured_ball = Eigen::Vector3d::Zero();  ///< from eq. (18), world (in contact)
   Eigen::Vector3d ball_estimate = Eigen::Vector3d::Zero();  ///< observer, world
   Eigen::Vector3d ball_velocity_estimate = Eigen::Vector3d::Zero();

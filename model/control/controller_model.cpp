@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "model/core/check.h"
-#include "model/system/dribble_model.h"
 #include "model/physics/finger.h"
+#include "model/system/dribble_model.h"
 
 namespace dribble {
 

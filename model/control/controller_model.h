@@ -10,13 +10,13 @@
 namespace dribble {
 
 struct ControllerPlantModel {
-  int dof = 1;                 ///< which hand coordinates exist (state_layout.h)
-  FingerParams finger;         ///< geometry of the strip and the mount
+  int dof = 1;                     ///< which hand coordinates exist (state_layout.h)
+  FingerParams finger;             ///< geometry of the strip and the mount
   double flexural_rigidity = 0.0;  ///< E I the controller believes [N m^2]
-  BallObserverModel ball;      ///< mass, radius, gravity, floor law
-  HandParams hand;             ///< trajectory (z), hand model, servo
+  BallObserverModel ball;          ///< mass, radius, gravity, floor law
+  HandParams hand;                 ///< trajectory (z), hand model, servo
   Eigen::Vector2d base{0.0, 0.0};  ///< hand origin (x, y) of the nominal pose: centre of eq. (19)
-  double finger_offset = 0.0;  ///< Delta_H of eq. (19): dz + a_0 [m]
+  double finger_offset = 0.0;      ///< Delta_H of eq. (19): dz + a_0 [m]
 };
 
 /// Throws std::invalid_argument when a restitution mismatch asks for e > 1.

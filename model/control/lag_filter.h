@@ -36,9 +36,7 @@ class LagFilter {
   double gain() const { return gain_; }
 
   /// The filter state, stage by stage (for the closed-loop return map).
-  void GetState(double* out) const {
-    Eigen::Map<Eigen::Matrix<double, Dim, Order>>{out} = stages_;
-  }
+  void GetState(double* out) const { Eigen::Map<Eigen::Matrix<double, Dim, Order>>{out} = stages_; }
   void SetState(const double* in) {
     stages_ = Eigen::Map<const Eigen::Matrix<double, Dim, Order>>(in);
     output_ = stages_.col(Order - 1);

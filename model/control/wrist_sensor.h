@@ -13,16 +13,16 @@
 /// from a seeded generator. Also reports the robot's own hand pose.
 #include <random>
 
-#include "model/system/contact_mode.h"
 #include "model/control/controller.h"
+#include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"
 
 namespace dribble {
 
 /// The noise-free contact part of a measurement, hand frame.
 struct ContactWrench {
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< -F_c on the finger [N]
-  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< r_C x force [N m]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();          ///< -F_c on the finger [N]
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();         ///< r_C x force [N m]
   Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  ///< r_C [m]
 };
 

@@ -20,7 +20,7 @@ class InternalError : public std::logic_error {
 
 }  // namespace dribble
 
-#define DRIBBLE_CHECK(condition)                                        \
-  do {                                                                  \
+#define DRIBBLE_CHECK(condition)                                            \
+  do {                                                                      \
     if (!(condition)) ::dribble::FailCheck(#condition, __FILE__, __LINE__); \
   } while (false)

@@ -38,9 +38,21 @@ struct Dual {
   double value() const { return v; }
   const Derivatives& derivatives() const { return d; }
 
-  Dual& operator+=(const Dual& o) { v += o.v; d += o.d; return *this; }
-  Dual& operator-=(const Dual& o) { v -= o.v; d -= o.d; return *this; }
-  Dual& operator*=(const Dual& o) { d = d * o.v + o.d * v; v *= o.v; return *this; }
+  Dual& operator+=(const Dual& o) {
+    v += o.v;
+    d += o.d;
+    return *this;
+  }
+  Dual& operator-=(const Dual& o) {
+    v -= o.v;
+    d -= o.d;
+    return *this;
+  }
+  Dual& operator*=(const Dual& o) {
+    d = d * o.v + o.d * v;
+    v *= o.v;
+    return *this;
+  }
   Dual& operator/=(const Dual& o) {
     const double inv = 1.0 / o.v;
     d = (d - o.d * (v * inv)) * inv;
@@ -49,51 +61,101 @@ struct Dual {
   }
 };
 
-template <int N> Dual<N> operator-(const Dual<N>& a) { return {-a.v, -a.d}; }
-template <int N> Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
+template <int N>
+Dual<N> operator-(const Dual<N>& a) {
+  return {-a.v, -a.d};
+}
+template <int N>
+Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
   return {a.v + b.v, a.d + b.d};
 }
-template <int N> Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
+template <int N>
+Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
   return {a.v - b.v, a.d - b.d};
 }
-template <int N> Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
+template <int N>
+Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
   return {a.v * b.v, a.d * b.v + b.d * a.v};
 }
-template <int N> Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
+template <int N>
+Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
   const double inv = 1.0 / b.v;
   const double q = a.v * inv;
   return {q, (a.d - b.d * q) * inv};
 }
-template <int N> Dual<N> operator+(const Dual<N>& a, double b) { return {a.v + b, a.d}; }
-template <int N> Dual<N> operator+(double b, const Dual<N>& a) { return {a.v + b, a.d}; }
-template <int N> Dual<N> operator-(const Dual<N>& a, double b) { return {a.v - b, a.d}; }
-template <int N> Dual<N> operator-(double b, const Dual<N>& a) { return {b - a.v, -a.d}; }
-template <int N> Dual<N> operator*(const Dual<N>& a, double b) { return {a.v * b, a.d * b}; }
-template <int N> Dual<N> operator*(double b, const Dual<N>& a) { return {a.v * b, a.d * b}; }
-template <int N> Dual<N> operator/(const Dual<N>& a, double b) { return {a.v / b, a.d / b}; }
-template <int N> Dual<N> operator/(double b, const Dual<N>& a) {
+template <int N>
+Dual<N> operator+(const Dual<N>& a, double b) {
+  return {a.v + b, a.d};
+}
+template <int N>
+Dual<N> operator+(double b, const Dual<N>& a) {
+  return {a.v + b, a.d};
+}
+template <int N>
+Dual<N> operator-(const Dual<N>& a, double b) {
+  return {a.v - b, a.d};
+}
+template <int N>
+Dual<N> operator-(double b, const Dual<N>& a) {
+  return {b - a.v, -a.d};
+}
+template <int N>
+Dual<N> operator*(const Dual<N>& a, double b) {
+  return {a.v * b, a.d * b};
+}
+template <int N>
+Dual<N> operator*(double b, const Dual<N>& a) {
+  return {a.v * b, a.d * b};
+}
+template <int N>
+Dual<N> operator/(const Dual<N>& a, double b) {
+  return {a.v / b, a.d / b};
+}
+template <int N>
+Dual<N> operator/(double b, const Dual<N>& a) {
   const double q = b / a.v;
   return {q, a.d * (-q / a.v)};
 }
-template <int N> bool operator<(const Dual<N>& a, const Dual<N>& b) { return a.v < b.v; }
-template <int N> bool operator>(const Dual<N>& a, const Dual<N>& b) { return a.v > b.v; }
+template <int N>
+bool operator<(const Dual<N>& a, const Dual<N>& b) {
+  return a.v < b.v;
+}
+template <int N>
+bool operator>(const Dual<N>& a, const Dual<N>& b) {
+  return a.v > b.v;
+}
 
-template <int N> Dual<N> sin(const Dual<N>& a) { return {std::sin(a.v), a.d * std::cos(a.v)}; }
-template <int N> Dual<N> cos(const Dual<N>& a) { return {std::cos(a.v), a.d * -std::sin(a.v)}; }
-template <int N> Dual<N> exp(const Dual<N>& a) {
+template <int N>
+Dual<N> sin(const Dual<N>& a) {
+  return {std::sin(a.v), a.d * std::cos(a.v)};
+}
+template <int N>
+Dual<N> cos(const Dual<N>& a) {
+  return {std::cos(a.v), a.d * -std::sin(a.v)};
+}
+template <int N>
+Dual<N> exp(const Dual<N>& a) {
   const double e = std::exp(a.v);
   return {e, a.d * e};
 }
-template <int N> Dual<N> log(const Dual<N>& a) { return {std::log(a.v), a.d / a.v}; }
-template <int N> Dual<N> sqrt(const Dual<N>& a) {
+template <int N>
+Dual<N> log(const Dual<N>& a) {
+  return {std::log(a.v), a.d / a.v};
+}
+template <int N>
+Dual<N> sqrt(const Dual<N>& a) {
   const double s = std::sqrt(a.v);
   return {s, a.d * (0.5 / s)};
 }
-template <int N> Dual<N> pow(const Dual<N>& a, double p) {
+template <int N>
+Dual<N> pow(const Dual<N>& a, double p) {
   const double y = std::pow(a.v, p);
   return {y, a.d * (p * std::pow(a.v, p - 1.0))};
 }
-template <int N> Dual<N> abs(const Dual<N>& a) { return a.v < 0.0 ? -a : a; }
+template <int N>
+Dual<N> abs(const Dual<N>& a) {
+  return a.v < 0.0 ? -a : a;
+}
 
 /// Largest number of independent directions a Jacobian needs: 6-DoF ball with
 /// both bristle states (17) + impedance hand (6) + time (1).
@@ -123,7 +185,9 @@ using Mat3 = Eigen::Matrix<T, 3, 3>;
 
 inline double Value(double x) { return x; }
 template <int N>
-double Value(const Dual<N>& x) { return x.v; }
+double Value(const Dual<N>& x) {
+  return x.v;
+}
 
 /// |v| regularised at the origin, sqrt(v.v + eps^2) - eps: exact to first order
 /// away from zero (error < eps) and differentiable at zero slip, where the
@@ -144,8 +208,15 @@ struct NumTraits<dribble::Dual<N>> : NumTraits<double> {
   using NonInteger = dribble::Dual<N>;
   using Nested = dribble::Dual<N>;
   using Literal = dribble::Dual<N>;
-  enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1,
-         ReadCost = 1, AddCost = 2 * N, MulCost = 3 * N };
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = 2 * N,
+    MulCost = 3 * N
+  };
 };
 
 template <int N, typename BinaryOp>

@@ -52,8 +52,7 @@ void ValidationReport::RequireNonNegative(const std::string& path, double value)
   }
 }
 
-void ValidationReport::RequireInRange(const std::string& path, double value, double lo,
-                                      double hi) {
+void ValidationReport::RequireInRange(const std::string& path, double value, double lo, double hi) {
   if (!(value >= lo && value <= hi)) {
     Add(path, "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "], got " +
                   FormatNumber(value));
@@ -68,21 +67,19 @@ bool Range::Contains(double value) const {
 }
 
 std::string Range::ToString() const {
-  std::string text = std::string(lo_open ? "(" : "[") + FormatNumber(lo) + ", " +
-                     FormatNumber(hi) + (hi_open ? ")" : "]");
+  std::string text = std::string(lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) +
+                     (hi_open ? ")" : "]");
   if (unit != nullptr && *unit != '\0') text += std::string(" ") + unit;
   return text;
 }
 
-void ValidationReport::RequireInRange(const std::string& path, double value,
-                                      const Range& range) {
+void ValidationReport::RequireInRange(const std::string& path, double value, const Range& range) {
   if (!range.Contains(value)) {
     Add(path, "must be in " + range.ToString() + ", got " + FormatNumber(value));
   }
 }
 
-void ValidationReport::RequireCount(const std::string& path, long long value,
-                                    const Range& range) {
+void ValidationReport::RequireCount(const std::string& path, long long value, const Range& range) {
   const auto lo = static_cast<long long>(range.lo), hi = static_cast<long long>(range.hi);
   if (value < lo || value > hi) {
     Add(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +

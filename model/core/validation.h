@@ -87,7 +87,8 @@ class ValidationReport {
   /// Every row of a parameter table, at its name.
   template <class Params, std::size_t N>
   void RequireInRanges(const Params& params, const FieldRange<Params> (&table)[N]) {
-    for (const FieldRange<Params>& row : table) RequireInRange(row.name, params.*row.field, row.range);
+    for (const FieldRange<Params>& row : table)
+      RequireInRange(row.name, params.*row.field, row.range);
   }
   /// Appends every problem of `other`, with `prefix.` before its paths.
   void Merge(const ValidationReport& other, const std::string& prefix = "");
@@ -163,7 +164,8 @@ template <class Params, std::size_t N>
 std::vector<NamedRange> NamedRanges(const FieldRange<Params> (&table)[N],
                                     const std::string& prefix) {
   std::vector<NamedRange> rows;
-  for (const FieldRange<Params>& row : table) rows.push_back({JoinPath(prefix, row.name), row.range});
+  for (const FieldRange<Params>& row : table)
+    rows.push_back({JoinPath(prefix, row.name), row.range});
   return rows;
 }
 

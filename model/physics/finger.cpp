@@ -41,12 +41,11 @@ ValidationReport Validate(const FingerParams& f) {
   report.Merge(material, "material");
   report.RequireInRanges(f, kFingerRanges);
   if (!(f.contact_position > 0.0 && f.contact_position <= f.length)) {
-    report.Add("contact_position", "must be in (0, length = " + FormatNumber(f.length) +
-                                       "], got " + FormatNumber(f.contact_position));
+    report.Add("contact_position", "must be in (0, length = " + FormatNumber(f.length) + "], got " +
+                                       FormatNumber(f.contact_position));
   } else if (!(f.clamp_margin < f.contact_position)) {
-    report.Add("clamp_margin", "must be < contact_position (" +
-                                   FormatNumber(f.contact_position) + "), got " +
-                                   FormatNumber(f.clamp_margin));
+    report.Add("clamp_margin", "must be < contact_position (" + FormatNumber(f.contact_position) +
+                                   "), got " + FormatNumber(f.clamp_margin));
   }
   if (f.width > 0 && f.thickness > f.width) {
     report.Add("thickness", "must be <= width (" + FormatNumber(f.width) +

@@ -6,21 +6,21 @@
 #include <string>
 #include <vector>
 
+#include "model/core/validation.h"
 #include "model/physics/lugre.h"
 #include "model/physics/material.h"
-#include "model/core/validation.h"
 
 namespace dribble {
 
 struct FingerParams {
   Material material = {"C75S", 210e9, 7850, 1100e6, 0.0, ""};
-  double width = 0.040;             ///< b [m], > 0
-  double thickness = 2.34e-3;       ///< h [m], > 0 (bending through the thickness)
-  double length = 0.17;             ///< free length L [m], > 0
-  double contact_position = 0.15;   ///< nominal contact arc length a [m], 0 < a <= L
-  double mount_dx = 0.0;            ///< clamp offset dx along x_H [m]
-  double mount_dz = 0.0;            ///< clamp offset dz along z_H [m]
-  double damping = 0.0;             ///< foam damping lambda [N s/m^2], >= 0 (HC term)
+  double width = 0.040;            ///< b [m], > 0
+  double thickness = 2.34e-3;      ///< h [m], > 0 (bending through the thickness)
+  double length = 0.17;            ///< free length L [m], > 0
+  double contact_position = 0.15;  ///< nominal contact arc length a [m], 0 < a <= L
+  double mount_dx = 0.0;           ///< clamp offset dx along x_H [m]
+  double mount_dz = 0.0;           ///< clamp offset dz along z_H [m]
+  double damping = 0.0;            ///< foam damping lambda [N s/m^2], >= 0 (HC term)
   /// Contact closer than this to the clamp [m] ends the simulation: there the
   /// ball meets the clamp and hand body, which are not modelled, and
   /// K(a) = 3EI/a^3 grows without bound. >= 0, < contact_position.

@@ -6,7 +6,8 @@
 namespace dribble {
 
 struct FloorParams {
-  NormalContactParams contact;  ///< K_F, D_F, n (docs/theory.md section 8: 4.1e4 N/m, 2.9e3 N s/m^2, 1)
+  /// K_F, D_F, n (docs/theory.md section 8: 4.1e4 N/m, 2.9e3 N s/m^2, 1)
+  NormalContactParams contact;
   LuGreParams friction;
 };
 

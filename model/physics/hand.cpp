@@ -44,8 +44,7 @@ void ValidateCsvSamples(const CsvTrajectory& csv, ValidationReport* report) {
       inside = inside && (csv.angles.empty() || kHandAngle.Contains(csv.angles[k][i]));
     }
     if (!inside) {
-      report->Add("trajectory.file", "sample " + std::to_string(k + 1) +
-                                         ": positions must be in " +
+      report->Add("trajectory.file", "sample " + std::to_string(k + 1) + ": positions must be in " +
                                          kHandPosition.ToString() + ", angles in " +
                                          kHandAngle.ToString());
       return;
@@ -57,11 +56,13 @@ void ValidateCsvSamples(const CsvTrajectory& csv, ValidationReport* report) {
 
 std::vector<Field<HandParams>> HandFields() {
   std::vector<Field<HandParams>> fields;
-  AppendFields(Fields(kSineRanges), "trajectory",
-               [](HandParams* h) { return &h->trajectory.sine; }, &fields);
-  AppendFields(Fields(kServoRanges), "servo", [](HandParams* h) { return &h->servo; }, &fields);
-  AppendFields(Fields(kImpedanceRanges), "impedance",
-               [](HandParams* h) { return &h->impedance; }, &fields);
+  AppendFields(
+      Fields(kSineRanges), "trajectory", [](HandParams* h) { return &h->trajectory.sine; },
+      &fields);
+  AppendFields(
+      Fields(kServoRanges), "servo", [](HandParams* h) { return &h->servo; }, &fields);
+  AppendFields(
+      Fields(kImpedanceRanges), "impedance", [](HandParams* h) { return &h->impedance; }, &fields);
   return fields;
 }
 

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "model/core/enum_names.h"
-#include "model/physics/euler_sequence.h"
-#include "model/physics/periodic_spline.h"
 #include "model/core/scalar.h"
 #include "model/core/validation.h"
+#include "model/physics/euler_sequence.h"
+#include "model/physics/periodic_spline.h"
 
 namespace dribble {
 
@@ -81,10 +81,11 @@ T ServoAcceleration(const ServoParams& servo, const T& setpoint, const T& q, con
 /// per axis (the contact force is what a disturbance observer must find).
 template <class T>
 T ImpedanceAcceleration(const ImpedanceParams& imp, const T& command_position,
-                        const T& command_velocity, const T& command_acceleration,
-                        const T& position, const T& velocity) {
+                        const T& command_velocity, const T& command_acceleration, const T& position,
+                        const T& velocity) {
   T a = (imp.stiffness * (command_position - position) +
-         imp.damping * (command_velocity - velocity)) / imp.mass;
+         imp.damping * (command_velocity - velocity)) /
+        imp.mass;
   if (imp.acceleration_feedforward) a += command_acceleration;
   return a;
 }
@@ -142,14 +143,13 @@ HandPose<T> HandTrajectory::Evaluate(const T& t) const {
     const SineTrajectory& s = params_.sine;
     const double omega = 2.0 * M_PI / s.period;
     const T arg = omega * t + s.phase;
-    pose.position = Vec3<T>(T(lateral_origin_.x()), T(lateral_origin_.y()),
-                            s.center + s.amplitude * sin(arg));
+    pose.position =
+        Vec3<T>(T(lateral_origin_.x()), T(lateral_origin_.y()), s.center + s.amplitude * sin(arg));
     pose.velocity = Vec3<T>(T(0), T(0), s.amplitude * omega * cos(arg));
     pose.acceleration = Vec3<T>(T(0), T(0), -s.amplitude * omega * omega * sin(arg));
   } else {
     for (int i = 0; i < 3; ++i) {
-      position_splines_[i].Evaluate(t, &pose.position[i], &pose.velocity[i],
-                                    &pose.acceleration[i]);
+      position_splines_[i].Evaluate(t, &pose.position[i], &pose.velocity[i], &pose.acceleration[i]);
     }
     if (!angle_splines_.empty()) {
       T second;

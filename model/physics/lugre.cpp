@@ -26,8 +26,8 @@ ValidationReport Validate(const LuGreParams& f) {
   if (!f.enabled) return report;
   report.RequireInRanges(f, kLuGreRanges);
   if (report.ok() && !(f.mu_s >= f.mu_c)) {
-    report.Add("mu_s", "must be >= mu_c (" + FormatNumber(f.mu_c) + "), got " +
-                           FormatNumber(f.mu_s));
+    report.Add("mu_s",
+               "must be >= mu_c (" + FormatNumber(f.mu_c) + "), got " + FormatNumber(f.mu_s));
   }
   return report;
 }

@@ -6,8 +6,14 @@ namespace {
 
 // Product forms and their stock thicknesses [mm]. Each list names where it
 // comes from; docs/export.md ("Stock gauges") gives the full references.
-enum class Form { kSpringSteelStrip, kStainlessSpringStrip, kTitaniumSheet, kAluminiumSheet,
-                  kGlassEpoxyLaminate, kNone };
+enum class Form {
+  kSpringSteelStrip,
+  kStainlessSpringStrip,
+  kTitaniumSheet,
+  kAluminiumSheet,
+  kGlassEpoxyLaminate,
+  kNone
+};
 
 struct FormRow {
   Form form;
@@ -19,14 +25,14 @@ const std::vector<FormRow>& FormTable() {
     std::vector<FormRow> rows = {
         {Form::kSpringSteelStrip,
          {"hardened and tempered spring-steel strip",
-          {0.30, 0.40, 0.50, 0.60, 0.70, 0.80, 0.90, 1.00, 1.10, 1.20, 1.25, 1.30, 1.40, 1.50,
-           1.60, 1.75, 1.80, 2.00, 2.25, 2.50, 2.75, 3.00},
+          {0.30, 0.40, 0.50, 0.60, 0.70, 0.80, 0.90, 1.00, 1.10, 1.20, 1.25,
+           1.30, 1.40, 1.50, 1.60, 1.75, 1.80, 2.00, 2.25, 2.50, 2.75, 3.00},
           "EN 10132-4:2000 (spring-steel strip, property tables 0.3-3 mm), tolerances "
           "EN 10140:2006; steps of a typical stockholder's list, not fixed by the standard"}},
         {Form::kStainlessSpringStrip,
          {"stainless spring strip (1.4310 / 301)",
-          {0.05, 0.08, 0.10, 0.12, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.50, 0.60, 0.70, 0.80,
-           0.90, 1.00},
+          {0.05, 0.08, 0.10, 0.12, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.50, 0.60, 0.70, 0.80, 0.90,
+           1.00},
           "EN 10151:2002 (stainless strip for springs, up to 3 mm); 1.4310 spring strip "
           "stocked 0.05-1.00 mm (lumturistainless.eu, EN 1.4310 product page)"}},
         {Form::kTitaniumSheet,
@@ -81,8 +87,9 @@ const std::vector<CatalogueRow>& CatalogueTable() {
        Form::kNone},
       {{"GFRP_UD", 36.9e9, 1950, 820e6, 0.0, "UD lamina E11, X_T; density EST"},
        Form::kGlassEpoxyLaminate},
-      {{"POM", 3.0e9, 1410, 72e6, 0.0, "homopolymer tensile strength (Engineering Plastics "
-                                        "Handbook, Table 5.5)"},
+      {{"POM", 3.0e9, 1410, 72e6, 0.0,
+        "homopolymer tensile strength (Engineering Plastics "
+        "Handbook, Table 5.5)"},
        Form::kNone},
       {{"Al7075_T6", 71.7e9, 2810, 503e6, 159e6, "YS 503 MPa, fatigue 159 MPa (substech.com)"},
        Form::kAluminiumSheet},

@@ -9,9 +9,10 @@ namespace dribble {
 
 struct Material {
   std::string name;
-  double youngs_modulus = 0.0;    ///< E [Pa]
-  double density = 0.0;           ///< rho [kg/m^3]
-  double yield_strength = 0.0;    ///< allowable static stress [Pa] (yield, or strength for composites)
+  double youngs_modulus = 0.0;  ///< E [Pa]
+  double density = 0.0;         ///< rho [kg/m^3]
+  double yield_strength =
+      0.0;  ///< allowable static stress [Pa] (yield, or strength for composites)
   double fatigue_strength = 0.0;  ///< [Pa] endurance limit where known, 0 if unknown
   std::string source;             ///< where the numbers come from
 };

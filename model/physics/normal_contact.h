@@ -85,8 +85,7 @@ double HuntCrossleyRestitutionForChi(double chi);
 
 /// Damping D [N s/m^(n+1)] that gives restitution e for an impact at speed
 /// v_in > 0 with stiffness K: D = chi(e) K / v_in.
-double HuntCrossleyDampingForRestitution(double stiffness, double restitution,
-                                         double impact_speed);
+double HuntCrossleyDampingForRestitution(double stiffness, double restitution, double impact_speed);
 
 /// Restitution of a Kelvin-Voigt contact with the force clipped at zero (the
 /// ball leaves when K d + D d_dot = 0), mass m, gravity neglected: constant,

@@ -47,8 +47,7 @@ void CheckInput(const FingerParams& finger, int links, double reference_deflecti
   }
   if (links < 1 || links > kMaxChainLinks) {
     throw std::invalid_argument("pseudo-rigid-body chain: links must be in [1, " +
-                                std::to_string(kMaxChainLinks) + "], got " +
-                                std::to_string(links));
+                                std::to_string(kMaxChainLinks) + "], got " + std::to_string(links));
   }
   if (!(reference_deflection >= 0.0) || !std::isfinite(reference_deflection)) {
     throw std::invalid_argument("pseudo-rigid-body chain: reference deflection must be >= 0");

@@ -19,11 +19,11 @@ struct CvodesIntegrator::Impl {
   N_Vector y = nullptr, atol = nullptr, q = nullptr, scratch = nullptr;
   N_Vector* sens = nullptr;
   int ns = 0;
-  std::vector<double> jacobian;  // cached for the sensitivity right-hand side
+  std::vector<double> jacobian;               // cached for the sensitivity right-hand side
   std::vector<double> parameter_derivatives;  // df/dp, n x NumParameters(), cached with it
-  std::vector<double> newton_jacobian;  // the last one given to the Newton matrix
-  bool newton_jacobian_valid = false;   // evaluated since the last Reinit that changed the RHS
-  bool reuse_newton_jacobian = false;   // once, after a Reinit that allows it
+  std::vector<double> newton_jacobian;        // the last one given to the Newton matrix
+  bool newton_jacobian_valid = false;  // evaluated since the last Reinit that changed the RHS
+  bool reuse_newton_jacobian = false;  // once, after a Reinit that allows it
   std::vector<double> jacobian_state;
   double jacobian_time = 0.0;
   bool jacobian_valid = false;
@@ -161,8 +161,8 @@ struct CvodesIntegrator::Impl {
   }
 };
 
-CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& options,
-                                   double t0, const double* x0)
+CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& options, double t0,
+                                   const double* x0)
     : impl_(std::make_unique<Impl>()), t_(t0), t_start_(t0) {
   Impl& m = *impl_;
   m.system = &system;
@@ -170,7 +170,8 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
   if (static_cast<sunindextype>(options.atol.size()) != n) {
     throw std::invalid_argument("atol needs one entry per state");
   }
-  if (SUNContext_Create(nullptr, &m.context) != 0) throw IntegratorError("SUNContext_Create failed");
+  if (SUNContext_Create(nullptr, &m.context) != 0)
+    throw IntegratorError("SUNContext_Create failed");
   m.y = N_VNew_Serial(n, m.context);
   m.atol = N_VNew_Serial(n, m.context);
   std::memcpy(N_VGetArrayPointer(m.y), x0, sizeof(double) * n);
@@ -191,13 +192,14 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& system, const IntegratorOptions& o
   }
   m.matrix = SUNDenseMatrix(n, n, m.context);
   m.newton_jacobian.assign(static_cast<std::size_t>(n) * n, 0.0);
-  m.solver = MakeDenseLuSolver(static_cast<int>(n), m.context,
-                               m.profiling ? &m.profile : nullptr, m.clock_overhead_s);
+  m.solver = MakeDenseLuSolver(static_cast<int>(n), m.context, m.profiling ? &m.profile : nullptr,
+                               m.clock_overhead_s);
   if (!m.matrix || !m.solver) throw IntegratorError("dense linear solver: out of memory");
   m.Check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
   m.Check(CVodeSetJacFn(m.memory, &Impl::JacobianCallback), "CVodeSetJacFn");
   m.Check(CVodeSetMaxNumSteps(m.memory, options.max_num_steps), "CVodeSetMaxNumSteps");
-  if (options.max_step > 0.0) m.Check(CVodeSetMaxStep(m.memory, options.max_step), "CVodeSetMaxStep");
+  if (options.max_step > 0.0)
+    m.Check(CVodeSetMaxStep(m.memory, options.max_step), "CVodeSetMaxStep");
   if (system.NumQuadratures() > 0) {
     m.q = N_VNew_Serial(system.NumQuadratures(), m.context);
     N_VConst(0.0, m.q);

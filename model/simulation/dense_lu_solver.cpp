@@ -1,10 +1,11 @@
 #include "model/simulation/dense_lu_solver.h"
 
-#include <sunmatrix/sunmatrix_dense.h>
 #include <nvector/nvector_serial.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <new>
 
 #include <Eigen/LU>
-#include <new>
 
 namespace dribble {
 

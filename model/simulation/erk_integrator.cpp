@@ -1,16 +1,15 @@
 #include "model/simulation/erk_integrator.h"
 
-#include <cstdio>  // arkode_butcher.h uses FILE without including it
-
 #include <arkode/arkode_butcher.h>
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 
 #include <algorithm>
-#include <utility>
 #include <cmath>
+#include <cstdio>  // arkode_butcher.h uses FILE without including it
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/simulation/small_vector_ops.h"
@@ -82,9 +81,10 @@ struct ErkIntegrator::Impl {
     double* out = N_VGetArrayPointer(zdot);
     const double* s = x + L.sensitivity_offset();
     double* sdot = out + L.sensitivity_offset();
-    const int flag = L.ns == 0        ? self->system->Rhs(t, x, out)
-                     : self->all_rows ? self->system->RhsWithSensitivities(t, x, L.ns, s, out, sdot)
-                                      : self->system->RhsWithRowSensitivities(t, x, L.ns, s, out, sdot);
+    const int flag = L.ns == 0 ? self->system->Rhs(t, x, out)
+                     : self->all_rows
+                         ? self->system->RhsWithSensitivities(t, x, L.ns, s, out, sdot)
+                         : self->system->RhsWithRowSensitivities(t, x, L.ns, s, out, sdot);
     if (flag != 0) return flag;
     if (L.nq > 0) return self->system->Quadratures(t, x, out + L.quadrature_offset());
     return 0;
@@ -165,7 +165,8 @@ struct ErkIntegrator::Impl {
     // guess three orders too long, 0.3-fold cuts need more than the
     // default 7 tries to reach a step the error test accepts.
     Check(ERKStepSetMaxErrTestFails(mem, 20), "ERKStepSetMaxErrTestFails");
-    if (options.max_step > 0.0) Check(ERKStepSetMaxStep(mem, options.max_step), "ERKStepSetMaxStep");
+    if (options.max_step > 0.0)
+      Check(ERKStepSetMaxStep(mem, options.max_step), "ERKStepSetMaxStep");
     return mem;
   }
 
@@ -203,7 +204,8 @@ ErkIntegrator::ErkIntegrator(OdeSystem& system, const IntegratorOptions& options
   if (static_cast<int>(options.atol.size()) != m.layout.n) {
     throw std::invalid_argument("atol needs one entry per state");
   }
-  if (SUNContext_Create(nullptr, &m.context) != 0) throw IntegratorError("SUNContext_Create failed");
+  if (SUNContext_Create(nullptr, &m.context) != 0)
+    throw IntegratorError("SUNContext_Create failed");
   m.table = MakeVerner87Table();
   m.initial.assign(x0, x0 + m.layout.n);
   m.initial.resize(m.layout.size(), 0.0);

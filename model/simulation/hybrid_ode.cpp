@@ -11,14 +11,14 @@
 
 namespace dribble {
 
-HybridOde::HybridOde(const DribbleModel& model, bool energy_quadratures,
-                     bool project_quaternion)
+HybridOde::HybridOde(const DribbleModel& model, bool energy_quadratures, bool project_quaternion)
     : model_(model),
       energy_quadratures_(energy_quadratures),
       project_quaternion_(project_quaternion) {
   if (model.layout().size > kMaxStateSize) {
-    throw std::invalid_argument("state of " + std::to_string(model.layout().size) +
-                                " entries exceeds kMaxStateSize = " + std::to_string(kMaxStateSize));
+    throw std::invalid_argument(
+        "state of " + std::to_string(model.layout().size) +
+        " entries exceeds kMaxStateSize = " + std::to_string(kMaxStateSize));
   }
   set_servo_track(nullptr);
 }
@@ -164,8 +164,8 @@ int HybridOde::RhsWithRowSensitivities(double t, const double* x, int ns, const 
   for (int k = 0; k < ns; ++k) {
     for (int r = 0; r < m; ++r) full_s_scratch_[k * n + rows[r]] = s[k * m + r];
   }
-  const int flag =
-      OdeSystem::RhsWithSensitivities(t, x, ns, full_s_scratch_.data(), xdot, full_sdot_scratch_.data());
+  const int flag = OdeSystem::RhsWithSensitivities(t, x, ns, full_s_scratch_.data(), xdot,
+                                                   full_sdot_scratch_.data());
   for (int k = 0; k < ns; ++k) {
     for (int r = 0; r < m; ++r) sdot[k * m + r] = full_sdot_scratch_[k * n + rows[r]];
   }

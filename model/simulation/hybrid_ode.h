@@ -7,11 +7,11 @@
 #include <array>
 #include <vector>
 
-#include "model/system/contact_mode.h"
 #include "model/simulation/integrator.h"
+#include "model/simulation/servo_track.h"
+#include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"
 #include "model/system/parameter_family.h"
-#include "model/simulation/servo_track.h"
 
 namespace dribble {
 
@@ -66,8 +66,8 @@ class HybridOde final : public OdeSystem {
   std::array<double, kMaxStateSize> plant_scratch_{}, plant_rate_scratch_{};
   std::vector<int> integrated_entries_;  ///< plant entries CVODES integrates (all without a track)
   // f and J s over the sensitivity rows `rows` (nullptr: all n entries).
-  int DirectionalSensitivities(double t, const double* x, int ns, const double* s,
-                               const int* rows, int m, double* xdot, double* sdot);
+  int DirectionalSensitivities(double t, const double* x, int ns, const double* s, const int* rows,
+                               int m, double* xdot, double* sdot);
   std::vector<int> all_rows_, sensitivity_rows_;
   std::vector<double> full_s_scratch_, full_sdot_scratch_;
   bool energy_quadratures_;

@@ -29,8 +29,8 @@ class OdeSystem {
   /// f(t, x) and, for the ns sensitivity columns s (n x ns, column-major),
   /// sdot = J s, plus df/dp_k in the last NumParameters() columns. The
   /// default forms J; a system may do better (directional derivatives).
-  virtual int RhsWithSensitivities(double t, const double* x, int ns, const double* s,
-                                   double* xdot, double* sdot);
+  virtual int RhsWithSensitivities(double t, const double* x, int ns, const double* s, double* xdot,
+                                   double* sdot);
   /// The state entries whose sensitivity rows an integrator must carry:
   /// those the right-hand side of some entry depends on, plus the rows the
   /// caller reads. Empty (the default): all of them. A one-step back-end
@@ -50,8 +50,7 @@ class OdeSystem {
   /// The last NumParameters() sensitivity columns are parameter directions:
   /// their equation is s' = J s + df/dp_k, with df/dp_k from this call.
   virtual int NumParameters() const { return 0; }
-  virtual int ParameterDerivative(double /*t*/, const double* /*x*/, int /*k*/,
-                                  double* /*dfdp*/) {
+  virtual int ParameterDerivative(double /*t*/, const double* /*x*/, int /*k*/, double* /*dfdp*/) {
     return -1;
   }
 

@@ -6,10 +6,10 @@
 namespace dribble {
 
 IntegratorProfile& IntegratorProfile::operator+=(const IntegratorProfile& o) {
-  for (auto member : {&IntegratorProfile::rhs, &IntegratorProfile::jacobian,
-                      &IntegratorProfile::sensitivity_rhs, &IntegratorProfile::linear_setup,
-                      &IntegratorProfile::linear_solve, &IntegratorProfile::guards,
-                      &IntegratorProfile::quadratures, &IntegratorProfile::cvode}) {
+  for (auto member :
+       {&IntegratorProfile::rhs, &IntegratorProfile::jacobian, &IntegratorProfile::sensitivity_rhs,
+        &IntegratorProfile::linear_setup, &IntegratorProfile::linear_solve,
+        &IntegratorProfile::guards, &IntegratorProfile::quadratures, &IntegratorProfile::cvode}) {
     this->*member += o.*member;
   }
   clock_overhead_s = o.clock_overhead_s;  // the same clock for every run

@@ -83,8 +83,7 @@ std::optional<InterpolatedPeak> PeakOfFive(const std::array<double, 5>& t,
 // The same for one interval's ends (t0, t2) and midpoint: the parabola's
 // vertex when the midpoint is the largest sample (the first step of a
 // contact phase, before five samples exist).
-std::optional<InterpolatedPeak> PeakOfThree(double t0, double t2, double y0, double y1,
-                                            double y2) {
+std::optional<InterpolatedPeak> PeakOfThree(double t0, double t2, double y0, double y1, double y2) {
   if (y1 < y0 || y1 < y2) return std::nullopt;
   const double curvature = y0 - 2.0 * y1 + y2;  // < 0 at an interior maximum
   if (curvature >= 0.0) return std::nullopt;
@@ -171,7 +170,9 @@ void PeriodMetricsRecorder::OnStep(double t_begin, double t_end, const ContactMo
         p->t >= interpolant.refined_from() ? sign * (sample_at_peak(p->t).*q) : p->value;
     return sign * std::max(best, at_peak);
   };
-  auto peak = [&](double* acc, double ContactSample::*q) { *acc = std::max(*acc, peak_of(q, 1.0)); };
+  auto peak = [&](double* acc, double ContactSample::*q) {
+    *acc = std::max(*acc, peak_of(q, 1.0));
+  };
   peak(&current_.peak_power, &ContactSample::power);
   current_.min_power = std::min(current_.min_power, peak_of(&ContactSample::power, -1.0));
   peak(&current_.peak_hand_force, &ContactSample::hand_force);

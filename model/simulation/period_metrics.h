@@ -10,29 +10,29 @@ namespace dribble {
 
 struct PeriodMetrics {
   int index = 0;
-  double t_start = 0.0, t_end = 0.0;           ///< [s]
-  std::vector<double> state_start;             ///< continuous state at t_start
+  double t_start = 0.0, t_end = 0.0;  ///< [s]
+  std::vector<double> state_start;    ///< continuous state at t_start
   ContactMode mode_start;
-  double ball_height_start = 0.0;    ///< ball centre z at t_start [m]
-  double ball_velocity_start = 0.0;  ///< ball v_z at t_start [m/s]
-  double contact_time_hand = 0.0;              ///< time in finger contact [s]
-  double contact_time_floor = 0.0;             ///< time in floor contact [s]
-  int hand_contacts = 0, floor_contacts = 0;   ///< touch-downs in the period
-  double peak_power = 0.0;                     ///< max hand power [W]
-  double min_power = 0.0;                      ///< min hand power [W] (< 0: the hand absorbs)
-  double energy_per_cycle = 0.0;               ///< hand work over the period [J]
-  double peak_finger_energy = 0.0;             ///< max 1/2 K d^2 [J]
-  double peak_hand_force = 0.0;                ///< max finger normal force [N]
-  double peak_floor_force = 0.0;               ///< max floor normal force [N]
+  double ball_height_start = 0.0;             ///< ball centre z at t_start [m]
+  double ball_velocity_start = 0.0;           ///< ball v_z at t_start [m/s]
+  double contact_time_hand = 0.0;             ///< time in finger contact [s]
+  double contact_time_floor = 0.0;            ///< time in floor contact [s]
+  int hand_contacts = 0, floor_contacts = 0;  ///< touch-downs in the period
+  double peak_power = 0.0;                    ///< max hand power [W]
+  double min_power = 0.0;                     ///< min hand power [W] (< 0: the hand absorbs)
+  double energy_per_cycle = 0.0;              ///< hand work over the period [J]
+  double peak_finger_energy = 0.0;            ///< max 1/2 K d^2 [J]
+  double peak_hand_force = 0.0;               ///< max finger normal force [N]
+  double peak_floor_force = 0.0;              ///< max floor normal force [N]
   double apex_height = std::numeric_limits<double>::quiet_NaN();  ///< max ball centre height [m]
-  double peak_deflection = 0.0;                ///< max d_H [m]
-  double deflection_ratio = 0.0;               ///< max d_H / a [-]
-  double max_stress = 0.0;                     ///< max clamp bending stress [Pa]
+  double peak_deflection = 0.0;                                   ///< max d_H [m]
+  double deflection_ratio = 0.0;                                  ///< max d_H / a [-]
+  double max_stress = 0.0;                                        ///< max clamp bending stress [Pa]
   double stress_safety_factor = std::numeric_limits<double>::infinity();  ///< yield / max_stress
-  double floor_damping_loss = 0.0;             ///< [J]
-  double finger_damping_loss = 0.0;            ///< [J]
-  double friction_work = 0.0;                  ///< floor + finger friction work on the ball [J]
-  bool linear_theory_exceeded = false;         ///< deflection_ratio > finger.deflection_ratio_limit
+  double floor_damping_loss = 0.0;                                        ///< [J]
+  double finger_damping_loss = 0.0;                                       ///< [J]
+  double friction_work = 0.0;           ///< floor + finger friction work on the ball [J]
+  bool linear_theory_exceeded = false;  ///< deflection_ratio > finger.deflection_ratio_limit
 };
 
 /// Collects PeriodMetrics for every completed period. Peaks are located to

@@ -35,8 +35,8 @@ class ServoTrack {
  private:
   struct Axis {
     int position = -1, rate = -1, setpoint = -1;  ///< state indices
-    double error = 0.0;       ///< q - u at t0
-    double error_rate = 0.0;  ///< q' at t0
+    double error = 0.0;                           ///< q - u at t0
+    double error_rate = 0.0;                      ///< q' at t0
     double setpoint_value = 0.0;
   };
   double omega_;  ///< w [rad/s]

@@ -14,10 +14,13 @@ namespace {
 
 IntegratorKind KindOf(IntegrationMethod method) {
   switch (method) {
-    case IntegrationMethod::kAdams: return IntegratorKind::kAdams;
-    case IntegrationMethod::kBdf: return IntegratorKind::kBdf;
+    case IntegrationMethod::kAdams:
+      return IntegratorKind::kAdams;
+    case IntegrationMethod::kBdf:
+      return IntegratorKind::kBdf;
     case IntegrationMethod::kErk:
-    case IntegrationMethod::kAuto: break;
+    case IntegrationMethod::kAuto:
+      break;
   }
   return IntegratorKind::kErk;
 }
@@ -143,8 +146,8 @@ bool SimulationRun::Start(HybridState start) {
   // Sample instants: period_start + j dt, j = 1 .. samples_per_period (the
   // last one is period_end itself, so the grid never drifts from the period).
   if (sampled()) {
-    samples_per_period_ = std::max(
-        1, static_cast<int>(std::lround(period_ / wiring_.sampled->sample_time())));
+    samples_per_period_ =
+        std::max(1, static_cast<int>(std::lround(period_ / wiring_.sampled->sample_time())));
   }
   const StateLayout& layout = model_.layout();
   // Projection onto |q| = 1 is CVODES BDF's alone, and not combined with
@@ -264,7 +267,7 @@ bool SimulationRun::WatchStep(double t_begin) {
     const double target = sample_inside ? NextSampleTime() : t_end;
     if (std::optional<GuardCrossing> crossing = watch_.Advance(target, *interpolant_)) {
       if (HandleCrossing(*crossing, piece_begin)) return true;  // restarted there, or ended
-      piece_begin = s_.t;  // nothing changed: the step goes on
+      piece_begin = s_.t;                                       // nothing changed: the step goes on
       continue;
     }
     if (!sample_inside) break;
@@ -275,7 +278,7 @@ bool SimulationRun::WatchStep(double t_begin) {
     sample_scratch_ = watch_.state();
     if (wiring_.observer) {
       wiring_.observer->OnStep(piece_begin, target, s_.mode, sample_scratch_.data(), *interpolant_,
-                        EnergyAt(target));
+                               EnergyAt(target));
     }
     TakeSample(target, &sample_scratch_);
     piece_begin = target;
@@ -289,7 +292,8 @@ bool SimulationRun::WatchStep(double t_begin) {
     NormaliseQuaternion(model_, s_.x.data());
   }
   if (wiring_.observer) {
-    wiring_.observer->OnStep(piece_begin, t_end, s_.mode, s_.x.data(), *interpolant_, EnergyAt(t_end));
+    wiring_.observer->OnStep(piece_begin, t_end, s_.mode, s_.x.data(), *interpolant_,
+                             EnergyAt(t_end));
   }
   return false;
 }
@@ -301,7 +305,7 @@ bool SimulationRun::HandleCrossing(const GuardCrossing& crossing, double piece_b
   RefineAt(crossing);
   if (wiring_.observer) {
     wiring_.observer->OnStep(piece_begin, s_.t, s_.mode, s_.x.data(), *interpolant_,
-                      nq_ > 0 ? energy_.data() : nullptr);
+                             nq_ > 0 ? energy_.data() : nullptr);
   }
   bool changed = false;
   try {
@@ -313,8 +317,8 @@ bool SimulationRun::HandleCrossing(const GuardCrossing& crossing, double piece_b
   if (events_this_period_ > solver_.max_events_per_period) {
     Finish(SimulationOutcome::kEventChatter,
            "more than " + std::to_string(solver_.max_events_per_period) +
-               " contact events in one period (Zeno-like chatter) near t = " +
-               FormatNumber(s_.t) + " s");
+               " contact events in one period (Zeno-like chatter) near t = " + FormatNumber(s_.t) +
+               " s");
     return true;
   }
   if (changed) {
@@ -351,7 +355,8 @@ void SimulationRun::RefineAt(const GuardCrossing& crossing) {
     ode_->Expand(t, x.data(), plant.data());
     EvaluateDynamics(model_, s_.mode, t, plant.data(), plant_rate.data());
     double g = 0.0, rate = 0.0;
-    GuardValueAndRate(model_, s_.mode, crossing.first, t, plant.data(), plant_rate.data(), &g, &rate);
+    GuardValueAndRate(model_, s_.mode, crossing.first, t, plant.data(), plant_rate.data(), &g,
+                      &rate);
     const double delta = -g / rate;
     // Only a correction of the interpolant's size: a slow crossing (rate
     // near zero) is left where the dense output put it.
@@ -377,7 +382,8 @@ bool SimulationRun::ApplyCrossing(const GuardCrossing& crossing) {
     const Guard guard = static_cast<Guard>(k);
     const ContactMode before = s_.mode;
     const std::vector<double> x_minus = s_.x;
-    const EventOutcome out = ApplyGuard(model_, guard, crossing.directions[k], s_.t, &s_.mode, &s_.x);
+    const EventOutcome out =
+        ApplyGuard(model_, guard, crossing.directions[k], s_.t, &s_.mode, &s_.x);
     if (!out.applies) continue;
     const bool mode_changed = s_.mode != before;
     if (ns_ > 0 && mode_changed) ApplySaltation(guard, x_minus, before);
@@ -387,8 +393,8 @@ bool SimulationRun::ApplyCrossing(const GuardCrossing& crossing) {
       if (s_.mode.finger) hand_contact_this_period_ = true;
     }
     if (wiring_.observer) {
-      wiring_.observer->OnEvent({s_.t, guard, crossing.directions[k], out.action, out.at_finger, before,
-                          s_.mode, s_.x});
+      wiring_.observer->OnEvent(
+          {s_.t, guard, crossing.directions[k], out.action, out.at_finger, before, s_.mode, s_.x});
     }
     if (out.terminate) {
       Finish(SimulationOutcome::kBallLost, out.message);
@@ -448,9 +454,9 @@ void SimulationRun::ClosePeriod() {
     return;
   }
   if (periods_without_hand_contact_ >= options_.max_periods_without_hand_contact) {
-    Finish(SimulationOutcome::kBallLost,
-           "no finger contact for " + std::to_string(periods_without_hand_contact_) +
-               " periods: the ball no longer reaches the hand");
+    Finish(SimulationOutcome::kBallLost, "no finger contact for " +
+                                             std::to_string(periods_without_hand_contact_) +
+                                             " periods: the ball no longer reaches the hand");
     return;
   }
   if (wiring_.observer) wiring_.observer->OnPeriodStart(period_index_, s_, EnergyAt(s_.t));
@@ -527,8 +533,8 @@ void SimulationRun::Collect() {
     result_.profile.run.seconds = WallSeconds() - wall_start_;
     result_.profile.run.calls = 1;
   }
-  if (wiring_.observer) wiring_.observer->OnFinish(s_, result_.status, nq_ > 0 ? energy_.data() : nullptr);
+  if (wiring_.observer)
+    wiring_.observer->OnFinish(s_, result_.status, nq_ > 0 ? energy_.data() : nullptr);
 }
 
 }  // namespace dribble
-

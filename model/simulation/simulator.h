@@ -6,20 +6,20 @@
 #include <functional>
 #include <memory>
 #include <optional>
-
-#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "model/system/contact_mode.h"
+#include <Eigen/Core>
+
 #include "model/simulation/guard_watch.h"
 #include "model/simulation/integrator.h"
+#include "model/simulation/sampled_system.h"
 #include "model/simulation/solver_params.h"
+#include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"
 #include "model/system/guards.h"
 #include "model/system/model_params.h"
 #include "model/system/parameter_family.h"
-#include "model/simulation/sampled_system.h"
 
 namespace dribble {
 
@@ -91,12 +91,12 @@ struct SectionStop {
 
 /// Options of one simulation run (the study's "simulate" section).
 struct SimulationOptions {
-  int periods = 20;                    ///< hand periods to simulate, >= 1
-  double max_wall_time_s = 600.0;      ///< wall-clock limit [s], > 0
+  int periods = 20;                ///< hand periods to simulate, >= 1
+  double max_wall_time_s = 600.0;  ///< wall-clock limit [s], > 0
   /// No finger contact for this many whole periods means the ball is lost
   /// (it rests on the floor or bounces below the hand). >= 1
   int max_periods_without_hand_contact = 3;
-  bool energy_quadratures = true;      ///< integrate the energy balance terms
+  bool energy_quadratures = true;  ///< integrate the energy balance terms
   /// Time the integrator's callbacks and the event handling
   /// (SimulationResult::profile); costs two clock reads per callback.
   bool profile = false;
@@ -207,8 +207,8 @@ struct SimulationResult {
   /// homogeneous sphere's attitude, so they are not integrated
   /// (HybridOde::SensitivityRows); CVODES integrates them.
   Eigen::MatrixXd sensitivities;
-  bool reached_section = false;   ///< the run ended at SimulationOptions::stop_at_section
-  SimulationProfile profile;      ///< when SimulationOptions::profile
+  bool reached_section = false;  ///< the run ended at SimulationOptions::stop_at_section
+  SimulationProfile profile;     ///< when SimulationOptions::profile
 };
 
 /// Runs simulations of one model; each Run owns its integrator's workspace.

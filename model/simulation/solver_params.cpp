@@ -39,9 +39,8 @@ ValidationReport Validate(const SolverParams& s) {
   report.RequireNonNegative("sensitivity_atol", s.sensitivity_atol);
   report.RequireNonNegative("energy_atol", s.energy_atol);
   if (!(s.guard_watch_fraction > 0.0 && s.guard_watch_fraction <= 0.01)) {
-    report.Add("guard_watch_fraction",
-               "must be in (0, 0.01] (at least 100 checks a period), got " +
-                   FormatNumber(s.guard_watch_fraction));
+    report.Add("guard_watch_fraction", "must be in (0, 0.01] (at least 100 checks a period), got " +
+                                           FormatNumber(s.guard_watch_fraction));
   }
   return report;
 }

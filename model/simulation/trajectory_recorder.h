@@ -3,8 +3,8 @@
 /// integrator, not re-simulated) plus the state at every event.
 #include <vector>
 
-#include "model/system/dynamics.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dynamics.h"
 
 namespace dribble {
 

@@ -1,8 +1,10 @@
 #include "model/simulation/verner_table.h"
 
-#include <cstdio>  // arkode_butcher.h uses FILE without including it
-
+// arkode_butcher.h uses FILE without including <cstdio>: keep this order.
+// clang-format off
+#include <cstdio>
 #include <arkode/arkode_butcher.h>
+// clang-format on
 
 #include <array>
 #include <stdexcept>
@@ -21,18 +23,10 @@ constexpr int kVernerStages = 13;
 // 1, 6-12; the 7th-order estimate stages 1, 6-10 and 13.
 // Nodes c_2 .. c_11 (c_1 = 0, c_12 = c_13 = 1).
 constexpr double kNodes[kVernerStages] = {
-    0.0,
-    .5e-1,
-    .1065625,
-    .15984375,
-    .39,
-    .465,
-    .155,
-    .943,
-    .9018020417358569582597079406783721499560,
-    .909,
-    .94,
-    1.0,
+    0.0,       .5e-1, .1065625,
+    .15984375, .39,   .465,
+    .155,      .943,  .9018020417358569582597079406783721499560,
+    .909,      .94,   1.0,
     1.0,
 };
 

@@ -75,21 +75,26 @@ void RequireInRangesAt(ValidationReport* report, const std::string& prefix, cons
 std::vector<Field<ControllerParams>> ControllerFields() {
   using C = ControllerParams;
   std::vector<Field<C>> fields = Fields(kControllerRanges);
-  AppendFields(Fields(kSensorRanges), "sensor", [](C* c) { return &c->sensor; }, &fields);
-  AppendFields(Fields(kPidRanges), "radial", [](C* c) { return &c->radial; }, &fields);
-  AppendFields(Fields(kPidRanges), "tangential", [](C* c) { return &c->tangential; }, &fields);
-  AppendFields(Fields(kMismatchRanges), "model", [](C* c) { return &c->model; }, &fields);
+  AppendFields(
+      Fields(kSensorRanges), "sensor", [](C* c) { return &c->sensor; }, &fields);
+  AppendFields(
+      Fields(kPidRanges), "radial", [](C* c) { return &c->radial; }, &fields);
+  AppendFields(
+      Fields(kPidRanges), "tangential", [](C* c) { return &c->tangential; }, &fields);
+  AppendFields(
+      Fields(kMismatchRanges), "model", [](C* c) { return &c->model; }, &fields);
   for (int i = 0; i < 3; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
-    fields.push_back({"sensor.load_center" + index, kOffset,
-                      [i](C* c) { return &c->sensor.load_center[i]; }});
-    fields.push_back({"sensor.force_bias" + index, kForceBias,
-                      [i](C* c) { return &c->sensor.force_bias[i]; }});
+    fields.push_back(
+        {"sensor.load_center" + index, kOffset, [i](C* c) { return &c->sensor.load_center[i]; }});
+    fields.push_back(
+        {"sensor.force_bias" + index, kForceBias, [i](C* c) { return &c->sensor.force_bias[i]; }});
     fields.push_back({"sensor.torque_bias" + index, kTorqueBias,
                       [i](C* c) { return &c->sensor.torque_bias[i]; }});
     fields.push_back({"initial_estimate_offset" + index, kOffset,
                       [i](C* c) { return &c->initial_estimate_offset[i]; }});
-    if (i < 2) fields.push_back({"setpoint" + index, kOffset, [i](C* c) { return &c->setpoint[i]; }});
+    if (i < 2)
+      fields.push_back({"setpoint" + index, kOffset, [i](C* c) { return &c->setpoint[i]; }});
   }
   return fields;
 }
@@ -110,9 +115,9 @@ ValidationReport Validate(const ControllerParams& c) {
               FormatNumber(c.disturbance_observer_time_constant));
   }
   if (!(c.location_force_threshold >= c.contact_force_threshold)) {
-    r.Add("location_force_threshold", "must be >= contact_force_threshold = " +
-                                          FormatNumber(c.contact_force_threshold) + ", got " +
-                                          FormatNumber(c.location_force_threshold));
+    r.Add("location_force_threshold",
+          "must be >= contact_force_threshold = " + FormatNumber(c.contact_force_threshold) +
+              ", got " + FormatNumber(c.location_force_threshold));
   }
   RequireVectorInRange(&r, "initial_estimate_offset", c.initial_estimate_offset, kOffset);
   RequireVectorInRange(&r, "setpoint", c.setpoint, kOffset);

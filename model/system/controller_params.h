@@ -24,7 +24,7 @@ struct WristSensorParams {
   double torque_noise = 0.0;  ///< per torque component [N m], >= 0
   Eigen::Vector3d force_bias{0.0, 0.0, 0.0};   ///< constant offset [N]
   Eigen::Vector3d torque_bias{0.0, 0.0, 0.0};  ///< [N m]
-  std::uint64_t seed = 1;  ///< of the noise generator (runs are reproducible)
+  std::uint64_t seed = 1;                      ///< of the noise generator (runs are reproducible)
 };
 
 /// PID gains of seed eqs. (20)-(21).
@@ -47,7 +47,7 @@ struct ControllerModelMismatch {
 };
 
 struct ControllerParams {
-  bool enabled = false;      ///< closed loop on (else the hand follows its trajectory open loop)
+  bool enabled = false;       ///< closed loop on (else the hand follows its trajectory open loop)
   double sample_time = 1e-3;  ///< controller period [s] (1 kHz); the hand period must be a multiple
   WristSensorParams sensor;
   /// PT2 on the wrench: two equal first-order lags of this time constant [s], > 0.
@@ -82,8 +82,8 @@ struct ControllerParams {
   /// Hand tracks the estimate, eq. (19). Off: the hand stays at its nominal
   /// lateral place and yaw.
   bool track_ball = true;
-  PidGains radial;      ///< beta from the radial error d_des - d_B [m], eq. (20)
-  PidGains tangential;  ///< gamma from the azimuth error phi_des - phi_B [rad], eq. (21)
+  PidGains radial;         ///< beta from the radial error d_des - d_B [m], eq. (20)
+  PidGains tangential;     ///< gamma from the azimuth error phi_des - phi_B [rad], eq. (21)
   double max_tilt = 0.15;  ///< |beta|, |gamma| limit [rad], > 0 (integrators stop at it)
   ControllerModelMismatch model;
 };

@@ -4,8 +4,8 @@
 /// shareable between threads; every simulation owns its own workspace.
 #include <vector>
 
-#include "model/system/contact_mode.h"
 #include "model/physics/hand.h"
+#include "model/system/contact_mode.h"
 #include "model/system/model_params.h"
 #include "model/system/state_layout.h"
 

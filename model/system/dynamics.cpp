@@ -195,8 +195,8 @@ ContactState<T> EvaluateContacts(const DribbleModel& model, const ContactMode& m
     c.floor_bristle_rate = BristleRate(p.floor.friction, s.floor_bristle, v_r);
     const Vec2<T> mu =
         FrictionCoefficient(p.floor.friction, s.floor_bristle, c.floor_bristle_rate, v_r);
-    c.floor_tangential_force = Vec3<T>(mu.x() * c.floor_normal_force,
-                                       mu.y() * c.floor_normal_force, T(0));
+    c.floor_tangential_force =
+        Vec3<T>(mu.x() * c.floor_normal_force, mu.y() * c.floor_normal_force, T(0));
     c.floor_friction_power = c.floor_tangential_force.dot(v_c);
   }
 
@@ -235,8 +235,8 @@ ContactState<T> ContactsAt(const DribbleModel& model, const ContactMode& mode, c
 }
 
 template <class T>
-void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const T& t,
-                      const T* x, T* xdot, ContactState<T>* contacts) {
+void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const T& t, const T* x,
+                      T* xdot, ContactState<T>* contacts) {
   const ModelParams& p = model.params();
   const StateLayout& L = model.layout();
   if (HasVerticalContacts(model)) {
@@ -259,8 +259,8 @@ void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const 
   const Vec3<T> floor_lever(T(0), T(0), T(-r));
   const Vec3<T> finger_lever = -r * c.finger_normal_world;
   // Normal forces pass through the centre; only tangential forces turn the ball.
-  const Vec3<T> torque = floor_lever.cross(c.floor_tangential_force) +
-                         finger_lever.cross(c.finger_tangential_force);
+  const Vec3<T> torque =
+      floor_lever.cross(c.floor_tangential_force) + finger_lever.cross(c.finger_tangential_force);
   Vec3<T> acceleration = force / p.ball.mass;
   acceleration.z() -= p.gravity;
   const Vec3<T> angular_acceleration = torque / p.ball.inertia;

@@ -2,9 +2,9 @@
 /// The right-hand side of the hybrid system, written once and templated on the
 /// scalar type (double, or Dual numbers for exact Jacobians, saltation matrices
 /// and sensitivities). Explicitly instantiated in dynamics.cpp.
+#include "model/core/scalar.h"
 #include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"
-#include "model/core/scalar.h"
 
 namespace dribble {
 
@@ -12,7 +12,7 @@ namespace dribble {
 template <class T>
 struct PhysicalState {
   Vec3<T> position, velocity, angular_velocity;  ///< ball, world frame
-  Eigen::Matrix<T, 4, 1> quaternion;              ///< w, x, y, z (dof 6; else from angle_x)
+  Eigen::Matrix<T, 4, 1> quaternion;             ///< w, x, y, z (dof 6; else from angle_x)
   Vec2<T> floor_bristle, finger_bristle;
   HandPose<T> hand;  ///< actual hand pose (command, or impedance state)
   HandPose<T> hand_command;
@@ -32,8 +32,8 @@ struct ContactState {
   T deflection{0}, deflection_rate{0};
   T finger_stiffness{0};
   T finger_normal_force{0};
-  Vec3<T> finger_force = Vec3<T>::Zero();  ///< total finger force on the ball, world
-  Vec3<T> finger_normal_world = Vec3<T>::Zero();  ///< x_H in the world
+  Vec3<T> finger_force = Vec3<T>::Zero();             ///< total finger force on the ball, world
+  Vec3<T> finger_normal_world = Vec3<T>::Zero();      ///< x_H in the world
   Vec3<T> finger_tangential_force = Vec3<T>::Zero();  ///< friction at the contact point, world
   Vec2<T> finger_bristle_rate = Vec2<T>::Zero();
   // Power [W]
@@ -70,8 +70,8 @@ ContactState<T> ContactsAt(const DribbleModel& model, const ContactMode& mode, c
 
 /// dx/dt for the given mode. `contacts` (nullable) receives the contact state.
 template <class T>
-void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const T& t,
-                      const T* x, T* xdot, ContactState<T>* contacts = nullptr);
+void EvaluateDynamics(const DribbleModel& model, const ContactMode& mode, const T& t, const T* x,
+                      T* xdot, ContactState<T>* contacts = nullptr);
 
 /// Mechanical energy of ball + contacts: kinetic + gravity + floor and finger
 /// elastic energy [J] (the balance closes with the integrated powers).
@@ -93,13 +93,13 @@ void EnergyRates(const ContactState<T>& c, T* qdot) {
 }
 
 // Explicit instantiations (dynamics.cpp) for every scalar type in use.
-#define DRIBBLE_DYNAMICS_INSTANTIATE(PREFIX, T)                                              \
-  PREFIX template PhysicalState<T> Unpack(const DribbleModel&, const T&, const T*);          \
-  PREFIX template ContactState<T> EvaluateContacts(const DribbleModel&, const ContactMode&,  \
-                                                   const PhysicalState<T>&);                 \
-  PREFIX template ContactState<T> ContactsAt(const DribbleModel&, const ContactMode&,        \
-                                             const T&, const T*);                            \
-  PREFIX template void EvaluateDynamics(const DribbleModel&, const ContactMode&, const T&,   \
+#define DRIBBLE_DYNAMICS_INSTANTIATE(PREFIX, T)                                                 \
+  PREFIX template PhysicalState<T> Unpack(const DribbleModel&, const T&, const T*);             \
+  PREFIX template ContactState<T> EvaluateContacts(const DribbleModel&, const ContactMode&,     \
+                                                   const PhysicalState<T>&);                    \
+  PREFIX template ContactState<T> ContactsAt(const DribbleModel&, const ContactMode&, const T&, \
+                                             const T*);                                         \
+  PREFIX template void EvaluateDynamics(const DribbleModel&, const ContactMode&, const T&,      \
                                         const T*, T*, ContactState<T>*);
 DRIBBLE_DYNAMICS_INSTANTIATE(extern, double)
 DRIBBLE_DYNAMICS_INSTANTIATE(extern, Dual<1>)

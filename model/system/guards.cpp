@@ -1,7 +1,7 @@
 #include "model/system/guards.h"
 
-#include "model/system/dynamics.h"
 #include "model/physics/normal_contact.h"
+#include "model/system/dynamics.h"
 
 namespace dribble {
 
@@ -31,8 +31,8 @@ void EvaluateGuards(const DribbleModel& model, const ContactMode& mode, const T&
   at(Guard::kFingerTip) = p.finger.length - c.arc_length;
   at(Guard::kFingerClamp) = mode.finger ? T(c.arc_length - p.finger.clamp_margin) : inactive;
   const T half_width(0.5 * p.finger.width);
-  at(Guard::kFingerSide) = p.dof == 6 ? T(half_width * half_width - c.ball_in_hand.y() * c.ball_in_hand.y())
-                                      : inactive;
+  at(Guard::kFingerSide) =
+      p.dof == 6 ? T(half_width * half_width - c.ball_in_hand.y() * c.ball_in_hand.y()) : inactive;
   at(Guard::kApex) = x[L.velocity[2]];
   if (p.dof == 1) {
     at(Guard::kBallEscape) = inactive;
@@ -159,19 +159,26 @@ EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, d
   GuardHandlers h(model, t, mode, x);
   const bool rising = direction > 0;
   switch (guard) {
-    case Guard::kFloorPenetration: return h.FloorPenetration(rising);
-    case Guard::kFloorForce: return h.FloorForce(rising);
-    case Guard::kFingerDeflection: return h.FingerDeflection(rising);
+    case Guard::kFloorPenetration:
+      return h.FloorPenetration(rising);
+    case Guard::kFloorForce:
+      return h.FloorForce(rising);
+    case Guard::kFingerDeflection:
+      return h.FingerDeflection(rising);
     case Guard::kFingerForce:
       return h.FingerBoundary(rising, EventAction::kLiftoffByForce, EventAction::kTouchdown);
     case Guard::kFingerTip:
       return h.FingerBoundary(rising, EventAction::kTipExit, EventAction::kTipEntry);
     case Guard::kFingerSide:
       return h.FingerBoundary(rising, EventAction::kSideExit, EventAction::kSideEntry);
-    case Guard::kFingerClamp: return h.FingerClamp(rising);
-    case Guard::kApex: return h.Apex(rising);
-    case Guard::kBallEscape: return h.Escape(rising);
-    case Guard::kCount: break;
+    case Guard::kFingerClamp:
+      return h.FingerClamp(rising);
+    case Guard::kApex:
+      return h.Apex(rising);
+    case Guard::kBallEscape:
+      return h.Escape(rising);
+    case Guard::kCount:
+      break;
   }
   return {};
 }

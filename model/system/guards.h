@@ -10,39 +10,39 @@
 #include <string>
 #include <vector>
 
-#include "model/system/contact_mode.h"
-#include "model/system/dribble_model.h"
 #include "model/core/enum_names.h"
 #include "model/core/scalar.h"
+#include "model/system/contact_mode.h"
+#include "model/system/dribble_model.h"
 
 namespace dribble {
 
 enum class Guard : int {
-  kFloorPenetration = 0,  ///< d = r - z: touch-down (rising, in flight), lift-off (falling, in contact)
-  kFloorForce,            ///< force factor: falls through 0 = lift-off by tension (contact);
-                          ///< rises through 0 while d > 0 = the ball presses in again (flight)
-  kFingerDeflection,      ///< d_H: touch-down (rising), lift-off (falling)
-  kFingerForce,           ///< finger force factor K + lambda d_H' (foam damping), as kFloorForce
-  kFingerTip,             ///< L - a: ball runs off the tip (falling, contact) or comes under it (rising)
-  kFingerClamp,           ///< a - clamp_margin: ball reaches the clamp (falling, contact)
-  kFingerSide,            ///< (b/2)^2 - y_H^2: ball slides off the strip's side (falling, contact)
-                          ///< or comes under it from the side (rising)
-  kApex,                  ///< v_z falls through zero: apex (recorded, no mode change)
-  kBallEscape,            ///< lost_radius^2 - lateral distance^2 (falling): ball lost
+  kFloorPenetration =
+      0,              ///< d = r - z: touch-down (rising, in flight), lift-off (falling, in contact)
+  kFloorForce,        ///< force factor: falls through 0 = lift-off by tension (contact);
+                      ///< rises through 0 while d > 0 = the ball presses in again (flight)
+  kFingerDeflection,  ///< d_H: touch-down (rising), lift-off (falling)
+  kFingerForce,       ///< finger force factor K + lambda d_H' (foam damping), as kFloorForce
+  kFingerTip,    ///< L - a: ball runs off the tip (falling, contact) or comes under it (rising)
+  kFingerClamp,  ///< a - clamp_margin: ball reaches the clamp (falling, contact)
+  kFingerSide,   ///< (b/2)^2 - y_H^2: ball slides off the strip's side (falling, contact)
+                 ///< or comes under it from the side (rising)
+  kApex,         ///< v_z falls through zero: apex (recorded, no mode change)
+  kBallEscape,   ///< lost_radius^2 - lateral distance^2 (falling): ball lost
   kCount
 };
 inline constexpr int kNumGuards = static_cast<int>(Guard::kCount);
 
-inline constexpr EnumName<Guard> kGuardNames[] = {
-    {Guard::kFloorPenetration, "floor_penetration"},
-    {Guard::kFloorForce, "floor_force"},
-    {Guard::kFingerDeflection, "finger_deflection"},
-    {Guard::kFingerForce, "finger_force"},
-    {Guard::kFingerTip, "finger_tip"},
-    {Guard::kFingerClamp, "finger_clamp"},
-    {Guard::kFingerSide, "finger_side"},
-    {Guard::kApex, "apex"},
-    {Guard::kBallEscape, "ball_escape"}};
+inline constexpr EnumName<Guard> kGuardNames[] = {{Guard::kFloorPenetration, "floor_penetration"},
+                                                  {Guard::kFloorForce, "floor_force"},
+                                                  {Guard::kFingerDeflection, "finger_deflection"},
+                                                  {Guard::kFingerForce, "finger_force"},
+                                                  {Guard::kFingerTip, "finger_tip"},
+                                                  {Guard::kFingerClamp, "finger_clamp"},
+                                                  {Guard::kFingerSide, "finger_side"},
+                                                  {Guard::kApex, "apex"},
+                                                  {Guard::kBallEscape, "ball_escape"}};
 inline std::string ToString(Guard guard) { return NameOf(kGuardNames, guard); }
 
 /// The guards that depend on the hand's pose (the finger's contact geometry):
@@ -79,8 +79,17 @@ std::array<int, kNumGuards> GuardDirections(const DribbleModel& model, const Con
 
 /// What happened at an event.
 enum class EventAction {
-  kTouchdown, kLiftoff, kLiftoffByForce, kTipExit, kTipEntry, kSideExit, kSideEntry, kMiss,
-  kApex, kClampReached, kEscape
+  kTouchdown,
+  kLiftoff,
+  kLiftoffByForce,
+  kTipExit,
+  kTipEntry,
+  kSideExit,
+  kSideEntry,
+  kMiss,
+  kApex,
+  kClampReached,
+  kEscape
 };
 inline constexpr EnumName<EventAction> kEventActionNames[] = {
     {EventAction::kTouchdown, "touchdown"},
@@ -112,9 +121,9 @@ struct EventOutcome {
 EventOutcome ApplyGuard(const DribbleModel& model, Guard guard, int direction, double t,
                         ContactMode* mode, std::vector<double>* x);
 
-#define DRIBBLE_GUARDS_INSTANTIATE(PREFIX, T)                                          \
-  PREFIX template void EvaluateGuards(const DribbleModel&, const ContactMode&, const T&, \
-                                      const T*, T*);
+#define DRIBBLE_GUARDS_INSTANTIATE(PREFIX, T)                                                      \
+  PREFIX template void EvaluateGuards(const DribbleModel&, const ContactMode&, const T&, const T*, \
+                                      T*);
 DRIBBLE_GUARDS_INSTANTIATE(extern, double)
 DRIBBLE_GUARDS_INSTANTIATE(extern, Dual<1>)
 DRIBBLE_GUARDS_INSTANTIATE(extern, SmallAutoDiff)

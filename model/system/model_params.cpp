@@ -31,15 +31,22 @@ constexpr FieldRange<InitialState> kInitialStateRanges[] = {
 std::vector<Field<ModelParams>> ModelFields() {
   using M = ModelParams;
   std::vector<Field<M>> fields = Fields(kModelRanges);
-  AppendFields(BallFields(), "ball", [](M* m) { return &m->ball; }, &fields);
-  AppendFields(NormalContactFields(), "floor", [](M* m) { return &m->floor.contact; }, &fields);
-  AppendFields(LuGreFields(), "floor.friction", [](M* m) { return &m->floor.friction; }, &fields);
-  AppendFields(MaterialFields(), "finger.material", [](M* m) { return &m->finger.material; },
-               &fields);
-  AppendFields(FingerFields(), "finger", [](M* m) { return &m->finger; }, &fields);
-  AppendFields(LuGreFields(), "finger.friction", [](M* m) { return &m->finger.friction; }, &fields);
-  AppendFields(HandFields(), "hand", [](M* m) { return &m->hand; }, &fields);
-  AppendFields(ControllerFields(), "controller", [](M* m) { return &m->controller; }, &fields);
+  AppendFields(
+      BallFields(), "ball", [](M* m) { return &m->ball; }, &fields);
+  AppendFields(
+      NormalContactFields(), "floor", [](M* m) { return &m->floor.contact; }, &fields);
+  AppendFields(
+      LuGreFields(), "floor.friction", [](M* m) { return &m->floor.friction; }, &fields);
+  AppendFields(
+      MaterialFields(), "finger.material", [](M* m) { return &m->finger.material; }, &fields);
+  AppendFields(
+      FingerFields(), "finger", [](M* m) { return &m->finger; }, &fields);
+  AppendFields(
+      LuGreFields(), "finger.friction", [](M* m) { return &m->finger.friction; }, &fields);
+  AppendFields(
+      HandFields(), "hand", [](M* m) { return &m->hand; }, &fields);
+  AppendFields(
+      ControllerFields(), "controller", [](M* m) { return &m->controller; }, &fields);
   return fields;
 }
 
@@ -92,10 +99,10 @@ ValidationReport Validate(const ModelParams& m) {
       // instants to fall on the same phase every period.
       const double ratio = m.hand.trajectory.sine.period / m.controller.sample_time;
       if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
-        report.Add("controller.sample_time",
-                   "must divide hand.trajectory.period = " +
-                       FormatNumber(m.hand.trajectory.sine.period) + " s into a whole number of samples, got " +
-                       FormatNumber(m.controller.sample_time));
+        report.Add(
+            "controller.sample_time",
+            "must divide hand.trajectory.period = " + FormatNumber(m.hand.trajectory.sine.period) +
+                " s into a whole number of samples, got " + FormatNumber(m.controller.sample_time));
       }
     }
   }
@@ -135,9 +142,8 @@ ValidationReport Validate(const InitialState& s, const ModelParams& m) {
   const double floor = InitialFloorOverlap(s, m);
   if (floor > allowed) {
     report.Add("position[2]", "the ball overlaps the floor by " + MillimetreText(floor) +
-                                  " mm, more than 10 % of its radius (" +
-                                  MillimetreText(allowed) + " mm), got " +
-                                  FormatNumber(s.position.z()));
+                                  " mm, more than 10 % of its radius (" + MillimetreText(allowed) +
+                                  " mm), got " + FormatNumber(s.position.z()));
   }
   if (Validate(m.finger).ok() && Validate(m.hand).ok()) {
     const double finger = InitialFingerOverlap(s, m);

@@ -2,12 +2,12 @@
 /// Everything that defines the physical system, constant once validated.
 #include <Eigen/Core>
 
+#include "model/core/validation.h"
 #include "model/physics/ball.h"
-#include "model/system/controller_params.h"
 #include "model/physics/finger.h"
 #include "model/physics/floor.h"
 #include "model/physics/hand.h"
-#include "model/core/validation.h"
+#include "model/system/controller_params.h"
 
 namespace dribble {
 
@@ -37,10 +37,10 @@ std::vector<NamedRange> ModelRanges();
 /// Initial ball state in the world frame. The locked coordinates of reduced
 /// models take their values from here (position) or are zero (velocities).
 struct InitialState {
-  Eigen::Vector3d position{0.0, 0.0, 0.5};         ///< ball centre [m]
-  Eigen::Vector3d velocity{0.0, 0.0, 0.0};         ///< [m/s]
+  Eigen::Vector3d position{0.0, 0.0, 0.5};          ///< ball centre [m]
+  Eigen::Vector3d velocity{0.0, 0.0, 0.0};          ///< [m/s]
   Eigen::Vector3d angular_velocity{0.0, 0.0, 0.0};  ///< [rad/s], world axes
-  double time = 0.0;                               ///< [s]
+  double time = 0.0;                                ///< [s]
 };
 
 /// Field names as in the study's "initial_state" section; `model` gives the

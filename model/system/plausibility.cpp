@@ -17,8 +17,8 @@ namespace {
 // diameter above the floor squashes the ball on it; a peak force of 100
 // ball weights (about 590 N for a size-7 ball, where the shipped studies
 // peak at 20-160 N on the finger) means a stiffness off by orders.
-constexpr double kThicknessLimit = 0.02;      // [m]
-constexpr double kWidthLimit = 0.5;           // [m]
+constexpr double kThicknessLimit = 0.02;  // [m]
+constexpr double kWidthLimit = 0.5;       // [m]
 constexpr double kHandClearanceDiameters = 1.0;
 constexpr double kPeakForceWeights = 100.0;
 
@@ -29,13 +29,11 @@ std::string Short(double value) {
   return buffer;
 }
 
-
-
 PlausibilityWarning FingerThickness(const ModelParams& m, const InitialState&, bool* fired) {
   *fired = m.finger.thickness >= kThicknessLimit;
   return {"finger_thickness", "model.finger.thickness",
-          "a strip " + Short(m.finger.thickness) + " m thick (>= " +
-              Short(kThicknessLimit) + " m): a thickness in mm written as metres?"};
+          "a strip " + Short(m.finger.thickness) + " m thick (>= " + Short(kThicknessLimit) +
+              " m): a thickness in mm written as metres?"};
 }
 
 PlausibilityWarning FingerWidth(const ModelParams& m, const InitialState&, bool* fired) {
@@ -58,8 +56,8 @@ PlausibilityWarning HandClearance(const ModelParams& m, const InitialState&, boo
   const double clearance = kHandClearanceDiameters * 2.0 * m.ball.radius;
   *fired = lowest < clearance;
   return {"hand_clearance", "model.hand.trajectory",
-          "the hand comes down to z = " + Short(lowest) +
-              " m, less than one ball diameter (" + Short(clearance) +
+          "the hand comes down to z = " + Short(lowest) + " m, less than one ball diameter (" +
+              Short(clearance) +
               " m) above the floor: an amplitude or centre in cm written as metres?"};
 }
 
@@ -69,7 +67,8 @@ double HandPeakSpeed(const TrajectoryParams& t) {
   double peak = 0.0;
   for (std::size_t k = 1; k < t.csv.time.size(); ++k) {
     const double dt = t.csv.time[k] - t.csv.time[k - 1];
-    if (dt > 0.0) peak = std::max(peak, std::abs(t.csv.position[k].z() - t.csv.position[k - 1].z()) / dt);
+    if (dt > 0.0)
+      peak = std::max(peak, std::abs(t.csv.position[k].z() - t.csv.position[k - 1].z()) / dt);
   }
   return peak;
 }
@@ -80,17 +79,17 @@ double HandPeakSpeed(const TrajectoryParams& t) {
 // estimate of the speed at which ball and finger meet.
 PlausibilityWarning PeakForce(const ModelParams& m, const InitialState& s, bool* fired) {
   const double g = m.gravity, r = m.ball.radius;
-  const double v_floor = std::sqrt(s.velocity.squaredNorm() +
-                                   2.0 * g * std::max(0.0, s.position.z() - r));
+  const double v_floor =
+      std::sqrt(s.velocity.squaredNorm() + 2.0 * g * std::max(0.0, s.position.z() - r));
   const double v = v_floor + HandPeakSpeed(m.hand.trajectory);
-  const double k = FingerContactStiffness(m.finger, FlexuralRigidity(m.finger),
-                                          m.finger.contact_position);
+  const double k =
+      FingerContactStiffness(m.finger, FlexuralRigidity(m.finger), m.finger.contact_position);
   const double force = v * std::sqrt(k * m.ball.mass), weight = m.ball.mass * g;
   *fired = force > kPeakForceWeights * weight;
   return {"peak_force", "model.finger",
-          "the expected peak finger force v sqrt(K m) = " + Short(force) + " N (v = " +
-              Short(v) + " m/s, K = " + Short(k) + " N/m) is above " +
-              Short(kPeakForceWeights) + " ball weights (" + Short(kPeakForceWeights * weight) +
+          "the expected peak finger force v sqrt(K m) = " + Short(force) + " N (v = " + Short(v) +
+              " m/s, K = " + Short(k) + " N/m) is above " + Short(kPeakForceWeights) +
+              " ball weights (" + Short(kPeakForceWeights * weight) +
               " N): a finger dimension or modulus off by a unit?"};
 }
 
@@ -119,9 +118,7 @@ std::vector<PlausibilityWarning> CheckPlausibility(const ModelParams& model,
   return warnings;
 }
 
-std::string MillimetreText(double metres) {
-  return FormatNumber(std::round(metres * 1e5) / 100.0);
-}
+std::string MillimetreText(double metres) { return FormatNumber(std::round(metres * 1e5) / 100.0); }
 
 double InitialFloorOverlap(const InitialState& initial, const ModelParams& model) {
   return model.ball.radius - initial.position.z();

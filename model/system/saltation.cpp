@@ -75,7 +75,8 @@ SaltationTerms ComputeSaltation(const DribbleModel& model, Guard guard, double t
   const Eigen::VectorXd f_minus = VectorField(model, before, t, x_minus);
   const Eigen::VectorXd f_plus = VectorField(model, after, t, x_plus);
   terms.rate = dg_dt + terms.guard_gradient.dot(f_minus);
-  if (terms.rate == 0.0) throw std::runtime_error("guard " + ToString(guard) + " grazes (dg/dt = 0)");
+  if (terms.rate == 0.0)
+    throw std::runtime_error("guard " + ToString(guard) + " grazes (dg/dt = 0)");
   terms.jump = f_plus - terms.reset_jacobian * f_minus;
   return terms;
 }

@@ -5,8 +5,9 @@
 /// with the guard g of the mode before the event, its time derivative (the
 /// finger moves with the hand, so finger guards depend on t), the reset R
 /// and the vector fields f- before and f+ after. dR/dt = 0 for our resets.
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "model/system/contact_mode.h"
 #include "model/system/dribble_model.h"

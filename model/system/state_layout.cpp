@@ -54,8 +54,10 @@ StateLayout MakeStateLayout(const StateLayoutSpec& spec) {
     l.finger_bristle[1] = Add(&l, "finger_bristle_zh");
   }
   if (impedance_hand) {
-    for (int i = first_axis; i < 3; ++i) l.hand_position[i] = Add(&l, std::string("hand_") + axis[i]);
-    for (int i = first_axis; i < 3; ++i) l.hand_velocity[i] = Add(&l, std::string("hand_v") + axis[i]);
+    for (int i = first_axis; i < 3; ++i)
+      l.hand_position[i] = Add(&l, std::string("hand_") + axis[i]);
+    for (int i = first_axis; i < 3; ++i)
+      l.hand_velocity[i] = Add(&l, std::string("hand_v") + axis[i]);
   }
   if (commanded_hand && dof != 1) {
     // The planar model can only take commands that keep the hand in the y-z
@@ -68,7 +70,8 @@ StateLayout MakeStateLayout(const StateLayoutSpec& spec) {
     for (int k : commanded) {
       l.servo_rate[k] = Add(&l, std::string("servo_rate_") + HandCoordinateName(k));
     }
-    for (int k : commanded) l.setpoint[k] = Add(&l, std::string("setpoint_") + HandCoordinateName(k));
+    for (int k : commanded)
+      l.setpoint[k] = Add(&l, std::string("setpoint_") + HandCoordinateName(k));
   }
   return l;
 }

@@ -49,11 +49,11 @@ struct StateLayout {
 
 /// Which states a model carries (what MakeStateLayout lays out).
 struct StateLayoutSpec {
-  int dof = 1;                  ///< 1, 3 or 6
-  bool impedance_hand = false;  ///< the hand's position and velocity are states
-  bool floor_friction = false;  ///< LuGre bristles at the floor
-  bool finger_friction = false; ///< LuGre bristles on the finger
-  bool commanded_hand = false;  ///< the closed loop's servo states
+  int dof = 1;                   ///< 1, 3 or 6
+  bool impedance_hand = false;   ///< the hand's position and velocity are states
+  bool floor_friction = false;   ///< LuGre bristles at the floor
+  bool finger_friction = false;  ///< LuGre bristles on the finger
+  bool commanded_hand = false;   ///< the closed loop's servo states
 };
 
 /// Throws std::invalid_argument for a dof other than 1, 3 or 6.

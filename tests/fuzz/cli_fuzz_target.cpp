@@ -73,9 +73,8 @@ int RunCliFuzzInput(const std::string& bytes) {
   const SingleProcess group;
   std::ostringstream out, err;
   const CommandStreams streams{out, err, err};
-  const int code = RunUnderOracle([&] {
-    return RunCommandLine(static_cast<int>(argv.size()), argv.data(), group, streams);
-  });
+  const int code = RunUnderOracle(
+      [&] { return RunCommandLine(static_cast<int>(argv.size()), argv.data(), group, streams); });
   CheckMessages(err.str());
   return code;
 }

@@ -18,12 +18,18 @@ namespace fs = std::filesystem;
 
 const char* FileNameFor(unsigned char kind) {
   switch (kind) {
-    case 0: return "optimization_result.json";
-    case 1: return "summary.json";
-    case 2: return "finger.json";
-    case 3: return "sweep_summary.json";
-    case 4: return "pareto.json";
-    default: return "poincare.json";
+    case 0:
+      return "optimization_result.json";
+    case 1:
+      return "summary.json";
+    case 2:
+      return "finger.json";
+    case 3:
+      return "sweep_summary.json";
+    case 4:
+      return "pareto.json";
+    default:
+      return "poincare.json";
   }
 }
 

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/study.h"
-#include "model/system/dribble_model.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dribble_model.h"
 #include "optim/design_space.h"
 
 namespace dribble::fuzz {

@@ -16,7 +16,7 @@
 namespace dribble::fuzz {
 
 struct StudyFuzzResult {
-  bool accepted = false;  ///< the study parsed and validated
+  bool accepted = false;     ///< the study parsed and validated
   std::size_t problems = 0;  ///< reported problems when rejected (>= 1 then)
 };
 

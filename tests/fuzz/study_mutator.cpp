@@ -37,24 +37,45 @@ void CollectPointers(const json& value, const json::json_pointer& at,
 // Numbers where rules and conversions break: zero and its sign, the ends of
 // int, long and double, the smallest subnormal, integers past 2^53.
 json EdgeNumber(std::mt19937& rng) {
-  static const std::vector<json> numbers = {
-      json(0), json(-0.0), json(1), json(-1), json(0.5), json(1e-12), json(-1e-12),
-      json(1e300), json(-1e300), json(std::numeric_limits<double>::max()),
-      json(std::numeric_limits<double>::lowest()), json(std::numeric_limits<double>::denorm_min()),
-      json(2147483647), json(2147483648LL), json(-2147483649LL), json(9007199254740993LL),
-      json(std::numeric_limits<std::int64_t>::max()), json(std::numeric_limits<std::uint64_t>::max()),
-      json(1e20), json(3.0), json(200000), json(1e-300)};
+  static const std::vector<json> numbers = {json(0),
+                                            json(-0.0),
+                                            json(1),
+                                            json(-1),
+                                            json(0.5),
+                                            json(1e-12),
+                                            json(-1e-12),
+                                            json(1e300),
+                                            json(-1e300),
+                                            json(std::numeric_limits<double>::max()),
+                                            json(std::numeric_limits<double>::lowest()),
+                                            json(std::numeric_limits<double>::denorm_min()),
+                                            json(2147483647),
+                                            json(2147483648LL),
+                                            json(-2147483649LL),
+                                            json(9007199254740993LL),
+                                            json(std::numeric_limits<std::int64_t>::max()),
+                                            json(std::numeric_limits<std::uint64_t>::max()),
+                                            json(1e20),
+                                            json(3.0),
+                                            json(200000),
+                                            json(1e-300)};
   return numbers[rng() % numbers.size()];
 }
 
 json OtherType(std::mt19937& rng) {
   switch (rng() % 6) {
-    case 0: return json(nullptr);
-    case 1: return json(rng() % 2 == 0);
-    case 2: return json("");
-    case 3: return json::array();
-    case 4: return json::object();
-    default: return json("C75S");
+    case 0:
+      return json(nullptr);
+    case 1:
+      return json(rng() % 2 == 0);
+    case 2:
+      return json("");
+    case 3:
+      return json::array();
+    case 4:
+      return json::object();
+    default:
+      return json("C75S");
   }
 }
 
@@ -62,11 +83,14 @@ json OtherType(std::mt19937& rng) {
 // not belong, they test the unknown-key checks and the sections' rules.
 const std::vector<std::string>& KnownKeys() {
   static const std::vector<std::string> keys = {
-      "model", "initial_state", "solver", "simulate", "poincare", "sweep", "optimize",
-      "export", "controller", "variables", "objective", "constraints", "pareto", "robustness",
-      "spreads", "metrics", "second", "param", "from", "to", "steps", "log", "path", "lower",
-      "upper", "initial", "metric", "goal", "scale", "weight", "type", "file", "restitution",
-      "material", "impedance", "friction", "mount", "perturbation", "section_time", "dof"};
+      "model",     "initial_state", "solver",       "simulate",     "poincare",
+      "sweep",     "optimize",      "export",       "controller",   "variables",
+      "objective", "constraints",   "pareto",       "robustness",   "spreads",
+      "metrics",   "second",        "param",        "from",         "to",
+      "steps",     "log",           "path",         "lower",        "upper",
+      "initial",   "metric",        "goal",         "scale",        "weight",
+      "type",      "file",          "restitution",  "material",     "impedance",
+      "friction",  "mount",         "perturbation", "section_time", "dof"};
   return keys;
 }
 
@@ -76,9 +100,15 @@ void MutateDocument(json* doc, std::mt19937& rng) {
   const json::json_pointer target = pointers[rng() % pointers.size()];
   json& value = (*doc)[target];
   switch (rng() % 8) {
-    case 0: value = EdgeNumber(rng); break;
-    case 1: value = OtherType(rng); break;
-    case 2: value = (*doc)[pointers[rng() % pointers.size()]]; break;  // copy from elsewhere
+    case 0:
+      value = EdgeNumber(rng);
+      break;
+    case 1:
+      value = OtherType(rng);
+      break;
+    case 2:
+      value = (*doc)[pointers[rng() % pointers.size()]];
+      break;  // copy from elsewhere
     case 3:
       if (value.is_number()) {
         const double factors[] = {-1.0, 10.0, 0.1, 1e6, 1e-6, 1.0 + 1e-15};
@@ -92,8 +122,10 @@ void MutateDocument(json* doc, std::mt19937& rng) {
         value = json::object();
       } else {
         json& parent = (*doc)[target.parent_pointer()];
-        if (parent.is_object()) parent.erase(target.back());
-        else if (parent.is_array()) parent.erase(parent.begin() + std::stol(target.back()));
+        if (parent.is_object())
+          parent.erase(target.back());
+        else if (parent.is_array())
+          parent.erase(parent.begin() + std::stol(target.back()));
       }
       break;
     case 5:  // add a known key with a value from elsewhere
@@ -114,9 +146,18 @@ void MutateDocument(json* doc, std::mt19937& rng) {
       break;
     default:
       if (value.is_string()) {
-        const std::string texts[] = {"", "x", "ipopt", "LN_COBYLA", "GN_ISRES+LN_COBYLA",
-                                     "finger.thickness", "finger.area_moment", "apex_height",
-                                     "hand.trajectory.period", "csv", "impedance", "../x.csv",
+        const std::string texts[] = {"",
+                                     "x",
+                                     "ipopt",
+                                     "LN_COBYLA",
+                                     "GN_ISRES+LN_COBYLA",
+                                     "finger.thickness",
+                                     "finger.area_moment",
+                                     "apex_height",
+                                     "hand.trajectory.period",
+                                     "csv",
+                                     "impedance",
+                                     "../x.csv",
                                      std::string(300, 'a')};
         value = texts[rng() % 13];
       } else {

@@ -14,10 +14,10 @@
 #include <string>
 
 #include "cli/optimize_command.h"
-#include "model/system/dribble_model.h"
-#include "model/system/model_params.h"
 #include "model/simulation/period_metrics.h"
 #include "model/simulation/simulator.h"
+#include "model/system/dribble_model.h"
+#include "model/system/model_params.h"
 
 namespace {
 
