@@ -21,8 +21,7 @@ DesignProblem DefaultProblem(const Study& study) {
 
 // The default study's optimize section as shipped (its back-end), or with
 // Ipopt and the given gradient.
-void Optimisation(benchmark::State& state, const std::string& backend,
-                  const std::string& gradient) {
+void Optimisation(benchmark::State& state, const std::string& backend, GradientMethod gradient) {
   const Study study = bench::LoadShippedStudy("default.json");
   OptimizerOptions options = study.optimize_settings.optimizer;
   if (!backend.empty()) options.backend = backend;
@@ -41,10 +40,14 @@ void Optimisation(benchmark::State& state, const std::string& backend,
   state.counters["evaluations"] = static_cast<double>(evaluations);
 }
 
-void BM_DefaultOptimisation(benchmark::State& state) { Optimisation(state, "", "auto"); }
-void BM_DefaultStudyIpoptFd(benchmark::State& state) { Optimisation(state, "ipopt", "fd"); }
+void BM_DefaultOptimisation(benchmark::State& state) {
+  Optimisation(state, "", GradientMethod::kAuto);
+}
+void BM_DefaultStudyIpoptFd(benchmark::State& state) {
+  Optimisation(state, "ipopt", GradientMethod::kFiniteDifference);
+}
 void BM_DefaultStudyIpoptSensitivity(benchmark::State& state) {
-  Optimisation(state, "ipopt", "sensitivity");
+  Optimisation(state, "ipopt", GradientMethod::kSensitivity);
 }
 
 // One gradient of f and g at the initial design, after its evaluation.

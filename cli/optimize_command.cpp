@@ -98,14 +98,14 @@ nlohmann::json RunJson(const OptimizationResult& r, const std::string& material,
                                                                  : nlohmann::json()},
           {"constraints", constraints},
           {"feasible", r.feasible},
-          {"termination", r.termination},
+          {"termination", r.TerminationName()},
           {"message", r.message},
           {"evaluations", r.evaluations},
           {"replayed", r.replayed},
           {"failed_evaluations", r.failed},
           {"wall_time_s", r.wall_time_s},
           {"backend", r.backend},
-          {"gradient", r.gradient.empty() ? nlohmann::json() : nlohmann::json(r.gradient)},
+          {"gradient", r.gradient ? nlohmann::json(ToString(*r.gradient)) : nlohmann::json()},
           {"failures", FailuresJson(failures)}};
 }
 
@@ -325,7 +325,7 @@ struct CampaignRuns {
   // Failed evaluations next to a converged optimum, which then may sit on
   // the edge of the designs that dribble.
   long near_optimum() const {
-    return best_run().termination == "converged" ? failures[best].near_optimum : 0;
+    return best_run().termination == Termination::kConverged ? failures[best].near_optimum : 0;
   }
 };
 
@@ -375,7 +375,7 @@ nlohmann::json ResultJson(const OptimizeCommandOptions& options, const Study& st
 void PrintBestRun(const Study& study, const CampaignRuns& c, std::ostream& out) {
   const OptimizationResult& r = c.best_run();
   const FailureSummary& failures = c.failures[c.best];
-  std::string termination = r.termination;
+  std::string termination = r.TerminationName();
   if (c.near_optimum() > 0) {
     termination += " (next to " + std::to_string(c.near_optimum()) +
                    " failed evaluation(s) within " + FormatShort(failures.radius) +

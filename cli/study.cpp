@@ -513,7 +513,7 @@ void ReadOptimizerOptions(JsonObjectReader& r, OptimizerOptions* o) {
   r.Read("failure_penalty", &o->failure_penalty);
   r.Read("fd_step", &o->fd_step);
   r.Read("ipopt_tolerance", &o->ipopt_tolerance);
-  r.Read("gradient", &o->gradient);
+  r.ReadEnum("gradient", kGradientMethodNames, &o->gradient);
 }
 
 // optimize.pareto: the front's metrics (required) and levels.

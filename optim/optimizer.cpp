@@ -58,10 +58,6 @@ ValidationReport Validate(const OptimizerOptions& o) {
   report.RequirePositive("optimize.failure_penalty", o.failure_penalty);
   report.RequireNonNegative("optimize.fd_step", o.fd_step);
   report.RequirePositive("optimize.ipopt_tolerance", o.ipopt_tolerance);
-  if (o.gradient != "auto" && o.gradient != "fd" && o.gradient != "sensitivity") {
-    report.Add("optimize.gradient",
-               "must be 'auto', 'fd' or 'sensitivity', got '" + o.gradient + "'");
-  }
   return report;
 }
 
@@ -92,14 +88,14 @@ std::vector<double> StartPoint(const DesignSpace& space, const OptimizerOptions&
 
 // Whether Ipopt takes the parameter-sensitivity gradient (optimize.gradient).
 bool UseSensitivityGradient(const DesignProblem& problem, const OptimizerOptions& options) {
-  if (options.gradient == "sensitivity" && !problem.has_sensitivity_gradient()) {
+  if (options.gradient == GradientMethod::kSensitivity && !problem.has_sensitivity_gradient()) {
     throw std::invalid_argument(
         "optimize.gradient: 'sensitivity' needs the nominal open-loop evaluation on the time "
         "section (not a robustness aggregate, the closed loop, an event section, a variable "
         "that moves the hand period or a custom evaluator); use 'fd' or 'auto'");
   }
-  return options.gradient == "sensitivity" ||
-         (options.gradient == "auto" && problem.has_sensitivity_gradient());
+  return options.gradient == GradientMethod::kSensitivity ||
+         (options.gradient == GradientMethod::kAuto && problem.has_sensitivity_gradient());
 }
 
 double FdStep(const OptimizerOptions& options, double solver_rtol) {
@@ -185,9 +181,11 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
   if (UsesIpopt(options)) {
     // RunStart refused an unavailable "sensitivity" already.
     result.gradient =
-        options.gradient != "fd" && problem.has_sensitivity_gradient() ? "sensitivity" : "fd";
+        options.gradient != GradientMethod::kFiniteDifference && problem.has_sensitivity_gradient()
+            ? GradientMethod::kSensitivity
+            : GradientMethod::kFiniteDifference;
   }
-  std::string last_status;
+  std::string& last_status = result.backend_status;
   bool any_ok = false;
   const StartOutcome* best_start = nullptr;
   for (const StartOutcome& o : outcomes) {
@@ -204,7 +202,7 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
     }
   }
   if (best_start == nullptr) {
-    result.termination = "failed";
+    result.termination = Termination::kFailed;
     result.message = "no evaluation produced a periodic orbit (" + last_status + ")";
   } else {
     const ProblemEvaluation& best = best_start->best;
@@ -225,7 +223,7 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
       result.constraints.push_back(c);
     }
     if (!best.feasible) {
-      result.termination = "infeasible";
+      result.termination = Termination::kInfeasible;
       std::string violated;
       for (const auto& c : result.constraints) {
         if (!c.satisfied) {
@@ -235,12 +233,12 @@ OptimizationResult CombineStarts(const DesignProblem& problem, const OptimizerOp
       }
       result.message = "no feasible design found; violated: " + violated;
     } else {
-      result.termination = any_ok ? "converged" : last_status;
+      result.termination = any_ok ? Termination::kConverged : Termination::kStopped;
       result.message = last_status;
     }
   }
   if (result.interrupted) {
-    result.termination = "interrupted";
+    result.termination = Termination::kInterrupted;
     result.message =
         "stopped on request after " + std::to_string(result.evaluations) + " evaluations";
   }

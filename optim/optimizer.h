@@ -8,12 +8,41 @@
 /// ties. A failed evaluation reaches NLopt as a penalty objective
 /// with every constraint violated, and Ipopt as a failed evaluation (false),
 /// so Ipopt cuts its step; it is recorded in the problem's history either way.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "model/core/enum_names.h"
 #include "optim/design_problem.h"
 
 namespace dribble {
+
+/// Ipopt's gradients (optimize.gradient).
+enum class GradientMethod {
+  kAuto,              ///< sensitivity where the problem has it (open loop, nominal), else fd
+  kFiniteDifference,  ///< central differences of whole evaluations, 2n per gradient, journalled
+  kSensitivity,       ///< CVODES parameter sensitivities and the orbit tangent
+};
+inline constexpr EnumName<GradientMethod> kGradientMethodNames[] = {
+    {GradientMethod::kAuto, "auto"},
+    {GradientMethod::kFiniteDifference, "fd"},
+    {GradientMethod::kSensitivity, "sensitivity"},
+};
+inline std::string ToString(GradientMethod m) { return NameOf(kGradientMethodNames, m); }
+
+/// How an optimisation ended.
+enum class Termination {
+  kConverged,    ///< a back-end reported success and the best design is feasible
+  kStopped,      ///< feasible, but every back-end stopped short (its status is the name)
+  kInfeasible,   ///< no design met every constraint
+  kFailed,       ///< no evaluation produced a periodic orbit
+  kInterrupted,  ///< stopped on request
+};
+inline constexpr EnumName<Termination> kTerminationNames[] = {
+    {Termination::kConverged, "converged"},     {Termination::kStopped, "stopped"},
+    {Termination::kInfeasible, "infeasible"},   {Termination::kFailed, "failed"},
+    {Termination::kInterrupted, "interrupted"},
+};
 
 struct OptimizerOptions {
   /// NLopt algorithm name (LN_COBYLA, LN_BOBYQA, LN_NELDERMEAD, LN_SBPLX,
@@ -27,12 +56,8 @@ struct OptimizerOptions {
   double failure_penalty = 1e3;  ///< NLopt: f = worst finite f so far + this
   double fd_step = 0.0;  ///< Ipopt: scaled FD step; 0 = cbrt(solver rtol) clipped to [1e-4, 1e-2]
   double ipopt_tolerance = 1e-6;
-  /// Ipopt's gradients: "fd" (central differences of whole evaluations,
-  /// 2n per gradient, each journalled), "sensitivity" (CVODES parameter
-  /// sensitivities and the orbit tangent, optim/sensitivity_gradient.h), or
-  /// "auto": sensitivity where the problem has it (open loop, nominal
-  /// evaluation), else fd.
-  std::string gradient = "auto";
+  /// Ipopt's gradients (optim/sensitivity_gradient.h for kSensitivity).
+  GradientMethod gradient = GradientMethod::kAuto;
   double active_tolerance = 1e-3;  ///< |g| below this (scaled) marks a constraint active
 };
 
@@ -57,8 +82,9 @@ struct FailedEvaluation {
 };
 
 struct OptimizationResult {
-  /// "converged", "max_evaluations", "failed", "infeasible", "interrupted", ...
-  std::string termination;
+  Termination termination = Termination::kFailed;
+  /// The last back-end status (NLopt result, Ipopt status): kStopped's name.
+  std::string backend_status;
   std::string message;
   bool feasible = false;
   std::vector<std::string> names;
@@ -70,8 +96,15 @@ struct OptimizationResult {
   bool interrupted = false;  ///< the problem's stop_requested stopped the run
   double wall_time_s = 0.0;
   std::string backend;
-  std::string gradient;  ///< Ipopt's gradients, "sensitivity" or "fd"; empty without Ipopt
+  /// Ipopt's gradients (kSensitivity or kFiniteDifference); none without Ipopt.
+  std::optional<GradientMethod> gradient;
   std::vector<FailedEvaluation> failures;  ///< every failed evaluation, by start then order
+  /// The external name (JSON, the summary): the termination's, or for
+  /// kStopped the back-end's own status ("roundoff_limited", ...).
+  std::string TerminationName() const {
+    return termination == Termination::kStopped ? backend_status
+                                                : NameOf(kTerminationNames, termination);
+  }
 };
 
 /// The failed evaluations of a result counted by reason (in order of first

@@ -289,7 +289,7 @@ TEST(Optimization, InfeasibleBoundsEndWithTheViolatedConstraintsNamed) {
   options.max_evaluations = 40;
   const OptimizationResult r = Optimize(problem, options, paper.settings.solver.rtol);
   EXPECT_FALSE(r.feasible);
-  EXPECT_EQ(r.termination, "infeasible");
+  EXPECT_EQ(r.termination, Termination::kInfeasible);
   EXPECT_NE(r.message.find("stress_safety_factor >= 50"), std::string::npos) << r.message;
 }
 
@@ -484,6 +484,18 @@ TEST(OptimizationCampaign, TwoProcessesSharingTheItemsCombineToTheSingleProcessR
   }
   ExpectSameResults(CombineCandidates(rank0, c.factory, c.optimizer, std::move(done)),
                     RunCampaign(c.Plan({0, 1}, 1), c.factory, c.optimizer, 1e-12));
+}
+
+// The result's external name: the termination's own, except a back-end
+// that stopped short names itself (what optimization_result.json records).
+TEST(OptimizationResult, ItsTerminationIsNamedByItsTableOrByTheBackEndThatStopped) {
+  OptimizationResult r;
+  r.backend_status = "roundoff_limited";
+  for (const auto& entry : kTerminationNames) {
+    r.termination = entry.value;
+    EXPECT_EQ(r.TerminationName(),
+              entry.value == Termination::kStopped ? "roundoff_limited" : entry.name);
+  }
 }
 
 }  // namespace

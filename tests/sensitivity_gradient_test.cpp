@@ -100,7 +100,7 @@ TEST(SensitivityGradient, NotOfferedForAVariableThatMovesTheHandPeriod) {
   EXPECT_FALSE(paper.Problem().has_sensitivity_gradient());
   OptimizerOptions options;
   options.backend = "ipopt";
-  options.gradient = "sensitivity";
+  options.gradient = GradientMethod::kSensitivity;
   DesignProblem problem = paper.Problem();
   EXPECT_THROW(Optimize(problem, options, paper.settings.solver.rtol), std::invalid_argument);
 }
@@ -112,9 +112,9 @@ TEST(SensitivityGradient, IpoptReachesTheFiniteDifferenceOptimum) {
   const testing::PaperOptimisation paper;
   OptimizerOptions fd;
   fd.backend = "ipopt";
-  fd.gradient = "fd";
+  fd.gradient = GradientMethod::kFiniteDifference;
   OptimizerOptions sensitivity = fd;
-  sensitivity.gradient = "sensitivity";
+  sensitivity.gradient = GradientMethod::kSensitivity;
   DesignProblem p1 = paper.Problem();
   const OptimizationResult a = Optimize(p1, fd, paper.settings.solver.rtol);
   DesignProblem p2 = paper.Problem();
